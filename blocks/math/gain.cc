@@ -1,0 +1,36 @@
+#include "blocks/math/gain.h"
+
+namespace rigflow {
+
+Gain::Gain(const Eigen::MatrixXd& k) : k_(k), scalar_(k.rows() == 1 && k.cols() == 1) {
+  if (k.size() == 0) throw std::invalid_argument("'k' must not be empty");
+  if (scalar_) {
+    declare_input("in", kInheritedWidth);
+    declare_output("out", kInheritedWidth, Feedthrough::kAll);
+  } else {
+    declare_input("in", static_cast<int>(k.cols()));
+    declare_output("out", static_cast<int>(k.rows()), Feedthrough::kAll);
+  }
+}
+
+void Gain::calc_outputs(const Context& context) const {
+  const double* in = context.input(0);
+  double* out = context.output(0);
+  if (scalar_) {
+    const double k = k_(0, 0);
+    const int n = outputs()[0].width;
+    for (int i = 0; i < n; ++i) out[i] = k * in[i];
+    return;
+  }
+  Eigen::Map<Eigen::VectorXd>(out, k_.rows()).noalias() = k_ * Eigen::Map<const Eigen::VectorXd>(in, k_.cols());
+}
+
+void register_gain(BlockRegistry& registry) {
+  registry.add({"gain", "math", "Multiplies by a scalar or a matrix.",
+                {{"in", "inherited (scalar k) or cols(k)", "input"}},
+                {{"out", "width of in, or rows(k)", "k * in"}},
+                {{"k", "number or matrix", "", "the gain"}}, "out = k * in"},
+               [](const BlockParameters& p) { return std::make_unique<Gain>(p.matrix("k")); });
+}
+
+}  // namespace rigflow

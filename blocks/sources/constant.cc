@@ -1,0 +1,21 @@
+#include "blocks/sources/constant.h"
+
+namespace rigflow {
+
+Constant::Constant(const Eigen::VectorXd& value) : value_(value) {
+  if (value.size() == 0) throw std::invalid_argument("'value' must have at least one element");
+  declare_output("out", static_cast<int>(value.size()), Feedthrough::kNone);
+}
+
+void Constant::calc_outputs(const Context& context) const {
+  double* out = context.output(0);
+  for (Eigen::Index i = 0; i < value_.size(); ++i) out[i] = value_[i];
+}
+
+void register_constant(BlockRegistry& registry) {
+  registry.add({"constant", "sources", "A fixed value.", {}, {{"out", "size of value", "the value"}},
+                {{"value", "vector", "", "the value (scalar or list)"}}, "out = value"},
+               [](const BlockParameters& p) { return std::make_unique<Constant>(p.vector("value")); });
+}
+
+}  // namespace rigflow

@@ -1,0 +1,34 @@
+#include "blocks/sources/step.h"
+
+namespace rigflow {
+
+Step::Step(double time, double before, double after) : time_(time), before_(before), after_(after) {
+  declare_output("out", 1, Feedthrough::kNone);
+  declare_zero_crossings(1);
+  declare_modes(1);  // 0 before the step, 1 after
+}
+
+void Step::calc_outputs(const Context& context) const {
+  context.output(0)[0] = context.modes()[0] ? after_ : before_;
+}
+
+void Step::calc_zero_crossings(const Context& context) const {
+  context.zero_crossings()[0] = context.time() - time_;
+}
+
+void Step::update_modes(const Context& context) const { context.modes()[0] = context.time() >= time_ ? 1 : 0; }
+
+void register_step(BlockRegistry& registry) {
+  registry.add({"step", "sources", "A step from `before` to `after` at `time`, located exactly.",
+                {}, {{"out", "1", "the step"}},
+                {{"time", "number (s)", "1", "when the step happens"},
+                 {"before", "number", "0", "value before the step"},
+                 {"after", "number", "1", "value from the step on"}},
+                "out = before (t < time), after (t >= time)"},
+               [](const BlockParameters& p) {
+                 return std::make_unique<Step>(p.number("time", 1.0), p.number("before", 0.0),
+                                               p.number("after", 1.0));
+               });
+}
+
+}  // namespace rigflow

@@ -1,0 +1,1 @@
+# Small programs showing the C++ API.

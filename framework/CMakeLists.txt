@@ -1,0 +1,13 @@
+# rigflow_framework: block API, diagram loading/building/compiling, solvers, control math.
+file(GLOB FRAMEWORK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+list(FILTER FRAMEWORK_SOURCES EXCLUDE REGEX ".*/cli_main\\.cc$")
+add_library(rigflow_framework STATIC ${FRAMEWORK_SOURCES})
+target_include_directories(rigflow_framework PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_options(rigflow_framework PRIVATE ${RIGFLOW_WARNINGS})
+target_link_libraries(rigflow_framework PUBLIC
+  Eigen3::Eigen yaml-cpp muparser::muparser
+  SUNDIALS::cvode_shared SUNDIALS::kinsol_shared SUNDIALS::nvecserial_shared
+  SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared SUNDIALS::sunnonlinsolfixedpoint_shared
+  PkgConfig::MATIO)
+
+add_subdirectory(cli)

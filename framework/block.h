@@ -1,0 +1,147 @@
+// The block API. A block declares, in its constructor, everything about itself: ports and
+// widths, which outputs depend directly on which inputs, continuous and discrete state,
+// zero-crossing functions and modes, and its sample period. Once built a block never changes;
+// everything that does (time, states, signals, modes) lives in the buffers a Context points into.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+namespace rigflow {
+
+// Width of a port that takes the width of whatever feeds it (resolved when the diagram is built).
+constexpr int kInheritedWidth = -1;
+
+struct PortDeclaration {
+  std::string name;
+  int width = 1;
+};
+
+// The mutable buffers of one running diagram, shared by all its blocks.
+struct Frame {
+  double time = 0.0;
+  double* signals = nullptr;         // every block output, one contiguous buffer
+  double* states = nullptr;          // continuous states
+  double* derivatives = nullptr;     // their time derivatives
+  double* discrete_states = nullptr;
+  int* modes = nullptr;
+  double* zero_crossings = nullptr;
+};
+
+// Where one block's data sits inside a Frame, fixed at compile time.
+struct BlockLayout {
+  const int* input_offsets = nullptr;   // into Frame::signals, one per input port
+  const int* output_offsets = nullptr;  // into Frame::signals, one per output port
+  int state_offset = 0;
+  int discrete_state_offset = 0;
+  int mode_offset = 0;
+  int zero_crossing_offset = 0;
+};
+
+// What a block sees while it computes: its inputs, outputs and state, nothing else.
+// Cheap to construct (two pointers); everything was resolved at compile time.
+class Context {
+ public:
+  Context(Frame* frame, const BlockLayout* layout) : frame_(frame), layout_(layout) {}
+
+  double time() const { return frame_->time; }
+  const double* input(int port) const { return frame_->signals + layout_->input_offsets[port]; }
+  double* output(int port) const { return frame_->signals + layout_->output_offsets[port]; }
+  const double* state() const { return frame_->states + layout_->state_offset; }
+  // Writable state, for resets when an event fires (never while integrating).
+  double* reset_state() const { return frame_->states + layout_->state_offset; }
+  double* derivative() const { return frame_->derivatives + layout_->state_offset; }
+  double* discrete_state() const { return frame_->discrete_states + layout_->discrete_state_offset; }
+  int* modes() const { return frame_->modes + layout_->mode_offset; }
+  double* zero_crossings() const { return frame_->zero_crossings + layout_->zero_crossing_offset; }
+
+ private:
+  Frame* frame_;
+  const BlockLayout* layout_;
+};
+
+class Block {
+ public:
+  virtual ~Block() = default;
+  Block(const Block&) = delete;
+  Block& operator=(const Block&) = delete;
+
+  // --- evaluation (called by executors; must not allocate) ---
+
+  // Writes every output. A discrete block (sample_period() > 0) is only asked at its sample hits,
+  // and its outputs hold in between.
+  virtual void calc_outputs(const Context& context) const = 0;
+  // Writes the derivatives of the continuous state.
+  virtual void calc_derivatives(const Context&) const {}
+  // Writes the zero-crossing functions; an event fires where one changes sign.
+  virtual void calc_zero_crossings(const Context&) const {}
+  // At a sample hit, after every output at that instant is known: the next discrete state.
+  virtual void update_discrete_state(const Context&) const {}
+  // Chooses the modes from the current signals and state. Called at the start and after events.
+  virtual void update_modes(const Context&) const {}
+  // Zero crossing `index` fired with `direction` (+1 rising, -1 falling). May reset the state.
+  virtual void on_zero_crossing(const Context&, int /*index*/, int /*direction*/) const {}
+
+  // --- what the block declared ---
+
+  const std::string& name() const { return name_; }
+  void set_name(std::string name) { name_ = std::move(name); }
+  virtual std::string type_name() const = 0;
+
+  const std::vector<PortDeclaration>& inputs() const { return inputs_; }
+  const std::vector<PortDeclaration>& outputs() const { return outputs_; }
+  int input_index(const std::string& port) const;   // -1 if none
+  int output_index(const std::string& port) const;  // -1 if none
+  // True if output `output` depends on input `input` at the same instant.
+  bool has_direct_feedthrough(int output, int input) const { return feedthrough_[output][input]; }
+
+  int num_states() const { return static_cast<int>(initial_state_.size()); }
+  const Eigen::VectorXd& initial_state() const { return initial_state_; }
+  // Overrides the initial continuous state (an initial condition from a sweep or --set).
+  void set_initial_state(const Eigen::VectorXd& x0);
+  int num_discrete_states() const { return static_cast<int>(initial_discrete_state_.size()); }
+  const Eigen::VectorXd& initial_discrete_state() const { return initial_discrete_state_; }
+  double sample_period() const { return sample_period_; }  // 0 for a continuous block
+  double sample_offset() const { return sample_offset_; }
+  int num_zero_crossings() const { return num_zero_crossings_; }
+  int num_modes() const { return num_modes_; }
+  const std::vector<std::string>& state_names() const { return state_names_; }
+
+  // Called by the diagram builder once the widths of inherited-width inputs are known.
+  // The block then fixes its remaining widths and state sizes. Default: outputs of inherited
+  // width take the width of input 0.
+  virtual void resolve_widths(const std::vector<int>& input_widths);
+  bool widths_resolved() const;
+
+ protected:
+  Block() = default;
+
+  int declare_input(const std::string& name, int width = kInheritedWidth);
+  // `feedthrough` lists the inputs this output depends on directly; "all inputs" by default.
+  enum class Feedthrough { kAll, kNone };
+  int declare_output(const std::string& name, int width, Feedthrough feedthrough);
+  int declare_output(const std::string& name, int width, const std::vector<int>& feedthrough_inputs);
+  void declare_continuous_state(const Eigen::VectorXd& x0, std::vector<std::string> names = {});
+  void declare_discrete_state(const Eigen::VectorXd& x0);
+  void declare_sample_period(double period, double offset = 0.0);
+  void declare_zero_crossings(int count) { num_zero_crossings_ = count; }
+  void declare_modes(int count) { num_modes_ = count; }
+  void set_input_width(int port, int width) { inputs_[port].width = width; }
+  void set_output_width(int port, int width) { outputs_[port].width = width; }
+
+ private:
+  std::string name_;
+  std::vector<PortDeclaration> inputs_;
+  std::vector<PortDeclaration> outputs_;
+  std::vector<std::vector<bool>> feedthrough_;  // [output][input]
+  Eigen::VectorXd initial_state_;
+  std::vector<std::string> state_names_;
+  Eigen::VectorXd initial_discrete_state_;
+  double sample_period_ = 0.0;
+  double sample_offset_ = 0.0;
+  int num_zero_crossings_ = 0;
+  int num_modes_ = 0;
+};
+
+}  // namespace rigflow

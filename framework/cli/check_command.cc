@@ -1,0 +1,46 @@
+// rigflow check FILE: loads, builds and compiles a diagram and prints a summary.
+#include <iostream>
+
+#include "blocks/standard_blocks.h"
+#include "framework/cli/commands.h"
+#include "framework/compiled_diagram.h"
+#include "framework/loader.h"
+
+namespace rigflow::cli {
+
+Action add_check_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("check", "Validate a diagram and print a summary");
+  auto file = std::make_shared<std::string>();
+  auto json = std::make_shared<bool>(false);
+  cmd->add_option("FILE", *file, "diagram file")->required();
+  cmd->add_flag("--json", *json, "machine-readable summary");
+  return [file, json]() {
+    CompiledDiagram compiled(build_diagram(load_diagram_file(*file), standard_registry()));
+    const Diagram& d = compiled.diagram();
+    if (*json) {
+      std::cout << "{\"name\": " << json_string(d.name) << ", \"blocks\": " << d.num_blocks()
+                << ", \"states\": " << compiled.num_states()
+                << ", \"discrete_states\": " << compiled.num_discrete_states()
+                << ", \"zero_crossings\": " << compiled.num_zero_crossings() << ", \"rates\": [";
+      for (size_t r = 0; r < compiled.sample_times().size(); ++r)
+        std::cout << (r ? ", " : "") << json_number(compiled.sample_times()[r].period);
+      std::cout << "], \"signals\": " << compiled.num_signals() << "}\n";
+      return 0;
+    }
+    std::cout << *file << ": ok\n"
+              << "  diagram:        " << d.name << "\n"
+              << "  blocks:         " << d.num_blocks() << "\n"
+              << "  signals:        " << compiled.num_signals() << " values\n"
+              << "  states:         " << compiled.num_states() << " continuous, " << compiled.num_discrete_states()
+              << " discrete\n"
+              << "  zero crossings: " << compiled.num_zero_crossings() << "\n"
+              << "  rates:          continuous";
+    for (const auto& rate : compiled.sample_times()) std::cout << ", " << rate.period << " s";
+    std::cout << "\n  order:         ";
+    for (int b : compiled.evaluation_order()) std::cout << " " << d.block(b).name();
+    std::cout << "\n";
+    return 0;
+  };
+}
+
+}  // namespace rigflow::cli

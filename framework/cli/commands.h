@@ -1,0 +1,21 @@
+// The `rigflow` command: each subcommand registers its options on a CLI11 app and returns a
+// function that runs it. Exit codes: 0 success, 1 a problem in the user's files, 2 bad usage.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+
+namespace rigflow::cli {
+
+using Action = std::function<int()>;
+
+Action add_check_command(CLI::App& app);
+Action add_run_command(CLI::App& app);
+Action add_blocks_command(CLI::App& app);
+
+// Prints a value as JSON (numbers with full precision).
+std::string json_number(double value);
+std::string json_string(const std::string& text);
+
+}  // namespace rigflow::cli

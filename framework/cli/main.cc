@@ -1,0 +1,42 @@
+// rigflow: check, run and analyse block diagrams. See docs/cli.md.
+#include <iostream>
+#include <vector>
+
+#include "framework/cli/commands.h"
+#include "framework/error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"rigflow: block-diagram simulation for control engineers"};
+  app.require_subcommand(1);
+  // Each adder registers one subcommand (the app's newest) and returns what runs it.
+  std::vector<std::pair<CLI::App*, rigflow::cli::Action>> actions;
+  for (auto adder : {rigflow::cli::add_check_command, rigflow::cli::add_run_command,
+                     rigflow::cli::add_blocks_command}) {
+    rigflow::cli::Action action = adder(app);
+    actions.emplace_back(app.get_subcommands([](CLI::App*) { return true; }).back(), action);
+  }
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  }
+  try {
+    for (auto& [sub, action] : actions)
+      if (sub->parsed()) return action();
+  } catch (const rigflow::UserError& e) {
+    std::cerr << e.what() << "\n";
+    return 1;
+  } catch (const rigflow::SimulationError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "error: internal: " << e.what() << "\n";
+    return 3;
+  }
+  return 2;
+}

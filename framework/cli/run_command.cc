@@ -1,0 +1,122 @@
+// rigflow run FILE [...]: simulates a diagram and writes its logged signals.
+#include <iostream>
+#include <map>
+#include <memory>
+
+#include "blocks/standard_blocks.h"
+#include "framework/cli/commands.h"
+#include "framework/compiled_diagram.h"
+#include "framework/csv_writer.h"
+#include "framework/loader.h"
+#include "framework/mat_writer.h"
+#include "framework/simulator.h"
+
+namespace rigflow::cli {
+
+namespace {
+
+struct RunOptions {
+  std::string file;
+  double t_end = 0, rtol = 0, atol = 0, step = 0, dt_out = 0;
+  std::string solver;
+  std::vector<std::string> sets;
+  std::string out = "results.csv";
+  bool stats = false, json = false;
+};
+
+std::map<std::string, std::string> parse_sets(const std::vector<std::string>& sets) {
+  std::map<std::string, std::string> overrides;
+  for (const auto& s : sets) {
+    const size_t eq = s.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw UserError("--set " + s + ": expected BLOCK.PARAM=VALUE or PARAMETER=VALUE");
+    overrides[s.substr(0, eq)] = s.substr(eq + 1);
+  }
+  return overrides;
+}
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+void print_statistics(const SolverStatistics& s, bool json, double wall_seconds) {
+  if (json) {
+    std::cout << "{\"steps\": " << s.steps << ", \"rhs_evaluations\": " << s.rhs_evaluations
+              << ", \"jacobian_evaluations\": " << s.jacobian_evaluations
+              << ", \"root_evaluations\": " << s.root_evaluations << ", \"events\": " << s.events
+              << ", \"sample_hits\": " << s.sample_hits << ", \"reinitialisations\": " << s.reinitialisations
+              << ", \"error_test_failures\": " << s.error_test_failures
+              << ", \"wall_seconds\": " << json_number(wall_seconds) << "}\n";
+    return;
+  }
+  std::cout << "solver statistics:\n"
+            << "  steps:                " << s.steps << "\n"
+            << "  rhs evaluations:      " << s.rhs_evaluations << "\n"
+            << "  jacobian evaluations: " << s.jacobian_evaluations << "\n"
+            << "  root evaluations:     " << s.root_evaluations << "\n"
+            << "  events:               " << s.events << "\n"
+            << "  sample hits:          " << s.sample_hits << "\n"
+            << "  error-test failures:  " << s.error_test_failures << "\n"
+            << "  wall time:            " << wall_seconds << " s\n";
+}
+
+}  // namespace
+
+Action add_run_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("run", "Simulate a diagram offline and write its logged signals");
+  auto o = std::make_shared<RunOptions>();
+  cmd->add_option("FILE", o->file, "diagram file")->required();
+  cmd->add_option("--t-end", o->t_end, "end time in seconds (overrides simulation.t_end)");
+  cmd->add_option("--solver", o->solver, "bdf, adams, rk4 or euler")
+      ->check(CLI::IsMember({"bdf", "adams", "rk4", "euler"}));
+  cmd->add_option("--rtol", o->rtol, "relative tolerance")->check(CLI::PositiveNumber);
+  cmd->add_option("--atol", o->atol, "absolute tolerance")->check(CLI::PositiveNumber);
+  cmd->add_option("--step", o->step, "fixed step for rk4/euler, in seconds")->check(CLI::PositiveNumber);
+  cmd->add_option("--dt-out", o->dt_out, "output interval in seconds")->check(CLI::PositiveNumber);
+  cmd->add_option("--set", o->sets, "BLOCK.PARAM=VALUE or PARAMETER=VALUE (repeatable)");
+  cmd->add_option("--out", o->out, "results file: .csv or .mat (default results.csv)");
+  cmd->add_flag("--stats", o->stats, "print solver statistics");
+  cmd->add_flag("--json", o->json, "print statistics and the result path as JSON");
+  return [o]() {
+    LoadOptions load;
+    load.overrides = parse_sets(o->sets);
+    Diagram diagram = build_diagram(load_diagram_file(o->file, load), standard_registry());
+    SimulationSpec& sim = diagram.simulation;
+    if (o->t_end > 0) sim.t_end = o->t_end;
+    if (!(sim.t_end > sim.t_start)) throw UserError("--t-end must be later than t_start");
+    if (!o->solver.empty()) sim.solver.method = o->solver;
+    if (o->rtol > 0) sim.solver.rtol = o->rtol;
+    if (o->atol > 0) sim.solver.atol = o->atol;
+    if (o->step > 0) sim.solver.step = o->step;
+    if (o->dt_out > 0) sim.dt_out = o->dt_out;
+    const SimulationSpec settings = sim;
+    CompiledDiagram compiled(std::move(diagram));
+    Simulator simulator(compiled, settings);
+    const auto start = std::chrono::steady_clock::now();
+    if (ends_with(o->out, ".mat")) {
+      ResultTable table;
+      try {
+        simulator.run(table);
+      } catch (const SimulationError&) {
+        write_mat_file(o->out, table);  // keep what was computed
+        throw;
+      }
+      write_mat_file(o->out, table);
+    } else {
+      CsvWriter writer(o->out);
+      simulator.run(writer);
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (o->json) {
+      std::cout << "{\"results\": " << json_string(o->out) << ", \"statistics\": ";
+      print_statistics(simulator.statistics(), true, wall);
+      std::cout << "}\n";
+    } else {
+      std::cout << "wrote " << o->out << "\n";
+      if (o->stats) print_statistics(simulator.statistics(), false, wall);
+    }
+    return 0;
+  };
+}
+
+}  // namespace rigflow::cli

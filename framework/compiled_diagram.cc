@@ -1,0 +1,195 @@
+#include "framework/compiled_diagram.h"
+
+#include <cmath>
+#include <queue>
+
+#include "framework/error.h"
+
+namespace rigflow {
+
+namespace {
+
+// Block-level evaluation order: b after a when b reads a's output through a feedthrough input.
+std::vector<int> block_evaluation_order(const Diagram& d) {
+  const int n = d.num_blocks();
+  std::vector<std::vector<int>> after(n);
+  std::vector<int> pending(n, 0);
+  for (int b = 0; b < n; ++b) {
+    const Block& block = d.block(b);
+    for (size_t i = 0; i < block.inputs().size(); ++i) {
+      bool feeds_through = false;
+      for (size_t o = 0; o < block.outputs().size(); ++o)
+        feeds_through = feeds_through || block.has_direct_feedthrough(static_cast<int>(o), static_cast<int>(i));
+      if (!feeds_through) continue;
+      after[d.source(b, static_cast<int>(i)).block].push_back(b);
+      ++pending[b];
+    }
+  }
+  // Kahn's algorithm; ties broken by declaration order so schedules are reproducible.
+  std::priority_queue<int, std::vector<int>, std::greater<int>> ready;
+  for (int b = 0; b < n; ++b)
+    if (pending[b] == 0) ready.push(b);
+  std::vector<int> order;
+  while (!ready.empty()) {
+    int b = ready.top();
+    ready.pop();
+    order.push_back(b);
+    for (int next : after[b])
+      if (--pending[next] == 0) ready.push(next);
+  }
+  if (static_cast<int>(order.size()) != n) {
+    std::string stuck;
+    for (int b = 0; b < n; ++b)
+      if (pending[b] > 0) stuck += (stuck.empty() ? "" : ", ") + d.block(b).name();
+    throw UserError({d.file, 0, 0}, "blocks " + stuck +
+                                        " cannot be ordered: one of them computes an output that both feeds the loop and "
+                                        "depends on it; split that block or insert a unit_delay");
+  }
+  return order;
+}
+
+}  // namespace
+
+CompiledDiagram::CompiledDiagram(Diagram diagram) : diagram_(std::move(diagram)) {
+  const int n = diagram_.num_blocks();
+  order_ = block_evaluation_order(diagram_);
+  // Signal buffer: every output port gets a contiguous range, in evaluation order.
+  std::vector<std::vector<int>> output_offsets(n);
+  for (int b : order_) {
+    for (const auto& port : diagram_.block(b).outputs()) {
+      output_offsets[b].push_back(num_signals_);
+      num_signals_ += port.width;
+    }
+  }
+  // Offsets live in one vector; layouts point into it once it stops growing.
+  std::vector<std::pair<size_t, size_t>> ranges(n);
+  for (int b = 0; b < n; ++b) {
+    const Block& block = diagram_.block(b);
+    size_t inputs_at = offsets_.size();
+    for (size_t i = 0; i < block.inputs().size(); ++i) {
+      const SignalSource& s = diagram_.source(b, static_cast<int>(i));
+      offsets_.push_back(output_offsets[s.block][s.port] + s.offset);
+    }
+    size_t outputs_at = offsets_.size();
+    offsets_.insert(offsets_.end(), output_offsets[b].begin(), output_offsets[b].end());
+    ranges[b] = {inputs_at, outputs_at};
+  }
+  layouts_.resize(n);
+  rate_of_block_.assign(n, -1);
+  for (int b = 0; b < n; ++b) {
+    const Block& block = diagram_.block(b);
+    BlockLayout& layout = layouts_[b];
+    layout.input_offsets = offsets_.data() + ranges[b].first;
+    layout.output_offsets = offsets_.data() + ranges[b].second;
+    layout.state_offset = num_states_;
+    layout.discrete_state_offset = num_discrete_states_;
+    layout.mode_offset = num_modes_;
+    layout.zero_crossing_offset = num_zero_crossings_;
+    num_states_ += block.num_states();
+    num_discrete_states_ += block.num_discrete_states();
+    num_modes_ += block.num_modes();
+    for (int z = 0; z < block.num_zero_crossings(); ++z) zero_crossing_owner_.push_back({b, z});
+    num_zero_crossings_ += block.num_zero_crossings();
+    if (block.num_states() > 0) blocks_with_states_.push_back(b);
+    if (block.num_zero_crossings() > 0) blocks_with_zero_crossings_.push_back(b);
+    if (block.num_modes() > 0 || block.num_zero_crossings() > 0) blocks_with_modes_.push_back(b);
+    if (block.sample_period() > 0) {
+      int rate = -1;
+      for (size_t r = 0; r < sample_times_.size(); ++r)
+        if (sample_times_[r].period == block.sample_period() && sample_times_[r].offset == block.sample_offset())
+          rate = static_cast<int>(r);
+      if (rate < 0) {
+        rate = static_cast<int>(sample_times_.size());
+        sample_times_.push_back({block.sample_period(), block.sample_offset()});
+      }
+      rate_of_block_[b] = rate;
+      discrete_blocks_.push_back(b);
+    }
+  }
+  for (int b : order_)
+    if (rate_of_block_[b] < 0) continuous_order_.push_back(b);
+}
+
+std::vector<std::string> CompiledDiagram::state_labels() const {
+  std::vector<std::string> labels;
+  for (int b : blocks_with_states_)
+    for (const auto& name : diagram_.block(b).state_names()) labels.push_back(diagram_.block(b).name() + "." + name);
+  return labels;
+}
+
+Workspace CompiledDiagram::make_workspace() const {
+  Workspace ws;
+  ws.signals = Eigen::VectorXd::Zero(num_signals_);
+  ws.states = Eigen::VectorXd::Zero(num_states_);
+  ws.derivatives = Eigen::VectorXd::Zero(num_states_);
+  ws.discrete_states = Eigen::VectorXd::Zero(num_discrete_states_);
+  ws.modes = Eigen::VectorXi::Zero(num_modes_);
+  ws.zero_crossings = Eigen::VectorXd::Zero(num_zero_crossings_);
+  ws.frame = {0.0, ws.signals.data(), ws.states.data(), ws.derivatives.data(), ws.discrete_states.data(),
+              ws.modes.data(), ws.zero_crossings.data()};
+  reset(ws);
+  return ws;
+}
+
+void CompiledDiagram::reset(Workspace& ws) const {
+  ws.signals.setZero();
+  ws.modes.setZero();
+  for (int b = 0; b < diagram_.num_blocks(); ++b) {
+    const Block& block = diagram_.block(b);
+    ws.states.segment(layouts_[b].state_offset, block.num_states()) = block.initial_state();
+    ws.discrete_states.segment(layouts_[b].discrete_state_offset, block.num_discrete_states()) =
+        block.initial_discrete_state();
+  }
+}
+
+void CompiledDiagram::calc_outputs(Workspace& ws, double t) const {
+  ws.frame.time = t;
+  for (int b : continuous_order_) diagram_.block(b).calc_outputs(context(ws, b));
+}
+
+void CompiledDiagram::calc_outputs_at_hits(Workspace& ws, double t, const unsigned char* hits) const {
+  ws.frame.time = t;
+  for (int b : order_) {
+    const int rate = rate_of_block_[b];
+    if (rate < 0 || hits[rate]) diagram_.block(b).calc_outputs(context(ws, b));
+  }
+}
+
+void CompiledDiagram::calc_derivatives(Workspace& ws, double t) const {
+  calc_outputs(ws, t);
+  for (int b : blocks_with_states_) diagram_.block(b).calc_derivatives(context(ws, b));
+}
+
+void CompiledDiagram::calc_zero_crossings(Workspace& ws, double t) const {
+  ws.frame.time = t;
+  for (int b : blocks_with_zero_crossings_) diagram_.block(b).calc_zero_crossings(context(ws, b));
+}
+
+void CompiledDiagram::update_discrete_states(Workspace& ws, const unsigned char* hits) const {
+  for (int b : discrete_blocks_)
+    if (hits[rate_of_block_[b]]) diagram_.block(b).update_discrete_state(context(ws, b));
+}
+
+bool CompiledDiagram::settle_modes(Workspace& ws, double t) const {
+  bool any_change = false;
+  // A mode change alters outputs, which can change other blocks' modes: iterate to a fixed point.
+  for (int pass = 0; pass <= num_modes_ + 1; ++pass) {
+    calc_outputs(ws, t);
+    Eigen::VectorXi before = ws.modes;
+    for (int b : blocks_with_modes_) diagram_.block(b).update_modes(context(ws, b));
+    if (before == ws.modes) {
+      calc_outputs(ws, t);
+      return any_change;
+    }
+    any_change = true;
+  }
+  throw SimulationError("modes do not settle at t = " + std::to_string(t) +
+                        ": blocks keep switching each other (chattering)");
+}
+
+void CompiledDiagram::on_zero_crossing(Workspace& ws, int index, int direction) const {
+  auto [b, local] = zero_crossing_owner_[index];
+  diagram_.block(b).on_zero_crossing(context(ws, b), local, direction);
+}
+
+}  // namespace rigflow

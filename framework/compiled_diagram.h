@@ -1,0 +1,91 @@
+// The compiled form of a diagram: a flat, immutable schedule. Blocks in evaluation order, every
+// port's offset into one contiguous signal buffer, one state vector, one zero-crossing vector and
+// a table of sample times. A Workspace holds the buffers of one run; evaluating allocates nothing.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "framework/block.h"
+#include "framework/diagram.h"
+
+namespace rigflow {
+
+struct SampleTime {
+  double period = 0.0;
+  double offset = 0.0;
+};
+
+// The buffers of one run of a compiled diagram.
+struct Workspace {
+  Eigen::VectorXd signals;
+  Eigen::VectorXd states;
+  Eigen::VectorXd derivatives;
+  Eigen::VectorXd discrete_states;
+  Eigen::VectorXi modes;
+  Eigen::VectorXd zero_crossings;
+  Frame frame;  // points into the vectors above
+};
+
+class CompiledDiagram {
+ public:
+  // Takes the diagram over (its blocks live as long as the compiled form).
+  explicit CompiledDiagram(Diagram diagram);
+  CompiledDiagram(const CompiledDiagram&) = delete;
+  CompiledDiagram& operator=(const CompiledDiagram&) = delete;
+
+  const Diagram& diagram() const { return diagram_; }
+  int num_signals() const { return num_signals_; }
+  int num_states() const { return num_states_; }
+  int num_discrete_states() const { return num_discrete_states_; }
+  int num_zero_crossings() const { return num_zero_crossings_; }
+  int num_modes() const { return num_modes_; }
+  const std::vector<SampleTime>& sample_times() const { return sample_times_; }
+  // Block indices in the order their outputs are computed.
+  const std::vector<int>& evaluation_order() const { return order_; }
+  const BlockLayout& layout(int block) const { return layouts_[block]; }
+  int output_offset(int block, int port) const { return layouts_[block].output_offsets[port]; }
+  // Sample-time index of a block, or -1 for a continuous block.
+  int rate_of(int block) const { return rate_of_block_[block]; }
+  // Which block owns global zero crossing `index`, and its local index there.
+  std::pair<int, int> zero_crossing_owner(int index) const { return zero_crossing_owner_[index]; }
+  // "block.state_name" for every continuous state.
+  std::vector<std::string> state_labels() const;
+
+  // A fresh workspace with initial states; modes and outputs not yet computed.
+  Workspace make_workspace() const;
+  void reset(Workspace& ws) const;
+
+  // --- evaluation; none of these allocate ---
+  // Outputs of every continuous block, in order. Discrete outputs hold.
+  void calc_outputs(Workspace& ws, double t) const;
+  // Outputs of continuous blocks and of discrete blocks whose rate has a hit (hits[rate] != 0).
+  void calc_outputs_at_hits(Workspace& ws, double t, const unsigned char* hits) const;
+  // calc_outputs, then every continuous block's derivatives.
+  void calc_derivatives(Workspace& ws, double t) const;
+  void calc_zero_crossings(Workspace& ws, double t) const;  // outputs must be current
+  void update_discrete_states(Workspace& ws, const unsigned char* hits) const;
+  // Lets every moded block choose its modes; repeats until they settle. Returns true if any changed.
+  bool settle_modes(Workspace& ws, double t) const;
+  void on_zero_crossing(Workspace& ws, int index, int direction) const;
+
+ private:
+  Context context(Workspace& ws, int block) const { return Context(&ws.frame, &layouts_[block]); }
+
+  Diagram diagram_;
+  std::vector<int> order_;
+  std::vector<int> continuous_order_;  // order_ without discrete blocks
+  std::vector<int> blocks_with_states_;
+  std::vector<int> blocks_with_zero_crossings_;
+  std::vector<int> blocks_with_modes_;
+  std::vector<int> discrete_blocks_;
+  std::vector<BlockLayout> layouts_;
+  std::vector<int> offsets_;  // storage behind layouts_' pointers
+  std::vector<int> rate_of_block_;
+  std::vector<SampleTime> sample_times_;
+  std::vector<std::pair<int, int>> zero_crossing_owner_;
+  int num_signals_ = 0, num_states_ = 0, num_discrete_states_ = 0, num_zero_crossings_ = 0, num_modes_ = 0;
+};
+
+}  // namespace rigflow

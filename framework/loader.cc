@@ -1,0 +1,335 @@
+#include "framework/loader.h"
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+
+namespace rigflow {
+
+namespace {
+
+const std::vector<std::string> kTopLevelKeys = {"rigflow", "name", "description", "parameters",
+                                                "blocks", "wires", "log", "simulation"};
+const std::vector<std::string> kSubsystemFileKeys = {"rigflow", "name", "description", "parameters",
+                                                     "ports", "blocks", "wires"};
+const std::vector<std::string> kSubsystemBlockKeys = {"type", "file", "parameters", "ports",
+                                                      "blocks", "wires"};
+const std::vector<std::string> kSimulationKeys = {"t_start", "t_end", "dt_out", "solver"};
+const std::vector<std::string> kSolverKeys = {"method", "rtol", "atol", "max_step",
+                                              "initial_step", "step", "max_steps"};
+const std::vector<std::string> kSolverMethods = {"bdf", "adams", "rk4", "euler"};
+
+bool valid_name(const std::string& name) {
+  if (name.empty() || !(std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_')) return false;
+  return std::all_of(name.begin(), name.end(),
+                     [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
+}
+
+void check_keys(const YAML::Node& map, const std::vector<std::string>& allowed, const std::string& file,
+                const std::string& what) {
+  for (auto it = map.begin(); it != map.end(); ++it) {
+    const std::string key = it->first.Scalar();
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
+      throw UserError(location_of(it->first, file),
+                      "unknown key '" + key + "' in " + what + did_you_mean(key, allowed));
+  }
+}
+
+std::string read_text_file(const std::string& path, const SourceLocation& referenced_from) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw UserError(referenced_from, "'" + path + "' is a directory, not a diagram file");
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+    throw UserError(referenced_from, "'" + path + "' is not a regular file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw UserError(referenced_from, "cannot open '" + path + "'");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+YAML::Node parse_yaml(const std::string& text, const std::string& file) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw UserError({file, e.mark.line + 1, e.mark.column + 1}, "invalid YAML: " + e.msg);
+  }
+}
+
+class Expander {
+ public:
+  explicit Expander(DiagramSpec& spec) : spec_(spec) {}
+
+  // Reads the parameters section into `scope` (each entry may use the ones before it).
+  void read_parameters(const YAML::Node& params, const std::string& file, Scope& scope,
+                       const std::map<std::string, std::string>& overrides) {
+    if (!params.IsDefined() || params.IsNull()) return;
+    if (!params.IsMap()) throw UserError(location_of(params, file), "'parameters' must be a mapping of name: value");
+    for (auto it = params.begin(); it != params.end(); ++it) {
+      const std::string name = it->first.Scalar();
+      if (!valid_name(name))
+        throw UserError(location_of(it->first, file), "invalid parameter name '" + name + "'");
+      auto over = overrides.find(name);
+      if (over != overrides.end()) {
+        scope.set_scalar(name, evaluate_scalar(over->second, scope, {"--set " + name, 0, 0}));
+      } else if (it->second.IsScalar()) {
+        scope.set_scalar(name, read_scalar(it->second, scope, file));
+      } else {
+        scope.set_node(name, it->second, file);
+      }
+    }
+  }
+
+  // Expands the blocks and wires of one (sub)diagram under `prefix` ("" at top level).
+  void expand(const YAML::Node& root, const std::string& file, const std::string& prefix,
+              std::shared_ptr<Scope> scope, std::vector<std::string>& file_stack) {
+    const YAML::Node blocks = root["blocks"];
+    if (!blocks.IsDefined() || blocks.IsNull())
+      throw UserError(location_of(root, file), "the diagram has no 'blocks' section");
+    if (!blocks.IsMap())
+      throw UserError(location_of(blocks, file), "'blocks' must be a mapping of name: {type: ...}");
+    std::set<std::string> local_names;
+    for (auto it = blocks.begin(); it != blocks.end(); ++it) {
+      const std::string local = it->first.Scalar();
+      const SourceLocation where = location_of(it->first, file);
+      if (!valid_name(local))
+        throw UserError(where, "invalid block name '" + local +
+                                   "': use letters, digits and '_', starting with a letter");
+      if (!local_names.insert(local).second)
+        throw UserError(where, "block name '" + local + "' is used twice");
+      const YAML::Node body = it->second;
+      if (!body.IsMap()) throw UserError(location_of(body, file), "block '" + local + "' must be a mapping with a 'type'");
+      const YAML::Node type = body["type"];
+      if (!type.IsDefined() || !type.IsScalar())
+        throw UserError(where, "block '" + local + "' has no 'type'");
+      const std::string full = prefix + local;
+      if (type.Scalar() == "subsystem") {
+        expand_subsystem(body, file, full, scope, file_stack);
+      } else {
+        spec_.blocks.push_back({full, type.Scalar(), body, file, where, scope});
+      }
+    }
+    read_wires(root["wires"], file, prefix);
+  }
+
+  void read_log(const YAML::Node& log, const std::string& file) {
+    if (!log.IsDefined() || log.IsNull()) return;
+    if (!log.IsSequence()) throw UserError(location_of(log, file), "'log' must be a list of block.port");
+    for (const auto& item : log) {
+      if (!item.IsScalar()) throw UserError(location_of(item, file), "expected block.port");
+      spec_.log.push_back(parse_endpoint(item.Scalar(), location_of(item, file), false));
+    }
+  }
+
+ private:
+  void expand_subsystem(const YAML::Node& body, const std::string& file, const std::string& full,
+                        const std::shared_ptr<Scope>& outer_scope, std::vector<std::string>& file_stack) {
+    check_keys(body, kSubsystemBlockKeys, file, "subsystem '" + full + "'");
+    YAML::Node definition = body;
+    std::string definition_file = file;
+    if (body["file"].IsDefined()) {
+      const SourceLocation where = location_of(body["file"], file);
+      std::filesystem::path path = std::filesystem::path(file).parent_path() / body["file"].Scalar();
+      definition_file = path.lexically_normal().string();
+      if (std::find(file_stack.begin(), file_stack.end(), definition_file) != file_stack.end())
+        throw UserError(where, "subsystem file '" + definition_file + "' includes itself");
+      if (file_stack.size() > 32) throw UserError(where, "subsystems nested more than 32 deep");
+      definition = parse_yaml(read_text_file(definition_file, where), definition_file);
+      if (!definition.IsMap())
+        throw UserError(location_of(definition, definition_file), "a subsystem file must be a mapping");
+      check_keys(definition, kSubsystemFileKeys, definition_file, "subsystem file");
+    }
+    // The subsystem's scope: its own defaults, then the values this instance passes in.
+    auto scope = std::make_shared<Scope>(*outer_scope);
+    if (body["file"].IsDefined()) read_parameters(definition["parameters"], definition_file, *scope, {});
+    read_parameters(body["parameters"], file, *scope, {});
+
+    const YAML::Node ports = definition["ports"];
+    if (!ports.IsDefined() || !ports.IsMap())
+      throw UserError(location_of(definition, definition_file),
+                      "subsystem '" + full + "' needs 'ports: {inputs: [...], outputs: [...]}'");
+    check_keys(ports, {"inputs", "outputs"}, definition_file, "subsystem ports");
+    std::set<std::string> port_names;
+    for (const char* direction : {"inputs", "outputs"}) {
+      const YAML::Node list = ports[direction];
+      if (!list.IsDefined() || list.IsNull()) continue;
+      if (!list.IsSequence()) throw UserError(location_of(list, definition_file), "expected a list of port names");
+      for (const auto& port : list) {
+        if (!valid_name(port.Scalar()))
+          throw UserError(location_of(port, definition_file), "invalid port name '" + port.Scalar() + "'");
+        if (!port_names.insert(port.Scalar()).second)
+          throw UserError(location_of(port, definition_file), "port '" + port.Scalar() + "' declared twice");
+        spec_.pass_throughs.push_back({full, port.Scalar(), std::string(direction) == "inputs",
+                                       location_of(port, definition_file)});
+      }
+    }
+    file_stack.push_back(definition_file);
+    expand(definition, definition_file, full + "/", scope, file_stack);
+    file_stack.pop_back();
+  }
+
+  void read_wires(const YAML::Node& wires, const std::string& file, const std::string& prefix) {
+    if (!wires.IsDefined() || wires.IsNull()) return;
+    if (!wires.IsSequence())
+      throw UserError(location_of(wires, file), "'wires' must be a list of \"a.out -> b.in\"");
+    const bool inside_subsystem = !prefix.empty();
+    const std::string instance = inside_subsystem ? prefix.substr(0, prefix.size() - 1) : "";
+    for (const auto& wire : wires) {
+      const SourceLocation where = location_of(wire, file);
+      if (!wire.IsScalar()) throw UserError(where, "a wire is written \"source.port -> destination.port\"");
+      const std::string text = wire.Scalar();
+      const size_t arrow = text.find("->");
+      if (arrow == std::string::npos || text.find("->", arrow + 2) != std::string::npos)
+        throw UserError(where, "a wire is written \"source.port -> destination.port\", got '" + text + "'");
+      SourceLocation to_where = where;
+      to_where.column += static_cast<int>(arrow + 2);
+      Endpoint from = parse_endpoint(text.substr(0, arrow), where, inside_subsystem);
+      Endpoint to = parse_endpoint(text.substr(arrow + 2), to_where, inside_subsystem);
+      // Within a subsystem, names are local: prefix blocks, map bare names to the instance's ports.
+      for (Endpoint* e : {&from, &to}) {
+        if (e->block.empty()) {
+          e->block = instance;
+        } else {
+          e->block = prefix + e->block;
+        }
+      }
+      spec_.wires.push_back({from, to});
+    }
+  }
+
+  DiagramSpec& spec_;
+};
+
+void read_solver(const YAML::Node& node, const std::string& file, const Scope& scope, SolverSpec& solver) {
+  if (!node.IsDefined() || node.IsNull()) return;
+  if (!node.IsMap()) throw UserError(location_of(node, file), "'solver' must be a mapping");
+  check_keys(node, kSolverKeys, file, "solver");
+  if (node["method"].IsDefined()) {
+    solver.method = node["method"].Scalar();
+    if (std::find(kSolverMethods.begin(), kSolverMethods.end(), solver.method) == kSolverMethods.end())
+      throw UserError(location_of(node["method"], file), "unknown solver method '" + solver.method +
+                                                             "' (bdf, adams, rk4 or euler)" +
+                                                             did_you_mean(solver.method, kSolverMethods));
+  }
+  auto positive = [&](const char* key, double& target) {
+    if (!node[key].IsDefined()) return;
+    target = read_scalar(node[key], scope, file);
+    if (!(target > 0)) throw UserError(location_of(node[key], file), std::string(key) + " must be positive");
+  };
+  positive("rtol", solver.rtol);
+  positive("atol", solver.atol);
+  positive("max_step", solver.max_step);
+  positive("initial_step", solver.initial_step);
+  positive("step", solver.step);
+  if (node["max_steps"].IsDefined()) {
+    double steps = read_scalar(node["max_steps"], scope, file);
+    if (!(steps >= 1)) throw UserError(location_of(node["max_steps"], file), "max_steps must be at least 1");
+    solver.max_steps = static_cast<long>(steps);
+  }
+}
+
+void read_simulation(const YAML::Node& node, const std::string& file, const Scope& scope, SimulationSpec& sim) {
+  if (!node.IsDefined() || node.IsNull()) return;
+  if (!node.IsMap()) throw UserError(location_of(node, file), "'simulation' must be a mapping");
+  check_keys(node, kSimulationKeys, file, "simulation");
+  if (node["t_start"].IsDefined()) sim.t_start = read_scalar(node["t_start"], scope, file);
+  if (node["t_end"].IsDefined()) sim.t_end = read_scalar(node["t_end"], scope, file);
+  if (node["dt_out"].IsDefined()) sim.dt_out = read_scalar(node["dt_out"], scope, file);
+  if (!(sim.t_end > sim.t_start))
+    throw UserError(location_of(node, file), "t_end must be later than t_start");
+  if (sim.dt_out < 0) throw UserError(location_of(node["dt_out"], file), "dt_out must be positive");
+  read_solver(node["solver"], file, scope, sim.solver);
+}
+
+void apply_block_overrides(DiagramSpec& spec, const std::map<std::string, std::string>& overrides) {
+  for (const auto& [key, value] : overrides) {
+    const size_t dot = key.rfind('.');
+    if (dot == std::string::npos) continue;  // a diagram parameter, applied while reading them
+    const std::string block = key.substr(0, dot);
+    const std::string param = key.substr(dot + 1);
+    auto it = std::find_if(spec.blocks.begin(), spec.blocks.end(), [&](const BlockSpec& b) { return b.name == block; });
+    if (it == spec.blocks.end()) {
+      std::vector<std::string> names;
+      for (const auto& b : spec.blocks) names.push_back(b.name);
+      throw UserError("--set " + key + ": no block '" + block + "'" + did_you_mean(block, names));
+    }
+    YAML::Node copy = YAML::Clone(it->node);
+    try {
+      copy[param] = YAML::Load(value);
+    } catch (const YAML::Exception& e) {
+      throw UserError("--set " + key + ": cannot read '" + value + "': " + e.msg);
+    }
+    it->node = copy;
+  }
+}
+
+}  // namespace
+
+Endpoint parse_endpoint(const std::string& raw, const SourceLocation& where, bool allow_bare) {
+  static const std::regex pattern(R"(^\s*([A-Za-z_][A-Za-z0-9_/]*)(?:\.([A-Za-z_][A-Za-z0-9_]*))?(?:\[\s*(\d+)\s*(?:(:)\s*(\d+)\s*)?\])?\s*$)");
+  std::smatch m;
+  if (!std::regex_match(raw, m, pattern))
+    throw UserError(where, "cannot read signal '" + raw + "': expected block.port, block.port[i] or block.port[i:j]");
+  Endpoint e;
+  e.text = raw;
+  e.where = where;
+  if (m[2].matched) {
+    e.block = m[1];
+    e.port = m[2];
+  } else {
+    if (!allow_bare)
+      throw UserError(where, "signal '" + std::string(m[1]) + "' needs a port: write block.port");
+    e.port = m[1];
+  }
+  if (m[3].matched) {
+    e.first = std::stoi(m[3]);
+    if (m[4].matched) {
+      const int last = std::stoi(m[5]);
+      if (last <= e.first)
+        throw UserError(where, "empty element range in '" + raw + "': [i:j] needs j > i");
+      e.count = last - e.first;
+    } else {
+      e.count = 1;
+    }
+  }
+  return e;
+}
+
+DiagramSpec load_diagram_text(const std::string& text, const std::string& file, const LoadOptions& options) {
+  const YAML::Node root = parse_yaml(text, file);
+  if (!root.IsMap()) throw UserError({file, 1, 1}, "a diagram file must be a YAML mapping");
+  check_keys(root, kTopLevelKeys, file, "diagram");
+  const YAML::Node version = root["rigflow"];
+  if (!version.IsDefined())
+    throw UserError({file, 1, 1}, "missing 'rigflow: 1' (the schema version) at the top of the file");
+  if (!version.IsScalar() || version.Scalar() != "1")
+    throw UserError(location_of(version, file), "unsupported schema version '" +
+                                                    (version.IsScalar() ? version.Scalar() : std::string("?")) +
+                                                    "': this rigflow reads 'rigflow: 1'");
+  DiagramSpec spec;
+  spec.file = file;
+  spec.name = root["name"].IsDefined() ? root["name"].Scalar() : std::filesystem::path(file).stem().string();
+  spec.description = root["description"].IsDefined() ? root["description"].Scalar() : "";
+  spec.scope = std::make_shared<Scope>();
+  Expander expander(spec);
+  expander.read_parameters(root["parameters"], file, *spec.scope, options.overrides);
+  for (const auto& [key, value] : options.overrides)
+    if (key.find('.') == std::string::npos && !spec.scope->scalars().count(key))
+      throw UserError("--set " + key + ": the diagram has no parameter '" + key + "'");
+  std::vector<std::string> file_stack = {std::filesystem::path(file).lexically_normal().string()};
+  expander.expand(root, file, "", spec.scope, file_stack);
+  expander.read_log(root["log"], file);
+  read_simulation(root["simulation"], file, *spec.scope, spec.simulation);
+  apply_block_overrides(spec, options.overrides);
+  return spec;
+}
+
+DiagramSpec load_diagram_file(const std::string& path, const LoadOptions& options) {
+  return load_diagram_text(read_text_file(path, {path, 0, 0}), path, options);
+}
+
+}  // namespace rigflow

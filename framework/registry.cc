@@ -1,0 +1,115 @@
+#include "framework/registry.h"
+
+#include <stdexcept>
+
+namespace rigflow {
+
+BlockParameters::BlockParameters(const YAML::Node& node, std::string file, const Scope& scope,
+                                 const BlockDoc& doc, std::string block_name)
+    : node_(node), file_(std::move(file)), scope_(scope), doc_(doc), block_name_(std::move(block_name)) {}
+
+YAML::Node BlockParameters::value(const std::string& key) const {
+  bool documented = false;
+  for (const auto& p : doc_.parameters) documented = documented || p.name == key;
+  if (!documented)
+    throw std::logic_error("block type '" + doc_.type + "' reads undocumented parameter '" + key + "'");
+  return node_[key];
+}
+
+bool BlockParameters::has(const std::string& key) const {
+  YAML::Node v = value(key);
+  return v.IsDefined() && !v.IsNull();
+}
+
+SourceLocation BlockParameters::where(const std::string& key) const {
+  if (!key.empty()) {
+    YAML::Node v = node_[key];
+    if (v.IsDefined()) return location_of(v, file_);
+  }
+  return location_of(node_, file_);
+}
+
+void BlockParameters::fail(const std::string& key, const std::string& message) const {
+  throw UserError(where(key), "block '" + block_name_ + "': " + message);
+}
+
+double BlockParameters::number(const std::string& key) const {
+  if (!has(key)) fail("", "missing required parameter '" + key + "'");
+  return read_scalar(value(key), scope_, file_);
+}
+double BlockParameters::number(const std::string& key, double fallback) const {
+  return has(key) ? number(key) : fallback;
+}
+
+int BlockParameters::integer(const std::string& key) const {
+  double v = number(key);
+  if (v != static_cast<double>(static_cast<int>(v))) fail(key, "'" + key + "' must be an integer");
+  return static_cast<int>(v);
+}
+int BlockParameters::integer(const std::string& key, int fallback) const {
+  return has(key) ? integer(key) : fallback;
+}
+
+bool BlockParameters::boolean(const std::string& key, bool fallback) const {
+  if (!has(key)) return fallback;
+  const std::string s = value(key).IsScalar() ? value(key).Scalar() : "";
+  if (s == "true" || s == "yes" || s == "on") return true;
+  if (s == "false" || s == "no" || s == "off") return false;
+  fail(key, "'" + key + "' must be true or false");
+}
+
+std::string BlockParameters::text(const std::string& key) const {
+  if (!has(key)) fail("", "missing required parameter '" + key + "'");
+  YAML::Node v = value(key);
+  if (!v.IsScalar()) fail(key, "'" + key + "' must be a string");
+  return v.Scalar();
+}
+std::string BlockParameters::text(const std::string& key, const std::string& fallback) const {
+  return has(key) ? text(key) : fallback;
+}
+
+Eigen::VectorXd BlockParameters::vector(const std::string& key) const {
+  if (!has(key)) fail("", "missing required parameter '" + key + "'");
+  return read_vector(value(key), scope_, file_);
+}
+Eigen::VectorXd BlockParameters::vector(const std::string& key, const Eigen::VectorXd& fallback) const {
+  return has(key) ? vector(key) : fallback;
+}
+
+Eigen::MatrixXd BlockParameters::matrix(const std::string& key) const {
+  if (!has(key)) fail("", "missing required parameter '" + key + "'");
+  return read_matrix(value(key), scope_, file_);
+}
+Eigen::MatrixXd BlockParameters::matrix(const std::string& key, const Eigen::MatrixXd& fallback) const {
+  return has(key) ? matrix(key) : fallback;
+}
+
+YAML::Node BlockParameters::raw(const std::string& key) const { return value(key); }
+
+void BlockRegistry::add(BlockDoc doc, BlockFactory factory) {
+  const std::string type = doc.type;
+  if (entries_.count(type)) throw std::logic_error("block type '" + type + "' registered twice");
+  entries_.emplace(type, Entry{std::move(doc), std::move(factory)});
+}
+
+const BlockDoc& BlockRegistry::doc(const std::string& type) const { return entries_.at(type).doc; }
+
+const BlockFactory& BlockRegistry::factory(const std::string& type) const {
+  return entries_.at(type).factory;
+}
+
+std::vector<std::string> BlockRegistry::types() const {
+  std::vector<std::string> names;
+  for (const auto& [name, entry] : entries_) names.push_back(name);
+  return names;
+}
+
+const std::vector<ParameterDoc>& common_block_keys() {
+  static const std::vector<ParameterDoc> keys = {
+      {"type", "string", "", "the block type"},
+      {"initial", "vector", "declared", "overrides the block's initial continuous state"},
+  };
+  return keys;
+}
+
+}  // namespace rigflow

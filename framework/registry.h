@@ -1,0 +1,107 @@
+// The block registry: YAML `type:` names mapped to factories, with the documentation that
+// `rigflow blocks` prints. Users add their own block types with BlockRegistry::add.
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Core>
+#include <functional>
+#include <map>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "framework/block.h"
+#include "framework/values.h"
+
+namespace rigflow {
+
+struct ParameterDoc {
+  std::string name;
+  std::string type;           // number, integer, boolean, vector, matrix, string, ...
+  std::string default_value;  // "" means required
+  std::string description;
+};
+
+struct PortDoc {
+  std::string name;
+  std::string width;  // "1", "n", "inherited", ...
+  std::string description;
+};
+
+struct BlockDoc {
+  std::string type;
+  std::string category;  // sources, math, continuous, discrete, control, plants, sinks, ...
+  std::string summary;
+  std::vector<PortDoc> inputs;
+  std::vector<PortDoc> outputs;
+  std::vector<ParameterDoc> parameters;
+  std::string equations;  // plain text
+};
+
+// The parameters of one block instance, read from its YAML mapping. Every getter converts to SI
+// and reports errors at the key's position. Only keys listed in the block's documentation may be
+// read, so the documentation cannot drift from the code.
+class BlockParameters {
+ public:
+  BlockParameters(const YAML::Node& node, std::string file, const Scope& scope, const BlockDoc& doc,
+                  std::string block_name);
+
+  bool has(const std::string& key) const;
+  double number(const std::string& key) const;
+  double number(const std::string& key, double fallback) const;
+  int integer(const std::string& key) const;
+  int integer(const std::string& key, int fallback) const;
+  bool boolean(const std::string& key, bool fallback) const;
+  std::string text(const std::string& key) const;
+  std::string text(const std::string& key, const std::string& fallback) const;
+  Eigen::VectorXd vector(const std::string& key) const;
+  Eigen::VectorXd vector(const std::string& key, const Eigen::VectorXd& fallback) const;
+  Eigen::MatrixXd matrix(const std::string& key) const;
+  Eigen::MatrixXd matrix(const std::string& key, const Eigen::MatrixXd& fallback) const;
+  // The raw node, for blocks with structured parameters (e.g. a supervisor's transitions).
+  YAML::Node raw(const std::string& key) const;
+
+  // The location of `key`'s value (or of the block, if the key is absent).
+  SourceLocation where(const std::string& key = "") const;
+  // Throws a UserError at `key`'s position: "block 'NAME': MESSAGE".
+  [[noreturn]] void fail(const std::string& key, const std::string& message) const;
+
+  const std::string& block_name() const { return block_name_; }
+  const std::string& file() const { return file_; }
+  const Scope& scope() const { return scope_; }
+
+ private:
+  YAML::Node value(const std::string& key) const;  // checks that `key` is documented
+
+  YAML::Node node_;
+  std::string file_;
+  const Scope& scope_;
+  const BlockDoc& doc_;
+  std::string block_name_;
+};
+
+using BlockFactory = std::function<std::unique_ptr<Block>(const BlockParameters&)>;
+
+class BlockRegistry {
+ public:
+  // Registers a block type. Throws std::logic_error if the type name is taken.
+  void add(BlockDoc doc, BlockFactory factory);
+  bool contains(const std::string& type) const { return entries_.count(type) > 0; }
+  const BlockDoc& doc(const std::string& type) const;
+  const BlockFactory& factory(const std::string& type) const;
+  std::vector<std::string> types() const;
+
+ private:
+  struct Entry {
+    BlockDoc doc;
+    BlockFactory factory;
+  };
+  std::map<std::string, Entry> entries_;
+};
+
+// Documentation of the keys every block accepts besides its own (`type`, `initial`).
+const std::vector<ParameterDoc>& common_block_keys();
+
+}  // namespace rigflow

@@ -1,0 +1,93 @@
+// Offline simulation of a compiled diagram: CVODE (BDF or Adams) with root-finding for zero
+// crossings and stop times at discrete sample hits, or fixed-step RK4 / forward Euler.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "framework/compiled_diagram.h"
+#include "framework/diagram_spec.h"
+
+namespace rigflow {
+
+struct SolverStatistics {
+  long steps = 0;
+  long rhs_evaluations = 0;
+  long jacobian_evaluations = 0;
+  long root_evaluations = 0;
+  long events = 0;         // zero crossings that fired
+  long sample_hits = 0;    // discrete sample instants processed
+  long reinitialisations = 0;
+  long error_test_failures = 0;
+  long nonlinear_convergence_failures = 0;
+};
+
+// Receives the logged signals at every output time.
+class ResultSink {
+ public:
+  virtual ~ResultSink() = default;
+  virtual void begin(const std::vector<std::string>& column_labels) = 0;  // without "t"
+  virtual void write(double t, const double* values) = 0;
+  virtual void end() {}
+};
+
+// Keeps every row in memory (for tests and analysis).
+class ResultTable : public ResultSink {
+ public:
+  void begin(const std::vector<std::string>& labels) override { labels_ = labels; }
+  void write(double t, const double* values) override;
+
+  const std::vector<std::string>& labels() const { return labels_; }
+  const std::vector<double>& times() const { return times_; }
+  int rows() const { return static_cast<int>(times_.size()); }
+  int column(const std::string& label) const;  // -1 if none
+  double value(int row, int column) const { return values_[row * labels_.size() + column]; }
+  std::vector<double> series(const std::string& label) const;
+
+ private:
+  std::vector<std::string> labels_;
+  std::vector<double> times_;
+  std::vector<double> values_;
+};
+
+// "block.port" expands to "block.port[0]", "block.port[1]", ... for every element.
+std::vector<std::string> column_labels(const CompiledDiagram& compiled);
+
+class Simulator {
+ public:
+  Simulator(const CompiledDiagram& compiled, SimulationSpec settings);
+  ~Simulator();
+
+  // Runs from t_start to t_end, sending each output row to `sink`. Throws SimulationError.
+  void run(ResultSink& sink);
+  // The state of the diagram at the end of the run.
+  const Workspace& workspace() const { return ws_; }
+  const SolverStatistics& statistics() const { return stats_; }
+  // Times at which zero crossings fired during the run.
+  const std::vector<double>& event_times() const { return event_times_; }
+
+ private:
+  class Cvode;
+  void run_cvode(ResultSink& sink);
+  void run_fixed_step(ResultSink& sink);
+  void start(ResultSink& sink);
+  void write_row(ResultSink& sink, double t);
+  bool process_hits(double t);  // returns true if any rate had a hit at t
+  double next_hit_after(double t) const;
+  void advance_hit_counters(double t);
+  void check_finite(double t) const;
+
+  const CompiledDiagram& compiled_;
+  SimulationSpec settings_;
+  Workspace ws_;
+  SolverStatistics stats_;
+  std::vector<double> event_times_;
+  std::vector<long> next_hit_index_;  // per sample time
+  std::vector<unsigned char> hits_;
+  std::vector<double> row_;
+  std::vector<int> log_offsets_;  // one per logged element
+};
+
+}  // namespace rigflow
