@@ -1,22 +1,26 @@
 #include "blocks/standard_blocks.h"
 
-#include "blocks/continuous/integrator.h"
-#include "blocks/math/gain.h"
-#include "blocks/math/sum.h"
-#include "blocks/sources/constant.h"
-#include "blocks/sources/step.h"
-
 namespace rigflow {
 
+// Each group of blocks registers itself in <group>/register.cc.
+void register_source_blocks(BlockRegistry& registry);
+void register_math_blocks(BlockRegistry& registry);
+void register_continuous_blocks(BlockRegistry& registry);
+void register_discrete_blocks(BlockRegistry& registry);
+void register_control_blocks(BlockRegistry& registry);
+void register_plant_blocks(BlockRegistry& registry);
+void register_actuator_blocks(BlockRegistry& registry);
+void register_sink_blocks(BlockRegistry& registry);
+
 void register_standard_blocks(BlockRegistry& registry) {
-  // sources
-  register_constant(registry);
-  register_step(registry);
-  // math
-  register_gain(registry);
-  register_sum(registry);
-  // continuous
-  register_integrator(registry);
+  register_source_blocks(registry);
+  register_math_blocks(registry);
+  register_continuous_blocks(registry);
+  register_discrete_blocks(registry);
+  register_control_blocks(registry);
+  register_plant_blocks(registry);
+  register_actuator_blocks(registry);
+  register_sink_blocks(registry);
 }
 
 const BlockRegistry& standard_registry() {

@@ -108,6 +108,11 @@ class Block {
   int num_modes() const { return num_modes_; }
   const std::vector<std::string>& state_names() const { return state_names_; }
 
+  // Called once the whole diagram is built and validated, before it is compiled. A block that
+  // needs another block (an LQR that linearises a named plant) looks it up here, never later.
+  // Throw std::invalid_argument for a problem the user can fix; it is reported at the block.
+  virtual void prepare(const class Diagram&) {}
+
   // Called by the diagram builder once the widths of inherited-width inputs are known.
   // The block then fixes its remaining widths and state sizes. Default: outputs of inherited
   // width take the width of input 0.

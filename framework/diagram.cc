@@ -181,6 +181,13 @@ class DiagramBuilder {
     if (spec_.log.empty()) log_everything();
     diagram_.validate();
     apply_initial_states();
+    for (int b = 0; b < diagram_.num_blocks(); ++b) {
+      try {
+        diagram_.blocks_[b]->prepare(diagram_);
+      } catch (const std::invalid_argument& e) {
+        throw UserError(diagram_.block_locations_[b], "block '" + diagram_.block(b).name() + "': " + e.what());
+      }
+    }
     return std::move(diagram_);
   }
 

@@ -44,6 +44,8 @@ class Diagram {
   Block& mutable_block(int index) { return *blocks_[index]; }
   int block_index(const std::string& name) const;  // -1 if none
   const std::vector<std::string>& block_types() const { return types_; }
+  // Where the block was written (file:line:col), for messages about it.
+  const SourceLocation& block_location(int index) const { return block_locations_[index]; }
   // sources_[b][i]: what feeds input i of block b.
   const SignalSource& source(int block, int input) const { return sources_[block][input]; }
   const std::vector<LoggedSignal>& logged() const { return logged_; }

@@ -1,12 +1,16 @@
 # GoogleTest suites mirroring the source tree; every *_test.cc under tests/ is one test binary.
 include(GoogleTest)
+add_library(rigflow_test_support STATIC support/test_support.cc)
+target_link_libraries(rigflow_test_support PUBLIC rigflow_blocks GTest::gtest)
+target_compile_definitions(rigflow_test_support PUBLIC RIGFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                       RIGFLOW_BINARY="$<TARGET_FILE:rigflow>")
+add_dependencies(rigflow_test_support rigflow)
+
 file(GLOB_RECURSE TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 foreach(source ${TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
   target_compile_options(${name} PRIVATE ${RIGFLOW_WARNINGS})
-  target_link_libraries(${name} PRIVATE rigflow_blocks GTest::gtest GTest::gtest_main)
-  target_compile_definitions(${name} PRIVATE RIGFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                             RIGFLOW_BINARY="$<TARGET_FILE:rigflow>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  target_link_libraries(${name} PRIVATE rigflow_test_support GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endforeach()

@@ -1,0 +1,63 @@
+#include "tests/support/test_support.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+
+namespace rigflow::testing {
+
+std::string source_path(const std::string& relative) { return std::string(RIGFLOW_SOURCE_DIR) + "/" + relative; }
+
+std::unique_ptr<CompiledDiagram> compile_text(const std::string& yaml, const std::string& file) {
+  return std::make_unique<CompiledDiagram>(build_diagram(load_diagram_text(yaml, file), standard_registry()));
+}
+
+std::unique_ptr<CompiledDiagram> compile_file(const std::string& path, const LoadOptions& options) {
+  return std::make_unique<CompiledDiagram>(build_diagram(load_diagram_file(path, options), standard_registry()));
+}
+
+ResultTable simulate(const CompiledDiagram& compiled) {
+  Simulator simulator(compiled, compiled.diagram().simulation);
+  ResultTable table;
+  simulator.run(table);
+  return table;
+}
+
+ResultTable simulate_text(const std::string& yaml) { return simulate(*compile_text(yaml)); }
+
+std::string load_error(const std::string& yaml, const std::string& file) {
+  try {
+    compile_text(yaml, file);
+  } catch (const UserError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+static std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+CommandResult run_rigflow(const std::string& arguments) {
+  static int counter = 0;
+  const std::string base = (std::filesystem::temp_directory_path() /
+                            ("rigflow_cli_" + std::to_string(::getpid()) + "_" + std::to_string(counter++)))
+                               .string();
+  const std::string command =
+      std::string(RIGFLOW_BINARY) + " " + arguments + " >" + base + ".out 2>" + base + ".err </dev/null";
+  const int status = std::system(command.c_str());
+  CommandResult result;
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  result.out = slurp(base + ".out");
+  result.err = slurp(base + ".err");
+  std::filesystem::remove(base + ".out");
+  std::filesystem::remove(base + ".err");
+  return result;
+}
+
+}  // namespace rigflow::testing

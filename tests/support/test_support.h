@@ -1,0 +1,38 @@
+// Helpers shared by the test suites: load diagrams from text, simulate them, capture errors,
+// run the rigflow command.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <string>
+
+#include "blocks/standard_blocks.h"
+#include "framework/compiled_diagram.h"
+#include "framework/loader.h"
+#include "framework/simulator.h"
+
+namespace rigflow::testing {
+
+// Path of a file in the source tree, e.g. source_path("diagrams/first_order_lag.yaml").
+std::string source_path(const std::string& relative);
+
+std::unique_ptr<CompiledDiagram> compile_text(const std::string& yaml, const std::string& file = "test.yaml");
+std::unique_ptr<CompiledDiagram> compile_file(const std::string& path, const LoadOptions& options = {});
+
+// Simulates with the diagram's own simulation settings.
+ResultTable simulate(const CompiledDiagram& compiled);
+ResultTable simulate_text(const std::string& yaml);
+
+// The message of the UserError that loading/building/compiling `yaml` throws ("" if none).
+std::string load_error(const std::string& yaml, const std::string& file = "test.yaml");
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+// Runs the rigflow binary with `arguments` (a shell-quoted string), capturing both streams.
+CommandResult run_rigflow(const std::string& arguments);
+
+}  // namespace rigflow::testing
