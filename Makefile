@@ -24,3 +24,16 @@ bench: build
 
 clean:
 	rm -rf $(BUILD)
+
+# Hardening (issue 8): the whole suite under ASan+UBSan, and the loader fuzzer.
+SECONDS ?= 60
+.PHONY: test-asan fuzz
+test-asan: deps
+	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DRIGFLOW_SANITIZE=ON
+	cmake --build build-asan -j $(JOBS)
+	cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j $(JOBS)
+
+fuzz: deps
+	CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRIGFLOW_FUZZ=ON
+	cmake --build build-fuzz -j $(JOBS) --target loader_fuzz
+	bash scripts/fuzz.sh build-fuzz $(SECONDS)

@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Runs the loader fuzzer for SECONDS seconds, seeded with every diagram in the repository.
+# Findings (crash-*, timeout-*, oom-* files) are written to build-fuzz/findings/.
+set -euo pipefail
+build=${1:-build-fuzz}
+seconds=${2:-60}
+root="$(cd "$(dirname "$0")/.." && pwd)"
+corpus="$root/$build/corpus"
+findings="$root/$build/findings"
+mkdir -p "$corpus" "$findings"
+find "$root/diagrams" "$root/tests" -name '*.yaml' -exec cp {} "$corpus/" \;
+cd "$findings"
+"$root/$build/tests/fuzz/loader_fuzz" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  -max_len=65536 -print_final_stats=1 "$corpus"
