@@ -1,5 +1,7 @@
 # rigflow_framework: block API, diagram loading/building/compiling, solvers, control math.
-file(GLOB FRAMEWORK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+file(GLOB FRAMEWORK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc
+     ${CMAKE_CURRENT_SOURCE_DIR}/control/*.cc    # control mathematics (trim, linearise, LQR)
+     ${CMAKE_CURRENT_SOURCE_DIR}/realtime/*.cc)  # fixed-rate executor core
 list(FILTER FRAMEWORK_SOURCES EXCLUDE REGEX ".*/cli_main\\.cc$")
 add_library(rigflow_framework STATIC ${FRAMEWORK_SOURCES})
 target_include_directories(rigflow_framework PUBLIC ${PROJECT_SOURCE_DIR})
