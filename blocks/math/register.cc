@@ -1,5 +1,13 @@
 // Registers the math blocks with a registry (called by register_standard_blocks).
+#include "blocks/math/abs.h"
+#include "blocks/math/dead_zone.h"
+#include "blocks/math/demux.h"
+#include "blocks/math/expression.h"
 #include "blocks/math/gain.h"
+#include "blocks/math/mux.h"
+#include "blocks/math/product.h"
+#include "blocks/math/saturation.h"
+#include "blocks/math/selector.h"
 #include "blocks/math/sum.h"
 #include "framework/registry.h"
 
@@ -8,6 +16,14 @@ namespace rigflow {
 void register_math_blocks(BlockRegistry& registry) {
   register_gain(registry);
   register_sum(registry);
+  register_product(registry);
+  register_saturation(registry);
+  register_dead_zone(registry);
+  register_abs(registry);
+  register_mux(registry);
+  register_demux(registry);
+  register_selector(registry);
+  register_expression(registry);
 }
 
 }  // namespace rigflow

@@ -1,5 +1,8 @@
 // Registers the sources blocks with a registry (called by register_standard_blocks).
+#include "blocks/sources/clock.h"
 #include "blocks/sources/constant.h"
+#include "blocks/sources/ramp.h"
+#include "blocks/sources/sine.h"
 #include "blocks/sources/step.h"
 #include "framework/registry.h"
 
@@ -8,6 +11,9 @@ namespace rigflow {
 void register_source_blocks(BlockRegistry& registry) {
   register_constant(registry);
   register_step(registry);
+  register_ramp(registry);
+  register_sine(registry);
+  register_clock(registry);
 }
 
 }  // namespace rigflow

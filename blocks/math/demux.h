@@ -1,0 +1,24 @@
+// demux: splits one vector into consecutive parts.
+//   inputs: in (sum of the output widths)
+//   outputs: out0, out1, ... (widths from `widths`, or all 1 with `outputs: N`)
+//   parameters: widths (list of positive integers) or outputs (number of scalar outputs,
+//               default 2); give one of them, not both
+//   equation: [out0; out1; ...] = in
+#pragma once
+
+#include <vector>
+
+#include "framework/registry.h"
+
+namespace rigflow {
+
+class Demux : public Block {
+ public:
+  explicit Demux(const std::vector<int>& widths);
+  std::string type_name() const override { return "demux"; }
+  void calc_outputs(const Context& context) const override;
+};
+
+void register_demux(BlockRegistry& registry);
+
+}  // namespace rigflow

@@ -1,0 +1,67 @@
+#include "blocks/math/saturation.h"
+
+#include <cmath>
+
+#include "blocks/math/elementwise_limits.h"
+
+namespace rigflow {
+
+Saturation::Saturation(const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) : lower_(lower), upper_(upper) {
+  const int width = width_of_limits(lower, upper, "lower", "upper");
+  declare_input("in", width);
+  declare_output("out", width, Feedthrough::kAll);
+  if (width != kInheritedWidth) set_width(width);
+}
+
+void Saturation::set_width(int width) {
+  lower_ = broadcast_limit(lower_, width);
+  upper_ = broadcast_limit(upper_, width);
+  declare_zero_crossings(2 * width);
+  declare_modes(width);
+}
+
+void Saturation::resolve_widths(const std::vector<int>& input_widths) {
+  Block::resolve_widths(input_widths);
+  set_width(inputs()[0].width);
+}
+
+void Saturation::calc_outputs(const Context& context) const {
+  const double* in = context.input(0);
+  const int* mode = context.modes();
+  double* out = context.output(0);
+  const int n = outputs()[0].width;
+  // The frozen mode picks the branch, not a comparison with the limit: see the header.
+  for (int i = 0; i < n; ++i) out[i] = mode[i] == kBelow ? lower_[i] : mode[i] == kAbove ? upper_[i] : in[i];
+}
+
+void Saturation::calc_zero_crossings(const Context& context) const {
+  const double* in = context.input(0);
+  double* z = context.zero_crossings();
+  const int n = outputs()[0].width;
+  // An infinite limit (possible from C++) is never crossed; keep the function finite.
+  for (int i = 0; i < n; ++i) {
+    z[2 * i] = std::isfinite(lower_[i]) ? in[i] - lower_[i] : 1.0;
+    z[2 * i + 1] = std::isfinite(upper_[i]) ? in[i] - upper_[i] : -1.0;
+  }
+}
+
+void Saturation::update_modes(const Context& context) const {
+  const double* in = context.input(0);
+  int* mode = context.modes();
+  const int n = outputs()[0].width;
+  for (int i = 0; i < n; ++i) mode[i] = in[i] < lower_[i] ? kBelow : in[i] > upper_[i] ? kAbove : kLinear;
+}
+
+void register_saturation(BlockRegistry& registry) {
+  registry.add({"saturation", "math", "Clips each element to [lower, upper]; the corners are located exactly.",
+                {{"in", "length of a vector limit, else inherited", "input"}},
+                {{"out", "width of in", "the clipped input"}},
+                {{"lower", "number or vector", "", "lower limit (one for all elements, or one per element)"},
+                 {"upper", "number or vector", "", "upper limit (one for all elements, or one per element)"}},
+                "out = min(max(in, lower), upper), per element"},
+               [](const BlockParameters& p) {
+                 return std::make_unique<Saturation>(p.vector("lower"), p.vector("upper"));
+               });
+}
+
+}  // namespace rigflow
