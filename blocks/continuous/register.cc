@@ -1,11 +1,15 @@
 // Registers the continuous blocks with a registry (called by register_standard_blocks).
 #include "blocks/continuous/integrator.h"
+#include "blocks/continuous/state_space.h"
+#include "blocks/continuous/transfer_function.h"
 #include "framework/registry.h"
 
 namespace rigflow {
 
 void register_continuous_blocks(BlockRegistry& registry) {
   register_integrator(registry);
+  register_state_space(registry);
+  register_transfer_function(registry);
 }
 
 }  // namespace rigflow
