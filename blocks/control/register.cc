@@ -1,10 +1,11 @@
 // Registers the control blocks with a registry (called by register_standard_blocks).
+#include "blocks/control/lqr.h"
 #include "framework/registry.h"
 
 namespace rigflow {
 
 void register_control_blocks(BlockRegistry& registry) {
-  (void)registry;  // no blocks in this group yet
+  register_lqr(registry);
 }
 
 }  // namespace rigflow

@@ -1,10 +1,13 @@
 // Registers the plants blocks with a registry (called by register_standard_blocks).
+#include "blocks/plants/tlip.h"
+#include "blocks/plants/bicycle_linear.h"
 #include "framework/registry.h"
 
 namespace rigflow {
 
 void register_plant_blocks(BlockRegistry& registry) {
-  (void)registry;  // no blocks in this group yet
+  register_bicycle_linear(registry);
+  register_tlip(registry);
 }
 
 }  // namespace rigflow

@@ -1,0 +1,125 @@
+#include "blocks/plants/tlip.h"
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace rigflow {
+
+TlipCoefficients tlip_coefficients(const TlipParameters& p) {
+  TlipCoefficients c{};
+  c.M1 = 0.5 * p.m1 * (p.l1 / 2) * (p.l1 / 2) + 0.5 * p.J1 + 0.5 * p.m2 * p.l1 * p.l1 + 0.5 * p.J2 +
+         0.5 * p.m3 * p.l1 * p.l1 + 0.5 * p.m4 * p.l1 * p.l1;
+  c.M2 = 0.5 * p.m3 * (p.l2 / 2) * (p.l2 / 2) + 0.5 * p.J3 + 0.5 * p.m4 * p.l2 * p.l2 + 0.5 * p.J4;
+  c.M3 = 0.5 * p.m3 * p.l1 * p.l2 + p.m4 * p.l1 * p.l2;
+  c.M4 = -p.g * p.l1 * (p.m1 / 2 + p.m2 + p.m3 + p.m4);
+  c.M5 = -p.g * p.l2 * (p.m3 / 2 + p.m4);
+  return c;
+}
+
+Tlip::Tlip(const TlipParameters& parameters, const Eigen::Vector4d& x0)
+    : parameters_(parameters), c_(tlip_coefficients(parameters)) {
+  const TlipParameters& p = parameters;
+  for (double mass : {p.m1, p.m2, p.m3, p.m4})
+    if (!(mass >= 0)) throw std::invalid_argument("the masses m1..m4 must not be negative");
+  for (double inertia : {p.J1, p.J2, p.J3, p.J4, p.Jm})
+    if (!(inertia >= 0)) throw std::invalid_argument("the inertias J1..J4 and Jm must not be negative");
+  if (!(p.l1 > 0) || !(p.l2 > 0)) throw std::invalid_argument("the lengths l1 and l2 must be positive");
+  if (!(p.R > 0)) throw std::invalid_argument("the motor resistance R must be positive");
+  if (!(p.B >= 0)) throw std::invalid_argument("the damping B must not be negative");
+  // M must be positive definite for every theta2: its determinant is smallest at |cos| = 1.
+  const double m22 = 2 * c_.M2 + p.Jm;
+  for (double cosine : {-1.0, 1.0}) {
+    const double m11 = 2 * c_.M1 + 2 * c_.M2 + 2 * c_.M3 * cosine, m12 = 2 * c_.M2 + c_.M3 * cosine;
+    if (!(m11 > 0 && m11 * m22 - m12 * m12 > 0))
+      throw std::invalid_argument("these parameters give a singular mass matrix M(theta2)");
+  }
+  declare_input("V", 1);
+  declare_output("x", 4, Feedthrough::kNone);
+  declare_output("center_of_mass_angle", 1, Feedthrough::kNone);
+  declare_output("energy", 1, Feedthrough::kNone);
+  declare_continuous_state(x0, {"theta1", "theta1_rate", "theta2", "theta2_rate"});
+}
+
+void Tlip::calc_outputs(const Context& context) const {
+  const double* x = context.state();
+  double* out = context.output(0);
+  for (int i = 0; i < 4; ++i) out[i] = x[i];
+  const double theta1 = x[0], rate1 = x[1], theta2 = x[2], rate2 = x[3];
+  const double s1 = std::sin(theta1), s12 = std::sin(theta1 + theta2);
+  const double c1 = std::cos(theta1), c12 = std::cos(theta1 + theta2);
+  context.output(1)[0] = std::atan2(-c_.M4 * s1 - c_.M5 * s12, -c_.M4 * c1 - c_.M5 * c12);
+  const double cos2 = std::cos(theta2);
+  const double m11 = 2 * c_.M1 + 2 * c_.M2 + 2 * c_.M3 * cos2, m12 = 2 * c_.M2 + c_.M3 * cos2;
+  const double m22 = 2 * c_.M2 + parameters_.Jm;
+  const double kinetic = 0.5 * (m11 * rate1 * rate1 + 2 * m12 * rate1 * rate2 + m22 * rate2 * rate2);
+  context.output(2)[0] = kinetic - c_.M4 * c1 - c_.M5 * c12;
+}
+
+void Tlip::calc_derivatives(const Context& context) const {
+  const double* x = context.state();
+  const double voltage = context.input(0)[0];
+  const TlipParameters& p = parameters_;
+  const double theta1 = x[0], rate1 = x[1], theta2 = x[2], rate2 = x[3];
+  const double sin2 = std::sin(theta2), cos2 = std::cos(theta2);
+  const double s1 = std::sin(theta1), s12 = std::sin(theta1 + theta2);
+  const double m11 = 2 * c_.M1 + 2 * c_.M2 + 2 * c_.M3 * cos2, m12 = 2 * c_.M2 + c_.M3 * cos2;
+  const double m22 = 2 * c_.M2 + p.Jm;
+  const double coriolis1 = -c_.M3 * sin2 * (2 * rate1 * rate2 + rate2 * rate2);
+  const double coriolis2 = c_.M3 * sin2 * rate1 * rate1 + (p.B + p.Kt * p.Kb / p.R) * rate2;
+  const double gravity1 = c_.M4 * s1 + c_.M5 * s12, gravity2 = c_.M5 * s12;
+  // Right-hand side of M q'' = tau - C - G, solved by Cramer's rule (M is 2x2, symmetric).
+  const double rhs1 = -coriolis1 - gravity1;
+  const double rhs2 = p.Kt / p.R * voltage - coriolis2 - gravity2;
+  const double determinant = m11 * m22 - m12 * m12;
+  double* dx = context.derivative();
+  dx[0] = rate1;
+  dx[1] = (m22 * rhs1 - m12 * rhs2) / determinant;
+  dx[2] = rate2;
+  dx[3] = (m11 * rhs2 - m12 * rhs1) / determinant;
+}
+
+void register_tlip(BlockRegistry& registry) {
+  const TlipParameters d;
+  auto text = [](double v) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%g", v);
+    return std::string(buffer);
+  };
+  registry.add(
+      {"tlip", "plants",
+       "Two-link inverted pendulum on one edge with a motor at the waist (paper 000, equation (1)).",
+       {{"V", "1", "motor voltage (V)"}},
+       {{"x", "4", "[theta1, theta1', theta2, theta2'] (rad, rad/s)"},
+        {"center_of_mass_angle", "1", "angle of the centre of mass from the vertical through the edge (rad)"},
+        {"energy", "1", "kinetic + potential energy (J)"}},
+       {{"m1", "number (kg)", text(d.m1), "lower link mass"},
+        {"m2", "number (kg)", text(d.m2), "motor and gear mass"},
+        {"m3", "number (kg)", text(d.m3), "upper link mass"},
+        {"m4", "number (kg)", text(d.m4), "end mass on the upper link"},
+        {"l1", "number (m)", text(d.l1), "virtual lower link length (edge to joint)"},
+        {"l2", "number (m)", text(d.l2), "upper link length"},
+        {"J1", "number (kg m^2)", text(d.J1), "lower link inertia"},
+        {"J2", "number (kg m^2)", text(d.J2), "motor inertia"},
+        {"J3", "number (kg m^2)", text(d.J3), "upper link inertia"},
+        {"J4", "number (kg m^2)", text(d.J4), "end mass inertia"},
+        {"Jm", "number (kg m^2)", text(d.Jm), "rotor inertia seen at the joint"},
+        {"B", "number (N m s)", text(d.B), "joint damping"},
+        {"Kt", "number (N m/A)", text(d.Kt), "torque constant"},
+        {"Kb", "number (V s)", text(d.Kb), "back-EMF constant"},
+        {"R", "number (ohm)", text(d.R), "winding resistance"},
+        {"g", "number (m/s^2)", text(d.g), "gravity"}},
+       "M(theta2) q'' + C(q, q') + G(q) = [0, Kt V / R]; see blocks/plants/tlip.h"},
+      [d](const BlockParameters& p) {
+        TlipParameters t = d;
+        t.m1 = p.number("m1", d.m1), t.m2 = p.number("m2", d.m2), t.m3 = p.number("m3", d.m3);
+        t.m4 = p.number("m4", d.m4), t.l1 = p.number("l1", d.l1), t.l2 = p.number("l2", d.l2);
+        t.J1 = p.number("J1", d.J1), t.J2 = p.number("J2", d.J2), t.J3 = p.number("J3", d.J3);
+        t.J4 = p.number("J4", d.J4), t.Jm = p.number("Jm", d.Jm), t.B = p.number("B", d.B);
+        t.Kt = p.number("Kt", d.Kt), t.Kb = p.number("Kb", d.Kb), t.R = p.number("R", d.R);
+        t.g = p.number("g", d.g);
+        return std::make_unique<Tlip>(t);
+      });
+}
+
+}  // namespace rigflow

@@ -1,0 +1,71 @@
+// tlip: the two-link inverted pendulum of paper 000 (equation (1), errata fixed), standing on
+// one edge, driven by a motor at the joint between the links (the "waist").
+//
+//   inputs:  V (1) motor voltage
+//   outputs: x (4) = [theta1, theta1', theta2, theta2']
+//            center_of_mass_angle (1) = angle of the whole pendulum's centre of mass from the
+//                vertical through the supporting edge (0: the centre of mass is over the edge)
+//            energy (1) = kinetic + potential energy (J), zero potential with both links level
+//   states:  theta1 (lower virtual link from vertical), theta1_rate, theta2 (upper link relative
+//            to the lower link), theta2_rate
+//   parameters (Table 1, SI): m1 m2 m3 m4 l1 l2 J1 J2 J3 J4 Jm B Kt Kb R g; theta1_initial etc.
+//            come from the common `initial:` key ([theta1, theta1', theta2, theta2']).
+//
+//   M(theta2) [theta1'' theta2'']^T + C + G = [0, (Kt/R) V]^T
+//     M = [[2M1 + 2M2 + 2M3 cos theta2, 2M2 + M3 cos theta2], [2M2 + M3 cos theta2, 2M2 + Jm]]
+//     C = [-M3 sin theta2 (2 theta1' theta2' + theta2'^2),
+//           M3 sin theta2 theta1'^2 + B theta2' + (Kt Kb / R) theta2']
+//     G = [M4 sin theta1 + M5 sin(theta1 + theta2), M5 sin(theta1 + theta2)]
+//     M1 = m1 (l1/2)^2/2 + J1/2 + m2 l1^2/2 + J2/2 + m3 l1^2/2 + m4 l1^2/2
+//     M2 = m3 (l2/2)^2/2 + J3/2 + m4 l2^2/2 + J4/2,   M3 = m3 l1 l2/2 + m4 l1 l2
+//     M4 = -g l1 (m1/2 + m2 + m3 + m4),               M5 = -g l2 (m3/2 + m4)
+//   Errata fixed (see docs/pendulum.md): J1, J2 enter M1 linearly (printed squared); C row 2 has
+//   theta1'^2 (printed theta1'); the back-EMF term is +(Kt Kb/R) theta2' on the left (damping).
+//
+//   Centre of mass: its horizontal and vertical distances from the edge are proportional to
+//   -(M4 sin theta1 + M5 sin(theta1 + theta2)) and -(M4 cos theta1 + M5 cos(theta1 + theta2))
+//   (g and the total mass cancel), so
+//     center_of_mass_angle = atan2(-M4 sin theta1 - M5 sin(theta1 + theta2),
+//                                  -M4 cos theta1 - M5 cos(theta1 + theta2)),
+//   which is zero exactly at an equilibrium (G row 1 = 0).
+//   Energy: E = 1/2 q'^T M q' - M4 cos theta1 - M5 cos(theta1 + theta2), q = [theta1, theta2];
+//   dE/dt = theta2' ((Kt/R) V - (B + Kt Kb/R) theta2').
+#pragma once
+
+#include "framework/registry.h"
+
+namespace rigflow {
+
+struct TlipParameters {
+  double m1 = 0.020, m2 = 0.346, m3 = 0.035, m4 = 0.348;       // kg
+  double l1 = 0.155, l2 = 0.200;                                // m
+  double J1 = 4.01e-5, J2 = 1.56e-4, J3 = 1.17e-4, J4 = 1.57e-4;  // kg m^2
+  double Jm = 0.015;                                            // kg m^2 (rotor, seen at the joint)
+  double B = 0.0;                                               // N m s / rad
+  double Kt = 2.986, Kb = 2.986;                                // N m / A, V s / rad
+  double R = 7.9;                                               // ohm
+  double g = 9.8;                                               // m / s^2
+};
+
+// The lumped coefficients M1..M5 of equation (1).
+struct TlipCoefficients {
+  double M1, M2, M3, M4, M5;
+};
+TlipCoefficients tlip_coefficients(const TlipParameters& p);
+
+class Tlip : public Block {
+ public:
+  explicit Tlip(const TlipParameters& parameters, const Eigen::Vector4d& x0 = Eigen::Vector4d::Zero());
+  std::string type_name() const override { return "tlip"; }
+  void calc_outputs(const Context& context) const override;
+  void calc_derivatives(const Context& context) const override;
+  const TlipParameters& parameters() const { return parameters_; }
+
+ private:
+  TlipParameters parameters_;
+  TlipCoefficients c_;
+};
+
+void register_tlip(BlockRegistry& registry);
+
+}  // namespace rigflow
