@@ -125,6 +125,7 @@ Workspace CompiledDiagram::make_workspace() const {
   ws.discrete_states = Eigen::VectorXd::Zero(num_discrete_states_);
   ws.modes = Eigen::VectorXi::Zero(num_modes_);
   ws.zero_crossings = Eigen::VectorXd::Zero(num_zero_crossings_);
+  ws.previous_modes = Eigen::VectorXi::Zero(num_modes_);
   ws.frame = {0.0, ws.signals.data(), ws.states.data(), ws.derivatives.data(), ws.discrete_states.data(),
               ws.modes.data(), ws.zero_crossings.data()};
   reset(ws);
@@ -175,9 +176,9 @@ bool CompiledDiagram::settle_modes(Workspace& ws, double t) const {
   // A mode change alters outputs, which can change other blocks' modes: iterate to a fixed point.
   for (int pass = 0; pass <= num_modes_ + 1; ++pass) {
     calc_outputs(ws, t);
-    Eigen::VectorXi before = ws.modes;
+    ws.previous_modes = ws.modes;  // same size: a copy, no allocation
     for (int b : blocks_with_modes_) diagram_.block(b).update_modes(context(ws, b));
-    if (before == ws.modes) {
+    if (ws.previous_modes == ws.modes) {
       calc_outputs(ws, t);
       return any_change;
     }

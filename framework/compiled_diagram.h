@@ -25,6 +25,7 @@ struct Workspace {
   Eigen::VectorXd discrete_states;
   Eigen::VectorXi modes;
   Eigen::VectorXd zero_crossings;
+  Eigen::VectorXi previous_modes;  // scratch for settle_modes, sized once so it never allocates
   Frame frame;  // points into the vectors above
 };
 
