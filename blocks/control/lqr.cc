@@ -79,7 +79,7 @@ void Lqr::design() {
 
 void Lqr::prepare(const Diagram& diagram) {
   const LqrSettings& s = settings_;
-  if (s.plant.empty()) return;
+  if (s.plant.empty() || prepared_) return;
   // A name inside a subsystem is looked up beside this block first, then as written.
   int index = -1;
   const size_t slash = name().rfind('/');
@@ -116,6 +116,7 @@ void Lqr::prepare(const Diagram& diagram) {
   x0_ = x;
   u0_ = u;
   design();
+  prepared_ = true;
 }
 
 void Lqr::calc_outputs(const Context& context) const {

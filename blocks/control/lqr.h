@@ -54,6 +54,7 @@ class Lqr : public Block {
   LqrSettings settings_;
   Eigen::MatrixXd A_, B_, K_;
   Eigen::VectorXd x0_, u0_;
+  bool prepared_ = false;  // prepare() may be called early by a block that needs K
 };
 
 void register_lqr(BlockRegistry& registry);

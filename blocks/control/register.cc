@@ -1,11 +1,13 @@
 // Registers the control blocks with a registry (called by register_standard_blocks).
 #include "blocks/control/lqr.h"
+#include "blocks/control/switch_supervisor.h"
 #include "framework/registry.h"
 
 namespace rigflow {
 
 void register_control_blocks(BlockRegistry& registry) {
   register_lqr(registry);
+  register_switch_supervisor(registry);
 }
 
 }  // namespace rigflow

@@ -1,6 +1,7 @@
 // The tlip plant: energy conservation against an energy computed independently from the
 // Cartesian positions of the point masses, a hand linearisation against the numerical one,
 // and the trimmed operating point against equation (4) (cos form) and papers.md.
+#include <Eigen/LU>
 #include <cmath>
 
 #include "blocks/plants/tlip.h"
@@ -83,7 +84,7 @@ wires:
 log: [plant.x, plant.energy]
 simulation:
   t_end: 0.5 s
-  dt_out: 0.001 s
+  dt_out: 0.0001 s
   solver: {method: bdf, rtol: 1e-11, atol: 1e-12}
 )");
   const TlipParameters p;
