@@ -1,7 +1,8 @@
 # rigflow_framework: block API, diagram loading/building/compiling, solvers, control math.
 file(GLOB FRAMEWORK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc
      ${CMAKE_CURRENT_SOURCE_DIR}/control/*.cc    # control mathematics (trim, linearise, LQR)
-     ${CMAKE_CURRENT_SOURCE_DIR}/realtime/*.cc)  # fixed-rate executor core
+     ${CMAKE_CURRENT_SOURCE_DIR}/realtime/*.cc   # fixed-rate executor core
+     ${CMAKE_CURRENT_SOURCE_DIR}/sweep/*.cc)     # parameter and initial-condition sweeps
 list(FILTER FRAMEWORK_SOURCES EXCLUDE REGEX ".*/cli_main\\.cc$")
 add_library(rigflow_framework STATIC ${FRAMEWORK_SOURCES})
 target_include_directories(rigflow_framework PUBLIC ${PROJECT_SOURCE_DIR})

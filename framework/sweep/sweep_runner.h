@@ -1,0 +1,55 @@
+// Running a sweep: each run loads, builds and compiles its own diagram (no shared mutable state),
+// simulates it and reduces the logged signals to the sweep's metrics. Runs are spread over a
+// pool of threads; every finished run is journalled at once, so an interrupted sweep keeps its
+// results and can resume.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "framework/registry.h"
+#include "framework/sweep/sweep_spec.h"
+
+namespace rigflow::sweep {
+
+struct RunResult {
+  long index = 0;
+  bool ok = false;
+  std::string reason;            // why a run failed
+  std::vector<double> metrics;   // one per metric (NaN where it could not be computed)
+};
+
+// Simulates one run. Never throws for a failing simulation: the failure becomes the result.
+// Throws UserError when the sweep's settings do not fit the diagram (that fails every run).
+RunResult run_one(const SweepSpec& spec, const RunPoint& point, const BlockRegistry& registry);
+
+// The results file's provenance lines ("# key: value") and column header.
+std::string results_preamble(const SweepSpec& spec);
+// One results row; the same text whichever thread or MPI rank produced it.
+std::string format_row(const RunPoint& point, const RunResult& result);
+
+struct SweepOptions {
+  int threads = 1;
+  std::string out = "sweep.csv";
+  bool resume = false;
+  const std::atomic<bool>* stop = nullptr;  // set (e.g. by SIGINT) to stop after the current runs
+  std::function<void(long done, long total)> progress;
+};
+
+struct SweepSummary {
+  long total = 0, finished = 0, failed = 0, skipped = 0;  // skipped: found in the journal
+  bool interrupted = false;
+};
+
+// Runs every run not yet in the journal (OUT.partial) on `threads` threads, then writes OUT
+// sorted by run index and removes the journal.
+SweepSummary run_sweep(const SweepSpec& spec, const BlockRegistry& registry, const SweepOptions& options);
+
+// Indices already in a journal file (for resuming), with their row text.
+std::vector<std::pair<long, std::string>> read_journal(const std::string& path);
+// Writes the final results file from row texts (sorted by index here).
+void write_results(const std::string& path, const SweepSpec& spec, std::vector<std::pair<long, std::string>> rows);
+
+}  // namespace rigflow::sweep

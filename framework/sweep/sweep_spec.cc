@@ -1,0 +1,289 @@
+#include "framework/sweep/sweep_spec.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+#include <sstream>
+
+#include "framework/values.h"
+
+namespace rigflow::sweep {
+
+namespace {
+
+const std::vector<std::string> kSweepKeys = {"rigflow_sweep", "diagram", "t_end", "variables", "design",
+                                             "samples", "seed", "set", "metrics"};
+const std::vector<std::string> kMetricKinds = {"final", "max_abs", "settled", "changes", "events"};
+
+void check_keys(const YAML::Node& map, const std::vector<std::string>& allowed, const std::string& file,
+                const std::string& what) {
+  for (auto it = map.begin(); it != map.end(); ++it) {
+    const std::string key = it->first.Scalar();
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
+      throw UserError(location_of(it->first, file), "unknown key '" + key + "' in " + what + did_you_mean(key, allowed));
+  }
+}
+
+std::string read_file(const std::string& path, const SourceLocation& from) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw UserError(from, "cannot read '" + path + "'");
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+Variable read_variable(const std::string& name, const YAML::Node& node, const std::string& file, const Scope& scope) {
+  Variable v;
+  v.name = name;
+  const SourceLocation where = location_of(node, file);
+  if (!node.IsMap() || node.size() != 1)
+    throw UserError(where, "variable '" + name + "' needs exactly one of grid, list, uniform, normal");
+  const std::string kind = node.begin()->first.Scalar();
+  const YAML::Node body = node.begin()->second;
+  auto number = [&](const char* key) {
+    if (!body[key].IsDefined()) throw UserError(location_of(body, file), "'" + kind + "' needs '" + key + "'");
+    return read_scalar(body[key], scope, file);
+  };
+  if (kind == "grid") {
+    check_keys(body, {"from", "to", "count"}, file, "grid");
+    const double from = number("from"), to = number("to");
+    const double count = number("count");
+    if (count < 1 || count != std::floor(count)) throw UserError(location_of(body, file), "'count' must be a positive integer");
+    v.kind = Variable::Kind::kGrid;
+    for (long i = 0; i < static_cast<long>(count); ++i)
+      v.values.push_back(count == 1 ? from : from + (to - from) * static_cast<double>(i) / (count - 1));
+  } else if (kind == "list") {
+    v.kind = Variable::Kind::kList;
+    const Eigen::VectorXd values = read_vector(body, scope, file);
+    v.values.assign(values.data(), values.data() + values.size());
+  } else if (kind == "uniform") {
+    check_keys(body, {"low", "high"}, file, "uniform");
+    v.kind = Variable::Kind::kUniform;
+    v.low = number("low");
+    v.high = number("high");
+    if (!(v.high > v.low)) throw UserError(location_of(body, file), "'high' must exceed 'low'");
+  } else if (kind == "normal") {
+    check_keys(body, {"mean", "std"}, file, "normal");
+    v.kind = Variable::Kind::kNormal;
+    v.mean = number("mean");
+    v.deviation = number("std");
+    if (!(v.deviation > 0)) throw UserError(location_of(body, file), "'std' must be positive");
+  } else {
+    throw UserError(location_of(node.begin()->first, file),
+                    "unknown variable kind '" + kind + "'" + did_you_mean(kind, {"grid", "list", "uniform", "normal"}));
+  }
+  return v;
+}
+
+Metric read_metric(const std::string& name, const YAML::Node& node, const std::string& file, const Scope& scope) {
+  Metric m;
+  m.name = name;
+  const SourceLocation where = location_of(node, file);
+  if (!node.IsMap()) throw UserError(where, "metric '" + name + "' must be a mapping, e.g. {final: plant.x[0]}");
+  std::string kind;
+  for (const auto& k : kMetricKinds)
+    if (node[k].IsDefined()) kind = k;
+  if (kind.empty()) throw UserError(where, "metric '" + name + "' needs one of final, max_abs, settled, changes, events");
+  check_keys(node, kind == "settled" ? std::vector<std::string>{"settled", "target", "band", "by"}
+                                     : std::vector<std::string>{kind},
+             file, "metric '" + name + "'");
+  if (kind == "events") {
+    m.kind = Metric::Kind::kEvents;
+    return m;
+  }
+  m.signal = parse_endpoint(node[kind].Scalar(), location_of(node[kind], file), false);
+  if (kind == "final") m.kind = Metric::Kind::kFinal;
+  if (kind == "max_abs") m.kind = Metric::Kind::kMaxAbs;
+  if (kind == "changes") m.kind = Metric::Kind::kChanges;
+  if (kind == "settled") {
+    m.kind = Metric::Kind::kSettled;
+    for (const char* key : {"target", "band", "by"})
+      if (!node[key].IsDefined()) throw UserError(where, "metric '" + name + "' (settled) needs '" + key + "'");
+    m.target_where = location_of(node["target"], file);
+    if (node["target"].IsSequence()) {
+      for (const auto& e : node["target"]) m.target.push_back(e.Scalar());
+    } else {
+      m.target.push_back(node["target"].Scalar());
+    }
+    m.band = read_scalar(node["band"], scope, file);
+    m.by = read_scalar(node["by"], scope, file);
+  }
+  return m;
+}
+
+// SplitMix64-seeded xorshift: the same sequence on every platform and library.
+class Random {
+ public:
+  explicit Random(uint64_t seed) : state_(seed ? seed : 0x9E3779B97F4A7C15ull) {}
+  uint64_t next() {
+    uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }  // [0, 1)
+
+ private:
+  uint64_t state_;
+};
+
+double sample(const Variable& v, double u, Random& random) {
+  if (v.kind == Variable::Kind::kUniform) return v.low + (v.high - v.low) * u;
+  // normal: Box-Muller with a second uniform from the stream
+  const double u1 = std::max(u, 1e-300), u2 = random.uniform();
+  return v.mean + v.deviation * std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+}
+
+}  // namespace
+
+SweepSpec load_sweep_file(const std::string& path) {
+  SweepSpec spec;
+  spec.file = path;
+  const std::string text = read_file(path, {path, 0, 0});
+  spec.sweep_text = text;
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw UserError({path, e.mark.line + 1, e.mark.column + 1}, "invalid YAML: " + e.msg);
+  }
+  if (!root.IsMap()) throw UserError({path, 1, 1}, "a sweep file must be a YAML mapping");
+  check_keys(root, kSweepKeys, path, "sweep");
+  if (!root["rigflow_sweep"].IsDefined() || root["rigflow_sweep"].Scalar() != "1")
+    throw UserError({path, 1, 1}, "a sweep file starts with 'rigflow_sweep: 1'");
+  const Scope scope;
+  if (!root["diagram"].IsDefined()) throw UserError({path, 1, 1}, "missing 'diagram: FILE'");
+  spec.diagram_path =
+      (std::filesystem::path(path).parent_path() / root["diagram"].Scalar()).lexically_normal().string();
+  spec.diagram_text = read_file(spec.diagram_path, location_of(root["diagram"], path));
+  if (root["t_end"].IsDefined()) spec.t_end = read_scalar(root["t_end"], scope, path);
+  const YAML::Node variables = root["variables"];
+  if (!variables.IsMap() || variables.size() == 0)
+    throw UserError({path, 1, 1}, "'variables' must name at least one variable");
+  for (auto it = variables.begin(); it != variables.end(); ++it)
+    spec.variables.push_back(read_variable(it->first.Scalar(), it->second, path, scope));
+  const std::string design = root["design"].IsDefined() ? root["design"].Scalar() : "grid";
+  if (design == "grid") {
+    spec.design = Design::kGrid;
+  } else if (design == "random") {
+    spec.design = Design::kRandom;
+  } else if (design == "latin_hypercube") {
+    spec.design = Design::kLatinHypercube;
+  } else {
+    throw UserError(location_of(root["design"], path), "unknown design '" + design + "' (grid, random, latin_hypercube)");
+  }
+  for (const auto& v : spec.variables) {
+    const bool sampled = v.kind == Variable::Kind::kUniform || v.kind == Variable::Kind::kNormal;
+    if (spec.design == Design::kGrid && sampled)
+      throw UserError(location_of(variables[v.name], path),
+                      "variable '" + v.name + "' is random: use design: random or latin_hypercube");
+    if (spec.design != Design::kGrid && !sampled)
+      throw UserError(location_of(variables[v.name], path),
+                      "variable '" + v.name + "' is a grid or list: use design: grid");
+  }
+  if (spec.design != Design::kGrid) {
+    if (!root["samples"].IsDefined()) throw UserError({path, 1, 1}, "a " + design + " design needs 'samples'");
+    spec.samples = static_cast<long>(read_scalar(root["samples"], scope, path));
+    if (spec.samples < 1) throw UserError(location_of(root["samples"], path), "'samples' must be at least 1");
+  }
+  if (root["seed"].IsDefined()) spec.seed = static_cast<uint64_t>(read_scalar(root["seed"], scope, path));
+  const YAML::Node settings = root["set"];
+  if (settings.IsDefined()) {
+    if (!settings.IsMap()) throw UserError(location_of(settings, path), "'set' must map targets to expressions");
+    for (auto it = settings.begin(); it != settings.end(); ++it) {
+      Setting s;
+      s.target = it->first.Scalar();
+      s.where = location_of(it->second, path);
+      if (it->second.IsSequence()) {
+        s.is_list = true;
+        for (const auto& e : it->second) s.expressions.push_back(e.Scalar());
+      } else {
+        s.expressions.push_back(it->second.Scalar());
+      }
+      spec.settings.push_back(s);
+    }
+  }
+  const YAML::Node metrics = root["metrics"];
+  if (!metrics.IsMap() || metrics.size() == 0) throw UserError({path, 1, 1}, "'metrics' must name at least one metric");
+  for (auto it = metrics.begin(); it != metrics.end(); ++it)
+    spec.metrics.push_back(read_metric(it->first.Scalar(), it->second, path, scope));
+  return spec;
+}
+
+std::vector<RunPoint> expand_runs(const SweepSpec& spec) {
+  std::vector<RunPoint> runs;
+  const size_t n = spec.variables.size();
+  if (spec.design == Design::kGrid) {
+    long total = 1;
+    for (const auto& v : spec.variables) total *= static_cast<long>(v.values.size());
+    for (long r = 0; r < total; ++r) {
+      RunPoint p{r, std::vector<double>(n)};
+      long rest = r;
+      for (size_t i = n; i-- > 0;) {  // the last variable varies fastest
+        const long size = static_cast<long>(spec.variables[i].values.size());
+        p.values[i] = spec.variables[i].values[rest % size];
+        rest /= size;
+      }
+      runs.push_back(p);
+    }
+    return runs;
+  }
+  Random random(spec.seed);
+  // Latin hypercube: each variable's range cut into `samples` strata, each stratum used once.
+  std::vector<std::vector<long>> strata(n);
+  if (spec.design == Design::kLatinHypercube) {
+    for (auto& order : strata) {
+      order.resize(spec.samples);
+      std::iota(order.begin(), order.end(), 0);
+      for (long i = spec.samples - 1; i > 0; --i) std::swap(order[i], order[random.next() % (i + 1)]);
+    }
+  }
+  for (long r = 0; r < spec.samples; ++r) {
+    RunPoint p{r, std::vector<double>(n)};
+    for (size_t i = 0; i < n; ++i) {
+      double u = random.uniform();
+      if (spec.design == Design::kLatinHypercube) u = (static_cast<double>(strata[i][r]) + u) / spec.samples;
+      p.values[i] = sample(spec.variables[i], u, random);
+    }
+    runs.push_back(p);
+  }
+  return runs;
+}
+
+Scope variable_scope(const SweepSpec& spec, const RunPoint& point) {
+  Scope scope;
+  for (size_t i = 0; i < spec.variables.size(); ++i) scope.set_scalar(spec.variables[i].name, point.values[i]);
+  return scope;
+}
+
+std::map<std::string, std::string> overrides_for(const SweepSpec& spec, const RunPoint& point) {
+  const Scope scope = variable_scope(spec, point);
+  std::map<std::string, std::string> overrides;
+  char number[32];
+  for (const auto& s : spec.settings) {
+    std::string value = s.is_list ? "[" : "";
+    for (size_t i = 0; i < s.expressions.size(); ++i) {
+      std::snprintf(number, sizeof number, "%.17g", evaluate_scalar(s.expressions[i], scope, s.where));
+      value += (i ? ", " : "") + std::string(number);
+    }
+    overrides[s.target] = s.is_list ? value + "]" : value;
+  }
+  return overrides;
+}
+
+std::string content_hash(const std::string& text) {
+  uint64_t hash = 0xcbf29ce484222325ull;
+  for (unsigned char c : text) {
+    hash ^= c;
+    hash *= 0x100000001b3ull;
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash));
+  return hex;
+}
+
+}  // namespace rigflow::sweep

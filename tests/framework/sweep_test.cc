@@ -1,0 +1,130 @@
+// Sweeps: designs, metrics against closed forms, threads giving the same file, resuming.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "framework/sweep/sweep_runner.h"
+#include "tests/support/test_support.h"
+
+namespace rigflow::testing {
+namespace {
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string temp_path(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("rigflow_sweep_" + std::to_string(::getpid()) + "_" + name)).string();
+}
+
+TEST(Sweep, GridRunsMatchTheLagClosedForm) {
+  const auto spec = sweep::load_sweep_file(source_path("tests/sweeps/lag_tau.yaml"));
+  const auto runs = sweep::expand_runs(spec);
+  ASSERT_EQ(runs.size(), 20u);  // 10 x 2, the last variable fastest
+  EXPECT_DOUBLE_EQ(runs[1].values[1], -2.0);
+  for (const auto& run : runs) {
+    const auto result = sweep::run_one(spec, run, standard_registry());
+    ASSERT_TRUE(result.ok) << result.reason;
+    const double tau = run.values[0], height = run.values[1];
+    const double exact = height * (1.0 - std::exp(-(1.0 - 0.1) / tau));  // step at 0.1 s
+    EXPECT_NEAR(result.metrics[0], exact, 1e-7) << "tau " << tau;
+    EXPECT_NEAR(result.metrics[1], std::abs(exact), 1e-7);  // monotone: the peak is the end
+    const bool settled = std::abs(height * std::exp(-(0.9 - 0.1) / tau)) <= 0.05 * 1.0;
+    EXPECT_EQ(result.metrics[2], settled ? 1.0 : 0.0) << "tau " << tau;
+    EXPECT_EQ(result.metrics[3], 1.0);  // the step is the one event
+  }
+}
+
+TEST(Sweep, LatinHypercubeUsesEveryStratumOnce) {
+  const auto spec = sweep::load_sweep_file(source_path("tests/sweeps/lag_random.yaml"));
+  const auto runs = sweep::expand_runs(spec);
+  ASSERT_EQ(runs.size(), 20u);
+  std::vector<int> strata(20, 0);
+  for (const auto& run : runs) {
+    const double u = (run.values[0] - 0.2) / 0.6;
+    ASSERT_GE(u, 0.0);
+    ASSERT_LT(u, 1.0);
+    ++strata[static_cast<int>(u * 20)];
+  }
+  for (int count : strata) EXPECT_EQ(count, 1);
+  // The same seed gives the same design.
+  const auto again = sweep::expand_runs(spec);
+  for (size_t i = 0; i < runs.size(); ++i) EXPECT_EQ(runs[i].values, again[i].values);
+}
+
+TEST(Sweep, ThreadsProduceTheSameFileAsOneThread) {
+  const auto spec = sweep::load_sweep_file(source_path("tests/sweeps/lag_tau.yaml"));
+  sweep::SweepOptions one, two;
+  one.out = temp_path("one.csv");
+  two.out = temp_path("two.csv");
+  two.threads = 2;
+  const auto a = sweep::run_sweep(spec, standard_registry(), one);
+  const auto b = sweep::run_sweep(spec, standard_registry(), two);
+  EXPECT_EQ(a.finished, 20);
+  EXPECT_EQ(b.finished, 20);
+  EXPECT_EQ(slurp(one.out), slurp(two.out));
+  EXPECT_NE(slurp(one.out).find("# diagram_hash: fnv1a64:"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(one.out + ".partial"));
+  std::filesystem::remove(one.out);
+  std::filesystem::remove(two.out);
+}
+
+TEST(Sweep, ResumeKeepsJournalledRunsAndFinishesTheRest) {
+  const auto spec = sweep::load_sweep_file(source_path("tests/sweeps/lag_tau.yaml"));
+  const auto runs = sweep::expand_runs(spec);
+  sweep::SweepOptions full;
+  full.out = temp_path("full.csv");
+  sweep::run_sweep(spec, standard_registry(), full);
+  // An interrupted sweep: a journal with five finished runs and a line cut in half.
+  sweep::SweepOptions resumed;
+  resumed.out = temp_path("resumed.csv");
+  resumed.resume = true;
+  {
+    std::ofstream journal(resumed.out + ".partial");
+    for (int i : {3, 0, 7, 12, 19})
+      journal << sweep::format_row(runs[i], sweep::run_one(spec, runs[i], standard_registry())) << "\n";
+    journal << "4,0.4";  // cut short
+  }
+  const auto summary = sweep::run_sweep(spec, standard_registry(), resumed);
+  EXPECT_EQ(summary.skipped, 5);
+  EXPECT_EQ(summary.finished, 15);
+  EXPECT_EQ(slurp(full.out), slurp(resumed.out));
+  std::filesystem::remove(full.out);
+  std::filesystem::remove(resumed.out);
+}
+
+TEST(Sweep, StopFlagInterruptsAndKeepsFinishedRuns) {
+  const auto spec = sweep::load_sweep_file(source_path("tests/sweeps/lag_tau.yaml"));
+  std::atomic<bool> stop{false};
+  sweep::SweepOptions options;
+  options.out = temp_path("stopped.csv");
+  options.stop = &stop;
+  options.progress = [&](long done, long) { if (done >= 4) stop = true; };
+  const auto summary = sweep::run_sweep(spec, standard_registry(), options);
+  EXPECT_TRUE(summary.interrupted);
+  EXPECT_EQ(sweep::read_journal(options.out + ".partial").size(), static_cast<size_t>(summary.finished));
+  EXPECT_FALSE(std::filesystem::exists(options.out));
+  std::filesystem::remove(options.out + ".partial");
+}
+
+TEST(Sweep, BadSweepFilesArePlaced) {
+  const std::string path = temp_path("bad.yaml");
+  std::ofstream(path) << "rigflow_sweep: 1\ndiagram: " << source_path("diagrams/first_order_lag.yaml")
+                      << "\nvariables:\n  tau: {gird: {from: 0, to: 1, count: 3}}\nmetrics:\n  m: {final: \"y.out[0]\"}\n";
+  try {
+    sweep::load_sweep_file(path);
+    FAIL() << "expected an error";
+  } catch (const UserError& e) {
+    EXPECT_NE(std::string(e.what()).find(":4:9: error: unknown variable kind 'gird' (did you mean 'grid'?)"),
+              std::string::npos)
+        << e.what();
+  }
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace rigflow::testing
