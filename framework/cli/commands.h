@@ -13,6 +13,7 @@ using Action = std::function<int()>;
 Action add_check_command(CLI::App& app);
 Action add_run_command(CLI::App& app);
 Action add_blocks_command(CLI::App& app);
+Action add_sweep_command(CLI::App& app);
 
 // Prints a value as JSON (numbers with full precision).
 std::string json_number(double value);
