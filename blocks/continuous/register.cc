@@ -2,6 +2,7 @@
 #include "blocks/continuous/integrator.h"
 #include "blocks/continuous/state_space.h"
 #include "blocks/continuous/transfer_function.h"
+#include "blocks/continuous/second_order_integrator.h"
 #include "framework/registry.h"
 
 namespace rigflow {
@@ -10,6 +11,7 @@ void register_continuous_blocks(BlockRegistry& registry) {
   register_integrator(registry);
   register_state_space(registry);
   register_transfer_function(registry);
+  register_second_order_integrator(registry);
 }
 
 }  // namespace rigflow
