@@ -58,65 +58,16 @@ void Diagram::log(const std::string& block, const std::string& port) {
 }
 
 void Diagram::validate() {
-  // 1. Widths: settle inherited widths in dependency order.
-  auto source_width_known = [&](const SignalSource& s) {
-    return s.block >= 0 && blocks_[s.block]->outputs()[s.port].width != kInheritedWidth;
-  };
-  std::vector<bool> resolved(blocks_.size());
-  for (size_t b = 0; b < blocks_.size(); ++b) resolved[b] = blocks_[b]->widths_resolved();
-  for (bool progress = true; progress;) {
-    progress = false;
-    for (size_t b = 0; b < blocks_.size(); ++b) {
-      if (resolved[b]) continue;
-      std::vector<int> widths;
-      bool ready = true;
-      for (size_t i = 0; i < sources_[b].size() && ready; ++i) {
-        const SignalSource& s = sources_[b][i];
-        ready = source_width_known(s);
-        if (ready) widths.push_back(s.width >= 0 ? s.width : blocks_[s.block]->outputs()[s.port].width - s.offset);
-      }
-      if (!ready) continue;
-      try {
-        blocks_[b]->resolve_widths(widths);
-      } catch (const std::invalid_argument& e) {
-        throw UserError(block_locations_[b], "block '" + blocks_[b]->name() + "': " + e.what());
-      }
-      resolved[b] = true;
-      progress = true;
-    }
-  }
-  // 2. Every input fed, every width matching.
-  for (size_t b = 0; b < blocks_.size(); ++b) {
-    const Block& block = *blocks_[b];
-    for (size_t i = 0; i < block.inputs().size(); ++i) {
-      SignalSource& s = sources_[b][i];
-      const std::string input = port_label(block, static_cast<int>(i), false);
-      if (s.block < 0)
-        throw UserError(block_locations_[b], "input " + input + " is not connected: every input must be fed by one wire");
-      const Block& from = *blocks_[s.block];
-      const int source_width = from.outputs()[s.port].width;
-      const SourceLocation& where = input_locations_[b][i].line ? input_locations_[b][i] : block_locations_[b];
-      if (source_width == kInheritedWidth || block.inputs()[i].width == kInheritedWidth)
-        throw UserError(where, "cannot infer the width of " + input +
-                                   ": it depends on itself through a loop; give the block a 'width'");
-      const std::string output = port_label(from, s.port, true);
-      if (s.width < 0) s.width = source_width - s.offset;
-      if (s.offset + s.width > source_width)
-        throw UserError(where, "elements [" + std::to_string(s.offset) + ":" + std::to_string(s.offset + s.width) +
-                                   "] are out of range: " + output + " has width " + std::to_string(source_width));
-      if (s.width != block.inputs()[i].width)
-        throw UserError(where, "width mismatch: " + output +
-                                   (s.width != source_width ? " (selected elements)" : "") + " has width " +
-                                   std::to_string(s.width) + " but " + input + " has width " +
-                                   std::to_string(block.inputs()[i].width));
-    }
-  }
-  for (auto& logged : logged_) {
-    SignalSource& s = logged.source;
-    const int width = blocks_[s.block]->outputs()[s.port].width;
-    if (s.width < 0) s.width = width - s.offset;
-  }
-  // 3. Algebraic loops, found on ports: output -> fed input -> (feedthrough) -> output.
+  // 1. Every input fed. Checked first, so that an unfed input is reported as such rather than
+  // as a width that cannot be inferred.
+  for (size_t b = 0; b < blocks_.size(); ++b)
+    for (size_t i = 0; i < blocks_[b]->inputs().size(); ++i)
+      if (sources_[b][i].block < 0)
+        throw UserError(block_locations_[b], "input " + port_label(*blocks_[b], static_cast<int>(i), false) +
+                                                 " is not connected: every input must be fed by one wire");
+  // 2. Algebraic loops, before widths: a loop of inherited-width blocks would otherwise be
+  // reported as a width that cannot be inferred, hiding the real problem.
+  // Found on ports: output -> fed input -> (feedthrough) -> output.
   const int n = num_blocks();
   std::vector<std::vector<std::pair<int, int>>> consumers(n);  // per block: (block, input) it feeds, by output
   std::vector<std::vector<std::vector<std::pair<int, int>>>> fed_by_output(n);
@@ -155,6 +106,64 @@ void Diagram::validate() {
   for (int b = 0; b < n; ++b)
     for (size_t o = 0; o < blocks_[b]->outputs().size(); ++o)
       if (colour[b][o] == kWhite) visit(b, static_cast<int>(o));
+  // 3. Widths: settle inherited widths in dependency order.
+  auto source_width_known = [&](const SignalSource& s) {
+    return s.block >= 0 && blocks_[s.block]->outputs()[s.port].width != kInheritedWidth;
+  };
+  std::vector<bool> resolved(blocks_.size());
+  for (size_t b = 0; b < blocks_.size(); ++b) resolved[b] = blocks_[b]->widths_resolved();
+  for (bool progress = true; progress;) {
+    progress = false;
+    for (size_t b = 0; b < blocks_.size(); ++b) {
+      if (resolved[b]) continue;
+      std::vector<int> widths;
+      bool ready = true;
+      for (size_t i = 0; i < sources_[b].size() && ready; ++i) {
+        const SignalSource& s = sources_[b][i];
+        ready = source_width_known(s);
+        if (ready) widths.push_back(s.width >= 0 ? s.width : blocks_[s.block]->outputs()[s.port].width - s.offset);
+      }
+      if (!ready) continue;
+      try {
+        blocks_[b]->resolve_widths(widths);
+      } catch (const std::invalid_argument& e) {
+        throw UserError(block_locations_[b], "block '" + blocks_[b]->name() + "': " + e.what());
+      }
+      resolved[b] = true;
+      progress = true;
+    }
+  }
+  // 4. Every width matching.
+  for (size_t b = 0; b < blocks_.size(); ++b) {
+    const Block& block = *blocks_[b];
+    for (size_t i = 0; i < block.inputs().size(); ++i) {
+      SignalSource& s = sources_[b][i];
+      const std::string input = port_label(block, static_cast<int>(i), false);
+      if (s.block < 0)
+        throw UserError(block_locations_[b], "input " + input + " is not connected: every input must be fed by one wire");
+      const Block& from = *blocks_[s.block];
+      const int source_width = from.outputs()[s.port].width;
+      const SourceLocation& where = input_locations_[b][i].line ? input_locations_[b][i] : block_locations_[b];
+      if (source_width == kInheritedWidth || block.inputs()[i].width == kInheritedWidth)
+        throw UserError(where, "cannot infer the width of " + input +
+                                   ": it depends on itself through a loop; give the block a 'width'");
+      const std::string output = port_label(from, s.port, true);
+      if (s.width < 0) s.width = source_width - s.offset;
+      if (s.offset + s.width > source_width)
+        throw UserError(where, "elements [" + std::to_string(s.offset) + ":" + std::to_string(s.offset + s.width) +
+                                   "] are out of range: " + output + " has width " + std::to_string(source_width));
+      if (s.width != block.inputs()[i].width)
+        throw UserError(where, "width mismatch: " + output +
+                                   (s.width != source_width ? " (selected elements)" : "") + " has width " +
+                                   std::to_string(s.width) + " but " + input + " has width " +
+                                   std::to_string(block.inputs()[i].width));
+    }
+  }
+  for (auto& logged : logged_) {
+    SignalSource& s = logged.source;
+    const int width = blocks_[s.block]->outputs()[s.port].width;
+    if (s.width < 0) s.width = width - s.offset;
+  }
 }
 
 class DiagramBuilder {
@@ -200,11 +209,20 @@ class DiagramBuilder {
     std::vector<std::string> allowed;
     for (const auto& p : doc.parameters) allowed.push_back(p.name);
     for (const auto& p : common_block_keys()) allowed.push_back(p.name);
+    // Keys set with --set BLOCK.KEY=VALUE have no position in the file; errors in them are
+    // reported against the --set option instead.
+    std::string set_on_command_line;
     for (auto it = b.node.begin(); it != b.node.end(); ++it) {
       const std::string key = it->first.Scalar();
-      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
+      const bool from_set = it->first.Mark().line < 0 || it->second.Mark().line < 0;
+      if (from_set) set_on_command_line = key;
+      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+        if (from_set)
+          throw UserError("--set " + b.name + "." + key + ": block '" + b.name + "' of type '" + b.type +
+                          "' has no parameter '" + key + "'" + did_you_mean(key, allowed));
         throw UserError(location_of(it->first, b.file), "unknown key '" + key + "' for block '" + b.name +
                                                             "' of type '" + b.type + "'" + did_you_mean(key, allowed));
+      }
     }
     BlockParameters params(b.node, b.file, *b.scope, doc, b.name);
     std::unique_ptr<Block> block;
@@ -212,6 +230,9 @@ class DiagramBuilder {
       block = registry_.factory(b.type)(params);
     } catch (const std::invalid_argument& e) {
       throw UserError(b.where, "block '" + b.name + "': " + e.what());
+    } catch (const UserError& e) {
+      if (e.where().line > 0 || set_on_command_line.empty()) throw;
+      throw UserError("--set " + b.name + "." + set_on_command_line + ": " + e.message());
     }
     block->set_name(b.name);
     const int index = diagram_.add_block(std::move(block));
@@ -271,8 +292,16 @@ class DiagramBuilder {
       for (const auto& p : spec_.pass_throughs)
         if (p.block == e.block) candidates.push_back(p.port);
     }
-    throw UserError(e.where, "block '" + e.block + "' has no " + (want_output ? "output" : "input") + " '" + e.port +
-                                 "'" + did_you_mean(e.port, candidates));
+    // Without a close match, list what there is ("out" is too far from "output" to be suggested).
+    std::string hint = did_you_mean(e.port, candidates);
+    const std::string kind = want_output ? "output" : "input";
+    if (hint.empty() && candidates.empty()) hint = " (it has no " + kind + "s)";
+    if (hint.empty()) {
+      hint = " (its " + kind + "s: ";
+      for (size_t i = 0; i < candidates.size(); ++i) hint += (i ? ", " : "") + candidates[i];
+      hint += ")";
+    }
+    throw UserError(e.where, "block '" + e.block + "' has no " + kind + " '" + e.port + "'" + hint);
   }
 
   void add_wire(const WireSpec& w) {

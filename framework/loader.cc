@@ -33,9 +33,16 @@ void check_keys(const YAML::Node& map, const std::vector<std::string>& allowed, 
                 const std::string& what) {
   for (auto it = map.begin(); it != map.end(); ++it) {
     const std::string key = it->first.Scalar();
-    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
-      throw UserError(location_of(it->first, file),
-                      "unknown key '" + key + "' in " + what + did_you_mean(key, allowed));
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+      // Without a close match, list the keys that are allowed here.
+      std::string hint = did_you_mean(key, allowed);
+      if (hint.empty()) {
+        hint = " (expected one of: ";
+        for (size_t i = 0; i < allowed.size(); ++i) hint += (i ? ", " : "") + allowed[i];
+        hint += ")";
+      }
+      throw UserError(location_of(it->first, file), "unknown key '" + key + "' in " + what + hint);
+    }
   }
 }
 
@@ -56,7 +63,11 @@ YAML::Node parse_yaml(const std::string& text, const std::string& file) {
   try {
     return YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw UserError({file, e.mark.line + 1, e.mark.column + 1}, "invalid YAML: " + e.msg);
+    // yaml-cpp's wording for an unclosed bracket is cryptic; say what to look for.
+    std::string hint;
+    if (e.msg.find("end of map flow not found") != std::string::npos) hint = " (a '{' is not closed by '}')";
+    if (e.msg.find("end of sequence flow not found") != std::string::npos) hint = " (a '[' is not closed by ']')";
+    throw UserError({file, e.mark.line + 1, e.mark.column + 1}, "invalid YAML: " + e.msg + hint);
   }
 }
 
@@ -75,7 +86,11 @@ class Expander {
         throw UserError(location_of(it->first, file), "invalid parameter name '" + name + "'");
       auto over = overrides.find(name);
       if (over != overrides.end()) {
-        scope.set_scalar(name, evaluate_scalar(over->second, scope, {"--set " + name, 0, 0}));
+        try {
+          scope.set_scalar(name, evaluate_scalar(over->second, scope, {}));
+        } catch (const UserError& e) {
+          throw UserError("--set " + name + ": " + e.message());
+        }
       } else if (it->second.IsScalar()) {
         scope.set_scalar(name, read_scalar(it->second, scope, file));
       } else {
@@ -138,14 +153,32 @@ class Expander {
       if (std::find(file_stack.begin(), file_stack.end(), definition_file) != file_stack.end())
         throw UserError(where, "subsystem file '" + definition_file + "' includes itself");
       if (file_stack.size() > 32) throw UserError(where, "subsystems nested more than 32 deep");
-      definition = parse_yaml(read_text_file(definition_file, where), definition_file);
+      // reset() rebinds `definition`; plain assignment would overwrite the node it shares with
+      // `body`, replacing this instance's own keys (its parameters) with the file's.
+      definition.reset(parse_yaml(read_text_file(definition_file, where), definition_file));
       if (!definition.IsMap())
         throw UserError(location_of(definition, definition_file), "a subsystem file must be a mapping");
       check_keys(definition, kSubsystemFileKeys, definition_file, "subsystem file");
     }
     // The subsystem's scope: its own defaults, then the values this instance passes in.
     auto scope = std::make_shared<Scope>(*outer_scope);
-    if (body["file"].IsDefined()) read_parameters(definition["parameters"], definition_file, *scope, {});
+    if (body["file"].IsDefined()) {
+      read_parameters(definition["parameters"], definition_file, *scope, {});
+      // An instance may only set the parameters the file declares: a misspelt one would
+      // otherwise be silently ignored and the default used.
+      const YAML::Node declared = definition["parameters"];
+      const YAML::Node given = body["parameters"];
+      if (given.IsMap()) {
+        std::vector<std::string> names;
+        if (declared.IsMap())
+          for (auto it = declared.begin(); it != declared.end(); ++it) names.push_back(it->first.Scalar());
+        for (auto it = given.begin(); it != given.end(); ++it)
+          if (std::find(names.begin(), names.end(), it->first.Scalar()) == names.end())
+            throw UserError(location_of(it->first, file), "subsystem '" + full + "': " + definition_file +
+                                                              " declares no parameter '" + it->first.Scalar() + "'" +
+                                                              did_you_mean(it->first.Scalar(), names));
+      }
+    }
     read_parameters(body["parameters"], file, *scope, {});
 
     const YAML::Node ports = definition["ports"];
@@ -186,7 +219,9 @@ class Expander {
       if (arrow == std::string::npos || text.find("->", arrow + 2) != std::string::npos)
         throw UserError(where, "a wire is written \"source.port -> destination.port\", got '" + text + "'");
       SourceLocation to_where = where;
-      to_where.column += static_cast<int>(arrow + 2);
+      // Point at the destination itself, past the arrow and the spaces after it.
+      const size_t destination = text.find_first_not_of(" \t", arrow + 2);
+      to_where.column += static_cast<int>(destination == std::string::npos ? arrow + 2 : destination);
       Endpoint from = parse_endpoint(text.substr(0, arrow), where, inside_subsystem);
       Endpoint to = parse_endpoint(text.substr(arrow + 2), to_where, inside_subsystem);
       // Within a subsystem, names are local: prefix blocks, map bare names to the instance's ports.
@@ -239,10 +274,32 @@ void read_simulation(const YAML::Node& node, const std::string& file, const Scop
   if (node["t_start"].IsDefined()) sim.t_start = read_scalar(node["t_start"], scope, file);
   if (node["t_end"].IsDefined()) sim.t_end = read_scalar(node["t_end"], scope, file);
   if (node["dt_out"].IsDefined()) sim.dt_out = read_scalar(node["dt_out"], scope, file);
-  if (!(sim.t_end > sim.t_start))
-    throw UserError(location_of(node, file), "t_end must be later than t_start");
+  if (!(sim.t_end > sim.t_start)) {
+    // Point at whichever of the two the file sets (t_end first), not at the whole section.
+    const YAML::Node culprit = node["t_end"].IsDefined() ? node["t_end"] : node["t_start"];
+    throw UserError(location_of(culprit.IsDefined() ? culprit : node, file),
+                    "t_end must be later than t_start (t_start = " + std::to_string(sim.t_start) +
+                        " s, t_end = " + std::to_string(sim.t_end) + " s)");
+  }
   if (sim.dt_out < 0) throw UserError(location_of(node["dt_out"], file), "dt_out must be positive");
   read_solver(node["solver"], file, scope, sim.solver);
+}
+
+// A copy of `node` without source positions. A value given with --set was parsed from the
+// command line, so the line/column yaml-cpp gives it (1:1) would point into the diagram file.
+YAML::Node without_marks(const YAML::Node& node) {
+  if (node.IsScalar()) return YAML::Node(node.Scalar());
+  if (node.IsSequence()) {
+    YAML::Node copy(YAML::NodeType::Sequence);
+    for (const auto& item : node) copy.push_back(without_marks(item));
+    return copy;
+  }
+  if (node.IsMap()) {
+    YAML::Node copy(YAML::NodeType::Map);
+    for (auto it = node.begin(); it != node.end(); ++it) copy[it->first.Scalar()] = without_marks(it->second);
+    return copy;
+  }
+  return YAML::Node(YAML::NodeType::Null);
 }
 
 void apply_block_overrides(DiagramSpec& spec, const std::map<std::string, std::string>& overrides) {
@@ -259,7 +316,7 @@ void apply_block_overrides(DiagramSpec& spec, const std::map<std::string, std::s
     }
     YAML::Node copy = YAML::Clone(it->node);
     try {
-      copy[param] = YAML::Load(value);
+      copy[param] = without_marks(YAML::Load(value));
     } catch (const YAML::Exception& e) {
       throw UserError("--set " + key + ": cannot read '" + value + "': " + e.msg);
     }
@@ -272,8 +329,11 @@ void apply_block_overrides(DiagramSpec& spec, const std::map<std::string, std::s
 Endpoint parse_endpoint(const std::string& raw, const SourceLocation& where, bool allow_bare) {
   static const std::regex pattern(R"(^\s*([A-Za-z_][A-Za-z0-9_/]*)(?:\.([A-Za-z_][A-Za-z0-9_]*))?(?:\[\s*(\d+)\s*(?:(:)\s*(\d+)\s*)?\])?\s*$)");
   std::smatch m;
-  if (!std::regex_match(raw, m, pattern))
-    throw UserError(where, "cannot read signal '" + raw + "': expected block.port, block.port[i] or block.port[i:j]");
+  if (!std::regex_match(raw, m, pattern)) {
+    const size_t begin = raw.find_first_not_of(" \t"), end = raw.find_last_not_of(" \t");
+    const std::string shown = begin == std::string::npos ? "" : raw.substr(begin, end - begin + 1);
+    throw UserError(where, "cannot read signal '" + shown + "': expected block.port, block.port[i] or block.port[i:j]");
+  }
   Endpoint e;
   e.text = raw;
   e.where = where;
@@ -290,7 +350,8 @@ Endpoint parse_endpoint(const std::string& raw, const SourceLocation& where, boo
     if (m[4].matched) {
       const int last = std::stoi(m[5]);
       if (last <= e.first)
-        throw UserError(where, "empty element range in '" + raw + "': [i:j] needs j > i");
+        throw UserError(where, "empty element range in '" + std::string(m[1]) + (m[2].matched ? "." + std::string(m[2]) : "") +
+                                   "[" + std::string(m[3]) + ":" + std::string(m[5]) + "]': [i:j] needs j > i");
       e.count = last - e.first;
     } else {
       e.count = 1;
@@ -319,7 +380,12 @@ DiagramSpec load_diagram_text(const std::string& text, const std::string& file, 
   expander.read_parameters(root["parameters"], file, *spec.scope, options.overrides);
   for (const auto& [key, value] : options.overrides)
     if (key.find('.') == std::string::npos && !spec.scope->scalars().count(key))
-      throw UserError("--set " + key + ": the diagram has no parameter '" + key + "'");
+      throw UserError("--set " + key + ": the diagram has no parameter '" + key + "'" +
+                      did_you_mean(key, [&] {
+                        std::vector<std::string> names;
+                        for (const auto& [name, value] : spec.scope->scalars()) names.push_back(name);
+                        return names;
+                      }()));
   std::vector<std::string> file_stack = {std::filesystem::path(file).lexically_normal().string()};
   expander.expand(root, file, "", spec.scope, file_stack);
   expander.read_log(root["log"], file);

@@ -2,7 +2,9 @@
 
 #include <muParser.h>
 
+#include <cctype>
 #include <cmath>
+#include <vector>
 
 #include "framework/units.h"
 
@@ -32,6 +34,15 @@ double evaluate_expression(const std::string& text, const Scope& scope, const So
     parser.SetExpr(text);
     return parser.Eval();
   } catch (const mu::Parser::exception_type& e) {
+    // An unknown identifier is nearly always a misspelt parameter: name it and suggest one.
+    const std::string token = e.GetToken();
+    if (e.GetCode() == mu::ecUNASSIGNABLE_TOKEN && !token.empty() &&
+        (std::isalpha(static_cast<unsigned char>(token[0])) || token[0] == '_')) {
+      std::vector<std::string> names = {"pi", "e"};
+      for (const auto& [name, value] : scope.scalars()) names.push_back(name);
+      throw UserError(where, "cannot evaluate '" + text + "': unknown name '" + token + "'" +
+                                 did_you_mean(token, names));
+    }
     throw UserError(where, "cannot evaluate '" + text + "': " + e.GetMsg());
   }
 }

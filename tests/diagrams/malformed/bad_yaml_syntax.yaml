@@ -1,0 +1,4 @@
+rigflow: 1
+blocks:
+  u: {type: constant, value: 1
+  y: {type: integrator}

@@ -1,0 +1,3 @@
+rigflow: 1
+blocks:
+  u: {value: 1}

@@ -1,0 +1,3 @@
+rigflow: 1
+blocks:
+  input-signal: {type: constant, value: 1}

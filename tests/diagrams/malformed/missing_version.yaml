@@ -1,0 +1,3 @@
+name: no_version
+blocks:
+  u: {type: constant, value: 1}

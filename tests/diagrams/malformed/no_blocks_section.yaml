@@ -1,0 +1,2 @@
+rigflow: 1
+name: empty

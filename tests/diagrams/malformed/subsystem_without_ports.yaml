@@ -1,0 +1,6 @@
+rigflow: 1
+blocks:
+  lag:
+    type: subsystem
+    blocks:
+      y: {type: integrator}

@@ -1,0 +1,3 @@
+rigflow: 1
+blocks:
+  u: {type: step, time: 3 fortnights}

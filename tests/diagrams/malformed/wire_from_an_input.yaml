@@ -1,0 +1,8 @@
+rigflow: 1
+blocks:
+  u: {type: constant, value: 1}
+  y: {type: integrator}
+  z: {type: integrator}
+wires:
+  - u.out -> y.in
+  - y.in -> z.in

@@ -1,0 +1,6 @@
+rigflow: 1
+blocks:
+  u: {type: constant, value: 1}
+  y: {type: integrator}
+wires:
+  - u.output -> y.in

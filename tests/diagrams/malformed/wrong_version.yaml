@@ -1,0 +1,3 @@
+rigflow: 2
+blocks:
+  u: {type: constant, value: 1}
