@@ -1,10 +1,11 @@
 // Registers the actuators blocks with a registry (called by register_standard_blocks).
+#include "blocks/actuators/propeller_thrust.h"
 #include "framework/registry.h"
 
 namespace rigflow {
 
 void register_actuator_blocks(BlockRegistry& registry) {
-  (void)registry;  // no blocks in this group yet
+  register_propeller_thrust(registry);
 }
 
 }  // namespace rigflow

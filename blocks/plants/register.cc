@@ -1,12 +1,14 @@
 // Registers the plants blocks with a registry (called by register_standard_blocks).
 #include "blocks/plants/tlip.h"
 #include "blocks/plants/bicycle_linear.h"
+#include "blocks/plants/bicycle_whipple.h"
 #include "framework/registry.h"
 
 namespace rigflow {
 
 void register_plant_blocks(BlockRegistry& registry) {
   register_bicycle_linear(registry);
+  register_bicycle_whipple(registry);
   register_tlip(registry);
 }
 
