@@ -34,6 +34,7 @@ set(RIGFLOW_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 
 add_subdirectory(framework)
 add_subdirectory(blocks)
+add_subdirectory(hwio)
 add_subdirectory(examples)
 add_subdirectory(bench)
 

@@ -1,7 +1,7 @@
 # GoogleTest suites mirroring the source tree; every *_test.cc under tests/ is one test binary.
 include(GoogleTest)
 add_library(rigflow_test_support STATIC support/test_support.cc)
-target_link_libraries(rigflow_test_support PUBLIC rigflow_blocks GTest::gtest)
+target_link_libraries(rigflow_test_support PUBLIC rigflow_blocks rigflow_hwio GTest::gtest)
 target_compile_definitions(rigflow_test_support PUBLIC RIGFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                        RIGFLOW_BINARY="$<TARGET_FILE:rigflow>")
 add_dependencies(rigflow_test_support rigflow)

@@ -1,0 +1,149 @@
+// Runs a compiled diagram in real time: a thread of its own wakes at absolute deadlines
+// (clock_nanosleep on CLOCK_MONOTONIC) and each tick does read inputs -> compute -> write
+// outputs, then advances the continuous states by one fixed step (framework/fixed_step.h).
+// Discrete blocks are computed at their own sample hits. Overruns are counted and whole
+// periods skipped (never a catch-up burst); after N consecutive overruns the outputs go to
+// their safe state and the run stops. Every tick is logged through a lock-free ring buffer to
+// a writer thread; a full ring is counted and reported.
+//
+// The loop itself allocates nothing, takes no lock and looks nothing up by name: everything
+// (block order, offsets, hit tables, histograms, the log ring) is prepared before it starts.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "framework/compiled_diagram.h"
+#include "framework/fixed_step.h"
+#include "framework/realtime/ring_buffer.h"
+#include "framework/realtime/statistics.h"
+
+namespace rigflow::realtime {
+
+// The hardware side of the loop. Called on the loop thread: implementations must not
+// allocate, lock or block (a transport polls a non-blocking socket, for instance).
+class RealtimeIo {
+ public:
+  virtual ~RealtimeIo() = default;
+  // Before the outputs are computed. False: inputs lost (link down, sensor time-out); the
+  // executor then writes the safe outputs and stops with failure_message().
+  virtual bool read_inputs(std::int64_t tick, double time) = 0;
+  // After the outputs are computed. False: as for read_inputs.
+  virtual bool write_outputs(std::int64_t tick, double time) = 0;
+  // Puts every actuator at its safe value. Called on stop, failure and too many overruns.
+  virtual void write_safe_outputs() = 0;
+  // Why the last read or write failed (a string that lives as long as the object).
+  virtual const char* failure_message() const { return "hardware input/output failed"; }
+  // Extra columns this IO adds to every log record (raw channel values, link counters).
+  virtual std::vector<std::string> log_columns() const { return {}; }
+  virtual void fill_log_columns(double* /*values*/) const {}
+};
+
+// Receives log records on the writer thread (never on the loop thread).
+class LogConsumer {
+ public:
+  virtual ~LogConsumer() = default;
+  virtual void begin(const std::vector<std::string>& columns) = 0;
+  virtual void record(const double* values) = 0;
+  virtual void end() {}
+};
+
+// Test hooks, called on the loop thread right before the first tick and after the last.
+struct LoopHooks {
+  std::function<void()> loop_begin;
+  std::function<void()> loop_end;
+};
+
+struct RealtimeOptions {
+  double period = 1e-3;       // seconds
+  double duration = 0.0;      // seconds of run time; 0: until stop()
+  FixedStepMethod method = FixedStepMethod::kRk4;
+  bool realtime_priority = true;  // try SCHED_FIFO and mlockall
+  int priority = 80;              // SCHED_FIFO priority
+  int cpu = -1;                   // pin the loop thread to this CPU; -1: any
+  int max_consecutive_overruns = 10;  // then safe state and stop
+  int preflight_ticks = 200;          // ticks run before arming to measure compute time
+  double preflight_budget = 0.8;      // refuse if worst compute > budget * period
+  std::size_t log_capacity = 65536;   // records in the ring buffer
+  bool time_blocks = true;            // time every block's output calculation
+  double warning_interval = 1.0;      // seconds between overrun warnings (rate limit)
+  std::function<void(const std::string&)> warn;  // receives warnings; default: stderr
+};
+
+enum class StopReason { kNone, kDuration, kRequested, kOverruns, kIoFailure };
+const char* to_string(StopReason reason);
+
+class RealtimeExecutor {
+ public:
+  // `io` may be null (pure simulation in real time). `log` may be null (no log).
+  RealtimeExecutor(const CompiledDiagram& compiled, RealtimeOptions options, RealtimeIo* io = nullptr,
+                   LogConsumer* log = nullptr);
+  ~RealtimeExecutor();
+  RealtimeExecutor(const RealtimeExecutor&) = delete;
+  RealtimeExecutor& operator=(const RealtimeExecutor&) = delete;
+
+  // Runs the diagram's ticks without waiting and without the IO; returns the worst compute
+  // time in seconds. Throws std::runtime_error if it exceeds preflight_budget * period.
+  double preflight();
+  // Pre-flight, then starts the loop thread (and the writer thread). Throws on refusal.
+  void start(LoopHooks hooks = {});
+  // Asks the loop to stop at the next tick (safe to call from a signal-watching thread).
+  void request_stop() { stop_requested_.store(true, std::memory_order_relaxed); }
+  // Waits for the loop to end, flushes the log; returns why it stopped.
+  StopReason wait();
+  bool running() const { return running_.load(std::memory_order_acquire); }
+
+  const RunStatistics& statistics() const { return statistics_; }  // complete after wait()
+  const std::vector<std::string>& warnings() const { return setup_warnings_; }
+  std::vector<std::string> log_columns() const;
+  const Workspace& workspace() const { return ws_; }
+  std::int64_t overruns_so_far() const { return overrun_counter_.load(std::memory_order_relaxed); }
+
+ private:
+  void reset_run();
+  void compute_outputs(double t, bool timed);  // discrete blocks only at their hits
+  void advance(double t, double h);             // states t -> t + h, then zero crossings
+  std::int64_t tick_once(std::int64_t tick, double t, double h, bool timed);
+  void loop(LoopHooks hooks);
+  void writer();
+  void warn(const std::string& message) const;
+
+  const CompiledDiagram& compiled_;
+  RealtimeOptions options_;
+  RealtimeIo* io_;
+  LogConsumer* log_;
+  Workspace ws_;
+  FixedStepIntegrator integrator_;
+
+  // Prepared before the loop: indices, never names.
+  std::vector<int> order_;             // evaluation order
+  std::vector<int> rate_;              // per block in order_: sample-time index or -1
+  std::vector<const Block*> block_;    // per block in order_
+  std::vector<int> timing_slot_;       // per block in order_: index into statistics_.blocks
+  std::vector<std::int64_t> rate_ticks_;  // per rate: period in ticks (>= 1)
+  std::vector<std::int64_t> rate_first_;  // per rate: first tick with a hit
+  std::vector<std::int64_t> rate_next_;   // per rate: next tick with a hit
+  std::vector<unsigned char> hits_;
+  Eigen::VectorXd previous_zero_crossings_;
+  std::vector<int> log_offsets_;
+  std::vector<double> record_;
+  std::unique_ptr<RecordRing> ring_;
+
+  RunStatistics statistics_;
+  std::vector<std::string> setup_warnings_;
+  std::atomic<bool> stop_requested_{false};
+  std::atomic<bool> running_{false};
+  std::atomic<bool> started_{false};
+  std::atomic<bool> writer_done_{false};
+  std::atomic<std::int64_t> overrun_counter_{0};
+  std::atomic<std::int64_t> dropped_counter_{0};
+  StopReason stop_reason_ = StopReason::kNone;
+  std::thread loop_thread_, writer_thread_;
+};
+
+}  // namespace rigflow::realtime

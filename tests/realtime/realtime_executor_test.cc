@@ -1,0 +1,318 @@
+// The real-time executor: same results as the offline fixed-step run, no allocation and no
+// mutex on the loop thread, a stalled log writer never stalls the loop, overruns skip whole
+// periods and stop the run after N in a row, the pre-flight refuses a period it cannot meet.
+#include "framework/realtime/realtime_executor.h"
+
+#include <dlfcn.h>
+#include <pthread.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <mutex>
+#include <new>
+#include <thread>
+
+#include "framework/diagram.h"
+#include "framework/loader.h"
+#include "tests/realtime/test_blocks.h"
+#include "tests/support/test_support.h"
+
+// The replacements below pair operator new with malloc and operator delete with free.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
+// ---- counting hooks, active only on a thread that sets `watched` ----
+namespace {
+thread_local bool watched = false;
+std::atomic<long> allocations_on_watched{0};
+std::atomic<long> mutex_locks_on_watched{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  if (watched) allocations_on_watched.fetch_add(1);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+// Interposes pthread_mutex_lock (which std::mutex uses) to count locks taken on the loop thread.
+extern "C" int pthread_mutex_lock(pthread_mutex_t* mutex) {
+  using Function = int (*)(pthread_mutex_t*);
+  static Function real = reinterpret_cast<Function>(dlsym(RTLD_NEXT, "pthread_mutex_lock"));
+  if (watched) mutex_locks_on_watched.fetch_add(1);
+  return real(mutex);
+}
+
+namespace rigflow::testing {
+namespace {
+
+using realtime::LogConsumer;
+using realtime::RealtimeExecutor;
+using realtime::RealtimeIo;
+using realtime::RealtimeOptions;
+using realtime::StopReason;
+
+// A first-order lag closed through a sample-and-hold at 4 periods: two rates, a continuous state.
+std::string lag_diagram(double period) {
+  return "rigflow: 1\nname: sampled_lag\nblocks:\n"
+         "  u: {type: step, time: 0.01, before: 0, after: 1}\n"
+         "  error: {type: sum, signs: \"+-\"}\n"
+         "  hold: {type: sample_hold, period: " + std::to_string(4 * period) + "}\n"
+         "  rate: {type: gain, k: 20}\n"
+         "  y: {type: integrator, x0: 0}\n"
+         "wires: [u.out -> error.in0, y.out -> error.in1, error.out -> hold.in, hold.out -> rate.in, rate.out -> y.in]\n"
+         "log: [y.out, hold.out]\n";
+}
+
+std::unique_ptr<CompiledDiagram> compile(const std::string& yaml) {
+  static const BlockRegistry registry = realtime_test_registry();
+  return std::make_unique<CompiledDiagram>(build_diagram(load_diagram_text(yaml, "test.yaml"), registry));
+}
+
+class CollectingLog : public LogConsumer {
+ public:
+  void begin(const std::vector<std::string>& columns) override { columns_ = columns; }
+  void record(const double* values) override { rows.emplace_back(values, values + columns_.size()); }
+  int column(const std::string& name) const {
+    for (size_t i = 0; i < columns_.size(); ++i)
+      if (columns_[i] == name) return static_cast<int>(i);
+    return -1;
+  }
+  std::vector<std::vector<double>> rows;
+
+ private:
+  std::vector<std::string> columns_;
+};
+
+// IO that counts calls, can fail at a tick and can stall (spin) on chosen ticks.
+class FakeIo : public RealtimeIo {
+ public:
+  bool read_inputs(std::int64_t tick, double) override {
+    ++reads;
+    if (stall_every > 0 && tick % stall_every == stall_phase) spin(stall_seconds);
+    return fail_at < 0 || tick < fail_at;  // ticks may be skipped: fail at the first one >= fail_at
+  }
+  bool write_outputs(std::int64_t, double) override {
+    ++writes;
+    return true;
+  }
+  void write_safe_outputs() override { ++safe_writes; }
+  const char* failure_message() const override { return "fake sensor time-out"; }
+  static void spin(double seconds) {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    while (std::chrono::steady_clock::now() < end) {
+    }
+  }
+  std::int64_t fail_at = -1;
+  std::int64_t stall_every = 0, stall_phase = 0;
+  double stall_seconds = 0;
+  long reads = 0, writes = 0, safe_writes = 0;
+};
+
+RealtimeOptions quiet_options(double period, double duration) {
+  RealtimeOptions options;
+  options.period = period;
+  options.duration = duration;
+  options.warn = [](const std::string&) {};
+  return options;
+}
+
+TEST(RealtimeExecutor, MatchesOfflineFixedStepRun) {
+  const double period = 0.005;
+  auto compiled = compile(lag_diagram(period));
+  CollectingLog log;
+  FakeIo io;
+  RealtimeExecutor executor(*compiled, quiet_options(period, 0.4), &io, &log);
+  executor.start();
+  ASSERT_EQ(executor.wait(), StopReason::kDuration);
+  // An overrun (a busy machine) skips periods, after which the run legitimately differs from
+  // the offline one: compare the ticks up to the first overrun, and require most of the run.
+  int comparable = 0;
+  while (comparable < static_cast<int>(log.rows.size()) && log.rows[comparable][0] == comparable) ++comparable;
+  ASSERT_GE(comparable, 60) << executor.statistics().report(period);
+  if (executor.statistics().overruns == 0) {
+    ASSERT_EQ(static_cast<int>(log.rows.size()), 81);  // ticks 0..80 inclusive
+  }
+
+  SimulationSpec spec;
+  spec.t_end = 0.4;
+  spec.dt_out = period;
+  spec.solver.method = "rk4";
+  spec.solver.step = period;
+  Simulator simulator(*compiled, spec);
+  ResultTable offline;
+  simulator.run(offline);
+  ASSERT_EQ(offline.rows(), 81);
+  const int y = log.column("y.out[0]"), hold = log.column("hold.out[0]");
+  ASSERT_GE(y, 0);
+  for (int k = 0; k < comparable; ++k) {
+    EXPECT_EQ(log.rows[k][0], k);
+    EXPECT_NEAR(log.rows[k][1], offline.times()[k], 1e-12);
+    EXPECT_NEAR(log.rows[k][y], offline.value(k, offline.column("y.out[0]")), 1e-12) << "tick " << k;
+    EXPECT_NEAR(log.rows[k][hold], offline.value(k, offline.column("hold.out[0]")), 1e-12) << "tick " << k;
+  }
+  // And the closed loop settles at the step height, as the analysis of the loop says.
+  EXPECT_NEAR(log.rows.back()[y], 1.0, 1e-3);
+  EXPECT_EQ(io.reads, static_cast<long>(log.rows.size()));
+  EXPECT_EQ(io.writes, static_cast<long>(log.rows.size()));
+  EXPECT_EQ(io.safe_writes, 1);  // disarmed at the end
+}
+
+TEST(RealtimeExecutor, LoopAllocatesNothingAndLocksNoMutex) {
+  // The counters themselves must be able to see what they count.
+  std::thread([] {
+    watched = true;
+    void* probe = ::operator new(32);  // a direct call: never elided, unlike a new-expression
+    ::operator delete(probe);
+    std::mutex mutex;
+    mutex.lock();
+    mutex.unlock();
+    watched = false;
+  }).join();
+  ASSERT_EQ(allocations_on_watched.exchange(0), 1);
+  ASSERT_GE(mutex_locks_on_watched.exchange(0), 1);
+
+  auto compiled = compile(lag_diagram(0.001));
+  CollectingLog log;
+  FakeIo io;
+  RealtimeExecutor executor(*compiled, quiet_options(0.001, 0.2), &io, &log);
+  executor.start({[] { watched = true; }, [] { watched = false; }});
+  executor.wait();
+  EXPECT_GT(executor.statistics().ticks, 150);
+  EXPECT_EQ(allocations_on_watched.load(), 0);
+  EXPECT_EQ(mutex_locks_on_watched.load(), 0);
+}
+
+// A log consumer that blocks until released: the writer thread is stuck inside it.
+class StalledLog : public LogConsumer {
+ public:
+  void begin(const std::vector<std::string>&) override {}
+  void record(const double*) override {
+    while (!released.load()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    ++records;
+  }
+  std::atomic<bool> released{false};
+  long records = 0;
+};
+
+TEST(RealtimeExecutor, StalledWriterNeverStallsTheLoopAndDropsAreCounted) {
+  auto compiled = compile(lag_diagram(0.001));
+  StalledLog log;
+  RealtimeOptions options = quiet_options(0.001, 0.1);
+  options.log_capacity = 16;
+  RealtimeExecutor executor(*compiled, options, nullptr, &log);
+  executor.start();
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (executor.running() && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  EXPECT_FALSE(executor.running()) << "the loop waited for the stalled writer";
+  log.released = true;
+  executor.wait();
+  const auto& statistics = executor.statistics();
+  EXPECT_EQ(statistics.ticks, 101 - statistics.skipped_periods);
+  EXPECT_EQ(statistics.log_records_written, 16);  // what the ring held
+  EXPECT_EQ(statistics.log_records_dropped, statistics.ticks - 16);
+  EXPECT_EQ(log.records, 16);
+}
+
+TEST(RealtimeExecutor, OverrunsSkipWholePeriods) {
+  const double period = 0.002;
+  auto compiled = compile(lag_diagram(period));
+  CollectingLog log;
+  FakeIo io;
+  io.stall_every = 25;  // every 25th tick takes 2.5 periods
+  io.stall_phase = 10;
+  io.stall_seconds = 2.5 * period;
+  RealtimeExecutor executor(*compiled, quiet_options(period, 0.2), &io, &log);
+  executor.start();
+  EXPECT_EQ(executor.wait(), StopReason::kDuration);
+  const auto& statistics = executor.statistics();
+  EXPECT_GE(statistics.overruns, 4);
+  EXPECT_GE(statistics.skipped_periods, 2 * 4);
+  // The log shows the gaps: the tick after an overrun is the first deadline still ahead.
+  long gaps = 0;
+  for (size_t i = 1; i < log.rows.size(); ++i) {
+    const double step = log.rows[i][0] - log.rows[i - 1][0];
+    const auto previous = static_cast<std::int64_t>(log.rows[i - 1][0]);
+    if (previous % 25 == 10) {
+      EXPECT_GE(step, 3) << "after the stall at tick " << previous;  // 2.5 periods: two skipped
+      EXPECT_NE(log.rows[i - 1][4], 0.0);
+    } else if (log.rows[i - 1][4] != 0.0) {
+      EXPECT_GE(step, 2) << "after the overrun at tick " << previous;  // a preemption on a busy machine
+    } else {
+      EXPECT_EQ(step, 1);
+    }
+    gaps += static_cast<long>(step) - 1;
+  }
+  EXPECT_EQ(gaps, statistics.skipped_periods);
+  EXPECT_EQ(static_cast<long>(log.rows.size()), statistics.ticks);
+}
+
+TEST(RealtimeExecutor, ConsecutiveOverrunsPutSafeStateAndStop) {
+  const double period = 0.001;
+  auto compiled = compile(lag_diagram(period));
+  FakeIo io;
+  io.stall_every = 1;
+  io.stall_phase = 0;
+  io.stall_seconds = 1.5 * period;
+  RealtimeOptions options = quiet_options(period, 1.0);
+  options.max_consecutive_overruns = 3;
+  RealtimeExecutor executor(*compiled, options, &io, nullptr);
+  executor.start();
+  EXPECT_EQ(executor.wait(), StopReason::kOverruns);
+  EXPECT_EQ(executor.statistics().ticks, 3);
+  EXPECT_EQ(io.safe_writes, 1);
+}
+
+TEST(RealtimeExecutor, IoFailureStopsWithSafeOutputsAndCompleteLog) {
+  auto compiled = compile(lag_diagram(0.001));
+  CollectingLog log;
+  FakeIo io;
+  io.fail_at = 20;
+  RealtimeExecutor executor(*compiled, quiet_options(0.001, 1.0), &io, &log);
+  executor.start();
+  EXPECT_EQ(executor.wait(), StopReason::kIoFailure);
+  EXPECT_EQ(io.safe_writes, 1);
+  ASSERT_FALSE(log.rows.empty());
+  EXPECT_GE(log.rows.back()[0], 20);  // the failing tick is in the log
+  EXPECT_LT(log.rows.end()[-2][0], 20);
+  EXPECT_EQ(static_cast<long>(log.rows.size()), executor.statistics().ticks);
+}
+
+TEST(RealtimeExecutor, PreflightRefusesAPeriodItCannotMeet) {
+  auto compiled = compile(
+      "rigflow: 1\nname: slow\nblocks:\n  u: {type: constant, value: 1}\n  slow: {type: busy, seconds: 200e-6}\n"
+      "wires: [u.out -> slow.in]\n");
+  RealtimeExecutor executor(*compiled, quiet_options(100e-6, 1.0));
+  try {
+    executor.start();
+    FAIL() << "a 200 us block was accepted at a 100 us period";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("pre-flight"), std::string::npos) << e.what();
+  }
+  RealtimeExecutor relaxed(*compiled, quiet_options(1e-3, 0.01));
+  const double worst = relaxed.preflight();
+  EXPECT_GE(worst, 200e-6);
+  EXPECT_LT(worst, 0.8e-3);
+}
+
+TEST(RealtimeExecutor, TimesEveryBlock) {
+  auto compiled = compile(
+      "rigflow: 1\nname: slow\nblocks:\n  u: {type: constant, value: 1}\n  slow: {type: busy, seconds: 50e-6}\n"
+      "wires: [u.out -> slow.in]\n");
+  RealtimeExecutor executor(*compiled, quiet_options(1e-3, 0.05));
+  executor.start();
+  executor.wait();
+  const auto& blocks = executor.statistics().blocks;
+  const auto slow = std::find_if(blocks.begin(), blocks.end(), [](const auto& b) { return b.name == "slow"; });
+  ASSERT_NE(slow, blocks.end());
+  EXPECT_GE(static_cast<double>(slow->total_nanoseconds) / static_cast<double>(slow->calls), 50e3);
+  EXPECT_NE(executor.statistics().report(1e-3).find("slow"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace rigflow::testing
