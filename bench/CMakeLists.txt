@@ -1,1 +1,10 @@
-# Benchmarks (Google Benchmark); run with `make bench`.
+# Benchmarks (Google Benchmark); run with `make bench` (scripts/bench.sh builds and runs them).
+#   evaluation_bench:   cost per block of one derivative evaluation, and compile time, vs size
+#   linear_plant_bench: rigflow against a hand-written SUNDIALS program on the same system
+add_executable(evaluation_bench evaluation_bench.cc)
+target_compile_options(evaluation_bench PRIVATE ${RIGFLOW_WARNINGS})
+target_link_libraries(evaluation_bench PRIVATE rigflow_blocks benchmark::benchmark)
+
+add_executable(linear_plant_bench linear_plant_bench.cc)
+target_compile_options(linear_plant_bench PRIVATE ${RIGFLOW_WARNINGS})
+target_link_libraries(linear_plant_bench PRIVATE rigflow_blocks benchmark::benchmark)

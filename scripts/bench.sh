@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# Builds and runs the benchmarks in bench/ and prints a summary of their figures against the
+# targets. Called by `make bench` as `bash scripts/bench.sh BUILD_DIR`.
+set -euo pipefail
+build=${1:-build}
+root="$(cd "$(dirname "$0")/.." && pwd)"
+case "$build" in /*) ;; *) build="$root/$build" ;; esac
+jobs=${JOBS:-1}
+
+if [ ! -f "$build/CMakeCache.txt" ]; then
+  cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo
+fi
+cmake --build "$build" -j "$jobs" --target evaluation_bench linear_plant_bench
+
+out="$build/bench_results"
+mkdir -p "$out"
+
+echo "== evaluation_bench"
+"$build/bench/evaluation_bench" --benchmark_out="$out/evaluation.json" --benchmark_out_format=json
+echo
+echo "== linear_plant_bench"
+plant_status=0
+"$build/bench/linear_plant_bench" --benchmark_out="$out/linear_plant.json" --benchmark_out_format=json \
+  | tee "$out/linear_plant.txt" || plant_status=$?
+
+echo
+echo "== summary"
+python3 - "$out/evaluation.json" <<'PY'
+import json, sys
+data = json.load(open(sys.argv[1]))
+for b in data["benchmarks"]:
+    name = b["name"]
+    if name.startswith("BM_Derivatives/"):
+        ns = b["ns_per_block"]
+        print(f"derivative evaluation, {int(b['blocks']):6d} blocks: {ns:6.2f} ns per block "
+              f"(target < 10: {'ok' if ns < 10 else 'MISSED'})")
+    elif name.startswith("BM_Compile/"):
+        ms = b["real_time"] if b["time_unit"] == "ms" else b["real_time"] / 1e6
+        print(f"validate + compile, {int(b['blocks'])} blocks: {ms:.1f} ms "
+              f"(target < 500: {'ok' if ms < 500 else 'MISSED'})")
+    elif name.startswith("BM_BuildAndCompile/"):
+        ms = b["real_time"] if b["time_unit"] == "ms" else b["real_time"] / 1e6
+        print(f"build + validate + compile, {int(b['blocks'])} blocks: {ms:.1f} ms")
+PY
+grep -E "^(ratio|steps|wall time|final state)" "$out/linear_plant.txt" | sed 's/^/linear plant: /'
+ratio=$(sed -n 's/^ratio rigflow\/handwritten: \([0-9.]*\).*/\1/p' "$out/linear_plant.txt")
+python3 -c "import sys; r=float(sys.argv[1]); print('linear plant ratio target <= 1.2:', 'ok' if r <= 1.2 else 'MISSED')" "$ratio"
+if [ "$plant_status" -ne 0 ]; then
+  echo "linear_plant_bench: results disagree with the reference (exit $plant_status)" >&2
+  exit "$plant_status"
+fi
