@@ -168,9 +168,9 @@ class Expander {
       // otherwise be silently ignored and the default used.
       const YAML::Node declared = definition["parameters"];
       const YAML::Node given = body["parameters"];
-      if (given.IsMap()) {
+      if (given.IsDefined() && given.IsMap()) {  // (a missing key gives an invalid node: test IsDefined first)
         std::vector<std::string> names;
-        if (declared.IsMap())
+        if (declared.IsDefined() && declared.IsMap())
           for (auto it = declared.begin(); it != declared.end(); ++it) names.push_back(it->first.Scalar());
         for (auto it = given.begin(); it != given.end(); ++it)
           if (std::find(names.begin(), names.end(), it->first.Scalar()) == names.end())
