@@ -1,0 +1,50 @@
+#include "hwio/encoder_input.h"
+
+#include <numbers>
+#include <stdexcept>
+
+namespace rigflow::hwio {
+
+EncoderInput::EncoderInput(double counts_per_revolution, double gear_ratio, int sign, double offset, double period,
+                           double noise, std::uint64_t seed)
+    : sign_(sign), offset_(offset), noise_(noise), seed_(seed) {
+  if (!(counts_per_revolution > 0)) throw std::invalid_argument("'counts_per_revolution' must be positive");
+  if (!(gear_ratio > 0)) throw std::invalid_argument("'gear_ratio' must be positive");
+  if (sign != 1 && sign != -1) throw std::invalid_argument("'sign' must be +1 or -1");
+  if (noise < 0) throw std::invalid_argument("'noise' must not be negative");
+  radians_per_count_ = 2.0 * std::numbers::pi / (counts_per_revolution * gear_ratio);
+  declare_channel("angle", "out", period);
+}
+
+void EncoderInput::calc_outputs(const Context& context) const {
+  output_channel(context, [this](double raw) { return sign_ * raw * radians_per_count_ + offset_; });
+}
+
+void EncoderInput::update_discrete_state(const Context& context) const {
+  sample_channel(context, noise_ > 0, seed_, [this](double angle, double normal) {
+    return std::floor(sign_ * (angle - offset_) / radians_per_count_ + noise_ * normal);
+  });
+}
+
+void register_encoder_input(BlockRegistry& registry) {
+  registry.add({"encoder_input", "hwio", "Incremental encoder: quantised angle, one sample late.",
+                {{"angle", "1", "true angle (rad), offline"}},
+                {{"out", "1", "measured angle (rad)"}},
+                {{"counts_per_revolution", "number", "", "counts per encoder-shaft revolution"},
+                 {"gear_ratio", "number", "1", "encoder-shaft turns per joint turn"},
+                 {"sign", "integer", "1", "+1 or -1: counting direction"},
+                 {"offset", "number", "0", "angle at zero counts (rad)"},
+                 {"period", "number", "", "sample period (s)"},
+                 {"noise", "number", "0", "standard deviation of added noise, in counts"},
+                 {"seed", "integer", "1", "seed of the noise"}},
+                "raw = floor(sign (angle - offset) / q + noise n), out = sign raw_prev q + offset, "
+                "q = 2 pi / (counts_per_revolution gear_ratio)"},
+               [](const BlockParameters& p) {
+                 return std::make_unique<EncoderInput>(p.number("counts_per_revolution"), p.number("gear_ratio", 1.0),
+                                                       p.integer("sign", 1), p.number("offset", 0.0),
+                                                       p.number("period"), p.number("noise", 0.0),
+                                                       static_cast<std::uint64_t>(p.integer("seed", 1)));
+               });
+}
+
+}  // namespace rigflow::hwio

@@ -1,0 +1,15 @@
+#include "hwio/register.h"
+
+#include "hwio/encoder_input.h"
+#include "hwio/motor_voltage_output.h"
+#include "hwio/rate_gyro_input.h"
+
+namespace rigflow::hwio {
+
+void register_hwio_blocks(BlockRegistry& registry) {
+  register_encoder_input(registry);
+  register_rate_gyro_input(registry);
+  register_motor_voltage_output(registry);
+}
+
+}  // namespace rigflow::hwio

@@ -1,0 +1,14 @@
+// Registers the hwio block types (sensor and actuator models offline, pass-through on the rig).
+#pragma once
+
+#include "framework/registry.h"
+
+namespace rigflow::hwio {
+
+void register_hwio_blocks(BlockRegistry& registry);
+
+}  // namespace rigflow::hwio
+
+namespace rigflow {
+using hwio::register_hwio_blocks;
+}
