@@ -14,6 +14,7 @@ Action add_check_command(CLI::App& app);
 Action add_run_command(CLI::App& app);
 Action add_blocks_command(CLI::App& app);
 Action add_sweep_command(CLI::App& app);
+Action add_turn_command(CLI::App& app);  // bicycle steady turns (turn_command.cc)
 
 // Prints a value as JSON (numbers with full precision).
 std::string json_number(double value);
