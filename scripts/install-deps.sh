@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libsundials-dev libyaml-cpp-dev
   libmuparser-dev libmatio-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libopenmpi-dev openmpi-bin
   clang libclang-rt-14-dev
 )
 

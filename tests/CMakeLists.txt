@@ -5,6 +5,9 @@ target_link_libraries(rigflow_test_support PUBLIC rigflow_blocks rigflow_hwio GT
 target_compile_definitions(rigflow_test_support PUBLIC RIGFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                        RIGFLOW_BINARY="$<TARGET_FILE:rigflow>")
 add_dependencies(rigflow_test_support rigflow)
+if(TARGET rigflow-mpi)
+  add_dependencies(rigflow_test_support rigflow-mpi)  # the MPI sweep test runs it
+endif()
 
 file(GLOB_RECURSE TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 foreach(source ${TEST_SOURCES})

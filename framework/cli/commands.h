@@ -15,6 +15,8 @@ Action add_run_command(CLI::App& app);
 Action add_blocks_command(CLI::App& app);
 Action add_sweep_command(CLI::App& app);
 Action add_turn_command(CLI::App& app);  // bicycle steady turns (turn_command.cc)
+// Under mpirun, `rigflow sweep` becomes rigflow-mpi (beside this binary); elsewhere a no-op.
+void hand_sweep_to_mpi_if_under_mpirun(int argc, char** argv);
 
 // Prints a value as JSON (numbers with full precision).
 std::string json_number(double value);

@@ -6,6 +6,7 @@
 #include "framework/error.h"
 
 int main(int argc, char** argv) {
+  rigflow::cli::hand_sweep_to_mpi_if_under_mpirun(argc, argv);
   CLI::App app{"rigflow: block-diagram simulation for control engineers"};
   app.require_subcommand(1);
   // Each adder registers one subcommand (the app's newest) and returns what runs it.

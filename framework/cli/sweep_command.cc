@@ -1,5 +1,10 @@
 // rigflow sweep SWEEP.yaml [--threads N] [--out FILE] [--resume]: many runs of one diagram.
+#include <unistd.h>
+
 #include <csignal>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
 #include <iostream>
 
 #include "blocks/standard_blocks.h"
@@ -14,6 +19,18 @@ std::atomic<bool> interrupt_requested{false};
 extern "C" void request_interrupt(int) { interrupt_requested = true; }
 
 }  // namespace
+
+void hand_sweep_to_mpi_if_under_mpirun(int argc, char** argv) {
+  if (argc < 2 || std::strcmp(argv[1], "sweep") != 0) return;
+  if (!std::getenv("OMPI_COMM_WORLD_SIZE") && !std::getenv("PMIX_RANK")) return;
+  std::error_code ec;
+  const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  const std::string driver = (self.parent_path() / "rigflow-mpi").string();
+  execv(driver.c_str(), argv);
+  std::cerr << "error: rigflow runs under mpirun but cannot start " << driver << ": " << std::strerror(errno)
+            << "\n";
+  std::exit(1);
+}
 
 Action add_sweep_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("sweep", "Run a diagram many times over varied parameters (docs/sweep.md)");

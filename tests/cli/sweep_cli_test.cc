@@ -1,0 +1,45 @@
+// `rigflow sweep` from the command line, threaded and under `mpirun --oversubscribe -np 3`:
+// the two result files must be byte-identical.
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "tests/support/test_support.h"
+
+namespace rigflow::testing {
+namespace {
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(SweepCommand, ThreadedAndMpiResultsAreIdentical) {
+  const std::string dir = std::filesystem::temp_directory_path() / ("rigflow_sweep_cli_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string sweep = source_path("tests/sweeps/lag_tau.yaml");
+  const auto threaded = run_rigflow("sweep " + sweep + " --threads 2 --out " + dir + "/threaded.csv");
+  ASSERT_EQ(threaded.exit_code, 0) << threaded.err;
+  EXPECT_NE(threaded.out.find("20 runs"), std::string::npos) << threaded.out;
+  const std::string mpi = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 "
+                          "mpirun --oversubscribe -np 3 " + std::string(RIGFLOW_BINARY) + " sweep " + sweep +
+                          " --out " + dir + "/mpi.csv > " + dir + "/mpi.log 2>&1";
+  ASSERT_EQ(std::system(mpi.c_str()), 0) << slurp(dir + "/mpi.log");
+  EXPECT_NE(slurp(dir + "/mpi.log").find("on 3 MPI ranks"), std::string::npos) << slurp(dir + "/mpi.log");
+  const std::string a = slurp(dir + "/threaded.csv"), b = slurp(dir + "/mpi.csv");
+  EXPECT_FALSE(a.empty());
+  EXPECT_EQ(a, b);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(SweepCommand, BadSweepFileExitsWithOne) {
+  const auto result = run_rigflow("sweep " + source_path("diagrams/first_order_lag.yaml"));
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_NE(result.err.find("first_order_lag.yaml:1:1: error: unknown key 'rigflow' in sweep"), std::string::npos) << result.err;
+}
+
+}  // namespace
+}  // namespace rigflow::testing
