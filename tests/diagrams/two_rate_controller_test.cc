@@ -14,11 +14,14 @@ namespace {
 
 // The diagram's parameters, forced to these values so the reference below cannot drift from it.
 constexpr double kA = 2.0, kB = 2.0, kReference = 1.0, kKp = 4.0, kKd = 1.0;
-constexpr double kSensorPeriod = 0.01, kControlPeriod = 0.05, kControlOffset = 0.025;
-constexpr double kEnd = 3.0;
-// Both rates are whole multiples of this grid (2 and 10 steps, offset 5): the output spacing.
+constexpr double kSensorPeriod = 0.01, kControlPeriod = 0.05, kEnd = 3.0;
+// Both rates are whole multiples of this grid (2 and 10 steps): the output spacing.
 constexpr double kGrid = 0.005;
-constexpr int kSensorSteps = 2, kControlSteps = 10, kControlOffsetSteps = 5;
+constexpr int kSensorSteps = 2, kControlSteps = 10;
+// The controller's offset in grid steps: 5 (0.025 s, the diagram's value) puts its hits between
+// the sensor's; 4 (0.02 s) makes every controller hit coincide with a sensor hit.
+int control_offset_steps = 5;
+double control_offset() { return control_offset_steps * kGrid; }
 
 LoadOptions parameter_overrides() {
   LoadOptions options;
@@ -28,18 +31,22 @@ LoadOptions parameter_overrides() {
     options.overrides[name] = text;
   };
   set("a", kA), set("b", kB), set("reference", kReference), set("kp", kKp), set("kd", kKd);
-  set("sensor_period", kSensorPeriod), set("control_period", kControlPeriod), set("control_offset", kControlOffset);
+  set("sensor_period", kSensorPeriod), set("control_period", kControlPeriod), set("control_offset", control_offset());
   return options;
 }
 
 bool sensor_hit(int step) { return step % kSensorSteps == 0; }
-bool control_hit(int step) { return step >= kControlOffsetSteps && (step - kControlOffsetSteps) % kControlSteps == 0; }
+bool control_hit(int step) {
+  return step >= control_offset_steps && (step - control_offset_steps) % kControlSteps == 0;
+}
 
 struct Sample {
   double position, velocity, sensor, control;
 };
 
 // The exact solution at every grid time, values after that instant's hits (as the simulator logs).
+// At an instant where both rates hit, the sensor samples first and the controller reads the new
+// sample: the controller depends on the sensor through direct feedthrough.
 std::vector<Sample> exact_solution() {
   // x(t + h) = Phi(h) x(t) + Gamma(h) u for constant u over [t, t + h]:
   //   Phi = [1, (1 - e^-ah)/a; 0, e^-ah],  Gamma = b [(h - (1 - e^-ah)/a)/a; (1 - e^-ah)/a].
@@ -141,8 +148,8 @@ TEST(TwoRateController, DiscreteBlocksFireExactlyAtOffsetPlusMultiplesOfThePerio
   expect_changes_only_at_hits(run.table.series("controller.out[0]"), control, control_hit, "controller");
   // The controller's output is 0 until its first hit at control_offset, and jumps there.
   const auto u = run.table.series("controller.out[0]");
-  for (int step = 0; step < kControlOffsetSteps; ++step) EXPECT_EQ(u[step], 0.0);
-  EXPECT_NEAR(u[kControlOffsetSteps], kKp * kReference, 1e-12);  // e = 1, no derivative kick
+  for (int step = 0; step < control_offset_steps; ++step) EXPECT_EQ(u[step], 0.0);
+  EXPECT_NEAR(u[control_offset_steps], kKp * kReference, 1e-12);  // e = 1, no derivative kick
 }
 
 TEST(TwoRateController, SolverStatisticsCountEverySampleInstant) {
@@ -150,7 +157,7 @@ TEST(TwoRateController, SolverStatisticsCountEverySampleInstant) {
   // Sample instants in [0, t_end]: the sensor's 0, 0.01, ..., 3 and the controller's
   // 0.025, 0.075, ..., 2.975; they never coincide, so the instants are the sum of both.
   const long sensor_hits = std::lround(kEnd / kSensorPeriod) + 1;
-  const long control_hits = static_cast<long>(std::floor((kEnd - kControlOffset) / kControlPeriod)) + 1;
+  const long control_hits = static_cast<long>(std::floor((kEnd - control_offset()) / kControlPeriod)) + 1;
   EXPECT_EQ(sensor_hits, 301);
   EXPECT_EQ(control_hits, 60);
   EXPECT_EQ(run.statistics.sample_hits, sensor_hits + control_hits);
@@ -158,6 +165,22 @@ TEST(TwoRateController, SolverStatisticsCountEverySampleInstant) {
   std::printf("two_rate_controller statistics: %ld sample hits, %ld steps, %ld rhs evaluations, %ld reinitialisations\n",
               run.statistics.sample_hits, run.statistics.steps, run.statistics.rhs_evaluations,
               run.statistics.reinitialisations);
+}
+
+TEST(TwoRateController, CoincidentHitsSampleBeforeTheControllerReads) {
+  // With control_offset = 0.02 s every controller hit is also a sensor hit: the simulator must
+  // compute the sensor's new sample before the controller uses it, count each shared instant
+  // once, and still match the exact solution (which samples first, see exact_solution).
+  control_offset_steps = 4;
+  const SimulatedRun run = simulate_diagram();
+  const std::vector<Sample> exact = exact_solution();
+  control_offset_steps = 5;
+  ASSERT_EQ(run.table.rows(), static_cast<int>(exact.size()));
+  std::vector<double> position, control;
+  for (const Sample& s : exact) position.push_back(s.position), control.push_back(s.control);
+  EXPECT_LT(relative_error(run.table.series("plant.out[0]"), position), 1e-6);
+  EXPECT_LT(relative_error(run.table.series("controller.out[0]"), control), 1e-6);
+  EXPECT_EQ(run.statistics.sample_hits, 301);  // 0, 0.01, ..., 3: the controller adds no instant
 }
 
 }  // namespace
