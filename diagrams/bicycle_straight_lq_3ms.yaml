@@ -1,0 +1,43 @@
+rigflow: 1
+name: bicycle_straight_lq_3ms
+description: >
+  Paper 002, Figs. 7-8, the earlier approach: the same start (5 degrees off the R = 5 m,
+  3 m/s optimal posture in lean and steer) under an LQ regulator designed at upright straight
+  running (the benchmark's linear model at 3 m/s, operating point zero), with the same weights
+  and speed loop as bicycle_turn_lq_3ms.yaml. It does not return to the turn: it regulates lean
+  and steer towards upright, leaving a large steady offset from the turn's posture.
+  A and B: the benchmark state space at 3 m/s (blocks/plants/bicycle_parameters.h,
+  benchmark_state_space), printed with 10 digits.
+parameters:
+  lean_turn: 0.172500824
+  steer_turn: 0.2083565479
+  steer_torque_turn: -0.7602006407
+  offset: 5 deg
+blocks:
+  speed_reference: {type: constant, value: 3}
+  speed_error: {type: sum, signs: "+-"}
+  speed_loop: {type: gain, k: 200}
+  bike: {type: bicycle_whipple, speed: 3, lean: lean_turn + offset, steer: steer_turn + offset}
+  propeller: {type: propeller_thrust, command: torque}
+  lq:
+    type: lqr
+    A: [[0, 0, 1, 0], [0, 0, 0, 1], [9.489774447, -8.592302816, -0.3165673494, -0.991546197], [11.71947687, 13.16331763, 11.0304157, -9.254596582]]
+    B: [[0, 0], [0, 0], [0.01593497892, -0.1240920254], [-0.1240920254, 4.323840181]]
+    x0: [0, 0, 0, 0]
+    u0: [0, 0]
+    Q: [100, 100, 1, 1]
+    R: [[0.001, 0], [0, 1]]
+wires:
+  - bike.state -> lq.x
+  - lq.u[0] -> propeller.command
+  - propeller.lean_torque -> bike.lean_torque
+  - lq.u[1] -> bike.steer_torque
+  - speed_reference.out -> speed_error.in0
+  - bike.forward_speed -> speed_error.in1
+  - speed_error.out -> speed_loop.in
+  - speed_loop.out -> bike.drive_torque
+log: [bike.lean, bike.steer, bike.forward_speed, bike.rear_contact, lq.u, propeller.thrust]
+simulation:
+  t_end: 5 s
+  dt_out: 0.01 s
+  solver: {method: bdf, rtol: 1e-8, atol: 1e-10}
