@@ -6,6 +6,8 @@
 namespace rigflow::hwio {
 
 void register_hwio_blocks(BlockRegistry& registry);
+// The standard blocks and the hwio blocks (built once, then shared read-only).
+const BlockRegistry& standard_and_hwio_registry();
 
 }  // namespace rigflow::hwio
 

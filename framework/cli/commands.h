@@ -15,6 +15,8 @@ Action add_run_command(CLI::App& app);
 Action add_blocks_command(CLI::App& app);
 Action add_sweep_command(CLI::App& app);
 Action add_turn_command(CLI::App& app);  // bicycle steady turns (turn_command.cc)
+Action add_rt_command(CLI::App& app);            // real time against a rig (rt_command.cc)
+Action add_rig_emulator_command(CLI::App& app);  // rig_emulator_command.cc
 // Under mpirun, `rigflow sweep` becomes rigflow-mpi (beside this binary); elsewhere a no-op.
 void hand_sweep_to_mpi_if_under_mpirun(int argc, char** argv);
 

@@ -13,7 +13,8 @@ int main(int argc, char** argv) {
   std::vector<std::pair<CLI::App*, rigflow::cli::Action>> actions;
   for (auto adder : {rigflow::cli::add_check_command, rigflow::cli::add_run_command,
                      rigflow::cli::add_blocks_command,
-                     rigflow::cli::add_sweep_command, rigflow::cli::add_turn_command}) {
+                     rigflow::cli::add_sweep_command, rigflow::cli::add_turn_command,
+                     rigflow::cli::add_rt_command, rigflow::cli::add_rig_emulator_command}) {
     rigflow::cli::Action action = adder(app);
     actions.emplace_back(app.get_subcommands([](CLI::App*) { return true; }).back(), action);
   }

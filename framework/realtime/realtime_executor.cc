@@ -68,7 +68,14 @@ RealtimeExecutor::RealtimeExecutor(const CompiledDiagram& compiled, RealtimeOpti
   if (options_.duration < 0) throw std::invalid_argument("the duration must not be negative");
   if (options_.max_consecutive_overruns < 1) throw std::invalid_argument("max_consecutive_overruns must be >= 1");
   const Diagram& diagram = compiled.diagram();
+  replaced_by_index_.assign(diagram.num_blocks(), 0);
+  for (int b : options_.replaced_blocks) {
+    if (b < 0 || b >= diagram.num_blocks()) throw std::invalid_argument("replaced block index out of range");
+    replaced_by_index_[b] = 1;
+    masked_ = true;
+  }
   for (int b : compiled.evaluation_order()) {
+    active_.push_back(replaced_by_index_[b] ? 0 : 1);
     order_.push_back(b);
     rate_.push_back(compiled.rate_of(b));
     block_.push_back(&diagram.block(b));
@@ -99,6 +106,8 @@ RealtimeExecutor::RealtimeExecutor(const CompiledDiagram& compiled, RealtimeOpti
   record_.assign(kFixedColumns + log_offsets_.size() + io_columns, 0.0);
   if (log_) ring_ = std::make_unique<RecordRing>(options_.log_capacity, record_.size());
   previous_zero_crossings_.resize(compiled.num_zero_crossings());
+  for (Eigen::VectorXd* v : {&x0_, &stage_, &k1_, &k2_, &k3_, &k4_}) v->setZero(compiled.num_states());
+  if (io_) io_->bind(ws_);
 }
 
 RealtimeExecutor::~RealtimeExecutor() {
@@ -126,6 +135,7 @@ void RealtimeExecutor::warn(const std::string& message) const {
 
 void RealtimeExecutor::reset_run() {
   compiled_.reset(ws_);
+  ws_.derivatives.setZero();  // replaced blocks' derivatives stay zero: their states are frozen
   rate_next_ = rate_first_;
   compiled_.settle_modes(ws_, compiled_.diagram().simulation.t_start);
 }
@@ -135,7 +145,7 @@ void RealtimeExecutor::compute_outputs(double t, bool timed) {
   const int count = static_cast<int>(order_.size());
   for (int i = 0; i < count; ++i) {
     const int rate = rate_[i];
-    if (rate >= 0 && !hits_[rate]) continue;  // a discrete block holds its outputs between hits
+    if (!active_[i] || (rate >= 0 && !hits_[rate])) continue;  // a discrete block holds its outputs between hits
     const Context context(&ws_.frame, &compiled_.layout(order_[i]));
     if (!timed) {
       block_[i]->calc_outputs(context);
@@ -151,9 +161,48 @@ void RealtimeExecutor::compute_outputs(double t, bool timed) {
   }
 }
 
+void RealtimeExecutor::masked_continuous_outputs(double t) {
+  ws_.frame.time = t;
+  const int count = static_cast<int>(order_.size());
+  for (int i = 0; i < count; ++i)
+    if (active_[i] && rate_[i] < 0) block_[i]->calc_outputs(Context(&ws_.frame, &compiled_.layout(order_[i])));
+}
+
+void RealtimeExecutor::masked_derivative(double t, const Eigen::VectorXd& x, Eigen::VectorXd& dx) {
+  ws_.states = x;  // same size: a copy, no allocation
+  masked_continuous_outputs(t);
+  const int count = static_cast<int>(order_.size());
+  for (int i = 0; i < count; ++i)
+    if (active_[i] && block_[i]->num_states() > 0)
+      block_[i]->calc_derivatives(Context(&ws_.frame, &compiled_.layout(order_[i])));
+  dx = ws_.derivatives;
+}
+
+void RealtimeExecutor::masked_step(double t, double h) {
+  if (compiled_.num_states() == 0) return;
+  x0_ = ws_.states;
+  masked_derivative(t, x0_, k1_);
+  if (options_.method == FixedStepMethod::kEuler) {
+    ws_.states = x0_ + h * k1_;
+    return;
+  }
+  stage_ = x0_ + (0.5 * h) * k1_;
+  masked_derivative(t + 0.5 * h, stage_, k2_);
+  stage_ = x0_ + (0.5 * h) * k2_;
+  masked_derivative(t + 0.5 * h, stage_, k3_);
+  stage_ = x0_ + h * k3_;
+  masked_derivative(t + h, stage_, k4_);
+  ws_.states = x0_ + (h / 6.0) * (k1_ + 2.0 * k2_ + 2.0 * k3_ + k4_);
+}
+
 void RealtimeExecutor::advance(double t, double h) {
-  integrator_.step(ws_, t, h);
-  compiled_.calc_outputs(ws_, t + h);
+  if (masked_) {
+    masked_step(t, h);
+    masked_continuous_outputs(t + h);
+  } else {
+    integrator_.step(ws_, t, h);
+    compiled_.calc_outputs(ws_, t + h);
+  }
   if (compiled_.num_zero_crossings() == 0) return;
   // As the offline fixed-step run does: sign changes are detected at step ends.
   compiled_.calc_zero_crossings(ws_, t + h);
@@ -161,7 +210,7 @@ void RealtimeExecutor::advance(double t, double h) {
   for (int i = 0; i < compiled_.num_zero_crossings(); ++i) {
     const double before = previous_zero_crossings_[i], now = ws_.zero_crossings[i];
     const int direction = (before < 0 && now >= 0) ? 1 : (before > 0 && now <= 0) ? -1 : 0;
-    if (direction == 0) continue;
+    if (direction == 0 || replaced_by_index_[compiled_.zero_crossing_owner(i).first]) continue;
     compiled_.on_zero_crossing(ws_, i, direction);
     fired = true;
   }

@@ -30,6 +30,8 @@ namespace rigflow::realtime {
 class RealtimeIo {
  public:
   virtual ~RealtimeIo() = default;
+  // Called once by the executor's constructor, before any tick: where the signals live.
+  virtual void bind(Workspace& /*workspace*/) {}
   // Before the outputs are computed. False: inputs lost (link down, sensor time-out); the
   // executor then writes the safe outputs and stops with failure_message().
   virtual bool read_inputs(std::int64_t tick, double time) = 0;
@@ -73,6 +75,10 @@ struct RealtimeOptions {
   bool time_blocks = true;            // time every block's output calculation
   double warning_interval = 1.0;      // seconds between overrun warnings (rate limit)
   std::function<void(const std::string&)> warn;  // receives warnings; default: stderr
+  // Blocks the hardware replaces: never evaluated (the IO writes their outputs), their
+  // continuous states frozen. With any, the executor's own masked fixed step advances the
+  // other blocks' states; without, framework/fixed_step.h does.
+  std::vector<int> replaced_blocks;
 };
 
 enum class StopReason { kNone, kDuration, kRequested, kOverruns, kIoFailure };
@@ -108,6 +114,9 @@ class RealtimeExecutor {
   void reset_run();
   void compute_outputs(double t, bool timed);  // discrete blocks only at their hits
   void advance(double t, double h);             // states t -> t + h, then zero crossings
+  void masked_step(double t, double h);         // as FixedStepIntegrator, skipping replaced blocks
+  void masked_derivative(double t, const Eigen::VectorXd& x, Eigen::VectorXd& dx);
+  void masked_continuous_outputs(double t);
   std::int64_t tick_once(std::int64_t tick, double t, double h, bool timed);
   void loop(LoopHooks hooks);
   void writer();
@@ -125,6 +134,10 @@ class RealtimeExecutor {
   std::vector<int> rate_;              // per block in order_: sample-time index or -1
   std::vector<const Block*> block_;    // per block in order_
   std::vector<int> timing_slot_;       // per block in order_: index into statistics_.blocks
+  std::vector<unsigned char> active_;  // per block in order_: 0 if the hardware replaces it
+  std::vector<unsigned char> replaced_by_index_;  // per block index
+  bool masked_ = false;
+  Eigen::VectorXd x0_, stage_, k1_, k2_, k3_, k4_;  // the masked step's stages
   std::vector<std::int64_t> rate_ticks_;  // per rate: period in ticks (>= 1)
   std::vector<std::int64_t> rate_first_;  // per rate: first tick with a hit
   std::vector<std::int64_t> rate_next_;   // per rate: next tick with a hit

@@ -1,0 +1,86 @@
+// rigflow rt DIAGRAM --rig RIG: runs a diagram's controller in real time against the rig (or
+// the rig emulator). Arms (pre-flight, actuators at their safe values, first sensor frame),
+// runs, disarms. Ctrl-C or SIGTERM: safe values sent, log flushed, statistics printed, exit 0.
+// A lost link or a sensor time-out: safe state, a clear error, exit 1, the log complete.
+#include <csignal>
+#include <iostream>
+#include <memory>
+
+#include "framework/cli/commands.h"
+#include "framework/cli/rig_common.h"
+#include "framework/realtime/csv_log.h"
+#include "hwio/rig_link.h"
+
+namespace rigflow::cli {
+namespace {
+
+struct RtOptions {
+  std::string diagram, rig, log;
+  double duration = 0, period = 0, connect_timeout = 2.0;
+  int cpu = -1;
+  bool no_realtime = false;
+};
+
+int run_rt(const RtOptions& o) {
+  const hwio::RigSpec rig = hwio::load_rig_file(o.rig);
+  auto compiled = compile_for_rig(o.diagram, /*on_rig=*/true);
+  realtime::RealtimeOptions options = realtime_options(rig, o.period, o.duration, o.cpu, o.no_realtime);
+  for (const std::string& name : rig.replaces) {
+    const int block = compiled->diagram().block_index(name);
+    if (block < 0)
+      throw UserError(SourceLocation{rig.file, 0, 0}, "'replaces' names '" + name + "', which " + o.diagram +
+                                                          " does not have");
+    options.replaced_blocks.push_back(block);
+  }
+  auto transport = hwio::open_transport(rig.transport, /*firmware_side=*/false);
+  hwio::HostLink link(rig, *compiled, *transport);
+  std::unique_ptr<realtime::CsvLog> log;
+  if (!o.log.empty()) log = std::make_unique<realtime::CsvLog>(o.log);
+  realtime::RealtimeExecutor executor(*compiled, options, &link, log.get());
+  block_stop_signals();
+  std::cerr << "rt: pre-flight...\n";
+  const double worst = executor.preflight();
+  std::cerr << "rt: worst compute " << worst * 1e6 << " us at a period of " << options.period * 1e6
+            << " us; waiting for the rig on " << transport->describe() << "\n";
+  if (!link.wait_for_rig(o.connect_timeout)) {
+    std::cerr << "error: no sensor frame from the rig on " << transport->describe() << " within "
+              << o.connect_timeout << " s\n";
+    return 1;
+  }
+  std::cerr << "rt: armed\n";
+  executor.start();
+  const bool interrupted = wait_running(executor);
+  const realtime::StopReason reason = executor.wait();
+  std::cout << executor.statistics().report(options.period);
+  std::cout << "link: " << link.frames_received() << " sensor frames, " << link.frames_lost() << " lost, "
+            << link.duplicates() << " duplicated or late, " << link.crc_errors() << " with a bad CRC\n";
+  if (reason == realtime::StopReason::kIoFailure) {
+    std::cerr << "error: " << link.failure_message() << "; actuators set to their safe values\n";
+    return 1;
+  }
+  if (reason == realtime::StopReason::kOverruns) {
+    std::cerr << "error: " << options.max_consecutive_overruns
+              << " consecutive overruns; actuators set to their safe values\n";
+    return 1;
+  }
+  std::cerr << "rt: disarmed (" << (interrupted ? "signal" : realtime::to_string(reason)) << ")\n";
+  return 0;
+}
+
+}  // namespace
+
+Action add_rt_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("rt", "Run a diagram in real time against a rig (see docs/rig.md)");
+  auto o = std::make_shared<RtOptions>();
+  cmd->add_option("DIAGRAM", o->diagram, "diagram file")->required();
+  cmd->add_option("--rig", o->rig, "rig file")->required();
+  cmd->add_option("--duration", o->duration, "seconds to run (default: until Ctrl-C)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--log", o->log, "CSV log of every tick");
+  cmd->add_option("--period", o->period, "period in seconds (default: the rig file's)")->check(CLI::PositiveNumber);
+  cmd->add_option("--cpu", o->cpu, "pin the loop thread to this CPU");
+  cmd->add_option("--connect-timeout", o->connect_timeout, "seconds to wait for the rig's first frame");
+  cmd->add_flag("--no-realtime", o->no_realtime, "do not ask for SCHED_FIFO and mlockall");
+  return [o]() { return run_rt(*o); };
+}
+
+}  // namespace rigflow::cli

@@ -1,0 +1,165 @@
+#include "hwio/rig_file.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include "framework/values.h"
+#include "hwio/protocol.h"
+
+namespace rigflow::hwio {
+namespace {
+
+struct Reader {
+  std::string file;
+  Scope scope;
+
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& message) const {
+    throw UserError(location_of(node, file), message);
+  }
+  void check_keys(const YAML::Node& node, const std::set<std::string>& allowed, const std::string& what) const {
+    if (!node.IsMap()) fail(node, what + " must be a mapping");
+    for (const auto& item : node) {
+      const std::string key = item.first.as<std::string>();
+      if (!allowed.count(key))
+        fail(item.first, "unknown key '" + key + "' in " + what +
+                             did_you_mean(key, std::vector<std::string>(allowed.begin(), allowed.end())));
+    }
+  }
+  double number(const YAML::Node& parent, const std::string& key, double fallback, bool required = false) const {
+    const YAML::Node node = parent[key];
+    if (!node) {
+      if (required) fail(parent, "missing '" + key + "'");
+      return fallback;
+    }
+    return read_scalar(node, scope, file);
+  }
+  int integer(const YAML::Node& parent, const std::string& key, int fallback, bool required = false) const {
+    const double value = number(parent, key, fallback, required);
+    if (value != static_cast<int>(value)) fail(parent[key], "'" + key + "' must be an integer");
+    return static_cast<int>(value);
+  }
+  std::string text(const YAML::Node& parent, const std::string& key, const std::string& fallback,
+                   bool required = false) const {
+    const YAML::Node node = parent[key];
+    if (!node) {
+      if (required) fail(parent, "missing '" + key + "'");
+      return fallback;
+    }
+    if (!node.IsScalar()) fail(node, "'" + key + "' must be text");
+    return node.as<std::string>();
+  }
+};
+
+RigChannelSpec read_channel(const Reader& reader, const YAML::Node& node, bool actuator) {
+  const std::set<std::string> sensor_keys = {"channel", "port", "scale", "offset"};
+  std::set<std::string> keys = sensor_keys;
+  if (actuator) keys.insert({"limits", "rate_limit", "safe"});
+  reader.check_keys(node, keys, actuator ? "an actuator" : "a sensor");
+  RigChannelSpec channel;
+  channel.where = location_of(node, reader.file);
+  channel.channel = reader.integer(node, "channel", 0, true);
+  if (channel.channel < 0 || channel.channel >= kMaxChannels)
+    reader.fail(node["channel"], "channel must be in 0.." + std::to_string(kMaxChannels - 1));
+  const std::string port = reader.text(node, "port", "", true);
+  static const std::regex pattern(R"(^([A-Za-z_][\w/]*)\.([A-Za-z_]\w*)(?:\[(\d+)\])?$)");
+  std::smatch match;
+  if (!std::regex_match(port, match, pattern))
+    reader.fail(node["port"], "'" + port + "' is not of the form block.port or block.port[i]");
+  channel.block = match[1];
+  channel.port = match[2];
+  channel.element = match[3].matched ? std::stoi(match[3]) : 0;
+  channel.scale = reader.number(node, "scale", 1.0);
+  if (channel.scale == 0) reader.fail(node["scale"], "'scale' must not be zero");
+  channel.offset = reader.number(node, "offset", 0.0);
+  if (!actuator) return channel;
+  // The safety envelope is mandatory: no actuator without limits and a safe value.
+  const YAML::Node limits = node["limits"];
+  if (!limits) reader.fail(node, "actuator '" + port + "' has no 'limits': the safety envelope is mandatory");
+  if (!node["safe"]) reader.fail(node, "actuator '" + port + "' has no 'safe' value: the safety envelope is mandatory");
+  if (!limits.IsSequence() || limits.size() != 2) reader.fail(limits, "'limits' must be [lower, upper]");
+  channel.lower = read_scalar(limits[0], reader.scope, reader.file);
+  channel.upper = read_scalar(limits[1], reader.scope, reader.file);
+  if (!(channel.lower < channel.upper)) reader.fail(limits, "'limits' must have lower < upper");
+  channel.safe = reader.number(node, "safe", 0.0, true);
+  if (channel.safe < channel.lower || channel.safe > channel.upper)
+    reader.fail(node["safe"], "the safe value lies outside the limits");
+  channel.rate_limit = reader.number(node, "rate_limit", channel.rate_limit);
+  if (!(channel.rate_limit > 0)) reader.fail(node["rate_limit"], "'rate_limit' must be positive");
+  return channel;
+}
+
+}  // namespace
+
+RigSpec load_rig_text(const std::string& text, const std::string& file) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw UserError(SourceLocation{file, e.mark.line + 1, e.mark.column + 1}, e.msg);
+  }
+  Reader reader{file, {}};
+  reader.check_keys(root,
+                    {"rigflow_rig", "name", "description", "transport", "period", "replaces", "sensors",
+                     "actuators", "watchdog", "sensor_timeout", "max_consecutive_overruns"},
+                    "the rig file");
+  if (!root["rigflow_rig"] || root["rigflow_rig"].as<std::string>() != "1")
+    reader.fail(root, "a rig file starts with 'rigflow_rig: 1' (the schema version)");
+  RigSpec rig;
+  rig.file = file;
+  rig.name = reader.text(root, "name", "rig");
+  const YAML::Node transport = root["transport"];
+  if (!transport) reader.fail(root, "missing 'transport'");
+  reader.check_keys(transport, {"type", "device", "baud", "address", "port", "host_port", "host_address"},
+                    "the transport");
+  rig.transport.type = reader.text(transport, "type", "", true);
+  if (rig.transport.type == "serial") {
+    rig.transport.device = reader.text(transport, "device", "", true);
+    rig.transport.baud = reader.integer(transport, "baud", 115200);
+  } else if (rig.transport.type == "udp") {
+    rig.transport.address = reader.text(transport, "address", "127.0.0.1");
+    rig.transport.port = reader.integer(transport, "port", 0, true);
+    rig.transport.host_port = reader.integer(transport, "host_port", 0);
+    rig.transport.host_address = reader.text(transport, "host_address", "127.0.0.1");
+  } else {
+    reader.fail(transport["type"], "transport type '" + rig.transport.type + "' is not 'udp' or 'serial'");
+  }
+  rig.period = reader.number(root, "period", rig.period);
+  if (!(rig.period > 0)) reader.fail(root["period"], "'period' must be positive");
+  if (const YAML::Node replaces = root["replaces"]) {
+    if (!replaces.IsSequence()) reader.fail(replaces, "'replaces' must be a list of block names");
+    for (const auto& name : replaces) rig.replaces.push_back(name.as<std::string>());
+  }
+  for (const char* section : {"sensors", "actuators"}) {
+    const YAML::Node list = root[section];
+    if (!list) continue;
+    if (!list.IsSequence()) reader.fail(list, std::string("'") + section + "' must be a list");
+    std::set<int> used;
+    for (const auto& item : list) {
+      RigChannelSpec channel = read_channel(reader, item, section[0] == 'a');
+      if (!used.insert(channel.channel).second)
+        reader.fail(item, "channel " + std::to_string(channel.channel) + " is used twice in '" + section + "'");
+      (section[0] == 'a' ? rig.actuators : rig.sensors).push_back(channel);
+    }
+  }
+  rig.watchdog = reader.number(root, "watchdog", rig.watchdog);
+  rig.sensor_timeout = reader.number(root, "sensor_timeout", rig.sensor_timeout);
+  if (!(rig.watchdog > 0)) reader.fail(root["watchdog"], "'watchdog' must be positive");
+  if (!(rig.sensor_timeout > 0)) reader.fail(root["sensor_timeout"], "'sensor_timeout' must be positive");
+  rig.max_consecutive_overruns = reader.integer(root, "max_consecutive_overruns", rig.max_consecutive_overruns);
+  if (rig.max_consecutive_overruns < 1) reader.fail(root["max_consecutive_overruns"], "must be at least 1");
+  return rig;
+}
+
+RigSpec load_rig_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw UserError(SourceLocation{path, 0, 0}, "cannot open the rig file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return load_rig_text(text.str(), path);
+}
+
+}  // namespace rigflow::hwio

@@ -1,0 +1,55 @@
+// The rig file (docs/rig.md): how a diagram meets the hardware. The transport, which diagram
+// blocks the hardware replaces, the channels and their scaling, a mandatory safety envelope
+// per actuator, the firmware watchdog and the sensor time-out. Errors are placed at
+// FILE:LINE:COL like the diagram's.
+#pragma once
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "framework/error.h"
+
+namespace rigflow::hwio {
+
+struct RigTransportSpec {
+  std::string type;                  // "udp" or "serial"
+  std::string device;                // serial
+  int baud = 115200;                 // serial
+  std::string address = "127.0.0.1"; // udp: the firmware's address
+  int port = 0;                      // udp: the firmware's port
+  int host_port = 0;                 // udp: the host's own port (0: any free port)
+  std::string host_address = "127.0.0.1";
+};
+
+// One channel: a port element of the diagram and its raw <-> SI scaling, value = raw * scale + offset.
+struct RigChannelSpec {
+  int channel = 0;         // index in the frame's values
+  std::string block, port; // `block.port[element]`
+  int element = 0;
+  double scale = 1.0, offset = 0.0;
+  // Actuators only: the safety envelope.
+  double lower = 0.0, upper = 0.0;  // limits, SI
+  double rate_limit = std::numeric_limits<double>::infinity();  // SI per second
+  double safe = 0.0;                // value when disarmed, on a fault, on the watchdog
+  SourceLocation where;
+};
+
+struct RigSpec {
+  std::string file;
+  std::string name;
+  RigTransportSpec transport;
+  double period = 1e-3;
+  std::vector<std::string> replaces;   // diagram blocks the hardware replaces (host side)
+  std::vector<RigChannelSpec> sensors;    // firmware -> host: outputs of replaced blocks
+  std::vector<RigChannelSpec> actuators;  // host -> firmware: inputs of replaced blocks
+  double watchdog = 0.05;        // firmware: actuators safe when no command for this long (s)
+  double sensor_timeout = 0.01;  // host: safe state and stop when no sensor frame for this long (s)
+  int max_consecutive_overruns = 10;
+};
+
+// Reads and checks a rig file. Throws UserError.
+RigSpec load_rig_file(const std::string& path);
+RigSpec load_rig_text(const std::string& text, const std::string& file);
+
+}  // namespace rigflow::hwio

@@ -1,0 +1,131 @@
+// The two ends of a rig link, as RealtimeIo implementations for the real-time executor.
+// HostLink is the controller's side (`rigflow rt`): it receives sensor frames, writes the
+// scaled values into the outputs of the blocks the hardware replaces, and sends the actuator
+// commands, clipped to the safety envelope. FirmwareLink is what the rig's firmware does,
+// used by the rig emulator: it applies commands to the simulated plant, runs the watchdog,
+// sends the plant's sensor values, and injects faults on request.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "framework/compiled_diagram.h"
+#include "framework/realtime/realtime_executor.h"
+#include "hwio/protocol.h"
+#include "hwio/rig_file.h"
+#include "hwio/transport.h"
+
+namespace rigflow::hwio {
+
+// Signal offset of a sensor channel's port (an output element) / of the signal feeding an
+// actuator channel's port (an input element). Throws UserError at the channel.
+int output_signal_offset(const CompiledDiagram& compiled, const RigChannelSpec& channel);
+int input_source_offset(const CompiledDiagram& compiled, const RigChannelSpec& channel);
+// Index of the block that feeds an actuator channel's port (replaced on the firmware side).
+int input_source_block(const CompiledDiagram& compiled, const RigChannelSpec& channel);
+
+// The host end opens the firmware's address; the firmware end (the emulator) binds it.
+std::unique_ptr<Transport> open_transport(const RigTransportSpec& spec, bool firmware_side);
+
+std::int64_t monotonic_nanoseconds();
+
+class HostLink : public realtime::RealtimeIo {
+ public:
+  HostLink(const RigSpec& rig, const CompiledDiagram& compiled, Transport& transport);
+  void bind(Workspace& workspace) override { signals_ = workspace.signals.data(); }
+  bool read_inputs(std::int64_t tick, double time) override;
+  bool write_outputs(std::int64_t tick, double time) override;
+  void write_safe_outputs() override;
+  const char* failure_message() const override { return failure_; }
+  std::vector<std::string> log_columns() const override;
+  void fill_log_columns(double* values) const override;
+
+  // Before arming: sends safe commands and waits up to `timeout` s for the first sensor frame.
+  bool wait_for_rig(double timeout);
+  long frames_received() const { return frames_; }
+  long crc_errors() const { return parser_.crc_errors(); }
+  long frames_lost() const { return tracker_.lost(); }
+  long duplicates() const { return tracker_.duplicates(); }
+
+ private:
+  bool receive();  // drains the transport; false on a transport error
+  void send(const double* values, std::uint8_t flags);
+
+  const RigSpec& rig_;
+  Transport& transport_;
+  std::vector<int> sensor_offsets_, actuator_offsets_;
+  std::vector<double> sensor_values_, command_values_, last_command_;
+  double* signals_ = nullptr;
+  FrameParser parser_;
+  SequenceTracker tracker_;
+  std::uint16_t sequence_ = 0;
+  std::uint8_t count_ = 0;
+  std::int64_t last_sensor_ = 0;
+  std::uint8_t rig_flags_ = 0;
+  long frames_ = 0;
+  bool started_ = false;
+  const char* failure_ = "";
+  std::string timeout_message_;
+};
+
+struct FaultSpec {
+  double drop = 0;        // probability that a sensor frame is not sent
+  double corrupt = 0;     // probability that a sent frame has a byte flipped
+  double duplicate = 0;   // probability that a frame is sent twice
+  double delay = 0;       // s: every sensor frame leaves this much later
+  int stuck_channel = -1; // sensor channel stuck at stuck_value (SI) ...
+  double stuck_value = 0;
+  double stuck_after = 0;  // ... from this time on (s)
+  double cut_after = -1;   // s: the link goes dead (nothing sent or received) from then on
+  std::uint64_t seed = 1;
+};
+// "drop=0.1,corrupt=0.01,delay=20ms,stuck=1:0.5@2,cut=3". Throws UserError.
+FaultSpec parse_faults(const std::string& text);
+
+class FirmwareLink : public realtime::RealtimeIo {
+ public:
+  FirmwareLink(const RigSpec& rig, const CompiledDiagram& plant, Transport& transport, FaultSpec faults);
+  void bind(Workspace& workspace) override;
+  bool read_inputs(std::int64_t tick, double time) override;
+  bool write_outputs(std::int64_t tick, double time) override;
+  void write_safe_outputs() override;
+  std::vector<std::string> log_columns() const override;
+  void fill_log_columns(double* values) const override;
+
+  long watchdog_trips() const { return watchdog_trips_; }
+  long commands_received() const { return commands_; }
+  long frames_dropped() const { return dropped_; }
+  long frames_corrupted() const { return corrupted_; }
+  long crc_errors() const { return parser_.crc_errors(); }
+
+ private:
+  void apply_safe();
+  bool chance(double probability);
+  void transmit(const std::uint8_t* bytes, std::size_t size);
+
+  const RigSpec& rig_;
+  Transport& transport_;
+  FaultSpec faults_;
+  std::vector<int> sensor_offsets_, actuator_offsets_;
+  double* signals_ = nullptr;
+  FrameParser parser_;
+  SequenceTracker tracker_;
+  std::uint16_t sequence_ = 0;
+  std::uint8_t count_ = 0;
+  bool armed_ = false, tripped_ = false, initialised_ = false;
+  std::int64_t last_command_ = 0;
+  long watchdog_trips_ = 0, commands_ = 0, dropped_ = 0, corrupted_ = 0;
+  std::uint64_t random_state_;
+  // Delayed frames: a fixed ring of (release time, bytes).
+  struct Pending {
+    std::int64_t release = 0;
+    std::size_t size = 0;
+    std::uint8_t bytes[kMaxFrameBytes] = {};
+  };
+  std::vector<Pending> pending_;
+  std::size_t pending_head_ = 0, pending_tail_ = 0;
+};
+
+}  // namespace rigflow::hwio

@@ -1,0 +1,181 @@
+// Hardware in the loop on 127.0.0.1: the rig emulator (plant of paper 000 from Table 2's first
+// row) against `rigflow rt diagrams/tlip_momentum.yaml`, both real processes.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "tests/support/test_support.h"
+
+namespace rigflow::testing {
+namespace {
+
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+  int column(const std::string& name) const {
+    for (size_t i = 0; i < header.size(); ++i)
+      if (header[i] == name) return static_cast<int>(i);
+    return -1;
+  }
+};
+
+Csv read_csv(const std::string& path) {
+  Csv csv;
+  std::ifstream in(path);
+  std::string line;
+  if (!std::getline(in, line)) return csv;
+  std::stringstream header(line);
+  for (std::string cell; std::getline(header, cell, ',');) csv.header.push_back(cell);
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    std::stringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');) row.push_back(std::stod(cell));
+    csv.rows.push_back(row);
+  }
+  return csv;
+}
+
+// Starts `rigflow ARGS` in the background; returns its process id.
+pid_t spawn_rigflow(const std::vector<std::string>& arguments, const std::string& output) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::vector<char*> argv;
+    std::string binary = RIGFLOW_BINARY;
+    argv.push_back(binary.data());
+    std::vector<std::string> copy = arguments;
+    for (auto& a : copy) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    freopen(output.c_str(), "w", stdout);
+    freopen((output + ".err").c_str(), "w", stderr);
+    execv(binary.c_str(), argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+int wait_exit(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+class RigLoopback : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    directory_ = std::filesystem::temp_directory_path() / ("rigflow_rig_" + std::to_string(getpid()));
+    std::filesystem::create_directories(directory_);
+  }
+  void TearDown() override { std::filesystem::remove_all(directory_); }
+  std::string path(const std::string& name) const { return (directory_ / name).string(); }
+  std::filesystem::path directory_;
+};
+
+TEST_F(RigLoopback, UdpPendulumStaysBalancedAndEveryTickIsLogged) {
+  const std::string rig = source_path("tests/hwio/rigs/tlip_udp_test.yaml");
+  const pid_t emulator = spawn_rigflow({"rig-emulator", "--rig", rig, "--plant", source_path("diagrams/rigs/tlip_plant.yaml"),
+                                        "--duration", "6.5", "--log", path("plant.csv")},
+                                       path("emulator.out"));
+  CommandResult rt = run_rigflow("rt " + source_path("diagrams/tlip_momentum.yaml") + " --rig " + rig +
+                                 " --duration 5 --log " + path("rt.csv"));
+  const int emulator_exit = wait_exit(emulator);
+  ASSERT_EQ(rt.exit_code, 0) << rt.err << rt.out;
+  EXPECT_EQ(emulator_exit, 0) << slurp(path("emulator.out.err"));
+  // Statistics are printed.
+  EXPECT_NE(rt.out.find("wake-up lateness: p50"), std::string::npos) << rt.out;
+  EXPECT_NE(rt.out.find("compute per tick"), std::string::npos) << rt.out;
+  // Every computed tick is in the log, none dropped; skipped periods show as gaps in `tick`.
+  const Csv log = read_csv(path("rt.csv"));
+  ASSERT_GT(log.rows.size(), 4000u);
+  EXPECT_NE(rt.out.find("log: " + std::to_string(log.rows.size()) + " records written, 0 dropped"), std::string::npos)
+      << rt.out;
+  EXPECT_EQ(log.rows.back()[log.column("tick")], 5000);
+  // The emulated pendulum stays balanced while the controller runs: theta1 heads back to the
+  // trim 0.135607 rad of the paper and never comes near falling over.
+  const Csv plant = read_csv(path("plant.csv"));
+  const int theta1 = plant.column("plant.x[0]"), time = plant.column("t"), armed = plant.column("firmware.armed");
+  ASSERT_GE(theta1, 0);
+  double last_armed_theta1 = NAN, worst = 0;
+  for (const auto& row : plant.rows) {
+    if (row[armed] == 0) continue;
+    worst = std::max(worst, std::abs(row[theta1]));
+    last_armed_theta1 = row[theta1];
+    (void)time;
+  }
+  EXPECT_LT(worst, 0.6) << "the pendulum fell";
+  EXPECT_NEAR(last_armed_theta1, 0.135607, 0.05);
+}
+
+TEST_F(RigLoopback, KilledEmulatorIsASensorTimeOutWithACompleteLog) {
+  const std::string rig = source_path("tests/hwio/rigs/tlip_udp_test.yaml");
+  const pid_t emulator = spawn_rigflow({"rig-emulator", "--rig", rig, "--plant", source_path("diagrams/rigs/tlip_plant.yaml"),
+                                        "--duration", "10"},
+                                       path("emulator.out"));
+  const pid_t killer = fork();
+  if (killer == 0) {
+    usleep(1500000);
+    kill(emulator, SIGKILL);
+    _exit(0);
+  }
+  CommandResult rt = run_rigflow("rt " + source_path("diagrams/tlip_momentum.yaml") + " --rig " + rig +
+                                 " --duration 5 --log " + path("rt.csv"));
+  wait_exit(killer);
+  wait_exit(emulator);
+  EXPECT_EQ(rt.exit_code, 1) << rt.err;
+  EXPECT_NE(rt.err.find("sensor time-out"), std::string::npos) << rt.err;
+  const Csv log = read_csv(path("rt.csv"));
+  ASSERT_FALSE(log.rows.empty());
+  EXPECT_NE(rt.out.find("log: " + std::to_string(log.rows.size()) + " records written, 0 dropped"), std::string::npos)
+      << rt.out;
+  // The last logged tick is the one that detected the time-out: about 100 ms after the kill.
+  const double last = log.rows.back()[log.column("t")];
+  EXPECT_GT(last, 0.5);
+  EXPECT_LT(last, 4.0);
+  EXPECT_GT(log.rows.back()[log.column("rig.sensor_age")], 0.1);
+}
+
+TEST_F(RigLoopback, CorruptedFramesAreCountedAndRejected) {
+  const std::string rig = source_path("tests/hwio/rigs/tlip_udp_test.yaml");
+  const pid_t emulator = spawn_rigflow({"rig-emulator", "--rig", rig, "--plant", source_path("diagrams/rigs/tlip_plant.yaml"),
+                                        "--duration", "3.5", "--fault", "corrupt=0.05,seed=3"},
+                                       path("emulator.out"));
+  CommandResult rt = run_rigflow("rt " + source_path("diagrams/tlip_momentum.yaml") + " --rig " + rig +
+                                 " --duration 2 --log " + path("rt.csv"));
+  wait_exit(emulator);
+  ASSERT_EQ(rt.exit_code, 0) << rt.err;
+  const Csv log = read_csv(path("rt.csv"));
+  ASSERT_FALSE(log.rows.empty());
+  const double crc_errors = log.rows.back()[log.column("rig.crc_errors")];
+  const double frames = log.rows.back()[log.column("rig.frames")];
+  // About 5 % of the frames were corrupted; every one was caught by the CRC.
+  EXPECT_GT(crc_errors, 0.02 * frames);
+  EXPECT_LT(crc_errors, 0.10 * frames);
+  const std::string emulator_out = slurp(path("emulator.out"));
+  EXPECT_NE(emulator_out.find("corrupted"), std::string::npos);
+}
+
+TEST_F(RigLoopback, RigFileWithoutSafetyEnvelopeIsRefused) {
+  std::ofstream(path("bad.yaml")) << "rigflow_rig: 1\ntransport: {type: udp, port: 47999}\nreplaces: [plant]\n"
+                                     "actuators:\n  - {channel: 0, port: plant.V, scale: 1e-4, safe: 0}\n";
+  CommandResult rt = run_rigflow("rt " + source_path("diagrams/tlip_momentum.yaml") + " --rig " + path("bad.yaml"));
+  EXPECT_EQ(rt.exit_code, 1);
+  EXPECT_NE(rt.err.find("bad.yaml:5:5: error:"), std::string::npos) << rt.err;
+  EXPECT_NE(rt.err.find("safety envelope is mandatory"), std::string::npos) << rt.err;
+}
+
+}  // namespace
+}  // namespace rigflow::testing
