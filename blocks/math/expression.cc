@@ -77,7 +77,8 @@ Expression::Expression(const std::vector<std::string>& input_names, const std::s
     }
     if (error.GetCode() == mu::ecINVALID_NAME || error.GetCode() == mu::ecNAME_CONFLICT)
       throw std::invalid_argument("cannot use '" + error.GetToken() + "' as a name: " + error.GetMsg());
-    throw FormulaError("cannot parse formula '" + formula + "': " + error.GetMsg());
+    const std::string position = error.GetPos() >= 0 ? " (at character " + std::to_string(error.GetPos() + 1) + ")" : "";
+    throw FormulaError("cannot parse formula '" + formula + "': " + error.GetMsg() + position);
   }
   declare_output("out", 1, used_inputs);
 }
