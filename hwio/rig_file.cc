@@ -55,9 +55,9 @@ struct Reader {
 };
 
 RigChannelSpec read_channel(const Reader& reader, const YAML::Node& node, bool actuator) {
-  const std::set<std::string> sensor_keys = {"channel", "port", "scale", "offset"};
-  std::set<std::string> keys = sensor_keys;
+  std::set<std::string> keys = {"channel", "port", "scale", "offset"};
   if (actuator) keys.insert({"limits", "rate_limit", "safe"});
+  if (!actuator) keys.insert("stuck_timeout");
   reader.check_keys(node, keys, actuator ? "an actuator" : "a sensor");
   RigChannelSpec channel;
   channel.where = location_of(node, reader.file);
@@ -75,7 +75,11 @@ RigChannelSpec read_channel(const Reader& reader, const YAML::Node& node, bool a
   channel.scale = reader.number(node, "scale", 1.0);
   if (channel.scale == 0) reader.fail(node["scale"], "'scale' must not be zero");
   channel.offset = reader.number(node, "offset", 0.0);
-  if (!actuator) return channel;
+  if (!actuator) {
+    channel.stuck_timeout = reader.number(node, "stuck_timeout", 0.0);
+    if (channel.stuck_timeout < 0) reader.fail(node["stuck_timeout"], "'stuck_timeout' must not be negative");
+    return channel;
+  }
   // The safety envelope is mandatory: no actuator without limits and a safe value.
   const YAML::Node limits = node["limits"];
   if (!limits) reader.fail(node, "actuator '" + port + "' has no 'limits': the safety envelope is mandatory");

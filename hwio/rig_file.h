@@ -32,6 +32,8 @@ struct RigChannelSpec {
   double lower = 0.0, upper = 0.0;  // limits, SI
   double rate_limit = std::numeric_limits<double>::infinity();  // SI per second
   double safe = 0.0;                // value when disarmed, on a fault, on the watchdog
+  // Sensors only: a raw value unchanged for longer than this is a stuck sensor (0: no check).
+  double stuck_timeout = 0.0;
   SourceLocation where;
 };
 

@@ -91,6 +91,14 @@ HostLink::HostLink(const RigSpec& rig, const CompiledDiagram& compiled, Transpor
     last_command_.push_back(channel.safe);
   }
   sensor_values_.assign(rig.sensors.size(), 0.0);
+  last_raw_.assign(rig.sensors.size(), 0);
+  raw_changed_.assign(rig.sensors.size(), 0);
+  for (const auto& channel : rig.sensors) {
+    std::ostringstream stuck;
+    stuck << "sensor " << channel.block << "." << channel.port << "[" << channel.element
+          << "] is stuck: its raw value has not changed for " << channel.stuck_timeout * 1e3 << " ms";
+    stuck_messages_.push_back(stuck.str());
+  }
   command_values_.assign(rig.actuators.size(), 0.0);
   count_ = channel_count(rig, rig.actuators);
   std::ostringstream message;
@@ -108,11 +116,16 @@ bool HostLink::receive() {
       if (!parser_.push(buffer[i])) continue;
       const Frame& frame = parser_.frame();
       if (frame.type != FrameType::kSensors || !tracker_.accept(frame.sequence)) continue;
-      for (std::size_t s = 0; s < rig_.sensors.size(); ++s)
-        if (rig_.sensors[s].channel < frame.count)
-          sensor_values_[s] = to_value(rig_.sensors[s], frame.values[rig_.sensors[s].channel]);
+      const std::int64_t now = monotonic_nanoseconds();
+      for (std::size_t s = 0; s < rig_.sensors.size(); ++s) {
+        if (rig_.sensors[s].channel >= frame.count) continue;
+        const std::int32_t raw = frame.values[rig_.sensors[s].channel];
+        if (raw != last_raw_[s] || raw_changed_[s] == 0) raw_changed_[s] = now;
+        last_raw_[s] = raw;
+        sensor_values_[s] = to_value(rig_.sensors[s], raw);
+      }
       rig_flags_ = frame.flags;
-      last_sensor_ = monotonic_nanoseconds();
+      last_sensor_ = now;
       ++frames_;
     }
   }
@@ -142,6 +155,13 @@ bool HostLink::read_inputs(std::int64_t, double) {
   if (static_cast<double>(now - last_sensor_) * 1e-9 > rig_.sensor_timeout) {
     failure_ = timeout_message_.c_str();
     return false;
+  }
+  for (std::size_t s = 0; s < rig_.sensors.size(); ++s) {
+    const double limit = rig_.sensors[s].stuck_timeout;
+    if (limit > 0 && raw_changed_[s] != 0 && static_cast<double>(now - raw_changed_[s]) * 1e-9 > limit) {
+      failure_ = stuck_messages_[s].c_str();
+      return false;
+    }
   }
   if (rig_flags_ & flags::kEmergencyStop) {
     failure_ = "emergency stop on the rig";
@@ -224,6 +244,13 @@ FaultSpec parse_faults(const std::string& text) {
     else if (key == "duplicate") faults.duplicate = number(value);
     else if (key == "delay") faults.delay = number(value);
     else if (key == "cut") faults.cut_after = number(value);
+    else if (key == "gap") {
+      // gap=TIME:LENGTH
+      const auto colon = value.find(':');
+      if (colon == std::string::npos) throw UserError("--fault: gap=TIME:LENGTH");
+      faults.gap_at = number(value.substr(0, colon));
+      faults.gap_length = number(value.substr(colon + 1));
+    }
     else if (key == "seed") faults.seed = static_cast<std::uint64_t>(number(value));
     else if (key == "stuck") {
       // stuck=CHANNEL:VALUE[@TIME]
@@ -235,7 +262,7 @@ FaultSpec parse_faults(const std::string& text) {
       if (at != std::string::npos) faults.stuck_after = number(value.substr(at + 1));
     } else {
       throw UserError("--fault: unknown fault '" + key + "'" +
-                      did_you_mean(key, {"drop", "corrupt", "duplicate", "delay", "cut", "stuck", "seed"}));
+                      did_you_mean(key, {"drop", "corrupt", "duplicate", "delay", "cut", "gap", "stuck", "seed"}));
     }
   }
   for (double p : {faults.drop, faults.corrupt, faults.duplicate})
@@ -334,7 +361,8 @@ bool FirmwareLink::write_outputs(std::int64_t, double time) {
     frame.values[channel.channel] = to_raw(channel, value);
   }
   const std::int64_t now = monotonic_nanoseconds();
-  const bool drop = chance(faults_.drop);
+  const bool in_gap = faults_.gap_at >= 0 && time >= faults_.gap_at && time < faults_.gap_at + faults_.gap_length;
+  const bool drop = chance(faults_.drop) || in_gap;
   if (drop) ++dropped_;
   if (faults_.delay <= 0) {
     if (drop) return true;

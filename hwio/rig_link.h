@@ -57,6 +57,9 @@ class HostLink : public realtime::RealtimeIo {
   Transport& transport_;
   std::vector<int> sensor_offsets_, actuator_offsets_;
   std::vector<double> sensor_values_, command_values_, last_command_;
+  std::vector<std::int32_t> last_raw_;         // per sensor: the last raw value ...
+  std::vector<std::int64_t> raw_changed_;      // ... and when it last changed
+  std::vector<std::string> stuck_messages_;    // prepared: the loop builds no strings
   double* signals_ = nullptr;
   FrameParser parser_;
   SequenceTracker tracker_;
@@ -79,6 +82,7 @@ struct FaultSpec {
   double stuck_value = 0;
   double stuck_after = 0;  // ... from this time on (s)
   double cut_after = -1;   // s: the link goes dead (nothing sent or received) from then on
+  double gap_at = -1, gap_length = 0;  // s: no sensor frame is sent in [gap_at, gap_at + gap_length)
   std::uint64_t seed = 1;
 };
 // "drop=0.1,corrupt=0.01,delay=20ms,stuck=1:0.5@2,cut=3". Throws UserError.

@@ -54,7 +54,7 @@ Action add_rig_emulator_command(CLI::App& app) {
   cmd->add_option("--duration", o->duration, "seconds to run (default: until Ctrl-C)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--log", o->log, "CSV log of the true plant state, every tick");
   cmd->add_option("--fault", o->faults,
-                  "faults to inject: drop=P,corrupt=P,duplicate=P,delay=S,stuck=CHANNEL:VALUE[@T],cut=T,seed=N");
+                  "faults to inject: drop=P,corrupt=P,duplicate=P,delay=S,stuck=CHANNEL:VALUE[@T],gap=T:LENGTH,cut=T,seed=N");
   cmd->add_flag("--no-realtime", o->no_realtime, "do not ask for SCHED_FIFO and mlockall");
   return [o]() { return run_emulator(*o); };
 }

@@ -168,6 +168,62 @@ TEST_F(RigLoopback, CorruptedFramesAreCountedAndRejected) {
   EXPECT_NE(emulator_out.find("corrupted"), std::string::npos);
 }
 
+TEST_F(RigLoopback, SigtermDisarmsFlushesTheLogAndExitsZero) {
+  const std::string rig = source_path("tests/hwio/rigs/tlip_udp_test.yaml");
+  const pid_t emulator = spawn_rigflow({"rig-emulator", "--rig", rig, "--plant", source_path("diagrams/rigs/tlip_plant.yaml"),
+                                        "--duration", "4", "--log", path("plant.csv")},
+                                       path("emulator.out"));
+  const pid_t rt = spawn_rigflow({"rt", source_path("diagrams/tlip_momentum.yaml"), "--rig", rig, "--duration", "20",
+                                  "--log", path("rt.csv")},
+                                 path("rt.out"));
+  usleep(2000000);
+  kill(rt, SIGTERM);
+  EXPECT_EQ(wait_exit(rt), 0) << slurp(path("rt.out.err"));
+  EXPECT_EQ(wait_exit(emulator), 0);
+  EXPECT_NE(slurp(path("rt.out.err")).find("disarmed (signal)"), std::string::npos) << slurp(path("rt.out.err"));
+  const std::string out = slurp(path("rt.out"));
+  EXPECT_NE(out.find("wake-up lateness"), std::string::npos);
+  const Csv log = read_csv(path("rt.csv"));
+  ASSERT_FALSE(log.rows.empty());
+  EXPECT_NE(out.find("log: " + std::to_string(log.rows.size()) + " records written, 0 dropped"), std::string::npos) << out;
+  // The firmware saw the disarm: not armed at the end, and its watchdog never had to act.
+  const Csv plant = read_csv(path("plant.csv"));
+  ASSERT_FALSE(plant.rows.empty());
+  EXPECT_EQ(plant.rows.back()[plant.column("firmware.armed")], 0);
+  EXPECT_EQ(plant.rows.back()[plant.column("firmware.watchdog_trips")], 0);
+  EXPECT_EQ(plant.rows.back()[plant.column("firmware.applied.plant.V[0]")], 0);  // the safe value
+}
+
+TEST_F(RigLoopback, StuckGyroIsDetected) {
+  const std::string rig = source_path("tests/hwio/rigs/tlip_udp_test.yaml");
+  const pid_t emulator = spawn_rigflow({"rig-emulator", "--rig", rig, "--plant", source_path("diagrams/rigs/tlip_plant.yaml"),
+                                        "--duration", "4", "--fault", "stuck=1:0.01@1.5"},
+                                       path("emulator.out"));
+  CommandResult rt = run_rigflow("rt " + source_path("diagrams/tlip_momentum.yaml") + " --rig " + rig +
+                                 " --duration 3 --log " + path("rt.csv"));
+  wait_exit(emulator);
+  EXPECT_EQ(rt.exit_code, 1) << rt.err;
+  EXPECT_NE(rt.err.find("sensor plant.x[1] is stuck"), std::string::npos) << rt.err;
+  const Csv log = read_csv(path("rt.csv"));
+  ASSERT_FALSE(log.rows.empty());
+  EXPECT_EQ(log.rows.back()[log.column("rig.sensor.plant.x[1]")], 0.01);
+}
+
+TEST_F(RigLoopback, GapLongerThanTheTimeOutStopsAShorterOneDoesNot) {
+  const std::string rig = source_path("tests/hwio/rigs/tlip_udp_test.yaml");
+  for (const char* gap : {"gap=1:0.03", "gap=1:0.4"}) {
+    const bool long_gap = std::string(gap) == "gap=1:0.4";
+    const pid_t emulator = spawn_rigflow({"rig-emulator", "--rig", rig, "--plant", source_path("diagrams/rigs/tlip_plant.yaml"),
+                                          "--duration", "3.5", "--fault", gap},
+                                         path("emulator.out"));
+    CommandResult rt = run_rigflow("rt " + source_path("diagrams/tlip_momentum.yaml") + " --rig " + rig +
+                                   " --duration 2 --log " + path("rt.csv"));
+    wait_exit(emulator);
+    EXPECT_EQ(rt.exit_code, long_gap ? 1 : 0) << gap << ": " << rt.err;
+    EXPECT_EQ(rt.err.find("sensor time-out") != std::string::npos, long_gap) << gap << ": " << rt.err;
+  }
+}
+
 TEST_F(RigLoopback, RigFileWithoutSafetyEnvelopeIsRefused) {
   std::ofstream(path("bad.yaml")) << "rigflow_rig: 1\ntransport: {type: udp, port: 47999}\nreplaces: [plant]\n"
                                      "actuators:\n  - {channel: 0, port: plant.V, scale: 1e-4, safe: 0}\n";
