@@ -6,12 +6,10 @@ description: >
   running (the benchmark's linear model at 3 m/s, operating point zero), with the same weights
   and speed loop as bicycle_turn_lq_3ms.yaml. It does not return to the turn: it regulates lean
   and steer towards upright, leaving a large steady offset from the turn's posture.
-  A and B: the benchmark state space at 3 m/s (blocks/plants/bicycle_parameters.h,
-  benchmark_state_space), printed with 10 digits.
+  The regulator is designed when the diagram is built (bicycle_turn_lqr, design: straight).
 parameters:
   lean_turn: 0.172500824
   steer_turn: 0.2083565479
-  steer_torque_turn: -0.7602006407
   offset: 5 deg
 blocks:
   speed_reference: {type: constant, value: 3}
@@ -19,14 +17,8 @@ blocks:
   speed_loop: {type: gain, k: 200}
   bike: {type: bicycle_whipple, speed: 3, lean: lean_turn + offset, steer: steer_turn + offset}
   propeller: {type: propeller_thrust, command: torque}
-  lq:
-    type: lqr
-    A: [[0, 0, 1, 0], [0, 0, 0, 1], [9.489774447, -8.592302816, -0.3165673494, -0.991546197], [11.71947687, 13.16331763, 11.0304157, -9.254596582]]
-    B: [[0, 0], [0, 0], [0.01593497892, -0.1240920254], [-0.1240920254, 4.323840181]]
-    x0: [0, 0, 0, 0]
-    u0: [0, 0]
-    Q: [100, 100, 1, 1]
-    R: [[0.001, 0], [0, 1]]
+  lq: {type: bicycle_turn_lqr, plant: bike, speed: 3, radius: 5, design: straight,
+       Q: [100, 100, 1, 1], R: [0.001, 1]}
 wires:
   - bike.state -> lq.x
   - lq.u[0] -> propeller.command

@@ -8,14 +8,13 @@ description: >
   proportional drive-torque loop holds the forward speed (the 4-state design model assumes a
   constant speed; without it the perturbation trades speed for lean and the bicycle settles
   in a different turn).
-  A, B, the posture and the steer torque were printed by
-    rigflow turn diagrams/bicycle_free.yaml --block bike --radius 5 --speed 3 --json
-  (the lqr block cannot yet trim a bicycle itself: its 10-state linearisation has
-  uncontrollable integrators - position, heading, wheel angles - so A and B are given here).
+  The regulator is designed when the diagram is built (bicycle_turn_lqr: optimal posture,
+  feed-forward torques, linearisation, CARE). The posture below, used only for the initial
+  condition, was printed by
+    rigflow turn diagrams/bicycle_free.yaml --block bike --radius 5 --speed 3
 parameters:
   lean_turn: 0.172500824
   steer_turn: 0.2083565479
-  steer_torque_turn: -0.7602006407
   offset: 5 deg
 blocks:
   speed_reference: {type: constant, value: 3}
@@ -23,14 +22,8 @@ blocks:
   speed_loop: {type: gain, k: 200}
   bike: {type: bicycle_whipple, speed: 3, lean: lean_turn + offset, steer: steer_turn + offset}
   propeller: {type: propeller_thrust, command: torque}
-  lq:
-    type: lqr
-    A: [[0, 0, 1, 0], [0, 0, 0, 1], [9.961732506, -8.133035045, -0.388787324, -1.07559272], [3.181078136, -0.06246943588, 11.10066724, -9.23801472]]
-    B: [[0, 0], [0, 0], [0.01507623793, -0.1116653054], [-0.1116653054, 4.756626314]]
-    x0: [lean_turn, steer_turn, 0, 0]
-    u0: [0, steer_torque_turn]
-    Q: [100, 100, 1, 1]
-    R: [[0.001, 0], [0, 1]]
+  lq: {type: bicycle_turn_lqr, plant: bike, speed: 3, radius: 5, design: turn,
+       Q: [100, 100, 1, 1], R: [0.001, 1]}
 wires:
   - bike.state -> lq.x
   - lq.u[0] -> propeller.command

@@ -116,6 +116,28 @@ std::vector<TurnPosture> sweep_postures(const Block& block, double radius, doubl
   return result;
 }
 
+void linearize_posture(const Block& block, const Eigen::VectorXd& state, const Eigen::VectorXd& inputs,
+                       Eigen::Matrix4d* a, Eigen::Matrix<double, 4, 2>* b) {
+  const SteadyTurnPlant& plant = steady_turn_plant(block);
+  BlockEvaluator evaluator(block);
+  const std::array<int, 4> states = plant.posture_states();
+  const std::array<int, 2> input_indices = plant.posture_inputs();
+  evaluator.set_state(state);
+  evaluator.set_inputs(inputs);
+  const Eigen::VectorXd at_point = evaluator.derivatives();
+  for (int j = 0; j < 4; ++j) {
+    const Eigen::VectorXd column = state_sensitivity(evaluator, state, states[j]);
+    for (int i = 0; i < 4; ++i) (*a)(i, j) = column[states[i]];
+  }
+  for (int j = 0; j < 2; ++j) {  // the derivatives are affine in the torques
+    Eigen::VectorXd u = inputs;
+    u[input_indices[j]] += 1.0;
+    evaluator.set_inputs(u);
+    const Eigen::VectorXd moved = evaluator.derivatives();
+    for (int i = 0; i < 4; ++i) (*b)(i, j) = moved[states[i]] - at_point[states[i]];
+  }
+}
+
 SteadyTurn optimal_posture_turn(const Block& block, double radius, double speed, const SteadyTurnOptions& options) {
   const SteadyTurnPlant& plant = steady_turn_plant(block);
   if (!(options.lean_step > 0)) throw std::invalid_argument("the lean step must be positive");
@@ -143,27 +165,11 @@ SteadyTurn optimal_posture_turn(const Block& block, double radius, double speed,
   turn.state = plant.steady_state(turn.posture.lean, turn.posture.steer, speed);
 
   // Step 3: the linearisation about the turn, on the lean-steer subsystem.
-  BlockEvaluator evaluator(block);
-  const std::array<int, 4> states = plant.posture_states();
-  const std::array<int, 2> inputs = plant.posture_inputs();
-  turn.inputs = Eigen::VectorXd::Zero(evaluator.total_input_width());
-  turn.inputs[inputs[0]] = turn.posture.lean_torque;
-  turn.inputs[inputs[1]] = turn.posture.steer_torque;
-  evaluator.set_state(turn.state);
-  evaluator.set_inputs(turn.inputs);
-  const Eigen::VectorXd at_turn = evaluator.derivatives();
+  turn.inputs = Eigen::VectorXd::Zero(BlockEvaluator(block).total_input_width());
+  turn.inputs[plant.posture_inputs()[0]] = turn.posture.lean_torque;
+  turn.inputs[plant.posture_inputs()[1]] = turn.posture.steer_torque;
   turn.yaw_rate = speed / plant.turn_radius(turn.posture.lean, turn.posture.steer);
-  for (int j = 0; j < 4; ++j) {
-    const Eigen::VectorXd column = state_sensitivity(evaluator, turn.state, states[j]);
-    for (int i = 0; i < 4; ++i) turn.a(i, j) = column[states[i]];
-  }
-  for (int j = 0; j < 2; ++j) {  // the derivatives are affine in the torques
-    Eigen::VectorXd u = turn.inputs;
-    u[inputs[j]] += 1.0;
-    evaluator.set_inputs(u);
-    const Eigen::VectorXd moved = evaluator.derivatives();
-    for (int i = 0; i < 4; ++i) turn.b(i, j) = moved[states[i]] - at_turn[states[i]];
-  }
+  linearize_posture(block, turn.state, turn.inputs, &turn.a, &turn.b);
   return turn;
 }
 

@@ -66,6 +66,10 @@ TurnPosture hold_posture(const Block& block, double radius, double lean, double 
 // Steps 1-2 over a list of lean angles (Figs. 4 and 5 of the paper).
 std::vector<TurnPosture> sweep_postures(const Block& block, double radius, double speed,
                                         const std::vector<double>& leans);
+// The linearisation of the lean-steer subsystem about any state and inputs of the plant:
+// x = [lean, steer, lean rate, steer rate], u = [lean torque, steer torque].
+void linearize_posture(const Block& block, const Eigen::VectorXd& state, const Eigen::VectorXd& inputs,
+                       Eigen::Matrix4d* a, Eigen::Matrix<double, 4, 2>* b);
 // Steps 1-3 and the linearisation. Radius positive turns right (positive yaw rate). Throws
 // std::runtime_error if the lean torque does not change sign up to options.lean_limit.
 SteadyTurn optimal_posture_turn(const Block& block, double radius, double speed,

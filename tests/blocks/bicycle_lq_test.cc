@@ -5,7 +5,11 @@
 // the diagrams.
 #include <cmath>
 
+#include <Eigen/Eigenvalues>
+
+#include "blocks/plants/bicycle_turn_lqr.h"
 #include "blocks/plants/bicycle_whipple.h"
+#include "framework/control/care.h"
 #include "framework/control/steady_turn.h"
 #include "tests/support/test_support.h"
 
@@ -46,6 +50,44 @@ TEST(BicycleLq, StraightRunningLqKeepsAnOffsetAtSixMetresPerSecond) {
 
 TEST(BicycleLq, StraightRunningLqKeepsAnOffsetAtThreeMetresPerSecond) {
   EXPECT_GT(run("diagrams/bicycle_straight_lq_3ms.yaml", 3.0).final, 5.0);
+}
+
+const BicycleTurnLqr& controller(const CompiledDiagram& compiled) {
+  return dynamic_cast<const BicycleTurnLqr&>(compiled.diagram().block(compiled.diagram().block_index("lq")));
+}
+
+TEST(BicycleTurnLqr, StraightDesignEqualsTheDesignOnTheBenchmarkModel) {
+  // The benchmark's closed-form linear model is an independent route to the same gain.
+  auto compiled = compile_file(source_path("diagrams/bicycle_straight_lq.yaml"));
+  Eigen::Matrix4d a;
+  Eigen::Matrix<double, 4, 2> b;
+  benchmark_state_space(BicycleParameters{}, 6.0, &a, &b);
+  const Eigen::Vector4d q(100, 100, 1, 1);
+  const Eigen::MatrixXd expected = control::lqr_gain(a, b, q.asDiagonal().toDenseMatrix(),
+                                                     Eigen::Vector2d(0.001, 1).asDiagonal().toDenseMatrix());
+  const auto& gain = controller(*compiled).gain();
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 4; ++j) EXPECT_NEAR(gain(i, j), expected(i, j), 1e-5 * expected.cwiseAbs().maxCoeff());
+  EXPECT_EQ(controller(*compiled).operating_state().norm(), 0.0);
+}
+
+TEST(BicycleTurnLqr, TurnDesignIsAtTheOptimalPostureAndStabilisesIt) {
+  auto compiled = compile_file(source_path("diagrams/bicycle_turn_lq.yaml"));
+  const BicycleParameters parameters;
+  BicycleWhipple bike(parameters, BicycleWhipple::state_for(parameters, 0, 0, 0, 0, 6.0));
+  const control::SteadyTurn turn = control::optimal_posture_turn(bike, 5.0, 6.0);
+  const BicycleTurnLqr& lq = controller(*compiled);
+  EXPECT_NEAR(lq.operating_state()[0], turn.posture.lean, 1e-12);
+  EXPECT_NEAR(lq.operating_state()[1], turn.posture.steer, 1e-12);
+  EXPECT_NEAR(lq.operating_input()[1], turn.posture.steer_torque, 1e-9);
+  const Eigen::Matrix4d closed = turn.a - turn.b * lq.gain();
+  EXPECT_LT(Eigen::EigenSolver<Eigen::Matrix4d>(closed).eigenvalues().real().maxCoeff(), 0.0);
+}
+
+TEST(BicycleTurnLqr, RejectsAPlantWithoutSteadyTurns) {
+  EXPECT_NE(load_error("rigflow: 1\nname: x\nblocks:\n  c: {type: constant, value: [0, 0, 0, 0]}\n"
+                       "  lq: {type: bicycle_turn_lqr, plant: c, speed: 6}\nwires:\n  - c.out -> lq.x\n"),
+            "");
 }
 
 }  // namespace
