@@ -7,6 +7,8 @@
 #include <termios.h>
 #include <unistd.h>
 
+#include <stdlib.h>
+
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
@@ -67,8 +69,28 @@ SerialTransport::SerialTransport(const std::string& device, int baud) : device_(
   tcflush(fd_, TCIOFLUSH);
 }
 
+std::unique_ptr<SerialTransport> SerialTransport::open_pseudo_terminal(const std::string& link_path) {
+  std::unique_ptr<SerialTransport> transport(new SerialTransport());
+  transport->fd_ = posix_openpt(O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+  if (transport->fd_ < 0 || grantpt(transport->fd_) != 0 || unlockpt(transport->fd_) != 0)
+    throw std::runtime_error(system_error("cannot create a pseudo-terminal"));
+  const char* other_end = ptsname(transport->fd_);
+  if (!other_end) throw std::runtime_error(system_error("cannot name the pseudo-terminal"));
+  termios settings{};
+  tcgetattr(transport->fd_, &settings);
+  cfmakeraw(&settings);
+  tcsetattr(transport->fd_, TCSANOW, &settings);
+  ::unlink(link_path.c_str());  // a link left by an earlier run
+  if (::symlink(other_end, link_path.c_str()) != 0)
+    throw std::runtime_error(system_error("cannot create the link " + link_path));
+  transport->device_ = std::string(other_end) + " (linked as " + link_path + ")";
+  transport->link_path_ = link_path;
+  return transport;
+}
+
 SerialTransport::~SerialTransport() {
   if (fd_ >= 0) ::close(fd_);
+  if (!link_path_.empty()) ::unlink(link_path_.c_str());
 }
 
 bool SerialTransport::send(const std::uint8_t* data, std::size_t size) {

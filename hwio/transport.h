@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 
 namespace rigflow::hwio {
@@ -25,6 +26,9 @@ class SerialTransport : public Transport {
  public:
   // Throws std::runtime_error naming the device if it cannot be opened or configured.
   SerialTransport(const std::string& device, int baud);
+  // The emulator's end of a new pseudo-terminal pair; `link_path` becomes a symbolic link to
+  // the other end, which the host opens as its serial device. The link is removed on close.
+  static std::unique_ptr<SerialTransport> open_pseudo_terminal(const std::string& link_path);
   ~SerialTransport() override;
   bool send(const std::uint8_t* data, std::size_t size) override;
   long receive(std::uint8_t* buffer, std::size_t capacity) override;
@@ -32,7 +36,9 @@ class SerialTransport : public Transport {
   int descriptor() const { return fd_; }
 
  private:
+  SerialTransport() = default;
   std::string device_;
+  std::string link_path_;
   int fd_ = -1;
 };
 

@@ -13,7 +13,7 @@ namespace rigflow::cli {
 namespace {
 
 struct EmulatorOptions {
-  std::string rig, plant, log, faults;
+  std::string rig, plant, log, faults, pseudo_terminal;
   double duration = 0;
   bool no_realtime = false;
 };
@@ -26,7 +26,14 @@ int run_emulator(const EmulatorOptions& o) {
   options.max_consecutive_overruns = 1 << 30;  // the plant keeps running, late or not
   // The blocks that feed the actuator ports stand for the commands arriving from the host.
   for (const auto& channel : rig.actuators) options.replaced_blocks.push_back(hwio::input_source_block(*compiled, channel));
-  auto transport = hwio::open_transport(rig.transport, /*firmware_side=*/true);
+  std::unique_ptr<hwio::Transport> transport;
+  if (rig.transport.type == "serial" && !o.pseudo_terminal.empty()) {
+    transport = hwio::SerialTransport::open_pseudo_terminal(o.pseudo_terminal);
+  } else if (rig.transport.type == "serial") {
+    throw UserError("rig-emulator: a serial rig needs --pty PATH (the emulator creates the device)");
+  } else {
+    transport = hwio::open_transport(rig.transport, /*firmware_side=*/true);
+  }
   hwio::FirmwareLink link(rig, *compiled, *transport, faults);
   std::unique_ptr<realtime::CsvLog> log;
   if (!o.log.empty()) log = std::make_unique<realtime::CsvLog>(o.log);
@@ -55,6 +62,8 @@ Action add_rig_emulator_command(CLI::App& app) {
   cmd->add_option("--log", o->log, "CSV log of the true plant state, every tick");
   cmd->add_option("--fault", o->faults,
                   "faults to inject: drop=P,corrupt=P,duplicate=P,delay=S,stuck=CHANNEL:VALUE[@T],gap=T:LENGTH,cut=T,seed=N");
+  cmd->add_option("--pty", o->pseudo_terminal,
+                  "serial rigs: create a pseudo-terminal and link its other end at PATH (the rig file's device)");
   cmd->add_flag("--no-realtime", o->no_realtime, "do not ask for SCHED_FIFO and mlockall");
   return [o]() { return run_emulator(*o); };
 }

@@ -120,6 +120,36 @@ TEST_F(RigLoopback, UdpPendulumStaysBalancedAndEveryTickIsLogged) {
   EXPECT_NEAR(last_armed_theta1, 0.135607, 0.05);
 }
 
+TEST_F(RigLoopback, SerialPendulumStaysBalancedAndEveryTickIsLogged) {
+  const std::string rig = source_path("tests/hwio/rigs/tlip_serial_test.yaml");
+  const pid_t emulator = spawn_rigflow({"rig-emulator", "--rig", rig, "--plant", source_path("diagrams/rigs/tlip_plant.yaml"),
+                                        "--duration", "6.5", "--log", path("plant.csv"), "--pty",
+                                        "/tmp/rigflow-tlip-test-pty"},
+                                       path("emulator.out"));
+  usleep(300000);  // the emulator creates the device the host opens
+  CommandResult rt = run_rigflow("rt " + source_path("diagrams/tlip_momentum.yaml") + " --rig " + rig +
+                                 " --duration 5 --log " + path("rt.csv"));
+  const int emulator_exit = wait_exit(emulator);
+  ASSERT_EQ(rt.exit_code, 0) << rt.err << rt.out;
+  EXPECT_EQ(emulator_exit, 0) << slurp(path("emulator.out.err"));
+  const Csv log = read_csv(path("rt.csv"));
+  ASSERT_GT(log.rows.size(), 4000u);
+  EXPECT_NE(rt.out.find("log: " + std::to_string(log.rows.size()) + " records written, 0 dropped"), std::string::npos)
+      << rt.out;
+  EXPECT_EQ(log.rows.back()[log.column("tick")], 5000);
+  EXPECT_EQ(log.rows.back()[log.column("rig.crc_errors")], 0);
+  const Csv plant = read_csv(path("plant.csv"));
+  const int theta1 = plant.column("plant.x[0]"), armed = plant.column("firmware.armed");
+  double last_armed_theta1 = NAN, worst = 0;
+  for (const auto& row : plant.rows) {
+    if (row[armed] == 0) continue;
+    worst = std::max(worst, std::abs(row[theta1]));
+    last_armed_theta1 = row[theta1];
+  }
+  EXPECT_LT(worst, 0.6) << "the pendulum fell";
+  EXPECT_NEAR(last_armed_theta1, 0.135607, 0.05);
+}
+
 TEST_F(RigLoopback, KilledEmulatorIsASensorTimeOutWithACompleteLog) {
   const std::string rig = source_path("tests/hwio/rigs/tlip_udp_test.yaml");
   const pid_t emulator = spawn_rigflow({"rig-emulator", "--rig", rig, "--plant", source_path("diagrams/rigs/tlip_plant.yaml"),

@@ -1,0 +1,18 @@
+rigflow_rig: 1
+name: tlip over a serial line (a pseudo-terminal) for the loopback tests
+description: >
+  As diagrams/rigs/tlip_serial.yaml, with time-outs that tolerate the scheduling stalls of a
+  shared test machine, and ports of its own so it does not meet a user's emulator.
+transport: {type: serial, device: /tmp/rigflow-tlip-test-pty, baud: 921600}
+period: 1 ms
+replaces: [plant]
+sensors:
+  - {channel: 0, port: "plant.x[0]", scale: 1e-6}
+  - {channel: 1, port: "plant.x[1]", scale: 1e-6, stuck_timeout: 200 ms}
+  - {channel: 2, port: "plant.x[2]", scale: 1e-6}
+  - {channel: 3, port: "plant.x[3]", scale: 1e-6}
+actuators:
+  - {channel: 0, port: plant.V, scale: 1e-4, limits: [-12, 12], rate_limit: 20000, safe: 0}
+watchdog: 150 ms
+sensor_timeout: 100 ms
+max_consecutive_overruns: 50
