@@ -6,8 +6,11 @@
 #include <numbers>
 
 #include "framework/block_evaluator.h"
+#include "hwio/analog_input.h"
+#include "hwio/enable_input.h"
 #include "hwio/encoder_input.h"
 #include "hwio/motor_voltage_output.h"
+#include "hwio/pulse_output.h"
 #include "hwio/rate_gyro_input.h"
 #include "hwio/register.h"
 #include "tests/support/test_support.h"
@@ -117,6 +120,53 @@ TEST(HwioRegistry, BlocksLoadFromYamlWithUnits) {
     EXPECT_NE(std::string(e.what()).find("t.yaml:5:"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("counts_per_revolution"), std::string::npos) << e.what();
   }
+}
+
+}  // namespace
+}  // namespace rigflow::hwio
+
+namespace rigflow::hwio {
+namespace {
+
+TEST(AnalogInput, ClipsToTheConverterRangeAndQuantises) {
+  AnalogInput adc(3.3 / 4095, 0.0, 12, 1e-3);
+  BlockEvaluator evaluator(adc);
+  hit(evaluator, 5.0);
+  EXPECT_DOUBLE_EQ(hit(evaluator, -1.0), 3.3);  // full scale
+  EXPECT_DOUBLE_EQ(hit(evaluator, 1.0), 0.0);    // clipped at count 0
+  EXPECT_NEAR(hit(evaluator, 0), 1.0, 3.3 / 4095 / 2);
+  EXPECT_THROW(AnalogInput(1, 0, 40, 1e-3), std::invalid_argument);
+}
+
+TEST(PulseOutput, EscMapsThrottleToPulseWidth) {
+  auto esc = make_esc_output(1e-3, 2e-3, 1e-6, 2e-3);
+  BlockEvaluator evaluator(*esc);
+  hit(evaluator, 0.25);
+  EXPECT_NEAR(hit(evaluator, 1.7), 0.25, 1e-12);  // 1.25 ms is exactly 1250 ticks
+  EXPECT_NEAR(hit(evaluator, -0.5), 1.0, 1e-12);  // clipped at full throttle
+  EXPECT_NEAR(hit(evaluator, 0.0), 0.0, 1e-12);   // clipped at zero
+  EXPECT_THROW(make_esc_output(2e-3, 1e-3, 1e-6, 1e-3), std::invalid_argument);
+}
+
+TEST(PulseOutput, SteeringLimitsTravelAndQuantisesToTimerTicks) {
+  const double per_radian = 0.5e-3 / (std::numbers::pi / 4);
+  auto servo = make_steering_output(0.5, 1.5e-3, per_radian, 1e-6, 1e-3);
+  BlockEvaluator evaluator(*servo);
+  hit(evaluator, 0.9);
+  EXPECT_NEAR(hit(evaluator, 0.1), 0.5, 1e-6 / per_radian / 2 + 1e-12);
+  EXPECT_NEAR(hit(evaluator, 0.0), 0.1, 1e-6 / per_radian / 2 + 1e-12);
+}
+
+TEST(EnableInput, FailSafeByDefault) {
+  EnableInput estop(true, 1e-3);
+  BlockEvaluator evaluator(estop);
+  EXPECT_EQ(hit(evaluator, 1.0), 0.0);  // before the first sample: stopped
+  EXPECT_EQ(hit(evaluator, 0.0), 1.0);  // high level: run
+  EXPECT_EQ(hit(evaluator, 1.0), 0.0);  // low level (pressed, or a broken wire): stop
+  EnableInput inverted(false, 1e-3);
+  BlockEvaluator other(inverted);
+  hit(other, 0.0);
+  EXPECT_EQ(hit(other, 0.0), 1.0);
 }
 
 }  // namespace
