@@ -39,7 +39,10 @@ PeakCoefficients peak_coefficients(const Eigen::MatrixXd& Acl, int row) {
     values.row(k) = current.cwiseAbs();
     current = current * propagator;
   }
-  auto entry = [&](double t, Eigen::Index column) { return std::abs((Acl * t).exp()(row, column)); };
+  auto entry = [&](double t, Eigen::Index column) {
+    const Eigen::MatrixXd transition = (Acl * t).exp();  // evaluate first: exp() is a lazy return value
+    return std::abs(transition(row, column));
+  };
 
   PeakCoefficients result;
   result.coefficients.resize(n);
