@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "blocks/standard_blocks.h"
+#include "hwio/register.h"  // the hwio blocks belong to every command's registry
 #include "framework/cli/commands.h"
 
 namespace rigflow::cli {
@@ -50,9 +51,9 @@ Action add_blocks_command(CLI::App& app) {
   cmd->add_flag("--markdown", *markdown, "print docs/blocks.md");
   return [markdown]() {
     if (*markdown) {
-      print_markdown(standard_registry());
+      print_markdown(hwio::standard_and_hwio_registry());
     } else {
-      print_text(standard_registry());
+      print_text(hwio::standard_and_hwio_registry());
     }
     return 0;
   };

@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "blocks/standard_blocks.h"
+#include "hwio/register.h"  // the hwio blocks belong to every command's registry
 #include "framework/cli/commands.h"
 #include "framework/compiled_diagram.h"
 #include "framework/csv_writer.h"
@@ -80,7 +81,7 @@ Action add_run_command(CLI::App& app) {
   return [o]() {
     LoadOptions load;
     load.overrides = parse_sets(o->sets);
-    Diagram diagram = build_diagram(load_diagram_file(o->file, load), standard_registry());
+    Diagram diagram = build_diagram(load_diagram_file(o->file, load), hwio::standard_and_hwio_registry());
     SimulationSpec& sim = diagram.simulation;
     if (o->t_end > 0) sim.t_end = o->t_end;
     if (!(sim.t_end > sim.t_start)) throw UserError("--t-end must be later than t_start");
