@@ -108,6 +108,9 @@ CompiledDiagram::CompiledDiagram(Diagram diagram) : diagram_(std::move(diagram))
   }
   for (int b : order_)
     if (rate_of_block_[b] < 0) continuous_order_.push_back(b);
+  // layouts_ no longer changes size, so pointers into it stay valid.
+  for (int b : continuous_order_) continuous_schedule_.push_back({&diagram_.block(b), &layouts_[b]});
+  for (int b : blocks_with_states_) state_schedule_.push_back({&diagram_.block(b), &layouts_[b]});
 }
 
 std::vector<std::string> CompiledDiagram::state_labels() const {
@@ -145,7 +148,7 @@ void CompiledDiagram::reset(Workspace& ws) const {
 
 void CompiledDiagram::calc_outputs(Workspace& ws, double t) const {
   ws.frame.time = t;
-  for (int b : continuous_order_) diagram_.block(b).calc_outputs(context(ws, b));
+  for (const Scheduled& s : continuous_schedule_) s.block->calc_outputs(Context(&ws.frame, s.layout));
 }
 
 void CompiledDiagram::calc_outputs_at_hits(Workspace& ws, double t, const unsigned char* hits) const {
@@ -158,7 +161,7 @@ void CompiledDiagram::calc_outputs_at_hits(Workspace& ws, double t, const unsign
 
 void CompiledDiagram::calc_derivatives(Workspace& ws, double t) const {
   calc_outputs(ws, t);
-  for (int b : blocks_with_states_) diagram_.block(b).calc_derivatives(context(ws, b));
+  for (const Scheduled& s : state_schedule_) s.block->calc_derivatives(Context(&ws.frame, s.layout));
 }
 
 void CompiledDiagram::calc_zero_crossings(Workspace& ws, double t) const {

@@ -81,6 +81,14 @@ class CompiledDiagram {
   std::vector<int> blocks_with_zero_crossings_;
   std::vector<int> blocks_with_modes_;
   std::vector<int> discrete_blocks_;
+  // The hot loops (every right-hand side) walk these: block and layout side by side, so an
+  // evaluation does not go through order -> index -> unique_ptr -> block.
+  struct Scheduled {
+    const Block* block;
+    const BlockLayout* layout;
+  };
+  std::vector<Scheduled> continuous_schedule_;  // continuous_order_
+  std::vector<Scheduled> state_schedule_;       // blocks_with_states_
   std::vector<BlockLayout> layouts_;
   std::vector<int> offsets_;  // storage behind layouts_' pointers
   std::vector<int> rate_of_block_;

@@ -43,8 +43,16 @@ for b in data["benchmarks"]:
         print(f"build + validate + compile, {int(b['blocks'])} blocks: {ms:.1f} ms")
 PY
 grep -E "^(ratio|steps|wall time|final state)" "$out/linear_plant.txt" | sed 's/^/linear plant: /'
-ratio=$(sed -n 's/^ratio rigflow\/handwritten: \([0-9.]*\).*/\1/p' "$out/linear_plant.txt")
-python3 -c "import sys; r=float(sys.argv[1]); print('linear plant ratio target <= 1.2:', 'ok' if r <= 1.2 else 'MISSED')" "$ratio"
+# Wall time counts preemption by other processes, which hits the longer run harder on a loaded
+# machine; the CPU time ratio is the like-for-like figure there. Both are judged.
+python3 - "$out/linear_plant.txt" <<'PY'
+import re, sys
+m = re.search(r"ratio rigflow/handwritten: ([0-9.]+) wall, ([0-9.]+) cpu", open(sys.argv[1]).read())
+wall, cpu = float(m.group(1)), float(m.group(2))
+for label, value in (("wall", wall), ("cpu", cpu)):
+    print(f"linear plant {label} time ratio {value:.3f} (target <= 1.2: {'ok' if value <= 1.2 else 'MISSED'})")
+PY
+echo "load average: $(cut -d' ' -f1-3 /proc/loadavg) on $(nproc) cores"
 if [ "$plant_status" -ne 0 ]; then
   echo "linear_plant_bench: results disagree with the reference (exit $plant_status)" >&2
   exit "$plant_status"

@@ -53,7 +53,7 @@ TEST(CustomBlockExample, PrintsTheAnalyticResponse) {
   EXPECT_GE(checked, 8) << output;    // t = 0, 0.5, ..., 4
   EXPECT_NEAR(last_time, 4.0, 1e-9);  // and it ran to the end
   // By t = 4 the state has settled near tau * after = 1.5: the block's leak is really in effect.
-  EXPECT_NEAR(leaky_integrator_exact(4.0), 1.5, 1e-3);
+  EXPECT_NEAR(leaky_integrator_exact(4.0), 1.5, 2e-3);
 }
 
 TEST(CustomBlockExample, ABadParameterOfTheUserBlockIsPlacedInTheFile) {

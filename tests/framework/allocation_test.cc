@@ -162,6 +162,8 @@ struct Fixture {
   std::string type;
   std::string parameters;
   int inherited_width = 1;
+  std::string extra_blocks;  // YAML lines for blocks the block under test needs (a plant it designs for)
+  std::string extra_wires;
 };
 
 // Parameters for the block types that need some (or need exercising beyond their defaults).
@@ -193,6 +195,9 @@ const std::vector<Fixture>& fixtures() {
        "transitions: [{from: calm, to: busy, guard: \"e > 0.1\", hysteresis: 0.01}, "
        "{from: busy, to: calm, guard: \"e < 0.05 or t > 1.5\"}], "
        "commands: {calm: u_calm, busy: u_busy}, dwell: 0.05"},
+      {"bicycle_turn_lqr", "bicycle_turn_lqr", "plant: bike, speed: 5, design: straight", 1,
+       "  bike: {type: bicycle_whipple}\n  zero: {type: constant, value: 0}\n",
+       "  - zero.out -> bike.lean_torque\n  - zero.out -> bike.steer_torque\n  - zero.out -> bike.drive_torque\n"},
   };
   return list;
 }
@@ -220,8 +225,10 @@ std::string diagram_text(const Fixture& f, const BlockRegistry& registry) {
   const BlockParameters parameters(node, "allocation_test", scope, registry.doc(f.type), "dut");
   const std::unique_ptr<Block> probe = registry.factory(f.type)(parameters);
   std::ostringstream yaml;
-  yaml << "rigflow: 1\nname: allocation_" << f.label << "\nblocks:\n  dut: " << block_text(f) << "\n";
+  yaml << "rigflow: 1\nname: allocation_" << f.label << "\nblocks:\n  dut: " << block_text(f) << "\n"
+       << f.extra_blocks;
   std::ostringstream wires;
+  wires << f.extra_wires;
   for (size_t i = 0; i < probe->inputs().size(); ++i) {
     const PortDeclaration& port = probe->inputs()[i];
     const int width = port.width == kInheritedWidth ? f.inherited_width : port.width;
