@@ -26,8 +26,10 @@ Lqr::Lqr(LqrSettings settings) : settings_(std::move(settings)) {
   LqrSettings& s = settings_;
   s.Q = as_square(s.Q);
   const bool given_model = s.A.size() > 0 || s.B.size() > 0;
-  if (given_model == !s.plant.empty())
-    throw std::invalid_argument("give either 'A' and 'B' or 'plant', not both and not neither");
+  if (given_model && !s.plant.empty()) throw std::invalid_argument("give either 'A' and 'B' or 'plant', not both");
+  // A given K alone is a plain state feedback (no model, so nothing to analyse).
+  if (!given_model && s.plant.empty() && s.K.size() == 0)
+    throw std::invalid_argument("give 'A' and 'B', or 'plant', or a fixed gain 'K'");
   if (given_model && (s.A.size() == 0 || s.B.size() == 0)) throw std::invalid_argument("'A' and 'B' go together");
   if (!s.fix.empty() && s.plant.empty()) throw std::invalid_argument("'fix' needs 'plant'");
   if (s.K.size() == 0 && (s.Q.size() == 0 || s.R.size() == 0))
@@ -45,7 +47,15 @@ Lqr::Lqr(LqrSettings settings) : settings_(std::move(settings)) {
   }
   declare_input("x", n);
   declare_output("u", m, Feedthrough::kAll);
-  if (given_model) {
+  if (!given_model && s.plant.empty()) {
+    if (n == kInheritedWidth) n = static_cast<int>(s.K.cols());
+    x0_ = s.x0.size() ? s.x0 : Eigen::VectorXd::Zero(n);
+    u0_ = s.u0.size() ? s.u0 : Eigen::VectorXd::Zero(m);
+    if (x0_.size() != s.K.cols() || u0_.size() != s.K.rows())
+      throw std::invalid_argument("'K' must be " + std::to_string(u0_.size()) + "x" + std::to_string(x0_.size()) +
+                                  ", it is " + size_text(s.K));
+    K_ = s.K;
+  } else if (given_model) {
     A_ = s.A;
     B_ = s.B;
     x0_ = s.x0.size() ? s.x0 : Eigen::VectorXd::Zero(n);

@@ -9,7 +9,8 @@
 //        name: value} for a trim (control::trim_block, starting from x0/u0 or zeros), or
 //        explicit x0 and u0. The plant is trimmed and linearised in prepare(), before the
 //        diagram is compiled (control::linearize_block), and A, B are its Jacobians there.
-//     K (m x n, optional): a given gain; then Q and R are not used.
+//     K (m x n, optional): a given gain; then Q and R are not used. K alone (no A, B, plant) is a
+//        plain state feedback about x0, u0, e.g. a servo holding one joint.
 //   equations: K = R^-1 B^T P with A^T P + P A - P B R^-1 B^T P + Q = 0 (control::lqr_gain);
 //              u = u0 - K (x - x0).
 #pragma once
@@ -45,6 +46,8 @@ class Lqr : public Block {
   const Eigen::VectorXd& x0() const { return x0_; }
   const Eigen::VectorXd& u0() const { return u0_; }
   const std::string& plant() const { return settings_.plant; }
+  // True when the block carries a linear model (A, B), i.e. it can be analysed.
+  bool has_model() const { return A_.size() > 0; }
   // True when K was designed here (false when it was given).
   bool designed() const { return settings_.K.size() == 0; }
 

@@ -1,0 +1,194 @@
+// rigflow analyze FILE [--json] [--nyquist-csv FILE]: the analysis of paper 000 for any diagram.
+//   - every lqr block with a linear model: K and the closed-loop eigenvalues of A - B K;
+//   - every saturation on the measurement path of such an lqr (fed into its input x directly or
+//     through a mux): the describing-function margin alpha_min of equations (8)-(10), the sine
+//     amplitude bound obtained by inverting alpha(A) = alpha_min, and the paper's convention
+//     level / alpha_min, each labelled; the Nyquist locus of equation (9) to a CSV file;
+//   - every switch_supervisor: its coefficients (typed or from the closed loop) and threshold.
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <sstream>
+
+#include "blocks/control/lqr.h"
+#include "blocks/control/switch_supervisor.h"
+#include "blocks/standard_blocks.h"
+#include "framework/block_evaluator.h"
+#include "framework/cli/commands.h"
+#include "framework/compiled_diagram.h"
+#include "framework/control/describing_function.h"
+#include "framework/error.h"
+#include "framework/loader.h"
+
+namespace rigflow::cli {
+namespace {
+
+constexpr double kDegreesPerRadian = 180.0 / 3.14159265358979323846;
+
+struct SaturatedChannel {
+  std::string saturation;
+  int channel = -1;   // element of the lqr's x
+  double level = 0;   // min(upper, -lower) of that element
+  bool symmetric = true;
+};
+
+// The block and element that produce element `element` of input `input` of block `block`,
+// looking through mux blocks (their output is their inputs stacked in order).
+std::pair<int, int> producer(const Diagram& d, int block, int input, int element) {
+  const SignalSource& s = d.source(block, input);
+  int b = s.block, e = s.offset + element;
+  while (d.block_types()[b] == "mux") {
+    const Block& mux = d.block(b);
+    int port = 0;
+    while (port < static_cast<int>(mux.inputs().size()) && e >= mux.inputs()[port].width) e -= mux.inputs()[port++].width;
+    if (port == static_cast<int>(mux.inputs().size())) break;
+    const SignalSource& inner = d.source(b, port);
+    b = inner.block;
+    e = inner.offset + e;
+  }
+  return {b, e};
+}
+
+// The limits of a saturation block, found by driving it far past them.
+std::pair<double, double> saturation_limits(const Block& saturation, int element) {
+  BlockEvaluator evaluator(saturation);
+  const int width = saturation.inputs()[0].width;
+  auto drive = [&](double value) {
+    evaluator.set_input(0, Eigen::VectorXd::Constant(width, value));
+    evaluator.update_modes();
+    return evaluator.output(0)[element];
+  };
+  return {drive(-std::numeric_limits<double>::max()), drive(std::numeric_limits<double>::max())};
+}
+
+std::string json_vector(const Eigen::VectorXd& v) {
+  std::string out = "[";
+  for (Eigen::Index i = 0; i < v.size(); ++i) out += (i ? ", " : "") + json_number(v[i]);
+  return out + "]";
+}
+
+std::string json_matrix(const Eigen::MatrixXd& m) {
+  std::string out = "[";
+  for (Eigen::Index r = 0; r < m.rows(); ++r) out += (r ? ", " : "") + json_vector(m.row(r).transpose());
+  return out + "]";
+}
+
+}  // namespace
+
+Action add_analyze_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "analyze", "LQR gains and closed-loop eigenvalues, saturation margins (describing function), switching coefficients");
+  auto file = std::make_shared<std::string>();
+  auto json = std::make_shared<bool>(false);
+  auto nyquist_csv = std::make_shared<std::string>();
+  cmd->add_option("FILE", *file, "diagram file")->required();
+  cmd->add_flag("--json", *json, "machine-readable output (flat keys lqr.<block>.K, ...)");
+  cmd->add_option("--nyquist-csv", *nyquist_csv, "write the Nyquist locus of equation (9) for every saturated loop");
+  return [file, json, nyquist_csv]() {
+    CompiledDiagram compiled(build_diagram(load_diagram_file(*file), standard_registry()));
+    const Diagram& d = compiled.diagram();
+    std::vector<std::pair<std::string, std::string>> keys;  // JSON key, value
+    std::ostringstream text;
+    std::ofstream csv;
+    if (!nyquist_csv->empty()) {
+      csv.open(*nyquist_csv);
+      if (!csv) throw UserError("cannot write '" + *nyquist_csv + "'");
+      csv << "lqr,saturation,w,real,imag\n";
+      csv.precision(17);
+    }
+    for (int b = 0; b < d.num_blocks(); ++b) {
+      const auto* lqr = dynamic_cast<const Lqr*>(&d.block(b));
+      if (!lqr) continue;
+      const std::string name = d.block(b).name();
+      text << "lqr " << name << ":\n  K = " << lqr->K().format(Eigen::IOFormat(6, 0, ", ", "; ", "", "", "[", "]"))
+           << (lqr->designed() ? "  (designed: LQR on the linear model)\n" : "  (given)\n");
+      keys.emplace_back("lqr." + name + ".K", json_matrix(lqr->K()));
+      if (!lqr->has_model()) {
+        text << "  no linear model (a fixed state feedback): nothing more to analyse\n";
+        continue;
+      }
+      const Eigen::MatrixXd closed_loop = lqr->A() - lqr->B() * lqr->K();
+      const Eigen::VectorXcd eigenvalues = closed_loop.eigenvalues();
+      std::string eigen_json = "[";
+      text << "  closed-loop eigenvalues of A - B K:";
+      for (Eigen::Index i = 0; i < eigenvalues.size(); ++i) {
+        text << " " << eigenvalues[i].real() << (eigenvalues[i].imag() >= 0 ? "+" : "") << eigenvalues[i].imag() << "i";
+        eigen_json += std::string(i ? ", " : "") + "[" + json_number(eigenvalues[i].real()) + ", " +
+                      json_number(eigenvalues[i].imag()) + "]";
+      }
+      text << "\n";
+      keys.emplace_back("lqr." + name + ".eigenvalues", eigen_json + "]");
+
+      // Saturations on the measurement path.
+      const int n = static_cast<int>(lqr->K().cols());
+      for (int j = 0; j < n; ++j) {
+        const auto [source, element] = producer(d, b, 0, j);
+        if (d.block_types()[source] != "saturation") continue;
+        const auto [lower, upper] = saturation_limits(d.block(source), element);
+        const double level = std::min(upper, -lower);
+        const std::string sat = d.block(source).name();
+        text << "saturation " << sat << " (element " << element << ") on " << name << ".x[" << j << "]:\n";
+        if (lqr->B().cols() != 1 || !(level > 0)) {
+          text << "  not analysed: the describing-function analysis needs one actuator and limits around 0\n";
+          continue;
+        }
+        if (upper != -lower) text << "  limits not symmetric; using the smaller, " << level << "\n";
+        const control::LoopGainMargin margin = control::saturation_gain_margin(lqr->A(), lqr->B(), lqr->K(), j);
+        const double alpha = margin.alpha_min_nyquist;
+        text << "  alpha_min = " << alpha << " (Nyquist, equation (9)); " << margin.alpha_min_eigen
+             << " (eigenvalues of A - B K_alpha); -1/alpha_min = " << (alpha > 0 ? -1 / alpha : -INFINITY) << "\n";
+        keys.emplace_back("saturation." + sat + ".alpha_min", json_number(alpha));
+        keys.emplace_back("saturation." + sat + ".alpha_min_eigen", json_number(margin.alpha_min_eigen));
+        keys.emplace_back("saturation." + sat + ".level", json_number(level));
+        if (alpha > 0) {
+          const double bound = control::saturation_amplitude_for_gain(alpha, level);
+          const double paper = level / alpha;
+          text << "  amplitude bound, alpha(A) = alpha_min inverted: |A| < " << bound << " ("
+               << bound * kDegreesPerRadian << " deg/s if the signal is in rad/s)\n"
+               << "  amplitude bound, paper's convention level / alpha_min: |A| < " << paper << " ("
+               << paper * kDegreesPerRadian << " deg/s if in rad/s)\n";
+          keys.emplace_back("saturation." + sat + ".amplitude_bound", json_number(bound));
+          keys.emplace_back("saturation." + sat + ".amplitude_bound_paper_convention", json_number(paper));
+        } else {
+          text << "  stable for every alpha in (0, 1]: no amplitude bound\n";
+          keys.emplace_back("saturation." + sat + ".amplitude_bound", "null");
+          keys.emplace_back("saturation." + sat + ".amplitude_bound_paper_convention", "null");
+        }
+        if (csv.is_open())
+          for (const auto& [w, value] : control::nyquist_locus(lqr->A(), lqr->B(), lqr->K(), j, 1e-2, 1e3, 2000))
+            csv << name << "," << sat << "," << w << "," << value.real() << "," << value.imag() << "\n";
+      }
+    }
+    for (int b = 0; b < d.num_blocks(); ++b) {
+      const auto* supervisor = dynamic_cast<const SwitchSupervisor*>(&d.block(b));
+      if (!supervisor) continue;
+      const std::string name = d.block(b).name();
+      text << "switching " << name << ":\n  coefficients = "
+           << supervisor->coefficients().transpose().format(Eigen::IOFormat(6, 0, ", ", "", "", "", "[", "]"));
+      if (supervisor->coefficient_times().size())
+        text << " at t = "
+             << supervisor->coefficient_times().transpose().format(Eigen::IOFormat(4, 0, ", ", "", "", "", "[", "]"))
+             << " s (max over t >= 0 of |exp((A - B K) t)| in the chosen row)";
+      text << "\n";
+      keys.emplace_back("switching." + name + ".coefficients", json_vector(supervisor->coefficients()));
+      if (supervisor->coefficient_times().size())
+        keys.emplace_back("switching." + name + ".coefficient_times", json_vector(supervisor->coefficient_times()));
+      keys.emplace_back("switching." + name + ".threshold",
+                        supervisor->has_threshold() ? json_number(supervisor->threshold()) : "null");
+      if (supervisor->has_threshold()) text << "  threshold = " << supervisor->threshold() << "\n";
+    }
+    if (*json) {
+      std::cout << "{";
+      for (size_t i = 0; i < keys.size(); ++i)
+        std::cout << (i ? ",\n " : "") << json_string(keys[i].first) << ": " << keys[i].second;
+      std::cout << "}\n";
+    } else {
+      std::cout << text.str();
+    }
+    return 0;
+  };
+}
+
+}  // namespace rigflow::cli
