@@ -13,6 +13,7 @@ using Action = std::function<int()>;
 Action add_check_command(CLI::App& app);
 Action add_run_command(CLI::App& app);
 Action add_blocks_command(CLI::App& app);
+Action add_analyze_command(CLI::App& app);  // paper 000 analysis (analyze_command.cc)
 Action add_sweep_command(CLI::App& app);
 Action add_turn_command(CLI::App& app);  // bicycle steady turns (turn_command.cc)
 Action add_rt_command(CLI::App& app);            // real time against a rig (rt_command.cc)
