@@ -182,7 +182,9 @@ TEST(RealtimeExecutor, LoopAllocatesNothingAndLocksNoMutex) {
   RealtimeExecutor executor(*compiled, quiet_options(0.001, 0.2), &io, &log);
   executor.start({[] { watched = true; }, [] { watched = false; }});
   executor.wait();
-  EXPECT_GT(executor.statistics().ticks, 150);
+  // Every period is either computed or skipped (a busy machine may skip some).
+  EXPECT_EQ(executor.statistics().ticks + executor.statistics().skipped_periods, 201);
+  EXPECT_GT(executor.statistics().ticks, 20);
   EXPECT_EQ(allocations_on_watched.load(), 0);
   EXPECT_EQ(mutex_locks_on_watched.load(), 0);
 }
