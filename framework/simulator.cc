@@ -88,16 +88,9 @@ class Simulator::Cvode {
     if (!memory_) throw SimulationError("CVodeCreate failed");
     check_flag(CVodeInit(memory_, &Cvode::rhs, t0, y_), "CVodeInit", t0);
     check_flag(CVodeSetUserData(memory_, this), "CVodeSetUserData", t0);
-    // CVODE would print its own messages to stderr; every failing flag is reported by us instead.
-    check_flag(CVodeSetErrHandlerFn(memory_, &Cvode::silence, nullptr), "CVodeSetErrHandlerFn", t0);
     check_flag(CVodeSStolerances(memory_, s.rtol, s.atol), "CVodeSStolerances", t0);
     check_flag(CVodeSetMaxNumSteps(memory_, s.max_steps), "CVodeSetMaxNumSteps", t0);
-    // Zero crossings are only seen at the points where CVODE evaluates them (step ends). Steps
-    // may pass output times (see advance), so bound them by the output interval, as stopping at
-    // every output used to, lest a crossing and its return both fall inside one long step.
-    double max_step = s.max_step;
-    if (max_step <= 0 && sim.compiled_.num_zero_crossings() > 0) max_step = sim.settings_.dt_out;
-    if (max_step > 0) check_flag(CVodeSetMaxStep(memory_, max_step), "CVodeSetMaxStep", t0);
+    if (s.max_step > 0) check_flag(CVodeSetMaxStep(memory_, s.max_step), "CVodeSetMaxStep", t0);
     if (s.initial_step > 0) check_flag(CVodeSetInitStep(memory_, s.initial_step), "CVodeSetInitStep", t0);
     if (s.method == "adams") {
       nonlinear_ = SUNNonlinSol_FixedPoint(y_, 0, context_);
@@ -121,12 +114,9 @@ class Simulator::Cvode {
     SUNContext_Free(&context_);
   }
 
-  // Integrates to `target` or the first zero crossing before it; returns the CVODE flag.
-  // CVODE never steps past `stop` (a sample hit or the end), but it may step past an output
-  // time `target` < `stop` and interpolate there: stopping at every output would cut the steps
-  // short at each one (2767 steps instead of 1580 for a smooth 100 s run logged every 0.1 s).
-  int advance(double target, double stop, double& t) {
-    check_flag(CVodeSetStopTime(memory_, stop), "CVodeSetStopTime", t);
+  // Integrates to `target` or the first zero crossing before it. Returns the CVODE flag.
+  int advance(double target, double& t) {
+    check_flag(CVodeSetStopTime(memory_, target), "CVodeSetStopTime", t);
     const int flag = CVode(memory_, target, y_, &t, CV_NORMAL);
     if (sim_.compiled_.num_states() > 0) sim_.ws_.frame.states = sim_.ws_.states.data();
     if (flag < 0) {
@@ -159,8 +149,6 @@ class Simulator::Cvode {
   }
 
  private:
-  static void silence(int, const char*, const char*, char*, void*) {}
-
   // C callbacks: exceptions must not cross into CVODE.
   static int rhs(realtype t, N_Vector y, N_Vector ydot, void* user) {
     auto* self = static_cast<Cvode*>(user);
@@ -314,9 +302,8 @@ void Simulator::run_cvode(ResultSink& sink) {
   try {
     while (!reached(t, t_end)) {
       const double t_out = std::min(t0 + static_cast<double>(out_index) * dt_out, t_end);
-      const double stop = std::min(t_end, next_hit_after(t));
-      const double target = std::min(t_out, stop);
-      const int flag = cvode.advance(target, stop, t);
+      const double target = std::min(t_out, next_hit_after(t));
+      const int flag = cvode.advance(target, t);
       if (flag == CV_ROOT_RETURN) {
         cvode.root_directions(directions);
         compiled_.calc_outputs(ws_, t);
