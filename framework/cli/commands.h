@@ -13,6 +13,8 @@ using Action = std::function<int()>;
 Action add_check_command(CLI::App& app);
 Action add_run_command(CLI::App& app);
 Action add_blocks_command(CLI::App& app);
+Action add_trim_command(CLI::App& app);       // trim_command.cc
+Action add_linearize_command(CLI::App& app);  // linearize_command.cc
 Action add_analyze_command(CLI::App& app);  // paper 000 analysis (analyze_command.cc)
 Action add_sweep_command(CLI::App& app);
 Action add_turn_command(CLI::App& app);  // bicycle steady turns (turn_command.cc)

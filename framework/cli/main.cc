@@ -12,7 +12,8 @@ int main(int argc, char** argv) {
   // Each adder registers one subcommand (the app's newest) and returns what runs it.
   std::vector<std::pair<CLI::App*, rigflow::cli::Action>> actions;
   for (auto adder : {rigflow::cli::add_check_command, rigflow::cli::add_run_command,
-                     rigflow::cli::add_blocks_command, rigflow::cli::add_analyze_command,
+                     rigflow::cli::add_blocks_command, rigflow::cli::add_trim_command,
+                     rigflow::cli::add_linearize_command, rigflow::cli::add_analyze_command,
                      rigflow::cli::add_sweep_command, rigflow::cli::add_turn_command,
                      rigflow::cli::add_rt_command, rigflow::cli::add_rig_emulator_command}) {
     rigflow::cli::Action action = adder(app);

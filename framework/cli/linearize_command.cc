@@ -1,0 +1,108 @@
+// rigflow linearize FILE --block NAME [--at trim|initial] [--fix NAME=VALUE]... [--json]
+// rigflow linearize FILE --input SIGNAL... --output SIGNAL... [--json]
+// A, B, C, D by numerical differentiation about an operating point. See docs/control.md.
+#include <iomanip>
+#include <iostream>
+#include <memory>
+
+#include "framework/cli/commands.h"
+#include "framework/cli/operating_point.h"
+#include "framework/control/linearize.h"
+#include "framework/error.h"
+
+namespace rigflow::cli {
+
+namespace {
+
+void print_matrix(const std::string& name, const Eigen::MatrixXd& M) {
+  std::cout << name << " (" << M.rows() << "x" << M.cols() << "):\n";
+  for (Eigen::Index r = 0; r < M.rows(); ++r) {
+    std::cout << "  ";
+    for (Eigen::Index c = 0; c < M.cols(); ++c) std::cout << std::setw(16) << M(r, c);
+    std::cout << "\n";
+  }
+}
+
+}  // namespace
+
+Action add_linearize_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("linearize", "Linearise a block (or a diagram between named signals)");
+  struct Options {
+    std::string file, block, at;
+    std::vector<std::string> fixes, inputs, outputs;
+    bool json = false;
+  };
+  auto o = std::make_shared<Options>();
+  cmd->add_option("FILE", o->file, "diagram file")->required();
+  cmd->add_option("--block", o->block, "the block to linearise");
+  cmd->add_option("--at", o->at, "operating point: trim (with --fix) or initial; default trim if --fix is given")
+      ->check(CLI::IsMember({"trim", "initial"}));
+  cmd->add_option("--fix", o->fixes, "for --at trim: STATE=VALUE or INPUT=VALUE with units (repeatable)");
+  cmd->add_option("--input", o->inputs, "whole diagram: signal where an input is added, block[.port[i]] (repeatable)");
+  cmd->add_option("--output", o->outputs, "whole diagram: signal read, block.port[i] (repeatable)");
+  cmd->add_flag("--json", o->json, "machine-readable result (keys A, B, C, D, x0, u0, y0)");
+  return [o]() {
+    LoadedDiagram loaded = load_for_analysis(o->file);
+    const CompiledDiagram& compiled = *loaded.compiled;
+    control::LinearModel model;
+    std::vector<std::string> state_names, input_names, output_names;
+    std::string what;
+    if (o->block.empty()) {
+      if (o->inputs.empty() || o->outputs.empty())
+        throw UserError("linearize: give --block NAME, or --input and --output signals for the whole diagram");
+      if (!o->fixes.empty() || o->at == "trim")
+        throw UserError("linearize: --at trim and --fix apply to a single --block");
+      Workspace ws = compiled.make_workspace();
+      try {
+        model = control::linearize_diagram(compiled, ws.states, o->inputs, o->outputs,
+                                           compiled.diagram().simulation.t_start);
+      } catch (const std::invalid_argument& e) {
+        throw UserError(std::string("linearize: ") + e.what());
+      }
+      state_names = compiled.state_labels();
+      input_names = o->inputs;
+      output_names = o->outputs;
+      what = "diagram '" + compiled.diagram().name + "' at its initial state";
+    } else {
+      if (!o->inputs.empty() || !o->outputs.empty())
+        throw UserError("linearize: --input/--output are for the whole diagram; leave out --block");
+      const int index = find_block(compiled, o->block);
+      const Block& block = compiled.diagram().block(index);
+      const bool at_trim = o->at == "trim" || (o->at.empty() && !o->fixes.empty());
+      if (!at_trim && !o->fixes.empty()) throw UserError("linearize: --fix needs --at trim");
+      Eigen::VectorXd x0 = block.initial_state(), u0 = initial_inputs(compiled, index);
+      if (at_trim) {
+        const control::TrimResult trim = trim_in_diagram(compiled, index, parse_fixes(o->fixes, *loaded.scope));
+        x0 = trim.x;
+        u0 = trim.u;
+      }
+      model = control::linearize_block(block, x0, u0);
+      state_names = block.state_names();
+      input_names = input_labels(block);
+      output_names = output_labels(block);
+      what = "block '" + block.name() + "' at its " + (at_trim ? "trimmed equilibrium" : "initial state and inputs");
+    }
+    if (o->json) {
+      std::cout << "{\"A\": " << json_matrix(model.A) << ", \"B\": " << json_matrix(model.B)
+                << ", \"C\": " << json_matrix(model.C) << ", \"D\": " << json_matrix(model.D)
+                << ", \"x0\": " << json_vector(model.x0) << ", \"u0\": " << json_vector(model.u0)
+                << ", \"y0\": " << json_vector(model.y0) << ", \"state_names\": " << json_strings(state_names)
+                << ", \"input_names\": " << json_strings(input_names)
+                << ", \"output_names\": " << json_strings(output_names) << "}\n";
+      return 0;
+    }
+    std::cout << "linearisation of " << what << "\n" << std::setprecision(8);
+    std::cout << "states:";
+    for (int i = 0; i < model.x0.size(); ++i) std::cout << " " << state_names[i] << "=" << model.x0[i];
+    std::cout << "\ninputs:";
+    for (int i = 0; i < model.u0.size(); ++i) std::cout << " " << input_names[i] << "=" << model.u0[i];
+    std::cout << "\n";
+    print_matrix("A", model.A);
+    print_matrix("B", model.B);
+    print_matrix("C", model.C);
+    print_matrix("D", model.D);
+    return 0;
+  };
+}
+
+}  // namespace rigflow::cli

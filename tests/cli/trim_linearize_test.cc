@@ -1,0 +1,181 @@
+// `rigflow trim` and `rigflow linearize` end to end: a linear plant whose equilibrium and
+// matrices are known in closed form, the pendulum of paper 000, and the error paths.
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <numbers>
+
+#include "tests/support/test_support.h"
+
+namespace rigflow::testing {
+namespace {
+
+// The numbers of the JSON array that follows "key": (nested arrays flattened, row by row).
+std::vector<double> json_numbers(const std::string& json, const std::string& key) {
+  const size_t start = json.find("\"" + key + "\": [");
+  if (start == std::string::npos) return {};
+  std::vector<double> values;
+  int depth = 0;
+  for (size_t i = json.find('[', start); i < json.size(); ++i) {
+    const char c = json[i];
+    if (c == '[') {
+      ++depth;
+    } else if (c == ']') {
+      if (--depth == 0) break;
+    } else if (c == '-' || (c >= '0' && c <= '9')) {
+      char* end = nullptr;
+      values.push_back(std::strtod(json.c_str() + i, &end));
+      i = static_cast<size_t>(end - json.c_str()) - 1;
+    }
+  }
+  return values;
+}
+
+std::string write_file(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+// dx/dt = A x + B u, y = C x + D u: equilibrium x = -A^-1 B u.
+//   A = [[-1, 2], [0, -4]], B = [1, 3]^T: x1 = 3u/4, x0 = u + 2 x1 = 2.5 u.
+const char* kLinear = R"(rigflow: 1
+name: linear_plant
+parameters:
+  level: 2
+blocks:
+  u: {type: constant, value: level}
+  plant: {type: state_space, A: [[-1, 2], [0, -4]], B: [[1], [3]], C: [[1, 0], [0, 1]], D: [[0.5], [0]], x0: [0.5, 0]}
+wires:
+  - u.out -> plant.in
+simulation: {t_end: 1}
+)";
+
+TEST(TrimCommand, LinearPlantEquilibriumInClosedForm) {
+  const std::string file = write_file("trim_linear.yaml", kLinear);
+  CommandResult r = run_rigflow("trim " + file + " --block plant --fix in=2*level --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto x = json_numbers(r.out, "x"), u = json_numbers(r.out, "u"), y = json_numbers(r.out, "y");
+  ASSERT_EQ(x.size(), 2u) << r.out;
+  EXPECT_NEAR(x[0], 2.5 * 4, 1e-12);
+  EXPECT_NEAR(x[1], 0.75 * 4, 1e-12);
+  EXPECT_EQ(u, std::vector<double>{4.0});
+  ASSERT_EQ(y.size(), 2u);
+  EXPECT_NEAR(y[0], 10 + 0.5 * 4, 1e-12);
+  // The other way round: fix a state, solve for the input.
+  r = run_rigflow("trim " + file + " --block plant --fix x1=3 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NEAR(json_numbers(r.out, "u").at(0), 4.0, 1e-12);
+  EXPECT_NEAR(json_numbers(r.out, "x").at(0), 10.0, 1e-12);
+  // The human-readable form names states and inputs.
+  r = run_rigflow("trim " + file + " --block plant --fix in=4");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("x0 = 10"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("in = 4"), std::string::npos) << r.out;
+}
+
+TEST(LinearizeCommand, LinearPlantReturnsItsMatrices) {
+  const std::string file = write_file("linearize_linear.yaml", kLinear);
+  for (const std::string at : {"--at initial", "--at trim --fix in=1"}) {
+    CommandResult r = run_rigflow("linearize " + file + " --block plant " + at + " --json");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const std::vector<double> A{-1, 2, 0, -4}, B{1, 3}, C{1, 0, 0, 1}, D{0.5, 0};
+    auto near = [](const std::vector<double>& got, const std::vector<double>& want) {
+      if (got.size() != want.size()) return false;
+      for (size_t i = 0; i < got.size(); ++i)
+        if (std::abs(got[i] - want[i]) > 1e-9) return false;
+      return true;
+    };
+    EXPECT_TRUE(near(json_numbers(r.out, "A"), A)) << r.out;
+    EXPECT_TRUE(near(json_numbers(r.out, "B"), B)) << r.out;
+    EXPECT_TRUE(near(json_numbers(r.out, "C"), C)) << r.out;
+    EXPECT_TRUE(near(json_numbers(r.out, "D"), D)) << r.out;
+    const auto x0 = json_numbers(r.out, "x0"), u0 = json_numbers(r.out, "u0");
+    if (at == "--at initial") {
+      EXPECT_EQ(x0, (std::vector<double>{0.5, 0}));
+      EXPECT_EQ(u0, std::vector<double>{2.0});  // what the constant feeds at t = 0
+    } else {
+      ASSERT_EQ(x0.size(), 2u);
+      EXPECT_NEAR(x0[0], 2.5, 1e-12);
+      EXPECT_EQ(u0, std::vector<double>{1.0});
+    }
+  }
+  // Whole diagram, from the constant's value to the plant output: the same A and B.
+  CommandResult r = run_rigflow("linearize " + file + " --input u --output plant.out[0] --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto A = json_numbers(r.out, "A"), B = json_numbers(r.out, "B"), D = json_numbers(r.out, "D");
+  ASSERT_EQ(A.size(), 4u);
+  EXPECT_NEAR(A[1], 2, 1e-9);
+  EXPECT_NEAR(A[3], -4, 1e-9);
+  ASSERT_EQ(B.size(), 2u);
+  EXPECT_NEAR(B[1], 3, 1e-9);
+  EXPECT_EQ(D.size(), 1u);
+  EXPECT_NEAR(D.at(0), 0.5, 1e-9);
+}
+
+TEST(TrimCommand, ErrorsArePlacedAndExplained) {
+  const std::string file = write_file("trim_errors.yaml", kLinear);
+  CommandResult r = run_rigflow("trim " + file + " --block plant");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("trim_errors.yaml:7:3: error:"), std::string::npos) << r.err;  // at the block
+  EXPECT_NE(r.err.find("fix exactly 1"), std::string::npos) << r.err;
+  r = run_rigflow("trim " + file + " --block plnt --fix in=1");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("did you mean 'plant'"), std::string::npos) << r.err;
+  r = run_rigflow("trim " + file + " --block plant --fix in=1 furlong");
+  EXPECT_NE(r.exit_code, 0);
+  r = run_rigflow("trim " + file + " --block plant --fix 'in=3 parsecs'");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("--fix in=3 parsecs"), std::string::npos) << r.err;
+  r = run_rigflow("trim " + file + " --block plant --fix speed=1");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("no state or input called 'speed'"), std::string::npos) << r.err;
+  r = run_rigflow("linearize " + file + " --input nothing --output plant.out");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("no block called 'nothing'"), std::string::npos) << r.err;
+  r = run_rigflow("linearize " + file);
+  EXPECT_EQ(r.exit_code, 1);
+}
+
+// Paper 000's pendulum. Reference: equation (4) with the errata fixed (papers.md), evaluated here
+// from Table 1, and the printed operating point theta1 = 0.135607 rad, V0 = 0.4015 V.
+TEST(TrimCommand, PendulumOperatingPointOfPaper000) {
+  const double m3 = 0.035, m4 = 0.348, l1 = 0.155, l2 = 0.200, g = 9.8, m1 = 0.020, m2 = 0.346;
+  const double R = 7.9, Kt = 2.986;
+  const double M4 = -g * l1 * (m1 / 2 + m2 + m3 + m4), M5 = -g * l2 * (m3 / 2 + m4);
+  const double theta2 = -20.0 * std::numbers::pi / 180.0;
+  const double theta1 = std::atan(-M5 * std::sin(theta2) / (M4 + M5 * std::cos(theta2)));
+  const double voltage = (R / Kt) * M5 * std::sin(theta1 + theta2);
+  EXPECT_NEAR(theta1, 0.135607, 5e-7);
+  EXPECT_NEAR(voltage, 0.4015, 5e-5);
+
+  const std::string diagram = source_path("diagrams/tlip_momentum.yaml");
+  CommandResult r = run_rigflow("trim " + diagram + " --block plant --fix 'theta2=-20 deg' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto x = json_numbers(r.out, "x"), u = json_numbers(r.out, "u");
+  ASSERT_EQ(x.size(), 4u) << r.out;
+  EXPECT_NEAR(x[0], theta1, 1e-10);
+  EXPECT_NEAR(x[0], 0.135607, 5e-7);
+  EXPECT_NEAR(x[1], 0.0, 1e-12);
+  EXPECT_DOUBLE_EQ(x[2], theta2);
+  EXPECT_NEAR(x[3], 0.0, 1e-12);
+  ASSERT_EQ(u.size(), 1u);
+  EXPECT_NEAR(u[0], voltage, 1e-10);
+  EXPECT_NEAR(u[0], 0.4015, 5e-5);
+
+  // Linearised there: papers.md's exact linearisation A[1][0] = 37.758, A[3][3] = -63.694,
+  // B = [0, -10.012, 0, 21.331] (rounded to 3 decimals).
+  r = run_rigflow("linearize " + diagram + " --block plant --at trim --fix 'theta2=-20 deg' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto A = json_numbers(r.out, "A"), B = json_numbers(r.out, "B");
+  ASSERT_EQ(A.size(), 16u);
+  ASSERT_EQ(B.size(), 4u);
+  EXPECT_NEAR(A[4], 37.758, 5e-4);
+  EXPECT_NEAR(A[15], -63.694, 5e-4);
+  EXPECT_NEAR(B[1], -10.012, 5e-4);
+  EXPECT_NEAR(B[3], 21.331, 5e-4);
+  EXPECT_NEAR(json_numbers(r.out, "x0").at(0), theta1, 1e-10);
+}
+
+}  // namespace
+}  // namespace rigflow::testing
