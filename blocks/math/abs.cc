@@ -33,7 +33,13 @@ void Abs::update_modes(const Context& context) const {
   const double* in = context.input(0);
   int* mode = context.modes();
   const int n = outputs()[0].width;
-  for (int i = 0; i < n; ++i) mode[i] = in[i] < 0.0 ? kNegative : kNonNegative;
+  // Exactly at zero the current mode stands; the crossing's direction decides (on_zero_crossing).
+  for (int i = 0; i < n; ++i)
+    if (in[i] != 0.0) mode[i] = in[i] < 0.0 ? kNegative : kNonNegative;
+}
+
+void Abs::on_zero_crossing(const Context& context, int index, int direction) const {
+  context.modes()[index] = direction < 0 ? kNegative : kNonNegative;
 }
 
 void register_abs(BlockRegistry& registry) {

@@ -21,6 +21,7 @@ class Abs : public Block {
   void calc_outputs(const Context& context) const override;
   void calc_zero_crossings(const Context& context) const override;
   void update_modes(const Context& context) const override;
+  void on_zero_crossing(const Context& context, int index, int direction) const override;
   void resolve_widths(const std::vector<int>& input_widths) override;
 
   enum Mode { kNonNegative = 0, kNegative = 1 };

@@ -48,7 +48,11 @@ void DeadZone::update_modes(const Context& context) const {
   const double* in = context.input(0);
   int* mode = context.modes();
   const int n = outputs()[0].width;
-  for (int i = 0; i < n; ++i) mode[i] = in[i] < start_[i] ? kBelow : in[i] > end_[i] ? kAbove : kDead;
+  for (int i = 0; i < n; ++i) mode[i] = band_mode(in[i], start_[i], end_[i], mode[i]);
+}
+
+void DeadZone::on_zero_crossing(const Context& context, int index, int direction) const {
+  context.modes()[index / 2] = band_mode_after(index, direction);
 }
 
 void register_dead_zone(BlockRegistry& registry) {

@@ -35,4 +35,24 @@ inline Eigen::VectorXd broadcast_limit(const Eigen::VectorXd& limit, int width) 
   return limit.size() == 1 ? Eigen::VectorXd::Constant(width, limit[0]) : limit;
 }
 
+// Modes of an element against a band [low, high]: inside, below or above (saturation, dead_zone).
+// Zero crossings 2i (in - low) and 2i + 1 (in - high) mark the band's edges.
+enum BandMode { kInsideBand = 0, kBelowBand = 1, kAboveBand = 2 };
+
+// The mode for input `u`. Exactly on an edge the current mode stands: CVODE may return an event
+// with the input exactly on the limit, and then only the crossing's direction (band_mode_after)
+// tells which side the input is going to.
+inline int band_mode(double u, double low, double high, int current) {
+  if (u < low) return kBelowBand;
+  if (u > high) return kAboveBand;
+  if (u > low && u < high) return kInsideBand;
+  return current;
+}
+
+// The mode an element enters when its edge crossing `index` (2i: low, 2i + 1: high) fires.
+inline int band_mode_after(int index, int direction) {
+  if (index % 2 == 0) return direction < 0 ? kBelowBand : kInsideBand;
+  return direction > 0 ? kAboveBand : kInsideBand;
+}
+
 }  // namespace rigflow

@@ -49,7 +49,11 @@ void Saturation::update_modes(const Context& context) const {
   const double* in = context.input(0);
   int* mode = context.modes();
   const int n = outputs()[0].width;
-  for (int i = 0; i < n; ++i) mode[i] = in[i] < lower_[i] ? kBelow : in[i] > upper_[i] ? kAbove : kLinear;
+  for (int i = 0; i < n; ++i) mode[i] = band_mode(in[i], lower_[i], upper_[i], mode[i]);
+}
+
+void Saturation::on_zero_crossing(const Context& context, int index, int direction) const {
+  context.modes()[index / 2] = band_mode_after(index, direction);
 }
 
 void register_saturation(BlockRegistry& registry) {

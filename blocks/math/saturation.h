@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "blocks/math/elementwise_limits.h"
 #include "framework/registry.h"
 
 namespace rigflow {
@@ -23,9 +24,10 @@ class Saturation : public Block {
   void calc_outputs(const Context& context) const override;
   void calc_zero_crossings(const Context& context) const override;
   void update_modes(const Context& context) const override;
+  void on_zero_crossing(const Context& context, int index, int direction) const override;
   void resolve_widths(const std::vector<int>& input_widths) override;
 
-  enum Mode { kLinear = 0, kBelow = 1, kAbove = 2 };
+  enum Mode { kLinear = kInsideBand, kBelow = kBelowBand, kAbove = kAboveBand };
 
  private:
   void set_width(int width);

@@ -160,5 +160,47 @@ TEST(Saturation, BadLimitsAreClearErrors) {
   EXPECT_NE(load_error(diagram("lower: [0, 0], upper: 1")).find("width mismatch"), std::string::npos);
 }
 
+// CVODE can return an event with the input exactly on a limit (the zero-crossing function is
+// then exactly 0 and CVODE will not report it again). The crossing's direction must decide.
+TEST(Saturation, AnEventExactlyOnTheLimitEntersTheModeItsDirectionGives) {
+  Saturation block(vec({-1.0}), vec({1.0}));
+  block.resolve_widths({1});
+  BlockEvaluator evaluator(block);
+  evaluator.set_input(0, vec({-1.0}));  // exactly on the lower limit, falling
+  evaluator.fire_zero_crossing(0, -1);
+  evaluator.update_modes();
+  EXPECT_EQ(evaluator.modes()[0], Saturation::kBelow);
+  evaluator.set_input(0, vec({-1.0 - 1e-9}));
+  EXPECT_EQ(evaluator.output(0)[0], -1.0);
+  evaluator.set_input(0, vec({1.0}));  // exactly on the upper limit, rising
+  evaluator.fire_zero_crossing(1, +1);
+  evaluator.update_modes();
+  EXPECT_EQ(evaluator.modes()[0], Saturation::kAbove);
+  evaluator.fire_zero_crossing(1, -1);  // leaving it again
+  evaluator.update_modes();
+  EXPECT_EQ(evaluator.modes()[0], Saturation::kLinear);
+}
+
+// The case that exposed it: the pendulum's gyro (paper 000 Fig. 4) driven past 100 deg/s, with
+// outputs every millisecond. The saturated signal must never exceed the range.
+TEST(Saturation, GyroOfThePendulumNeverPassesItsRange) {
+  LoadOptions options;
+  options.overrides["plant.initial"] = "[0.163607, 0, -0.3490658503988659, 0]";
+  auto compiled = compile_file(source_path("diagrams/tlip_momentum.yaml"), options);
+  SimulationSpec spec = compiled->diagram().simulation;
+  spec.t_end = 0.05;  // the gyro saturates at 0.0275 s; the unlimited motor then runs away
+  spec.dt_out = 0.001;
+  Simulator simulator(*compiled, spec);
+  ResultTable table;
+  simulator.run(table);
+  const double range = 100.0 * M_PI / 180.0;
+  double peak_rate = 0.0;
+  for (int r = 0; r < table.rows(); ++r) {
+    EXPECT_LE(std::abs(table.value(r, table.column("gyro.out[0]"))), range) << "t = " << table.times()[r];
+    peak_rate = std::max(peak_rate, std::abs(table.value(r, table.column("plant.x[1]"))));
+  }
+  EXPECT_GT(peak_rate, range);  // the plant did pass the range, so the test means something
+}
+
 }  // namespace
 }  // namespace rigflow::testing
