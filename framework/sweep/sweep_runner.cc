@@ -28,6 +28,8 @@ double evaluate_metric(const Metric& m, const ResultTable& table, int first, int
   switch (m.kind) {
     case Metric::Kind::kEvents:
       return static_cast<double>(events);
+    case Metric::Kind::kValue:
+      return kNaN;  // evaluated from the variables, not the signals
     case Metric::Kind::kFinal:
       return table.value(rows - 1, first);
     case Metric::Kind::kMaxAbs: {
@@ -80,7 +82,7 @@ RunResult run_one(const SweepSpec& spec, const RunPoint& point, const BlockRegis
   // Log exactly what the metrics read, nothing else.
   diagram_spec.log.clear();
   for (const auto& m : spec.metrics)
-    if (m.kind != Metric::Kind::kEvents) diagram_spec.log.push_back(m.signal);
+    if (m.kind != Metric::Kind::kEvents && m.kind != Metric::Kind::kValue) diagram_spec.log.push_back(m.signal);
   Diagram diagram = build_diagram(diagram_spec, registry);
   if (spec.t_end > 0) diagram.simulation.t_end = spec.t_end;
   const SimulationSpec settings = diagram.simulation;
@@ -99,6 +101,10 @@ RunResult run_one(const SweepSpec& spec, const RunPoint& point, const BlockRegis
   size_t logged = 0;
   for (size_t i = 0; i < spec.metrics.size(); ++i) {
     const Metric& m = spec.metrics[i];
+    if (m.kind == Metric::Kind::kValue) {
+      result.metrics[i] = evaluate_scalar(m.expression, scope, m.target_where);
+      continue;
+    }
     int width = 0;
     if (m.kind != Metric::Kind::kEvents) width = compiled.diagram().logged()[logged++].source.width;
     if ((m.kind == Metric::Kind::kFinal || m.kind == Metric::Kind::kChanges) && width != 1)

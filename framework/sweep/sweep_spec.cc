@@ -16,7 +16,7 @@ namespace {
 
 const std::vector<std::string> kSweepKeys = {"rigflow_sweep", "diagram", "t_end", "variables", "design",
                                              "samples", "seed", "set", "metrics"};
-const std::vector<std::string> kMetricKinds = {"final", "max_abs", "settled", "changes", "events"};
+const std::vector<std::string> kMetricKinds = {"final", "max_abs", "settled", "changes", "events", "value"};
 
 void check_keys(const YAML::Node& map, const std::vector<std::string>& allowed, const std::string& file,
                 const std::string& what) {
@@ -87,12 +87,18 @@ Metric read_metric(const std::string& name, const YAML::Node& node, const std::s
   std::string kind;
   for (const auto& k : kMetricKinds)
     if (node[k].IsDefined()) kind = k;
-  if (kind.empty()) throw UserError(where, "metric '" + name + "' needs one of final, max_abs, settled, changes, events");
+  if (kind.empty()) throw UserError(where, "metric '" + name + "' needs one of final, max_abs, settled, changes, events, value");
   check_keys(node, kind == "settled" ? std::vector<std::string>{"settled", "target", "band", "by"}
                                      : std::vector<std::string>{kind},
              file, "metric '" + name + "'");
   if (kind == "events") {
     m.kind = Metric::Kind::kEvents;
+    return m;
+  }
+  if (kind == "value") {
+    m.kind = Metric::Kind::kValue;
+    m.expression = node["value"].Scalar();
+    m.target_where = location_of(node["value"], file);
     return m;
   }
   m.signal = parse_endpoint(node[kind].Scalar(), location_of(node[kind], file), false);

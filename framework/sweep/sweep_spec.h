@@ -32,8 +32,9 @@ struct Setting {
 
 struct Metric {
   std::string name;
-  enum class Kind { kFinal, kMaxAbs, kSettled, kChanges, kEvents } kind = Kind::kFinal;
-  Endpoint signal;  // unused for kEvents (zero crossings that fired in the run)
+  enum class Kind { kFinal, kMaxAbs, kSettled, kChanges, kEvents, kValue } kind = Kind::kFinal;
+  Endpoint signal;  // unused for kEvents (zero crossings that fired) and kValue
+  std::string expression;  // kValue: an expression over the variables (e.g. a region test)
   std::vector<std::string> target;  // settled: expressions over the variables, per element (one applies to all)
   SourceLocation target_where;
   double band = 0;             // settled: |signal - target| <= band ...
