@@ -88,6 +88,8 @@ class Simulator::Cvode {
     if (!memory_) throw SimulationError("CVodeCreate failed");
     check_flag(CVodeInit(memory_, &Cvode::rhs, t0, y_), "CVodeInit", t0);
     check_flag(CVodeSetUserData(memory_, this), "CVodeSetUserData", t0);
+    // CVODE would print its own messages to stderr; every failing flag is reported by us instead.
+    check_flag(CVodeSetErrHandlerFn(memory_, &Cvode::silence, nullptr), "CVodeSetErrHandlerFn", t0);
     check_flag(CVodeSStolerances(memory_, s.rtol, s.atol), "CVodeSStolerances", t0);
     check_flag(CVodeSetMaxNumSteps(memory_, s.max_steps), "CVodeSetMaxNumSteps", t0);
     if (s.max_step > 0) check_flag(CVodeSetMaxStep(memory_, s.max_step), "CVodeSetMaxStep", t0);
@@ -149,6 +151,8 @@ class Simulator::Cvode {
   }
 
  private:
+  static void silence(int, const char*, const char*, char*, void*) {}
+
   // C callbacks: exceptions must not cross into CVODE.
   static int rhs(realtype t, N_Vector y, N_Vector ydot, void* user) {
     auto* self = static_cast<Cvode*>(user);
