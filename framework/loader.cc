@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -46,20 +47,119 @@ void check_keys(const YAML::Node& map, const std::vector<std::string>& allowed, 
   }
 }
 
+// Limits that keep a hostile file from taking unbounded time, memory or stack.
+constexpr size_t kMaxFileBytes = 16 << 20;  // 16 MiB
+constexpr size_t kMaxNesting = 200;         // levels of lists and mappings
+constexpr size_t kMaxEntries = 100000;      // entries of lists and mappings in one file (~50 MB)
+constexpr size_t kMaxBlocks = 100000;       // after expanding subsystems and aliases
+constexpr size_t kMaxWiresOrPorts = 1000000;
+constexpr int kMaxSubsystemDepth = 32;
+
+const std::string kTooLarge = " is larger than 16 MiB, the limit for a diagram file";
+
 std::string read_text_file(const std::string& path, const SourceLocation& referenced_from) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
     throw UserError(referenced_from, "'" + path + "' is a directory, not a diagram file");
   if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
     throw UserError(referenced_from, "'" + path + "' is not a regular file");
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && size > kMaxFileBytes) throw UserError(referenced_from, "'" + path + "'" + kTooLarge);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw UserError(referenced_from, "cannot open '" + path + "'");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+  // Read at most one byte past the limit: the file may grow, or report no size (/proc).
+  std::string text(kMaxFileBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<size_t>(in.gcount()));
+  if (text.size() > kMaxFileBytes) throw UserError(referenced_from, "'" + path + "'" + kTooLarge);
+  return text;
+}
+
+// The length of the UTF-8 sequence starting at s[i], or 0 when it is not valid UTF-8.
+size_t utf8_length(const std::string& s, size_t i) {
+  const auto byte = [&](size_t k) { return i + k < s.size() ? static_cast<unsigned char>(s[i + k]) : 0u; };
+  const unsigned c = byte(0);
+  if (c < 0x80) return 1;
+  size_t n;
+  unsigned low = 0x80, high = 0xbf;  // the range of the second byte
+  if (c >= 0xc2 && c <= 0xdf) n = 2;
+  else if (c >= 0xe0 && c <= 0xef) n = 3, low = c == 0xe0 ? 0xa0 : 0x80, high = c == 0xed ? 0x9f : 0xbf;
+  else if (c >= 0xf0 && c <= 0xf4) n = 4, low = c == 0xf0 ? 0x90 : 0x80, high = c == 0xf4 ? 0x8f : 0xbf;
+  else return 0;
+  if (byte(1) < low || byte(1) > high) return 0;
+  for (size_t k = 2; k < n; ++k)
+    if ((byte(k) & 0xc0) != 0x80) return 0;
+  return n;
+}
+
+// Refuses, before yaml-cpp sees the text, what it would crash, hang or exhaust memory on:
+// bytes that are not UTF-8, nesting too deep for its recursive parser, too many entries.
+// The nesting and entries are over-estimated (indentation levels + '-' and '?' indicators +
+// brackets; lines + commas) without a full YAML grammar, far above what a diagram needs.
+void prescan(const std::string& text, const std::string& file) {
+  if (text.size() > kMaxFileBytes) throw UserError({file, 0, 0}, "'" + file + "'" + kTooLarge);
+  int line = 1, column = 1;
+  std::vector<size_t> indents;  // indentation of the enclosing block levels
+  size_t indent = 0, flow = 0, indicators = 0, entries = 0;
+  bool line_start = true, comment = false;
+  char quote = 0;
+  const auto fail = [&](const std::string& message) { throw UserError({file, line, column}, message); };
+  for (size_t i = 0; i < text.size(); ++column) {
+    const char c = text[i];
+    const size_t length = utf8_length(text, i);
+    if (length == 0) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "0x%02x", static_cast<unsigned char>(c));
+      fail(std::string("invalid UTF-8 (byte ") + hex + "): diagram files must be UTF-8 text");
+    }
+    const char prev = i ? text[i - 1] : '\n';
+    const char next = i + 1 < text.size() ? text[i + 1] : '\n';
+    const bool after_space = prev == ' ' || prev == '\t' || prev == '\n' || prev == '\r';
+    i += length;
+    if (c == '\n') {
+      ++line, column = 0, indent = 0, indicators = 0, line_start = true, comment = false;
+      continue;
+    }
+    if (comment) continue;
+    if (quote) {
+      if (c == '\\' && quote == '"' && next > ' ' && next < 0x7f) ++i, ++column;  // an escaped character
+      else if (c == quote) quote = 0;
+      continue;
+    }
+    if (line_start && c == ' ') {
+      ++indent;
+      continue;
+    }
+    if (c == '#' && after_space) {
+      comment = true;
+      continue;
+    }
+    if (line_start && flow == 0 && c != '\r') {  // the first thing on a line in block context
+      while (!indents.empty() && indents.back() > indent) indents.pop_back();
+      if (indents.empty() || indents.back() < indent) indents.push_back(indent);
+      if (++entries > kMaxEntries) fail("more than " + std::to_string(kMaxEntries) + " entries in lists and mappings");
+    }
+    line_start = false;
+    if ((c == '\'' || c == '"') && (after_space || prev == '[' || prev == '{' || prev == ',')) {
+      quote = c;
+    } else if (c == '[' || c == '{') {
+      ++flow;
+    } else if ((c == ']' || c == '}') && flow > 0) {
+      --flow;
+    } else if (c == ',' && flow > 0) {
+      if (++entries > kMaxEntries) fail("more than " + std::to_string(kMaxEntries) + " entries in lists and mappings");
+    } else if ((c == '-' || c == '?') && after_space && (next == ' ' || next == '\n') && flow == 0) {
+      ++indicators;  // "- - x" nests one level per dash
+    } else {
+      continue;
+    }
+    if (indents.size() + indicators + flow > kMaxNesting)
+      fail("nesting deeper than " + std::to_string(kMaxNesting) + " levels of lists and mappings");
+  }
 }
 
 YAML::Node parse_yaml(const std::string& text, const std::string& file) {
+  prescan(text, file);
   try {
     return YAML::Load(text);
   } catch (const YAML::Exception& e) {
@@ -122,6 +222,9 @@ class Expander {
       if (!type.IsDefined() || !type.IsScalar())
         throw UserError(where, "block '" + local + "' has no 'type'");
       const std::string full = prefix + local;
+      if (++expanded_blocks_ > kMaxBlocks)
+        throw UserError(where, "the diagram expands to more than " + std::to_string(kMaxBlocks) +
+                                   " blocks (is an alias repeating a large part of it?)");
       if (type.Scalar() == "subsystem") {
         expand_subsystem(body, file, full, scope, file_stack);
       } else {
@@ -144,6 +247,10 @@ class Expander {
   void expand_subsystem(const YAML::Node& body, const std::string& file, const std::string& full,
                         const std::shared_ptr<Scope>& outer_scope, std::vector<std::string>& file_stack) {
     check_keys(body, kSubsystemBlockKeys, file, "subsystem '" + full + "'");
+    // An alias inside its own anchor makes a subsystem contain itself.
+    if (std::count(full.begin(), full.end(), '/') >= kMaxSubsystemDepth)
+      throw UserError(location_of(body, file), "subsystems nested more than " + std::to_string(kMaxSubsystemDepth) +
+                                                   " deep (does one contain itself through an alias?)");
     YAML::Node definition = body;
     std::string definition_file = file;
     if (body["file"].IsDefined()) {
@@ -152,7 +259,6 @@ class Expander {
       definition_file = path.lexically_normal().string();
       if (std::find(file_stack.begin(), file_stack.end(), definition_file) != file_stack.end())
         throw UserError(where, "subsystem file '" + definition_file + "' includes itself");
-      if (file_stack.size() > 32) throw UserError(where, "subsystems nested more than 32 deep");
       // reset() rebinds `definition`; plain assignment would overwrite the node it shares with
       // `body`, replacing this instance's own keys (its parameters) with the file's.
       definition.reset(parse_yaml(read_text_file(definition_file, where), definition_file));
@@ -198,6 +304,9 @@ class Expander {
           throw UserError(location_of(port, definition_file), "port '" + port.Scalar() + "' declared twice");
         spec_.pass_throughs.push_back({full, port.Scalar(), std::string(direction) == "inputs",
                                        location_of(port, definition_file)});
+        if (spec_.pass_throughs.size() > kMaxWiresOrPorts)
+          throw UserError(location_of(port, definition_file), "the diagram expands to more than " +
+                                                                  std::to_string(kMaxWiresOrPorts) + " subsystem ports");
       }
     }
     file_stack.push_back(definition_file);
@@ -233,10 +342,13 @@ class Expander {
         }
       }
       spec_.wires.push_back({from, to});
+      if (spec_.wires.size() > kMaxWiresOrPorts)
+        throw UserError(where, "the diagram expands to more than " + std::to_string(kMaxWiresOrPorts) + " wires");
     }
   }
 
   DiagramSpec& spec_;
+  size_t expanded_blocks_ = 0;
 };
 
 void read_solver(const YAML::Node& node, const std::string& file, const Scope& scope, SolverSpec& solver) {

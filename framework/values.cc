@@ -4,6 +4,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <vector>
 
 #include "framework/units.h"
@@ -54,11 +55,26 @@ std::string trim(const std::string& s) {
   return s.substr(begin, end - begin + 1);
 }
 
+// YAML's and C's words for NaN and infinity (".nan", "-.inf", "inf", ...) and numbers too
+// large for a double (1e999), which are never a parameter.
+bool non_finite_literal(std::string text) {
+  char* end = nullptr;
+  const double number = std::strtod(text.c_str(), &end);
+  if (!text.empty() && *end == '\0' && !std::isfinite(number)) return true;
+  if (!text.empty() && (text[0] == '+' || text[0] == '-')) text.erase(0, 1);
+  if (!text.empty() && text[0] == '.') text.erase(0, 1);
+  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return text == "nan" || text == "inf" || text == "infinity";
+}
+
 }  // namespace
 
 double evaluate_scalar(const std::string& raw, const Scope& scope, const SourceLocation& where) {
   std::string text = trim(raw);
   if (text.empty()) throw UserError(where, "expected a number, got an empty value");
+  const std::string not_finite = "'" + text + "' is not a finite number";
+  if (non_finite_literal(text) || non_finite_literal(text.substr(0, text.find_last_of(" \t"))))
+    throw UserError(where, not_finite);
   double value;
   // "<expression> <unit>": the unit is the last word, when it is one we know.
   size_t space = text.find_last_of(" \t");
@@ -77,7 +93,7 @@ double evaluate_scalar(const std::string& raw, const Scope& scope, const SourceL
     }
   }
   if (!std::isfinite(value))
-    throw UserError(where, "'" + text + "' is not a finite number");
+    throw UserError(where, not_finite);
   return value;
 }
 
