@@ -121,7 +121,9 @@ SwitchSupervisor::SwitchSupervisor(SupervisorSettings settings) : settings_(std:
   if (!s.commands.empty()) declare_output("out", s.command_width, commands);
   if (s.dwell > 0) declare_continuous_state(Eigen::VectorXd::Zero(1), {"time_in_mode"});
   declare_zero_crossings(static_cast<int>(s.transitions.size()));
-  declare_modes(1);  // mode index + 1; 0 until the run starts
+  // modes[0]: the mode index + 1, 0 until the run starts; modes[1]: the transition whose zero
+  // crossing has just risen through 0, + 1 (0 for none).
+  declare_modes(2);
 
   for (const auto& t : s.transitions) {
     mode_index(t.from, "transitions");
@@ -343,8 +345,17 @@ void SwitchSupervisor::calc_zero_crossings(const Context& context) const {
   }
 }
 
+void SwitchSupervisor::on_zero_crossing(const Context& context, int index, int direction) const {
+  // The solver may stop with z exactly 0 (a strict guard then does not hold yet) and will not
+  // report that crossing again: a rising crossing takes its transition whatever the strictness.
+  int* mode = context.modes();
+  if (direction > 0 && transitions_[index].from == mode[0] - 1) mode[1] = index + 1;
+}
+
 void SwitchSupervisor::update_modes(const Context& context) const {
   int* mode = context.modes();
+  const int risen = mode[1] - 1;  // -1 for none
+  mode[1] = 0;
   const bool timed = settings_.dwell > 0;
   if (mode[0] == 0) {  // the run starts
     mode[0] = initial_mode_ + 1;
@@ -356,8 +367,10 @@ void SwitchSupervisor::update_modes(const Context& context) const {
   for (size_t step = 0; step < settings_.modes.size(); ++step) {
     if (timed && context.state()[0] < settings_.dwell - dwell_tolerance) return;
     bool moved = false;
-    for (const Transition& t : transitions_) {
-      if (t.from != mode[0] - 1 || !condition_holds(t.condition)) continue;
+    for (size_t i = 0; i < transitions_.size(); ++i) {
+      const Transition& t = transitions_[i];
+      const bool crossed = step == 0 && static_cast<int>(i) == risen;
+      if (t.from != mode[0] - 1 || !(crossed || condition_holds(t.condition))) continue;
       mode[0] = t.to + 1;
       if (timed) context.reset_state()[0] = 0.0;
       moved = true;

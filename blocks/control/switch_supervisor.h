@@ -27,7 +27,8 @@
 //                                     P and Q -> min(zP, zQ);   P or Q -> max(zP, zQ)
 //   (with a dwell time, also min with time_in_mode - dwell). Each transition leaving the active
 //   mode is one zero crossing; the solver stops where z changes sign and the guard is then
-//   decided with the comparisons' own strictness. A dwell time adds one continuous state,
+//   decided with the comparisons' own strictness, except that a crossing the solver reports
+//   rising (it may stop with z exactly 0) takes its transition. A dwell time adds one continuous state,
 //   time_in_mode, reset to 0 on every transition.
 //
 //   Evaluation allocates nothing; the expression variables live in one buffer owned by the
@@ -80,6 +81,7 @@ class SwitchSupervisor : public Block {
   void calc_derivatives(const Context& context) const override;
   void calc_zero_crossings(const Context& context) const override;
   void update_modes(const Context& context) const override;
+  void on_zero_crossing(const Context& context, int index, int direction) const override;
   void prepare(const Diagram& diagram) override;
 
   // For `rigflow analyze`: the coefficients (typed or computed), their maximising times (empty
