@@ -6,6 +6,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -69,6 +70,22 @@ bool reached(double t, double target) {
   return t >= target - 1e-12 * std::max(1.0, std::abs(target));
 }
 
+// "block.port[i] became nan" for the first signal that is not finite, or "".
+std::string non_finite_signal(const CompiledDiagram& compiled, const Workspace& ws) {
+  for (int b : compiled.evaluation_order()) {
+    const Block& block = compiled.diagram().block(b);
+    for (size_t p = 0; p < block.outputs().size(); ++p) {
+      const double* values = ws.signals.data() + compiled.output_offset(b, static_cast<int>(p));
+      for (int i = 0; i < block.outputs()[p].width; ++i) {
+        if (std::isfinite(values[i])) continue;
+        return block.name() + "." + block.outputs()[p].name + "[" + std::to_string(i) + "] became " +
+               (std::isnan(values[i]) ? "nan" : values[i] > 0 ? "inf" : "-inf");
+      }
+    }
+  }
+  return "";
+}
+
 }  // namespace
 
 class Simulator::Cvode {
@@ -125,6 +142,9 @@ class Simulator::Cvode {
       std::ostringstream message;
       message << "CVode failed with " << flag_name(flag) << " at t = " << t;
       if (!callback_error_.empty()) message << ": " << callback_error_;
+      const std::string bad = non_finite_signal(sim_.compiled_, sim_.ws_);  // before worst_states evaluates
+      message << worst_states(t);
+      if (!bad.empty()) message << "; at the last state CVODE tried, signal " << bad;
       throw SimulationError(message.str());
     }
     return flag;
@@ -152,6 +172,47 @@ class Simulator::Cvode {
 
  private:
   static void silence(int, const char*, const char*, char*, void*) {}
+
+  // "; states to blame (largest weighted local error): a.x = 2 (error 0.1, weight 50), ..."
+  // for the (up to) three states whose estimated local error times error weight is largest:
+  // those that limited the step when CVODE gave up. When the estimates are not finite (the
+  // solution diverged), those whose derivative is largest relative to their tolerance.
+  std::string worst_states(double t) {
+    const int n = sim_.compiled_.num_states();
+    if (n == 0) return "";
+    N_Vector weights = N_VClone(y_), errors = N_VClone(y_);
+    std::ostringstream text;
+    if (CVodeGetErrWeights(memory_, weights) == CV_SUCCESS && CVodeGetEstLocalErrors(memory_, errors) == CV_SUCCESS) {
+      const double* w = N_VGetArrayPointer(weights);
+      const double* e = N_VGetArrayPointer(errors);
+      const double* y = N_VGetArrayPointer(y_);
+      const bool finite = std::all_of(e, e + n, [](double v) { return std::isfinite(v); });
+      const double* rate = sim_.ws_.frame.derivatives;
+      if (!finite) try {
+          sim_.compiled_.calc_derivatives(sim_.ws_, t);
+        } catch (const std::exception&) {
+        }
+      const auto score = [&](int i) {
+        const double s = std::abs((finite ? e[i] : rate[i]) * w[i]);
+        return std::isnan(s) ? std::numeric_limits<double>::infinity() : s;
+      };
+      std::vector<int> order(static_cast<size_t>(n));
+      for (int i = 0; i < n; ++i) order[static_cast<size_t>(i)] = i;
+      const auto shown = order.begin() + std::min(n, 3);
+      std::partial_sort(order.begin(), shown, order.end(), [&](int a, int b) { return score(a) > score(b); });
+      const std::vector<std::string> labels = sim_.compiled_.state_labels();
+      text << "; states to blame (" << (finite ? "largest weighted local error" : "fastest relative to tolerance")
+           << "):";
+      for (auto it = order.begin(); it != shown; ++it) {
+        text << (it == order.begin() ? " " : ", ") << labels[static_cast<size_t>(*it)] << " = " << y[*it] << " (";
+        if (finite) text << "error " << e[*it] << ", weight " << w[*it] << ")";
+        else text << "derivative " << rate[*it] << ", weight " << w[*it] << ")";
+      }
+    }
+    N_VDestroy(weights);
+    N_VDestroy(errors);
+    return text.str();
+  }
 
   // C callbacks: exceptions must not cross into CVODE.
   static int rhs(realtype t, N_Vector y, N_Vector ydot, void* user) {
@@ -262,19 +323,11 @@ bool Simulator::process_hits(double t) {
 }
 
 void Simulator::check_finite(double t) const {
-  for (int b : compiled_.evaluation_order()) {
-    const Block& block = compiled_.diagram().block(b);
-    for (size_t p = 0; p < block.outputs().size(); ++p) {
-      const double* values = ws_.signals.data() + compiled_.output_offset(b, static_cast<int>(p));
-      for (int i = 0; i < block.outputs()[p].width; ++i) {
-        if (std::isfinite(values[i])) continue;
-        std::ostringstream message;
-        message << "signal " << block.name() << "." << block.outputs()[p].name << "[" << i << "] became "
-                << values[i] << " at t = " << t;
-        throw SimulationError(message.str());
-      }
-    }
-  }
+  const std::string bad = non_finite_signal(compiled_, ws_);
+  if (bad.empty()) return;
+  std::ostringstream message;
+  message << "signal " << bad << " at t = " << t;
+  throw SimulationError(message.str());
 }
 
 void Simulator::write_row(ResultSink& sink, double t) {
@@ -316,6 +369,7 @@ void Simulator::run_cvode(ResultSink& sink) {
         compiled_.settle_modes(ws_, t);
         event_times_.push_back(t);
         ++stats_.events;
+        check_finite(t);  // a NaN at an event must not wait for the next output row
         if (!reached(t, target)) {
           cvode.reinitialise(t);
           continue;
@@ -332,6 +386,8 @@ void Simulator::run_cvode(ResultSink& sink) {
       if (reached(t, t_out)) {
         write_row(sink, t);
         ++out_index;
+      } else {
+        check_finite(t);  // a sample hit
       }
     }
   } catch (...) {
@@ -384,6 +440,8 @@ void Simulator::run_fixed_step(ResultSink& sink) {
       if (reached(t, t_out)) {
         write_row(sink, t);
         ++out_index;
+      } else {
+        check_finite(t);  // every step
       }
     }
   } catch (...) {
