@@ -109,7 +109,13 @@ class Simulator::Cvode {
     check_flag(CVodeSetErrHandlerFn(memory_, &Cvode::silence, nullptr), "CVodeSetErrHandlerFn", t0);
     check_flag(CVodeSStolerances(memory_, s.rtol, s.atol), "CVodeSStolerances", t0);
     check_flag(CVodeSetMaxNumSteps(memory_, s.max_steps), "CVodeSetMaxNumSteps", t0);
-    if (s.max_step > 0) check_flag(CVodeSetMaxStep(memory_, s.max_step), "CVodeSetMaxStep", t0);
+    // Zero crossings are seen only where CVODE evaluates them (step ends): a guard that turns
+    // true and false again inside one long step would be missed. Steps may pass output times
+    // (see advance), so with zero crossings they are bounded by the output interval, as
+    // stopping at every output would bound them.
+    double max_step = s.max_step;
+    if (max_step <= 0 && sim.compiled_.num_zero_crossings() > 0) max_step = sim.settings_.dt_out;
+    if (max_step > 0) check_flag(CVodeSetMaxStep(memory_, max_step), "CVodeSetMaxStep", t0);
     if (s.initial_step > 0) check_flag(CVodeSetInitStep(memory_, s.initial_step), "CVodeSetInitStep", t0);
     if (s.method == "adams") {
       nonlinear_ = SUNNonlinSol_FixedPoint(y_, 0, context_);
@@ -133,9 +139,12 @@ class Simulator::Cvode {
     SUNContext_Free(&context_);
   }
 
-  // Integrates to `target` or the first zero crossing before it. Returns the CVODE flag.
-  int advance(double target, double& t) {
-    check_flag(CVodeSetStopTime(memory_, target), "CVodeSetStopTime", t);
+  // Integrates to `target` or the first zero crossing before it; returns the CVODE flag.
+  // CVODE never steps past `stop` (a sample hit or the end), but it may step past an output
+  // time `target` < `stop` and interpolate there: stopping at every output would cut the steps
+  // short at each one (5825 steps instead of 3140 for bench/linear_plant_bench).
+  int advance(double target, double stop, double& t) {
+    check_flag(CVodeSetStopTime(memory_, stop), "CVodeSetStopTime", t);
     const int flag = CVode(memory_, target, y_, &t, CV_NORMAL);
     if (sim_.compiled_.num_states() > 0) sim_.ws_.frame.states = sim_.ws_.states.data();
     if (flag < 0) {
@@ -156,18 +165,20 @@ class Simulator::Cvode {
   }
 
   void reinitialise(double t) {
+    collect(sim_.stats_);  // CVodeReInit zeroes CVODE's counters
     check_flag(CVodeReInit(memory_, t, y_), "CVodeReInit", t);
     ++sim_.stats_.reinitialisations;
   }
 
+  // Adds CVODE's counters since the last (re)initialisation to `stats`.
   void collect(SolverStatistics& stats) {
     long value = 0;
-    CVodeGetNumSteps(memory_, &value), stats.steps = value;
-    CVodeGetNumRhsEvals(memory_, &value), stats.rhs_evaluations = value;
-    CVodeGetNumGEvals(memory_, &value), stats.root_evaluations = value;
-    CVodeGetNumErrTestFails(memory_, &value), stats.error_test_failures = value;
-    CVodeGetNumNonlinSolvConvFails(memory_, &value), stats.nonlinear_convergence_failures = value;
-    if (linear_) CVodeGetNumJacEvals(memory_, &value), stats.jacobian_evaluations = value;
+    CVodeGetNumSteps(memory_, &value), stats.steps += value;
+    CVodeGetNumRhsEvals(memory_, &value), stats.rhs_evaluations += value;
+    CVodeGetNumGEvals(memory_, &value), stats.root_evaluations += value;
+    CVodeGetNumErrTestFails(memory_, &value), stats.error_test_failures += value;
+    CVodeGetNumNonlinSolvConvFails(memory_, &value), stats.nonlinear_convergence_failures += value;
+    if (linear_) CVodeGetNumJacEvals(memory_, &value), stats.jacobian_evaluations += value;
   }
 
  private:
@@ -338,6 +349,8 @@ void Simulator::write_row(ResultSink& sink, double t) {
 
 void Simulator::start(ResultSink& sink) {
   compiled_.reset(ws_);
+  stats_ = SolverStatistics{};
+  event_times_.clear();
   const double t0 = settings_.t_start;
   const auto& rates = compiled_.sample_times();
   next_hit_index_.assign(rates.size(), 0);
@@ -359,8 +372,9 @@ void Simulator::run_cvode(ResultSink& sink) {
   try {
     while (!reached(t, t_end)) {
       const double t_out = std::min(t0 + static_cast<double>(out_index) * dt_out, t_end);
-      const double target = std::min(t_out, next_hit_after(t));
-      const int flag = cvode.advance(target, t);
+      const double stop = std::min(t_end, next_hit_after(t));
+      const double target = std::min(t_out, stop);
+      const int flag = cvode.advance(target, stop, t);
       if (flag == CV_ROOT_RETURN) {
         cvode.root_directions(directions);
         compiled_.calc_outputs(ws_, t);
