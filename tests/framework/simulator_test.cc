@@ -42,3 +42,36 @@ TEST(Simulator, FixedStepRk4ConvergesAtFourthOrder) {
 
 }  // namespace
 }  // namespace rigflow::testing
+
+namespace rigflow::testing {
+namespace {
+
+// Adams (fixed-point iteration) and BDF (Newton) on the harmonic oscillator against cos t.
+TEST(Simulator, AdamsAndBdfBothMatchTheOscillatorsClosedForm) {
+  const std::string diagram = R"(
+rigflow: 1
+blocks:
+  x: {type: integrator, x0: 1}
+  v: {type: integrator, x0: 0}
+  k: {type: gain, k: -1}
+wires: [v.out -> x.in, x.out -> k.in, k.out -> v.in]
+log: [x.out]
+simulation: {t_end: 10, dt_out: 0.1, solver: {method: adams, rtol: 1e-10, atol: 1e-12}}
+)";
+  for (const char* method : {"adams", "bdf"}) {
+    auto compiled = compile_text(diagram);
+    SimulationSpec spec = compiled->diagram().simulation;
+    spec.solver.method = method;
+    Simulator simulator(*compiled, spec);
+    ResultTable table;
+    simulator.run(table);
+    ASSERT_EQ(table.rows(), 101) << method;
+    for (int r = 0; r < table.rows(); ++r)
+      EXPECT_NEAR(table.value(r, 0), std::cos(table.times()[r]), 1e-7) << method << " at t = " << table.times()[r];
+    EXPECT_GT(simulator.statistics().steps, 0) << method;
+    EXPECT_EQ(simulator.statistics().jacobian_evaluations > 0, std::string(method) == "bdf") << method;
+  }
+}
+
+}  // namespace
+}  // namespace rigflow::testing
