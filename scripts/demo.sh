@@ -1,26 +1,22 @@
 #!/usr/bin/env bash
-# The main demo: simulates the two-link inverted pendulum under LQR with a saturating rate gyro
-# (paper 000, Fig. 4) and says where the results went. Called by `make demo`.
+# The main demo: the two-link inverted pendulum balanced by LQR with a saturating rate gyro
+# (paper 000, Fig. 4). Checks and simulates the diagram, prints the LQR, describing-function and
+# switching analysis, and says where the results went. Called by `make demo`.
 set -euo pipefail
 build=${1:-build}
 root="$(cd "$(dirname "$0")/.." && pwd)"
 out="$root/out"
 mkdir -p "$out"
 rigflow="$root/$build/rigflow"
-
 diagram="$root/diagrams/tlip_momentum.yaml"
-[ -f "$diagram" ] || diagram="$root/diagrams/first_order_lag.yaml"
-name=$(basename "$diagram" .yaml)
 
-echo "== rigflow check $diagram"
+echo "== rigflow check diagrams/tlip_momentum.yaml"
 "$rigflow" check "$diagram"
 echo
-echo "== rigflow run $diagram"
-"$rigflow" run "$diagram" --out "$out/$name.csv" --stats
-if "$rigflow" --help 2>/dev/null | grep -q "^  analyze"; then
-  echo
-  echo "== rigflow analyze $diagram"
-  "$rigflow" analyze "$diagram"
-fi
+echo "== rigflow run diagrams/tlip_momentum.yaml"
+"$rigflow" run "$diagram" --out "$out/tlip_momentum.csv" --stats
 echo
-echo "results: $out/$name.csv ($(($(wc -l < "$out/$name.csv") - 1)) rows)"
+echo "== rigflow analyze diagrams/tlip_momentum.yaml"
+"$rigflow" analyze "$diagram" --nyquist-csv "$out/tlip_nyquist.csv"
+echo
+echo "results: $out/tlip_momentum.csv ($(($(wc -l < "$out/tlip_momentum.csv") - 1)) rows), Nyquist locus: $out/tlip_nyquist.csv"
