@@ -11,13 +11,6 @@
 namespace rigflow::testing {
 namespace {
 
-Eigen::VectorXd vec(std::initializer_list<double> values) {
-  Eigen::VectorXd v(static_cast<Eigen::Index>(values.size()));
-  Eigen::Index i = 0;
-  for (double x : values) v[i++] = x;
-  return v;
-}
-
 TEST(Integrator, DerivativeIsTheInputAndOutputIsTheState) {
   Integrator block(vec({1.0, -2.0}));
   EXPECT_EQ(block.num_states(), 2);

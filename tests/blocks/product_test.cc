@@ -10,13 +10,6 @@
 namespace rigflow::testing {
 namespace {
 
-Eigen::VectorXd vec(std::initializer_list<double> values) {
-  Eigen::VectorXd v(static_cast<Eigen::Index>(values.size()));
-  Eigen::Index i = 0;
-  for (double x : values) v[i++] = x;
-  return v;
-}
-
 TEST(Product, MultipliesAndDividesElementByElement) {
   Product block("**/");
   block.resolve_widths({2, 2, 2});

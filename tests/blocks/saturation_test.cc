@@ -12,13 +12,6 @@
 namespace rigflow::testing {
 namespace {
 
-Eigen::VectorXd vec(std::initializer_list<double> values) {
-  Eigen::VectorXd v(static_cast<Eigen::Index>(values.size()));
-  Eigen::Index i = 0;
-  for (double x : values) v[i++] = x;
-  return v;
-}
-
 TEST(Saturation, ClipsWithScalarLimitsOfInheritedWidth) {
   Saturation block(vec({-0.5}), vec({0.5}));
   EXPECT_EQ(block.inputs()[0].width, kInheritedWidth);

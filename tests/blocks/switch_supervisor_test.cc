@@ -14,13 +14,6 @@
 namespace rigflow::testing {
 namespace {
 
-Eigen::VectorXd vec(std::initializer_list<double> values) {
-  Eigen::VectorXd v(static_cast<Eigen::Index>(values.size()));
-  Eigen::Index i = 0;
-  for (double x : values) v[i++] = x;
-  return v;
-}
-
 // Three modes a -> b -> c on the measurement u, each passing its own 2-wide command.
 SupervisorSettings three_modes() {
   SupervisorSettings s;

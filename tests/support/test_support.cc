@@ -8,6 +8,13 @@
 
 namespace rigflow::testing {
 
+Eigen::VectorXd vec(std::initializer_list<double> values) {
+  Eigen::VectorXd v(static_cast<Eigen::Index>(values.size()));
+  Eigen::Index i = 0;
+  for (double x : values) v[i++] = x;
+  return v;
+}
+
 std::string source_path(const std::string& relative) { return std::string(RIGFLOW_SOURCE_DIR) + "/" + relative; }
 
 std::unique_ptr<CompiledDiagram> compile_text(const std::string& yaml, const std::string& file) {

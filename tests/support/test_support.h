@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Core>
+#include <initializer_list>
 #include <memory>
 #include <string>
 
@@ -13,6 +15,9 @@
 #include "framework/simulator.h"
 
 namespace rigflow::testing {
+
+// An Eigen vector from a list: vec({1.0, 2.0}).
+Eigen::VectorXd vec(std::initializer_list<double> values);
 
 // Path of a file in the source tree, e.g. source_path("diagrams/first_order_lag.yaml").
 std::string source_path(const std::string& relative);
