@@ -230,6 +230,8 @@ class DiagramBuilder {
       block = registry_.factory(b.type)(params);
     } catch (const std::invalid_argument& e) {
       throw UserError(b.where, "block '" + b.name + "': " + e.what());
+    } catch (const YAML::Exception& e) {  // a factory inspecting a parameter of an unexpected shape
+      throw UserError(b.where, "block '" + b.name + "': a parameter has an unexpected form (" + e.msg + ")");
     } catch (const UserError& e) {
       if (e.where().line > 0 || set_on_command_line.empty()) throw;
       throw UserError("--set " + b.name + "." + set_on_command_line + ": " + e.message());

@@ -84,7 +84,11 @@ Eigen::MatrixXd BlockParameters::matrix(const std::string& key, const Eigen::Mat
   return has(key) ? matrix(key) : fallback;
 }
 
-YAML::Node BlockParameters::raw(const std::string& key) const { return value(key); }
+YAML::Node BlockParameters::raw(const std::string& key) const {
+  // An absent key gives a null node, not yaml-cpp's invalid one (which throws when inspected).
+  YAML::Node v = value(key);
+  return v.IsDefined() ? v : YAML::Node();
+}
 
 void BlockRegistry::add(BlockDoc doc, BlockFactory factory) {
   const std::string type = doc.type;

@@ -421,7 +421,9 @@ void register_switch_supervisor(BlockRegistry& registry) {
           for (auto it = inputs.begin(); it != inputs.end(); ++it) {
             std::vector<std::string> elements;
             if (it->second.IsSequence()) {
-              for (const auto& element : it->second) elements.push_back(scalar_text(element, "inputs"));
+              // A named copy: ranging over `it->second` itself would outlive the iterator's proxy.
+              const YAML::Node names = it->second;
+              for (const auto& element : names) elements.push_back(scalar_text(element, "inputs"));
             } else if (it->second.IsScalar() && it->second.Scalar() == "1") {
               elements.push_back(it->first.Scalar());
             } else {

@@ -206,7 +206,8 @@ SweepSpec load_sweep_file(const std::string& path) {
       s.where = location_of(it->second, path);
       if (it->second.IsSequence()) {
         s.is_list = true;
-        for (const auto& e : it->second) s.expressions.push_back(e.Scalar());
+        const YAML::Node list = it->second;  // a named copy outlives the iterator's proxy
+        for (const auto& e : list) s.expressions.push_back(e.Scalar());
       } else {
         s.expressions.push_back(it->second.Scalar());
       }

@@ -500,5 +500,19 @@ TEST(SwitchSupervisor, EvaluationDoesNotAllocate) {
   EXPECT_GT(allocations_during([] { std::string text(100, 'x'); }), 0);
 }
 
+// Found by the loader fuzzer: a supervisor without `modes` made yaml-cpp throw from the factory.
+TEST(SwitchSupervisor, MissingModesIsAPlacedError) {
+  const std::string message = load_error(R"(rigflow: 1
+blocks:
+  u: {type: constant, value: 0}
+  s:
+    type: switch_supervisor
+    inputs: {u: 1}
+wires: [u.out -> s.u]
+)");
+  EXPECT_NE(message.find("test.yaml:5:5: error: block 's': 'modes' must be a list of names"), std::string::npos)
+      << message;
+}
+
 }  // namespace
 }  // namespace rigflow::testing
