@@ -14,6 +14,9 @@ if(RIGFLOW_SANITIZE OR RIGFLOW_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(RIGFLOW_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)  # coverage guidance inside the libraries too
+endif()
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
