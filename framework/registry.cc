@@ -1,5 +1,6 @@
 #include "framework/registry.h"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace rigflow {
@@ -43,7 +44,9 @@ double BlockParameters::number(const std::string& key, double fallback) const {
 
 int BlockParameters::integer(const std::string& key) const {
   double v = number(key);
-  if (v != static_cast<double>(static_cast<int>(v))) fail(key, "'" + key + "' must be an integer");
+  // Range first: casting a double outside int's range is undefined (found by the fuzzer).
+  if (!(v >= -1e9 && v <= 1e9) || v != std::floor(v))
+    fail(key, "'" + key + "' must be an integer between -1e9 and 1e9");
   return static_cast<int>(v);
 }
 int BlockParameters::integer(const std::string& key, int fallback) const {

@@ -514,5 +514,12 @@ wires: [u.out -> s.u]
       << message;
 }
 
+// Found by the loader fuzzer: an integer parameter far outside int's range (undefined cast).
+TEST(BlockParameters, HugeIntegerIsAPlacedError) {
+  const std::string message = load_error("rigflow: 1\nblocks:\n  m: {type: mux, inputs: 4.3e118}\n");
+  EXPECT_NE(message.find("test.yaml:3:26: error: block 'm': 'inputs' must be an integer"), std::string::npos)
+      << message;
+}
+
 }  // namespace
 }  // namespace rigflow::testing
