@@ -16,8 +16,10 @@ build: configure
 demo: build
 	bash scripts/demo.sh $(BUILD)
 
+# The suite, then a 60-second smoke of the loader fuzzer (issue 8): a finding fails the target.
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+	$(MAKE) fuzz SECONDS=60
 
 bench: build
 	bash scripts/bench.sh $(BUILD)

@@ -10,6 +10,10 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin
   clang libclang-rt-14-dev
+  qt6-base-dev qt6-svg-dev qt6-websockets-dev qt6-httpserver-dev
+  libgraphviz-dev fonts-dejavu-core
+  chromium
+  python3-scipy python3-numpy
 )
 
 missing=()
