@@ -8,3 +8,9 @@ target_link_libraries(evaluation_bench PRIVATE rigflow_blocks benchmark::benchma
 add_executable(linear_plant_bench linear_plant_bench.cc)
 target_compile_options(linear_plant_bench PRIVATE ${RIGFLOW_WARNINGS})
 target_link_libraries(linear_plant_bench PRIVATE rigflow_blocks benchmark::benchmark)
+
+# tlip_bench: diagrams/tlip_momentum.yaml against a hand-written SUNDIALS program (tlip_handwritten.h)
+add_executable(tlip_bench tlip_bench.cc)
+target_compile_options(tlip_bench PRIVATE ${RIGFLOW_WARNINGS})
+target_compile_definitions(tlip_bench PRIVATE RIGFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(tlip_bench PRIVATE rigflow_blocks benchmark::benchmark)
