@@ -74,6 +74,7 @@ class SequenceTracker {
   bool accept(std::uint16_t sequence);
   long lost() const { return lost_; }
   long duplicates() const { return duplicates_; }
+  std::uint16_t last() const { return last_; }  // the last sequence number accepted
 
  private:
   bool started_ = false;

@@ -154,6 +154,7 @@ bool HostLink::read_inputs(std::int64_t, double) {
   if (!started_) last_sensor_ = now, started_ = true;
   if (static_cast<double>(now - last_sensor_) * 1e-9 > rig_.sensor_timeout) {
     failure_ = timeout_message_.c_str();
+    ++timeouts_;
     return false;
   }
   for (std::size_t s = 0; s < rig_.sensors.size(); ++s) {
@@ -211,7 +212,8 @@ std::vector<std::string> HostLink::log_columns() const {
     columns.push_back("rig.sensor." + channel.block + "." + channel.port + "[" + std::to_string(channel.element) + "]");
   for (const auto& channel : rig_.actuators)
     columns.push_back("rig.command." + channel.block + "." + channel.port + "[" + std::to_string(channel.element) + "]");
-  for (const char* name : {"rig.frames", "rig.crc_errors", "rig.lost", "rig.sensor_age"}) columns.push_back(name);
+  for (const char* name : {"rig.frames", "rig.crc_errors", "rig.lost", "rig.sensor_age",
+                           "rig.sequence"}) columns.push_back(name);
   return columns;
 }
 
@@ -223,62 +225,22 @@ void HostLink::fill_log_columns(double* values) const {
   values[at++] = static_cast<double>(parser_.crc_errors());
   values[at++] = static_cast<double>(tracker_.lost());
   values[at++] = static_cast<double>(monotonic_nanoseconds() - last_sensor_) * 1e-9;
-}
-
-// ---------------- faults ----------------
-
-FaultSpec parse_faults(const std::string& text) {
-  FaultSpec faults;
-  std::stringstream items(text);
-  std::string item;
-  Scope scope;
-  const SourceLocation where{"--fault", 0, 0};
-  while (std::getline(items, item, ',')) {
-    if (item.empty()) continue;
-    const auto equals = item.find('=');
-    if (equals == std::string::npos) throw UserError("--fault: '" + item + "' is not key=value");
-    const std::string key = item.substr(0, equals), value = item.substr(equals + 1);
-    auto number = [&](const std::string& t) { return evaluate_scalar(t, scope, where); };
-    if (key == "drop") faults.drop = number(value);
-    else if (key == "corrupt") faults.corrupt = number(value);
-    else if (key == "duplicate") faults.duplicate = number(value);
-    else if (key == "delay") faults.delay = number(value);
-    else if (key == "cut") faults.cut_after = number(value);
-    else if (key == "gap") {
-      // gap=TIME:LENGTH
-      const auto colon = value.find(':');
-      if (colon == std::string::npos) throw UserError("--fault: gap=TIME:LENGTH");
-      faults.gap_at = number(value.substr(0, colon));
-      faults.gap_length = number(value.substr(colon + 1));
-    }
-    else if (key == "seed") faults.seed = static_cast<std::uint64_t>(number(value));
-    else if (key == "stuck") {
-      // stuck=CHANNEL:VALUE[@TIME]
-      const auto colon = value.find(':');
-      if (colon == std::string::npos) throw UserError("--fault: stuck=CHANNEL:VALUE[@TIME]");
-      const auto at = value.find('@', colon);
-      faults.stuck_channel = static_cast<int>(number(value.substr(0, colon)));
-      faults.stuck_value = number(value.substr(colon + 1, at == std::string::npos ? std::string::npos : at - colon - 1));
-      if (at != std::string::npos) faults.stuck_after = number(value.substr(at + 1));
-    } else {
-      throw UserError("--fault: unknown fault '" + key + "'" +
-                      did_you_mean(key, {"drop", "corrupt", "duplicate", "delay", "cut", "gap", "stuck", "seed"}));
-    }
-  }
-  for (double p : {faults.drop, faults.corrupt, faults.duplicate})
-    if (p < 0 || p > 1) throw UserError("--fault: a probability must lie in [0, 1]");
-  return faults;
+  values[at++] = static_cast<double>(tracker_.last());  // the last sensor frame accepted
 }
 
 // ---------------- firmware (emulated) ----------------
 
 FirmwareLink::FirmwareLink(const RigSpec& rig, const CompiledDiagram& plant, Transport& transport, FaultSpec faults)
-    : rig_(rig), transport_(transport), faults_(faults), random_state_(faults.seed * 0x9E3779B97F4A7C15ULL + 1) {
+    : rig_(rig), transport_(transport), faults_(faults), random_(faults.seed) {
   for (const auto& channel : rig.sensors) sensor_offsets_.push_back(output_signal_offset(plant, channel));
   for (const auto& channel : rig.actuators) actuator_offsets_.push_back(input_source_offset(plant, channel));
   count_ = channel_count(rig, rig.sensors);
-  const auto queued = static_cast<std::size_t>(std::ceil(faults.delay / rig.period)) + 8;
-  pending_.resize(queued);
+  if (faults.cut_every > 0) cut_window_ = FaultWindow::recurring(faults.cut_every, faults.cut_length);
+  else if (faults.cut_after >= 0) cut_window_ = FaultWindow::once(faults.cut_after, faults.cut_length);
+  if (faults.hold_every > 0) hold_window_ = FaultWindow::recurring(faults.hold_every, faults.hold_length);
+  // Room for every frame a delay or a hold keeps back (a full queue drops, and counts, the frame).
+  const double held = std::max(faults.delay, faults.hold_length);
+  pending_.resize(static_cast<std::size_t>(std::ceil(held / rig.period)) + 8);
 }
 
 void FirmwareLink::bind(Workspace& workspace) {
@@ -290,24 +252,17 @@ void FirmwareLink::apply_safe() {
   for (std::size_t a = 0; a < actuator_offsets_.size(); ++a) signals_[actuator_offsets_[a]] = rig_.actuators[a].safe;
 }
 
-bool FirmwareLink::chance(double probability) {
-  if (probability <= 0) return false;
-  random_state_ ^= random_state_ << 13;  // xorshift64: deterministic for a given seed
-  random_state_ ^= random_state_ >> 7;
-  random_state_ ^= random_state_ << 17;
-  return static_cast<double>(random_state_ >> 11) * 0x1.0p-53 < probability;
-}
-
 bool FirmwareLink::read_inputs(std::int64_t, double time) {
   if (!initialised_) {  // the run's reset cleared the signals: the actuators start safe
     apply_safe();
     initialised_ = true;
   }
-  const bool cut = faults_.cut_after >= 0 && time >= faults_.cut_after;
+  // Random windows (cut-every, delay-every) hit a live link: they begin once the host has armed.
+  cut_now_ = (faults_.cut_every <= 0 || ever_armed_) && cut_window_.active(time, random_);
   std::uint8_t buffer[kReceiveBytes];
   long got;
   while ((got = transport_.receive(buffer, sizeof(buffer))) > 0) {
-    if (cut) continue;  // a dead link: everything is lost
+    if (cut_now_) continue;  // a dead link: everything is lost
     for (long i = 0; i < got; ++i) {
       if (!parser_.push(buffer[i])) continue;
       const Frame& frame = parser_.frame();
@@ -315,6 +270,7 @@ bool FirmwareLink::read_inputs(std::int64_t, double time) {
       ++commands_;
       last_command_ = monotonic_nanoseconds();
       armed_ = (frame.flags & flags::kArmed) != 0;
+      ever_armed_ = ever_armed_ || armed_;
       tripped_ = false;
       for (std::size_t a = 0; a < actuator_offsets_.size(); ++a) {
         const RigChannelSpec& channel = rig_.actuators[a];
@@ -335,20 +291,25 @@ bool FirmwareLink::read_inputs(std::int64_t, double time) {
 }
 
 void FirmwareLink::transmit(const std::uint8_t* bytes, std::size_t size) {
-  if (chance(faults_.corrupt)) {
+  if (random_.chance(faults_.corrupt)) {
+    // One bit flipped past the header: the CRC must catch it (the header's count stays right,
+    // so the receiver sees exactly one bad frame).
     std::uint8_t copy[kMaxFrameBytes];
     std::copy(bytes, bytes + size, copy);
-    copy[kHeaderBytes + (random_state_ % (size - kHeaderBytes))] ^= 0x10;
+    copy[kHeaderBytes + (random_.next() % (size - kHeaderBytes))] ^= 0x10;
     ++corrupted_;
     transport_.send(copy, size);
     return;
   }
   transport_.send(bytes, size);
-  if (chance(faults_.duplicate)) transport_.send(bytes, size);
+  if (random_.chance(faults_.duplicate)) {
+    transport_.send(bytes, size);
+    ++duplicated_;
+  }
 }
 
 bool FirmwareLink::write_outputs(std::int64_t, double time) {
-  if (faults_.cut_after >= 0 && time >= faults_.cut_after) return true;
+  if (cut_now_) return true;
   Frame frame;
   frame.type = FrameType::kSensors;
   frame.sequence = ++sequence_;
@@ -361,10 +322,11 @@ bool FirmwareLink::write_outputs(std::int64_t, double time) {
     frame.values[channel.channel] = to_raw(channel, value);
   }
   const std::int64_t now = monotonic_nanoseconds();
+  holding_ = ever_armed_ && hold_window_.active(time, random_);
   const bool in_gap = faults_.gap_at >= 0 && time >= faults_.gap_at && time < faults_.gap_at + faults_.gap_length;
-  const bool drop = chance(faults_.drop) || in_gap;
+  const bool drop = random_.chance(faults_.drop) || in_gap;
   if (drop) ++dropped_;
-  if (faults_.delay <= 0) {
+  if (faults_.delay <= 0 && !holding_ && pending_tail_ == pending_head_) {
     if (drop) return true;
     std::uint8_t bytes[kMaxFrameBytes];
     transmit(bytes, encode(frame, bytes));
@@ -381,7 +343,8 @@ bool FirmwareLink::write_outputs(std::int64_t, double time) {
       ++dropped_;
     }
   }
-  while (pending_tail_ != pending_head_ && pending_[pending_tail_].release <= now) {
+  // A hold keeps everything back; when it ends, the held frames leave at once (late).
+  while (!holding_ && pending_tail_ != pending_head_ && pending_[pending_tail_].release <= now) {
     transmit(pending_[pending_tail_].bytes, pending_[pending_tail_].size);
     pending_tail_ = (pending_tail_ + 1) % pending_.size();
   }
@@ -394,7 +357,10 @@ std::vector<std::string> FirmwareLink::log_columns() const {
   std::vector<std::string> columns;
   for (const auto& channel : rig_.actuators)
     columns.push_back("firmware.applied." + channel.block + "." + channel.port + "[" + std::to_string(channel.element) + "]");
-  for (const char* name : {"firmware.armed", "firmware.watchdog_trips", "firmware.commands"}) columns.push_back(name);
+  for (const char* name : {"firmware.armed", "firmware.watchdog_trips", "firmware.commands", "firmware.sequence",
+                           "firmware.dropped", "firmware.corrupted", "firmware.duplicated", "firmware.holding",
+                           "firmware.cut"})
+    columns.push_back(name);
   return columns;
 }
 
@@ -404,6 +370,12 @@ void FirmwareLink::fill_log_columns(double* values) const {
   values[at++] = armed_ ? 1.0 : 0.0;
   values[at++] = static_cast<double>(watchdog_trips_);
   values[at++] = static_cast<double>(commands_);
+  values[at++] = static_cast<double>(sequence_);  // of the last sensor frame made
+  values[at++] = static_cast<double>(dropped_);
+  values[at++] = static_cast<double>(corrupted_);
+  values[at++] = static_cast<double>(duplicated_);
+  values[at++] = holding_ ? 1.0 : 0.0;
+  values[at++] = cut_now_ ? 1.0 : 0.0;
 }
 
 }  // namespace rigflow::hwio

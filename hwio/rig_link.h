@@ -13,6 +13,7 @@
 
 #include "framework/compiled_diagram.h"
 #include "framework/realtime/realtime_executor.h"
+#include "hwio/faults.h"
 #include "hwio/protocol.h"
 #include "hwio/rig_file.h"
 #include "hwio/transport.h"
@@ -48,6 +49,7 @@ class HostLink : public realtime::RealtimeIo {
   long crc_errors() const { return parser_.crc_errors(); }
   long frames_lost() const { return tracker_.lost(); }
   long duplicates() const { return tracker_.duplicates(); }
+  long sensor_timeouts() const { return timeouts_; }
 
  private:
   bool receive();  // drains the transport; false on a transport error
@@ -67,26 +69,12 @@ class HostLink : public realtime::RealtimeIo {
   std::uint8_t count_ = 0;
   std::int64_t last_sensor_ = 0;
   std::uint8_t rig_flags_ = 0;
-  long frames_ = 0;
+  long frames_ = 0, timeouts_ = 0;
   bool started_ = false;
   const char* failure_ = "";
   std::string timeout_message_;
 };
 
-struct FaultSpec {
-  double drop = 0;        // probability that a sensor frame is not sent
-  double corrupt = 0;     // probability that a sent frame has a byte flipped
-  double duplicate = 0;   // probability that a frame is sent twice
-  double delay = 0;       // s: every sensor frame leaves this much later
-  int stuck_channel = -1; // sensor channel stuck at stuck_value (SI) ...
-  double stuck_value = 0;
-  double stuck_after = 0;  // ... from this time on (s)
-  double cut_after = -1;   // s: the link goes dead (nothing sent or received) from then on
-  double gap_at = -1, gap_length = 0;  // s: no sensor frame is sent in [gap_at, gap_at + gap_length)
-  std::uint64_t seed = 1;
-};
-// "drop=0.1,corrupt=0.01,delay=20ms,stuck=1:0.5@2,cut=3". Throws UserError.
-FaultSpec parse_faults(const std::string& text);
 
 class FirmwareLink : public realtime::RealtimeIo {
  public:
@@ -102,11 +90,13 @@ class FirmwareLink : public realtime::RealtimeIo {
   long commands_received() const { return commands_; }
   long frames_dropped() const { return dropped_; }
   long frames_corrupted() const { return corrupted_; }
+  long frames_duplicated() const { return duplicated_; }
+  long holds() const { return hold_window_.windows_begun(); }  // sensor frames held back (delay-every)
+  long cuts() const { return cut_window_.windows_begun(); }
   long crc_errors() const { return parser_.crc_errors(); }
 
  private:
   void apply_safe();
-  bool chance(double probability);
   void transmit(const std::uint8_t* bytes, std::size_t size);
 
   const RigSpec& rig_;
@@ -120,8 +110,10 @@ class FirmwareLink : public realtime::RealtimeIo {
   std::uint8_t count_ = 0;
   bool armed_ = false, tripped_ = false, initialised_ = false;
   std::int64_t last_command_ = 0;
-  long watchdog_trips_ = 0, commands_ = 0, dropped_ = 0, corrupted_ = 0;
-  std::uint64_t random_state_;
+  long watchdog_trips_ = 0, commands_ = 0, dropped_ = 0, corrupted_ = 0, duplicated_ = 0;
+  FaultRandom random_;
+  FaultWindow cut_window_, hold_window_;
+  bool cut_now_ = false, holding_ = false, ever_armed_ = false;
   // Delayed frames: a fixed ring of (release time, bytes).
   struct Pending {
     std::int64_t release = 0;

@@ -47,7 +47,8 @@ int run_emulator(const EmulatorOptions& o) {
   std::cout << executor.statistics().report(options.period);
   std::cout << "firmware: " << link.commands_received() << " commands, " << link.watchdog_trips()
             << " watchdog trips, " << link.crc_errors() << " bad CRCs received; injected: " << link.frames_dropped()
-            << " dropped, " << link.frames_corrupted() << " corrupted\n";
+            << " dropped, " << link.frames_corrupted() << " corrupted, " << link.frames_duplicated() << " duplicated, "
+            << link.holds() << " held back (delay-every), " << link.cuts() << " link cut(s)\n";
   return 0;
 }
 
@@ -61,7 +62,8 @@ Action add_rig_emulator_command(CLI::App& app) {
   cmd->add_option("--duration", o->duration, "seconds to run (default: until Ctrl-C)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--log", o->log, "CSV log of the true plant state, every tick");
   cmd->add_option("--fault", o->faults,
-                  "faults to inject: drop=P,corrupt=P,duplicate=P,delay=S,stuck=CHANNEL:VALUE[@T],gap=T:LENGTH,cut=T,seed=N");
+                  "faults to inject: drop=P,corrupt=P,duplicate=P,delay=S,delay-every=MEAN:LENGTH,stuck=CHANNEL:VALUE[@T],"
+                  "gap=T:LENGTH,cut=T[:LENGTH],cut-every=MEAN:LENGTH,seed=N (see docs/rig.md)");
   cmd->add_option("--pty", o->pseudo_terminal,
                   "serial rigs: create a pseudo-terminal and link its other end at PATH (the rig file's device)");
   cmd->add_flag("--no-realtime", o->no_realtime, "do not ask for SCHED_FIFO and mlockall");
