@@ -3,8 +3,8 @@ name: bicycle_free
 description: >
   The uncontrolled benchmark bicycle (nonlinear Whipple model) at 5 m/s, started with a lean
   rate of 0.5 rad/s. Inside the self-stable speed range (4.29 to 6.02 m/s) the weave decays;
-  run with --set bike.speed=3 to see it fall. `rigflow turn diagrams/bicycle_free.yaml
-  --block bike --radius 5 --speed 6` finds the optimal-posture steady turn.
+  run with --set bike.speed=3 to see it fall. `rigflow trim diagrams/bicycle_free.yaml
+  --block bike --turn-radius 5 --speed 6` finds the optimal-posture steady turn.
 parameters:
   speed: 5 m/s
 blocks:

@@ -11,7 +11,7 @@ description: >
   The regulator is designed when the diagram is built (bicycle_turn_lqr: optimal posture,
   feed-forward torques, linearisation, CARE). The posture below, used only for the initial
   condition, was printed by
-    rigflow turn diagrams/bicycle_free.yaml --block bike --radius 5 --speed 6
+    rigflow trim diagrams/bicycle_free.yaml --block bike --turn-radius 5 --speed 6
 parameters:
   lean_turn: 0.5839217482
   steer_turn: 0.1772256135

@@ -1,4 +1,5 @@
 // Registers the control blocks with a registry (called by register_standard_blocks).
+#include "blocks/control/bumpless_transfer.h"
 #include "blocks/control/lqr.h"
 #include "blocks/control/switch_supervisor.h"
 #include "framework/registry.h"
@@ -8,6 +9,7 @@ namespace rigflow {
 void register_control_blocks(BlockRegistry& registry) {
   register_lqr(registry);
   register_switch_supervisor(registry);
+  register_bumpless_transfer(registry);
 }
 
 }  // namespace rigflow

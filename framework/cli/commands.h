@@ -17,7 +17,6 @@ Action add_trim_command(CLI::App& app);       // trim_command.cc
 Action add_linearize_command(CLI::App& app);  // linearize_command.cc
 Action add_analyze_command(CLI::App& app);  // paper 000 analysis (analyze_command.cc)
 Action add_sweep_command(CLI::App& app);
-Action add_turn_command(CLI::App& app);  // bicycle steady turns (turn_command.cc)
 Action add_rt_command(CLI::App& app);            // real time against a rig (rt_command.cc)
 Action add_rig_emulator_command(CLI::App& app);  // rig_emulator_command.cc
 // Under mpirun, `rigflow sweep` becomes rigflow-mpi (beside this binary); elsewhere a no-op.

@@ -1,16 +1,21 @@
 // rigflow trim FILE --block NAME [--fix NAME=VALUE]... [--json]: an equilibrium of one block
 // (dx/dt = 0) with some of its states and inputs fixed, solved by KINSOL. See docs/control.md.
+// rigflow trim FILE --block BIKE --turn-radius R --speed V: a bicycle's optimal-posture steady
+// turn instead (turn_trim.h, docs/bicycle.md).
 #include <iomanip>
 #include <iostream>
 #include <memory>
 
 #include "framework/cli/commands.h"
 #include "framework/cli/operating_point.h"
+#include "framework/cli/turn_trim.h"
 
 namespace rigflow::cli {
 
 Action add_trim_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("trim", "Find an equilibrium of a block with some states and inputs fixed");
+  auto* cmd = app.add_subcommand("trim",
+                                 "Find an equilibrium of a block with some states and inputs fixed, or a bicycle's "
+                                 "optimal-posture steady turn (--turn-radius)");
   struct Options {
     std::string file, block;
     std::vector<std::string> fixes;
@@ -19,9 +24,31 @@ Action add_trim_command(CLI::App& app) {
   auto o = std::make_shared<Options>();
   cmd->add_option("FILE", o->file, "diagram file")->required();
   cmd->add_option("--block", o->block, "the block to trim")->required();
-  cmd->add_option("--fix", o->fixes, "STATE=VALUE, INPUT=VALUE or INPUT[i]=VALUE, with units, e.g. theta2='-20 deg' (repeatable)");
+  auto* fix = cmd->add_option("--fix", o->fixes, "STATE=VALUE, INPUT=VALUE or INPUT[i]=VALUE, with units, e.g. theta2='-20 deg' (repeatable)");
   cmd->add_flag("--json", o->json, "machine-readable result");
-  return [o]() {
+  auto turn = std::make_shared<TurnTrimOptions>();
+  auto* radius = cmd->add_option("--turn-radius", turn->radius,
+                                 "steady turn of a bicycle block: radius of the rear contact's circle, m "
+                                 "(positive turns right); paper 002 Fig. 2");
+  radius->excludes(fix);
+  cmd->add_option("--speed", turn->speed, "with --turn-radius: forward speed, m/s")->needs(radius);
+  cmd->add_option("--wheel-rate", turn->wheel_rate, "with --turn-radius: rear wheel rate, rad/s (instead of --speed)")
+      ->needs(radius);
+  cmd->add_option("--lean-step", turn->lean_step_degrees, "with --turn-radius: step of the sign-change search, deg")
+      ->default_val(0.5)
+      ->needs(radius);
+  auto* sweep = cmd->add_option("--sweep", turn->sweep_file,
+                                "with --turn-radius: also write steer and torques against lean as CSV (Figs. 4-5)");
+  sweep->needs(radius);
+  cmd->add_option("--sweep-to", turn->sweep_to_degrees, "largest lean of the sweep, deg")->default_val(40)->needs(sweep);
+  cmd->add_option("--sweep-step", turn->sweep_step_degrees, "lean step of the sweep, deg")->default_val(1)->needs(sweep);
+  return [o, turn, radius]() {
+    if (radius->count() > 0) {
+      turn->file = o->file;
+      turn->block = o->block;
+      turn->json = o->json;
+      return run_turn_trim(*turn);
+    }
     LoadedDiagram loaded = load_for_analysis(o->file);
     const int index = find_block(*loaded.compiled, o->block);
     const Block& block = loaded.compiled->diagram().block(index);

@@ -145,17 +145,5 @@ TEST(SteadyTurn, RejectsABlockWithoutSteadyTurns) {
   EXPECT_THROW(control::optimal_posture_turn(compiled->diagram().block(0), 5.0, 6.0), std::invalid_argument);
 }
 
-TEST(SteadyTurn, TurnCommandPrintsTheTurnAsJson) {
-  const CommandResult result =
-      run_rigflow("turn " + source_path("diagrams/bicycle_free.yaml") + " --block bike --radius 5 --speed 6 --json");
-  EXPECT_EQ(result.exit_code, 0) << result.err;
-  EXPECT_NE(result.out.find("\"lean\": 0.58"), std::string::npos) << result.out;
-  EXPECT_NE(result.out.find("\"poles\""), std::string::npos);
-  const CommandResult missing = run_rigflow("turn " + source_path("diagrams/bicycle_free.yaml") +
-                                            " --block nobody --radius 5 --speed 6");
-  EXPECT_EQ(missing.exit_code, 1);
-  EXPECT_NE(missing.err.find("nobody"), std::string::npos);
-}
-
 }  // namespace
 }  // namespace rigflow::testing
