@@ -13,4 +13,5 @@ target_link_libraries(rigflow_framework PUBLIC
   SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared SUNDIALS::sunnonlinsolfixedpoint_shared
   PkgConfig::MATIO)
 
+add_subdirectory(draw)  # diagram pictures laid out by Graphviz: only the rigflow command links it
 add_subdirectory(cli)

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Runs the loader fuzzer for SECONDS seconds, seeded with every diagram in the repository.
 # Findings (crash-*, timeout-*, oom-* files) are written to build-fuzz/findings/.
+# FUZZ_TIMEOUT (seconds of wall time per input, default 10) can be raised on a loaded machine.
 set -euo pipefail
 build=${1:-build-fuzz}
 seconds=${2:-60}
@@ -10,5 +11,5 @@ findings="$root/$build/findings"
 mkdir -p "$corpus" "$findings"
 find "$root/diagrams" "$root/tests" -name '*.yaml' -exec cp {} "$corpus/" \;
 cd "$findings"
-"$root/$build/tests/fuzz/loader_fuzz" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+"$root/$build/tests/fuzz/loader_fuzz" -max_total_time="$seconds" -timeout="${FUZZ_TIMEOUT:-10}" -rss_limit_mb=2048 \
   -max_len=65536 -print_final_stats=1 "$corpus"

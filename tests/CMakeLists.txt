@@ -17,3 +17,9 @@ foreach(source ${TEST_SOURCES})
   target_link_libraries(${name} PRIVATE rigflow_test_support GTest::gtest_main)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endforeach()
+
+# Diagram pictures: the picture model is tested on rigflow_draw itself; the command's SVG is read
+# back with Qt's XML reader and its PNG decoded with QImage.
+find_package(Qt6 REQUIRED COMPONENTS Core Gui)
+target_link_libraries(draw_picture_test PRIVATE rigflow_draw)
+target_link_libraries(draw_test PRIVATE Qt6::Core Qt6::Gui)

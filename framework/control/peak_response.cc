@@ -1,10 +1,12 @@
 #include "framework/control/peak_response.h"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <vector>
 #include <unsupported/Eigen/MatrixFunctions>
 
 namespace rigflow::control {
@@ -50,12 +52,23 @@ PeakCoefficients peak_coefficients(const Eigen::MatrixXd& Acl, int row) {
   for (Eigen::Index j = 0; j < n; ++j) {
     const double grid_max = values.col(j).maxCoeff();
     double best = -1, best_time = 0;
-    // Refine every grid-local maximum close to the largest (two peaks of nearly equal height
-    // could swap once refined).
+    // Refine the grid-local maxima close to the largest (two peaks of nearly equal height could
+    // swap once refined), but only the few highest: a lightly damped mode has thousands of
+    // near-equal peaks, and refining each costs a hundred matrix exponentials.
+    std::vector<int> peaks;
     for (int k = 0; k < points; ++k) {
       const double v = values(k, j);
       const bool local = (k == 0 || v >= values(k - 1, j)) && (k == points - 1 || v >= values(k + 1, j));
-      if (!local || v < 0.9 * grid_max) continue;
+      if (local && v >= 0.9 * grid_max) peaks.push_back(k);
+    }
+    const size_t kPeaksRefined = 8;
+    if (peaks.size() > kPeaksRefined) {
+      std::partial_sort(peaks.begin(), peaks.begin() + kPeaksRefined, peaks.end(),
+                        [&](int p, int q) { return values(p, j) > values(q, j); });
+      peaks.resize(kPeaksRefined);
+    }
+    for (const int k : peaks) {
+      const double v = values(k, j);
       // Golden-section search for the maximum of |F(t)_(row, j)| on [t_(k-1), t_(k+1)].
       double a = std::max(0, k - 1) * step, b = std::min(points - 1, k + 1) * step;
       const double ratio = 0.5 * (std::sqrt(5.0) - 1.0);
