@@ -4,8 +4,9 @@
 //
 // rigflow: the diagram loaded and compiled once; each timed run is a Simulator over it writing
 // the diagram's logged signals to a table in memory. The hand-written program
-// (bench/tlip_handwritten.h) writes its own equations and records the state at the same
-// output times. Neither includes loading or the LQR design.
+// (bench/tlip_handwritten.h) writes its own equations and records what the diagram logs
+// (state, gyro output, voltage, centre-of-mass angle) at the same output times. Neither
+// includes loading or the LQR design.
 //
 // Prints: step and right-hand-side counts side by side (target: steps within 5 %), the
 // largest difference of the two trajectories, median wall and CPU times of interleaved runs
@@ -69,20 +70,27 @@ double median(std::vector<double> values) {
   return values[values.size() / 2];
 }
 
-// Largest |difference| of the states over the common output grid (inf if the grids differ).
+// Largest |difference| of the logged signals over the common output grid (inf if the grids
+// or the columns differ).
 double largest_difference(const RigflowRun& a, const tlip_handwritten::Trajectory& b) {
   if (a.table.rows() != static_cast<int>(b.times.size())) return INFINITY;
-  const int first = a.table.column("plant.x[0]");
+  const char* labels[7] = {"plant.x[0]",  "plant.x[1]",      "plant.x[2]",
+                           "plant.x[3]",  "gyro.out[0]",     "controller.u[0]",
+                           "plant.center_of_mass_angle[0]"};
   double worst = 0;
-  for (int r = 0; r < a.table.rows(); ++r) {
-    if (std::abs(a.table.times()[r] - b.times[r]) > 1e-9) return INFINITY;
-    for (int i = 0; i < 4; ++i) worst = std::max(worst, std::abs(a.table.value(r, first + i) - b.states[r][i]));
+  for (int i = 0; i < 7; ++i) {
+    const int column = a.table.column(labels[i]);
+    if (column < 0) return INFINITY;
+    for (int r = 0; r < a.table.rows(); ++r) {
+      if (std::abs(a.table.times()[r] - b.times[r]) > 1e-9) return INFINITY;
+      worst = std::max(worst, std::abs(a.table.value(r, column) - b.rows[r][i]));
+    }
   }
   return worst;
 }
 
 void write_problem(const std::string& path, const tlip_handwritten::Problem& p, const tlip_handwritten::Trajectory& t,
-                   double rigflow_wall) {
+                   double rigflow_wall, double rigflow_cpu) {
   FILE* out = std::fopen(path.c_str(), "w");
   if (!out) throw std::runtime_error("cannot write " + path);
   const tlip_handwritten::Physical& q = p.p;
@@ -96,10 +104,10 @@ void write_problem(const std::string& path, const tlip_handwritten::Problem& p, 
                p.K[2], p.K[3], p.x0[0], p.x0[1], p.x0[2], p.x0[3]);
   std::fprintf(out, " \"t_end\": %.17g, \"dt_out\": %.17g, \"rtol\": %.17g, \"atol\": %.17g,\n", p.t_end, p.dt_out,
                p.rtol, p.atol);
-  const auto& last = t.states.back();
+  const auto& last = t.rows.back();
   std::fprintf(out, " \"handwritten_final\": [%.17g, %.17g, %.17g, %.17g], \"handwritten_steps\": %ld,\n", last[0],
                last[1], last[2], last[3], t.steps);
-  std::fprintf(out, " \"rigflow_wall_s\": %.17g}\n", rigflow_wall);
+  std::fprintf(out, " \"rigflow_wall_s\": %.17g, \"rigflow_cpu_s\": %.17g}\n", rigflow_wall, rigflow_cpu);
   std::fclose(out);
 }
 
@@ -122,14 +130,14 @@ bool compare(const std::string& problem_json) {
               100.0 * (static_cast<double>(ours.stats.steps) / static_cast<double>(theirs.steps) - 1));
   std::printf("rhs evaluations: rigflow %ld, handwritten %ld\n", ours.stats.rhs_evaluations, theirs.rhs_evaluations);
   std::printf("events: rigflow %ld, handwritten %ld\n", ours.stats.events, theirs.events);
-  std::printf("largest state difference over %d rows: %.2e\n", ours.table.rows(), difference);
+  std::printf("largest difference of the logged signals over %d rows: %.2e\n", ours.table.rows(), difference);
   const double wall_a = median(ours_wall), wall_b = median(theirs_wall);
   const double cpu_a = median(ours_cpu), cpu_b = median(theirs_cpu);
   std::printf("wall time (median of %d): rigflow %.3f ms, handwritten %.3f ms\n", kRepeats, 1e3 * wall_a, 1e3 * wall_b);
   std::printf("cpu time (median of %d): rigflow %.3f ms, handwritten %.3f ms\n", kRepeats, 1e3 * cpu_a, 1e3 * cpu_b);
   std::printf("ratio rigflow/handwritten: %.3f wall, %.3f cpu (target <= 1.15)\n", wall_a / wall_b, cpu_a / cpu_b);
-  if (!problem_json.empty()) write_problem(problem_json, s.problem, theirs, wall_a);
-  return difference < 1e-6;  // both integrate to rtol 1e-8 on states of order 0.1-1
+  if (!problem_json.empty()) write_problem(problem_json, s.problem, theirs, wall_a, cpu_a);
+  return difference < 1e-5;  // rtol 1e-8 on states of order 0.1-1; u = K x with |K| ~ 500
 }
 
 void BM_Rigflow(benchmark::State& state) {

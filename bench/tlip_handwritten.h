@@ -42,9 +42,13 @@ struct Problem {
   double t_end, dt_out, rtol, atol;
 };
 
+// What the diagram logs, in its order: plant.x (4), gyro.out, controller.u,
+// plant.center_of_mass_angle.
+using LoggedRow = std::array<double, 7>;
+
 struct Trajectory {
   std::vector<double> times;
-  std::vector<std::array<double, 4>> states;  // at every output time
+  std::vector<LoggedRow> rows;  // at every output time
   long steps = 0, rhs_evaluations = 0, events = 0;
 };
 
@@ -104,6 +108,18 @@ class Loop {
     dx[3] = (a * f2 - b * f1) * inverse_det;
   }
 
+  // Angle of the whole pendulum's centre of mass from the vertical through the edge: its
+  // horizontal and vertical offsets are proportional to the gravity torques' sine and cosine
+  // terms, -M4 sin th1 - M5 sin(th1 + th2) and -M4 cos th1 - M5 cos(th1 + th2).
+  double center_of_mass_angle(const double* x) const {
+    return std::atan2(-M4_ * std::sin(x[0]) - M5_ * std::sin(x[0] + x[2]),
+                      -M4_ * std::cos(x[0]) - M5_ * std::cos(x[0] + x[2]));
+  }
+
+  LoggedRow logged(const double* x) const {
+    return {x[0], x[1], x[2], x[3], measured_rate(x[1]), voltage(x), center_of_mass_angle(x)};
+  }
+
   // Zero crossings of the gyro's edges: theta1' + range, theta1' - range.
   void edges(const double* x, double* g) const {
     g[0] = x[1] + problem_.gyro_range;
@@ -142,7 +158,7 @@ inline void check(int flag, const char* what) {
   if (flag < 0) throw std::runtime_error(std::string(what) + " failed with flag " + std::to_string(flag));
 }
 
-// Integrates the loop from problem.x0 over [0, t_end], recording the state every dt_out.
+// Integrates the loop from problem.x0 over [0, t_end], recording what the diagram logs every dt_out.
 inline Trajectory simulate(const Problem& problem) {
   Loop loop(problem);
   SUNContext context;
@@ -165,9 +181,9 @@ inline Trajectory simulate(const Problem& problem) {
   Trajectory out;
   const long outputs = std::lround(problem.t_end / problem.dt_out);
   out.times.reserve(static_cast<size_t>(outputs) + 1);
-  out.states.reserve(static_cast<size_t>(outputs) + 1);
+  out.rows.reserve(static_cast<size_t>(outputs) + 1);
   out.times.push_back(0.0);
-  out.states.push_back({x[0], x[1], x[2], x[3]});
+  out.rows.push_back(loop.logged(x));
   auto count_steps = [&] {  // CVodeReInit zeroes the counters
     long steps = 0, rhs = 0;
     CVodeGetNumSteps(cvode, &steps);
@@ -190,7 +206,7 @@ inline Trajectory simulate(const Problem& problem) {
       if (t < t_out - 1e-12 * std::fmax(1.0, t_out)) continue;
     }
     out.times.push_back(t_out);
-    out.states.push_back({x[0], x[1], x[2], x[3]});
+    out.rows.push_back(loop.logged(x));
     ++k;
   }
   count_steps();

@@ -10,7 +10,7 @@ jobs=${JOBS:-1}
 if [ ! -f "$build/CMakeCache.txt" ]; then
   cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo
 fi
-cmake --build "$build" -j "$jobs" --target evaluation_bench linear_plant_bench
+cmake --build "$build" -j "$jobs" --target evaluation_bench linear_plant_bench tlip_bench rigflow rigflow-mpi
 
 out="$build/bench_results"
 mkdir -p "$out"
@@ -22,6 +22,25 @@ echo "== linear_plant_bench"
 plant_status=0
 "$build/bench/linear_plant_bench" --benchmark_out="$out/linear_plant.json" --benchmark_out_format=json \
   | tee "$out/linear_plant.txt" || plant_status=$?
+
+echo
+echo "== tlip_bench"
+tlip_status=0
+"$build/bench/tlip_bench" --problem_json="$out/tlip_problem.json" --benchmark_out="$out/tlip.json" \
+  --benchmark_out_format=json | tee "$out/tlip.txt" || tlip_status=$?
+echo
+echo "== tlip_scipy.py (Debian's python3-scipy)"
+scipy_status=0
+/usr/bin/python3 "$root/bench/tlip_scipy.py" "$out/tlip_problem.json" | tee "$out/tlip_scipy.txt" || scipy_status=$?
+echo
+echo "== sweep_scaling.sh (${SWEEP_RUNS:-10000} runs)"
+sweep_status=0
+bash "$root/bench/sweep_scaling.sh" "$build" "${SWEEP_RUNS:-10000}" | tee "$out/sweep_scaling.txt" || sweep_status=$?
+
+echo
+echo "== rt_latency_bench (${RT_SECONDS:-10} s per rate for each loop)"
+cmake --build "$build" -j "$jobs" --target rt_latency_bench
+"$build/bench/rt_latency_bench" --seconds "${RT_SECONDS:-10}" | tee "$out/rt_latency.txt"
 
 echo
 echo "== summary"
@@ -52,7 +71,17 @@ wall, cpu = float(m.group(1)), float(m.group(2))
 for label, value in (("wall", wall), ("cpu", cpu)):
     print(f"linear plant {label} time ratio {value:.3f} (target <= 1.2: {'ok' if value <= 1.2 else 'MISSED'})")
 PY
+grep -E "^(steps|ratio)" "$out/tlip.txt" | sed 's/^/tlip_momentum: /'
+grep -E "^ratio" "$out/tlip_scipy.txt" | sed 's/^/tlip_momentum: /'
+grep -E "efficiency|memory" "$out/sweep_scaling.txt" || true
+grep -E "^(== [0-9]+ Hz|p99 ratio|compute per tick|highest rate)" "$out/rt_latency.txt" | sed 's/^/rt: /'
 echo "load average: $(cut -d' ' -f1-3 /proc/loadavg) on $(nproc) cores"
+for check in "tlip_bench:$tlip_status" "tlip_scipy.py:$scipy_status" "sweep_scaling.sh:$sweep_status"; do
+  if [ "${check#*:}" -ne 0 ]; then
+    echo "${check%%:*}: failed or results disagree (exit ${check#*:})" >&2
+    plant_status=1
+  fi
+done
 if [ "$plant_status" -ne 0 ]; then
   echo "linear_plant_bench: results disagree with the reference (exit $plant_status)" >&2
   exit "$plant_status"

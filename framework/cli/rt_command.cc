@@ -8,6 +8,7 @@
 
 #include "framework/cli/commands.h"
 #include "framework/cli/rig_common.h"
+#include "framework/cli/rt_log.h"
 #include "framework/realtime/csv_log.h"
 #include "hwio/rig_link.h"
 
@@ -25,17 +26,12 @@ int run_rt(const RtOptions& o) {
   const hwio::RigSpec rig = hwio::load_rig_file(o.rig);
   auto compiled = compile_for_rig(o.diagram, /*on_rig=*/true);
   realtime::RealtimeOptions options = realtime_options(rig, o.period, o.duration, o.cpu, o.no_realtime);
-  for (const std::string& name : rig.replaces) {
-    const int block = compiled->diagram().block_index(name);
-    if (block < 0)
-      throw UserError(SourceLocation{rig.file, 0, 0}, "'replaces' names '" + name + "', which " + o.diagram +
-                                                          " does not have");
-    options.replaced_blocks.push_back(block);
-  }
+  options.replaced_blocks = replaced_block_indices(rig, *compiled, o.diagram);
+  check_rig_bindings(rig, *compiled, options.replaced_blocks);
   auto transport = hwio::open_transport(rig.transport, /*firmware_side=*/false);
-  hwio::HostLink link(rig, *compiled, *transport);
+  hwio::HostLink link(rig, *compiled, *transport, options.period);
   std::unique_ptr<realtime::CsvLog> log;
-  if (!o.log.empty()) log = std::make_unique<realtime::CsvLog>(o.log);
+  if (!o.log.empty()) log = std::make_unique<realtime::CsvLog>(o.log, replay_preamble(o.diagram, o.rig, options.period));
   realtime::RealtimeExecutor executor(*compiled, options, &link, log.get());
   block_stop_signals();
   std::cerr << "rt: pre-flight...\n";
@@ -44,16 +40,22 @@ int run_rt(const RtOptions& o) {
             << " us; waiting for the rig on " << transport->describe() << "\n";
   if (!link.wait_for_rig(o.connect_timeout)) {
     std::cerr << "error: no sensor frame from the rig on " << transport->describe() << " within "
-              << o.connect_timeout << " s\n";
+              << o.connect_timeout << " s"
+              << (link.heartbeats_received() > 0 ? " (its heartbeats arrive: it does not hear the host)" : "") << "\n";
     return 1;
   }
   std::cerr << "rt: armed\n";
-  executor.start();
+  // Until the loop's first command, heartbeats keep the firmware streaming (docs/rig-protocol.md).
+  link.start_heartbeats();
+  realtime::LoopHooks hooks;
+  hooks.loop_begin = [&link] { link.stop_heartbeats(); };
+  executor.start(hooks);
   const bool interrupted = wait_running(executor);
   const realtime::StopReason reason = executor.wait();
   std::cout << executor.statistics().report(options.period);
   std::cout << "link: " << link.frames_received() << " sensor frames, " << link.frames_lost() << " lost, "
-            << link.duplicates() << " duplicated or late, " << link.crc_errors() << " with a bad CRC\n";
+            << link.duplicates() << " duplicated or late, " << link.crc_errors() << " with a bad CRC; "
+            << link.heartbeats_sent() << " heartbeats sent, " << link.heartbeats_received() << " received\n";
   if (reason == realtime::StopReason::kIoFailure) {
     std::cerr << "error: " << link.failure_message() << "; actuators set to their safe values\n";
     return 1;

@@ -104,6 +104,13 @@ class RealtimeExecutor {
   StopReason wait();
   bool running() const { return running_.load(std::memory_order_acquire); }
 
+  // Replay (rigflow replay): the loop's ticks run now, one call each, with the IO and without
+  // waiting or timing. begin_offline() resets the run; offline_tick(tick) then runs `tick`
+  // (strictly increasing; gaps are skipped periods) with the same time and step the loop
+  // would use, so the same inputs give bit-identical outputs. False: the IO's read failed.
+  void begin_offline();
+  bool offline_tick(std::int64_t tick);
+
   const RunStatistics& statistics() const { return statistics_; }  // complete after wait()
   const std::vector<std::string>& warnings() const { return setup_warnings_; }
   std::vector<std::string> log_columns() const;
@@ -155,6 +162,7 @@ class RealtimeExecutor {
   std::atomic<bool> writer_done_{false};
   std::atomic<std::int64_t> overrun_counter_{0};
   std::atomic<std::int64_t> dropped_counter_{0};
+  std::int64_t offline_previous_tick_ = 0;
   StopReason stop_reason_ = StopReason::kNone;
   std::thread loop_thread_, writer_thread_;
 };

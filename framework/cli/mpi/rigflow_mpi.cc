@@ -1,7 +1,9 @@
 // rigflow-mpi: `rigflow sweep` spread over MPI ranks. `mpirun -np N rigflow sweep ...` starts
 // this program (rigflow hands over to it when it finds itself under mpirun), so the plain
 // rigflow binary never needs MPI. Rank 0 hands out run indices one at a time (dynamic load
-// balancing) and gathers the rows; ranks 1..N-1 simulate. With one rank, rank 0 does it all.
+// balancing) and gathers the rows; every rank simulates, rank 0 too: its main thread hands out
+// work (polling, so it does not spin a core) while a second thread of it simulates, so
+// `-np N` puts N processes to work. Only rank 0's main thread calls MPI (MPI_THREAD_FUNNELED).
 // The results file is the same as the threaded one: same rows, same order, same provenance.
 // The C API only: OpenMPI's deprecated C++ bindings would need another library.
 #define OMPI_SKIP_MPICXX 1
@@ -9,9 +11,12 @@
 #include <mpi.h>
 
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <mutex>
+#include <thread>
 
 #include "blocks/standard_blocks.h"
 #include "framework/sweep/sweep_runner.h"
@@ -56,35 +61,64 @@ int coordinate(const rigflow::sweep::SweepSpec& spec, const std::vector<RunPoint
   for (size_t i = runs.size(); i-- > 0;)
     if (!done[i]) pending.push_back(static_cast<long>(i));
   std::string failure;
+  std::mutex lock;  // guards pending, journal, rows and failure between rank 0's two threads
   auto record = [&](long index, const std::string& row) {
     journal << row << "\n" << std::flush;
     rows.emplace_back(index, row);
   };
-  if (ranks == 1) {
-    for (auto it = pending.rbegin(); it != pending.rend(); ++it)
-      record(*it, rigflow::sweep::format_row(runs[*it], rigflow::sweep::run_one(spec, runs[*it], rigflow::standard_registry())));
-  } else {
-    std::vector<long> working_on(ranks, -1);
-    int active = ranks - 1;
-    while (active > 0) {
-      MPI_Status status;
-      MPI_Probe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &status);
-      int length = 0;
-      MPI_Get_count(&status, MPI_CHAR, &length);
-      std::string message(static_cast<size_t>(length), '\0');
-      MPI_Recv(message.data(), length, MPI_CHAR, status.MPI_SOURCE, status.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  // The next run to do, or -1 when there is none left (or a run threw).
+  auto take = [&]() -> long {
+    std::lock_guard<std::mutex> guard(lock);
+    if (pending.empty() || !failure.empty()) return -1;
+    const long next = pending.back();
+    pending.pop_back();
+    return next;
+  };
+  // Rank 0's own simulations, in a thread beside the coordinating loop (no MPI calls in it).
+  auto simulate_here = [&]() {
+    for (long index = take(); index >= 0; index = take()) {
+      std::string row, error;
+      try {
+        row = rigflow::sweep::format_row(runs[index], rigflow::sweep::run_one(spec, runs[index], rigflow::standard_registry()));
+      } catch (const std::exception& e) {
+        error = e.what();
+      }
+      std::lock_guard<std::mutex> guard(lock);
+      if (!error.empty()) {
+        if (failure.empty()) failure = error;
+        return;
+      }
+      record(index, row);
+    }
+  };
+  std::thread local(simulate_here);
+  std::vector<long> working_on(ranks, -1);
+  int active = ranks - 1;
+  while (active > 0) {
+    // Poll with a short sleep: a blocking probe busy-waits in OpenMPI and would take a core
+    // from the simulations. 100 us is small beside one run (milliseconds).
+    int arrived = 0;
+    MPI_Status status;
+    MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &arrived, &status);
+    if (!arrived) {
+      std::this_thread::sleep_for(std::chrono::microseconds(100));
+      continue;
+    }
+    int length = 0;
+    MPI_Get_count(&status, MPI_CHAR, &length);
+    std::string message(static_cast<size_t>(length), '\0');
+    MPI_Recv(message.data(), length, MPI_CHAR, status.MPI_SOURCE, status.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    {
+      std::lock_guard<std::mutex> guard(lock);
       if (status.MPI_TAG == kResult) record(working_on[status.MPI_SOURCE], message);
       if (status.MPI_TAG == kFailure && failure.empty()) failure = message;
-      long next = -1;
-      if (!pending.empty() && failure.empty()) {
-        next = pending.back();
-        pending.pop_back();
-      }
-      working_on[status.MPI_SOURCE] = next;
-      MPI_Send(&next, 1, MPI_LONG, status.MPI_SOURCE, kWork, MPI_COMM_WORLD);
-      if (next < 0) --active;
     }
+    const long next = take();
+    working_on[status.MPI_SOURCE] = next;
+    MPI_Send(&next, 1, MPI_LONG, status.MPI_SOURCE, kWork, MPI_COMM_WORLD);
+    if (next < 0) --active;
   }
+  local.join();
   journal.close();
   if (!failure.empty()) {
     std::cerr << failure << "\n";
@@ -99,7 +133,8 @@ int coordinate(const rigflow::sweep::SweepSpec& spec, const std::vector<RunPoint
 }  // namespace
 
 int main(int argc, char** argv) {
-  MPI_Init(&argc, &argv);
+  int provided = MPI_THREAD_SINGLE;
+  MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);  // rank 0's second thread makes no MPI calls
   int rank = 0, ranks = 1;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &ranks);
