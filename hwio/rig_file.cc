@@ -2,6 +2,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <regex>
 #include <set>
@@ -108,7 +110,7 @@ RigSpec load_rig_text(const std::string& text, const std::string& file) {
   Reader reader{file, {}};
   reader.check_keys(root,
                     {"rigflow_rig", "name", "description", "transport", "period", "replaces", "sensors",
-                     "actuators", "watchdog", "sensor_timeout", "max_consecutive_overruns"},
+                     "actuators", "watchdog", "sensor_timeout", "heartbeat", "max_consecutive_overruns"},
                     "the rig file");
   if (!root["rigflow_rig"] || root["rigflow_rig"].as<std::string>() != "1")
     reader.fail(root, "a rig file starts with 'rigflow_rig: 1' (the schema version)");
@@ -153,9 +155,21 @@ RigSpec load_rig_text(const std::string& text, const std::string& file) {
   rig.sensor_timeout = reader.number(root, "sensor_timeout", rig.sensor_timeout);
   if (!(rig.watchdog > 0)) reader.fail(root["watchdog"], "'watchdog' must be positive");
   if (!(rig.sensor_timeout > 0)) reader.fail(root["sensor_timeout"], "'sensor_timeout' must be positive");
+  rig.heartbeat = reader.number(root, "heartbeat", std::min(rig.heartbeat, rig.watchdog / 2));
+  if (!(rig.heartbeat > 0) || rig.heartbeat >= rig.watchdog)
+    reader.fail(root["heartbeat"] ? root["heartbeat"] : root,
+                "'heartbeat' must be positive and shorter than the watchdog (the firmware stops streaming to a "
+                "host it has not heard from for a watchdog time)");
   rig.max_consecutive_overruns = reader.integer(root, "max_consecutive_overruns", rig.max_consecutive_overruns);
   if (rig.max_consecutive_overruns < 1) reader.fail(root["max_consecutive_overruns"], "must be at least 1");
   return rig;
+}
+
+double apply_envelope(const RigChannelSpec& channel, double value, double last, double period) {
+  if (!std::isfinite(value)) value = channel.safe;
+  value = std::clamp(value, channel.lower, channel.upper);
+  const double step = channel.rate_limit * period;
+  return std::clamp(value, last - step, last + step);
 }
 
 RigSpec load_rig_file(const std::string& path) {

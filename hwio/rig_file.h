@@ -47,8 +47,16 @@ struct RigSpec {
   std::vector<RigChannelSpec> actuators;  // host -> firmware: inputs of replaced blocks
   double watchdog = 0.05;        // firmware: actuators safe when no command for this long (s)
   double sensor_timeout = 0.01;  // host: safe state and stop when no sensor frame for this long (s)
+  // Either side with nothing else to send sends a heartbeat frame this often (s). The
+  // firmware streams sensor frames only while a host frame arrived within `watchdog`.
+  double heartbeat = 0.02;
   int max_consecutive_overruns = 10;
 };
+
+// The host's safety envelope for one actuator command: a non-finite value becomes the safe
+// value, then the limits apply, then the rate limit relative to `last`, the command sent one
+// `period` earlier. Shared by the host link and replay, so both clip identically.
+double apply_envelope(const RigChannelSpec& channel, double value, double last, double period);
 
 // Reads and checks a rig file. Throws UserError.
 RigSpec load_rig_file(const std::string& path);

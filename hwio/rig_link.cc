@@ -3,6 +3,7 @@
 #include <time.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <sstream>
 #include <thread>
@@ -72,6 +73,10 @@ int input_source_offset(const CompiledDiagram& compiled, const RigChannelSpec& c
   return compiled.output_offset(source.block, source.port) + source.offset + channel.element;
 }
 
+std::string channel_name(const RigChannelSpec& channel) {
+  return channel.block + "." + channel.port + "[" + std::to_string(channel.element) + "]";
+}
+
 std::unique_ptr<Transport> open_transport(const RigTransportSpec& spec, bool firmware_side) {
   if (spec.type == "serial") return std::make_unique<SerialTransport>(spec.device, spec.baud);
   if (firmware_side) {
@@ -83,8 +88,8 @@ std::unique_ptr<Transport> open_transport(const RigTransportSpec& spec, bool fir
 
 // ---------------- host ----------------
 
-HostLink::HostLink(const RigSpec& rig, const CompiledDiagram& compiled, Transport& transport)
-    : rig_(rig), transport_(transport) {
+HostLink::HostLink(const RigSpec& rig, const CompiledDiagram& compiled, Transport& transport, double period)
+    : rig_(rig), transport_(transport), period_(period > 0 ? period : rig.period) {
   for (const auto& channel : rig.sensors) sensor_offsets_.push_back(output_signal_offset(compiled, channel));
   for (const auto& channel : rig.actuators) {
     actuator_offsets_.push_back(input_source_offset(compiled, channel));
@@ -115,7 +120,11 @@ bool HostLink::receive() {
     for (long i = 0; i < got; ++i) {
       if (!parser_.push(buffer[i])) continue;
       const Frame& frame = parser_.frame();
-      if (frame.type != FrameType::kSensors || !tracker_.accept(frame.sequence)) continue;
+      // The rig numbers all its frames in one sequence; a heartbeat only proves the link is up
+      // (it is not sensor data: it does not hold off the sensor time-out).
+      if (!tracker_.accept(frame.sequence)) continue;
+      if (frame.type == FrameType::kHeartbeat) ++heartbeats_received_;
+      if (frame.type != FrameType::kSensors) continue;
       const std::int64_t now = monotonic_nanoseconds();
       for (std::size_t s = 0; s < rig_.sensors.size(); ++s) {
         if (rig_.sensors[s].channel >= frame.count) continue;
@@ -145,7 +154,30 @@ bool HostLink::wait_for_rig(double timeout) {
   return false;
 }
 
+void HostLink::start_heartbeats() {
+  if (heartbeat_thread_.joinable()) return;
+  heartbeating_.store(true);
+  heartbeat_thread_ = std::thread([this] {
+    const auto interval = std::chrono::nanoseconds(static_cast<std::int64_t>(rig_.heartbeat * 1e9));
+    while (heartbeating_.load()) {
+      Frame frame;
+      frame.type = FrameType::kHeartbeat;
+      frame.sequence = ++sequence_;
+      std::uint8_t bytes[kMaxFrameBytes];
+      transport_.send(bytes, encode(frame, bytes));
+      ++heartbeats_sent_;
+      std::this_thread::sleep_for(interval);
+    }
+  });
+}
+
+void HostLink::stop_heartbeats() {
+  heartbeating_.store(false);
+  if (heartbeat_thread_.joinable()) heartbeat_thread_.join();
+}
+
 bool HostLink::read_inputs(std::int64_t, double) {
+  inputs_ok_ = false;
   if (!receive()) {
     failure_ = "the link to the rig failed (transport error)";
     return false;
@@ -169,18 +201,14 @@ bool HostLink::read_inputs(std::int64_t, double) {
     return false;
   }
   for (std::size_t s = 0; s < sensor_offsets_.size(); ++s) signals_[sensor_offsets_[s]] = sensor_values_[s];
+  inputs_ok_ = true;
   return true;
 }
 
 bool HostLink::write_outputs(std::int64_t, double) {
   for (std::size_t a = 0; a < actuator_offsets_.size(); ++a) {
     const RigChannelSpec& channel = rig_.actuators[a];
-    double value = signals_[actuator_offsets_[a]];
-    if (!std::isfinite(value)) value = channel.safe;
-    // The safety envelope: limits, then the rate limit relative to the last command sent.
-    value = std::clamp(value, channel.lower, channel.upper);
-    const double step = channel.rate_limit * rig_.period;
-    value = std::clamp(value, last_command_[a] - step, last_command_[a] + step);
+    const double value = apply_envelope(channel, signals_[actuator_offsets_[a]], last_command_[a], period_);
     command_values_[a] = last_command_[a] = value;
   }
   send(command_values_.data(), flags::kArmed);
@@ -209,11 +237,12 @@ void HostLink::send(const double* values, std::uint8_t frame_flags) {
 std::vector<std::string> HostLink::log_columns() const {
   std::vector<std::string> columns;
   for (const auto& channel : rig_.sensors)
-    columns.push_back("rig.sensor." + channel.block + "." + channel.port + "[" + std::to_string(channel.element) + "]");
+    columns.push_back("rig.sensor." + channel_name(channel));
   for (const auto& channel : rig_.actuators)
-    columns.push_back("rig.command." + channel.block + "." + channel.port + "[" + std::to_string(channel.element) + "]");
-  for (const char* name : {"rig.frames", "rig.crc_errors", "rig.lost", "rig.sensor_age",
-                           "rig.sequence"}) columns.push_back(name);
+    columns.push_back("rig.command." + channel_name(channel));
+  for (const char* name : {"rig.frames", "rig.crc_errors", "rig.lost", "rig.sensor_age", "rig.inputs_ok",
+                           "rig.sequence"})
+    columns.push_back(name);
   return columns;
 }
 
@@ -225,6 +254,7 @@ void HostLink::fill_log_columns(double* values) const {
   values[at++] = static_cast<double>(parser_.crc_errors());
   values[at++] = static_cast<double>(tracker_.lost());
   values[at++] = static_cast<double>(monotonic_nanoseconds() - last_sensor_) * 1e-9;
+  values[at++] = inputs_ok_ ? 1.0 : 0.0;
   values[at++] = static_cast<double>(tracker_.last());  // the last sensor frame accepted
 }
 
@@ -266,7 +296,12 @@ bool FirmwareLink::read_inputs(std::int64_t, double time) {
     for (long i = 0; i < got; ++i) {
       if (!parser_.push(buffer[i])) continue;
       const Frame& frame = parser_.frame();
-      if (frame.type != FrameType::kCommand || !tracker_.accept(frame.sequence)) continue;
+      // One sequence for all the host's frames. Any valid one shows the host is there; a
+      // heartbeat never feeds the watchdog: only commands keep the actuators armed.
+      if (!tracker_.accept(frame.sequence)) continue;
+      last_host_frame_ = monotonic_nanoseconds();
+      if (frame.type == FrameType::kHeartbeat) ++heartbeats_received_;
+      if (frame.type != FrameType::kCommand) continue;
       ++commands_;
       last_command_ = monotonic_nanoseconds();
       armed_ = (frame.flags & flags::kArmed) != 0;
@@ -310,6 +345,23 @@ void FirmwareLink::transmit(const std::uint8_t* bytes, std::size_t size) {
 
 bool FirmwareLink::write_outputs(std::int64_t, double time) {
   if (cut_now_) return true;
+  // No host heard from for a watchdog time: nothing to stream to; a heartbeat every
+  // rig.heartbeat s tells a host that connects that the rig is there.
+  const std::int64_t clock = monotonic_nanoseconds();
+  host_present_ = last_host_frame_ != 0 && static_cast<double>(clock - last_host_frame_) * 1e-9 <= rig_.watchdog;
+  if (!host_present_) {
+    if (last_heartbeat_ == 0 || static_cast<double>(clock - last_heartbeat_) * 1e-9 >= rig_.heartbeat) {
+      Frame heartbeat;
+      heartbeat.type = FrameType::kHeartbeat;
+      heartbeat.sequence = ++sequence_;
+      heartbeat.flags = tripped_ ? flags::kWatchdogTripped : 0;
+      std::uint8_t bytes[kMaxFrameBytes];
+      transmit(bytes, encode(heartbeat, bytes));
+      last_heartbeat_ = clock;
+      ++heartbeats_sent_;
+    }
+    return true;
+  }
   Frame frame;
   frame.type = FrameType::kSensors;
   frame.sequence = ++sequence_;

@@ -6,8 +6,10 @@
 // sends the plant's sensor values, and injects faults on request.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
+#include <thread>
 #include <string>
 #include <vector>
 
@@ -27,6 +29,9 @@ int input_source_offset(const CompiledDiagram& compiled, const RigChannelSpec& c
 // Index of the block that feeds an actuator channel's port (replaced on the firmware side).
 int input_source_block(const CompiledDiagram& compiled, const RigChannelSpec& channel);
 
+// "block.port[element]": how logs name a channel (rig.sensor.NAME, rig.command.NAME).
+std::string channel_name(const RigChannelSpec& channel);
+
 // The host end opens the firmware's address; the firmware end (the emulator) binds it.
 std::unique_ptr<Transport> open_transport(const RigTransportSpec& spec, bool firmware_side);
 
@@ -34,7 +39,8 @@ std::int64_t monotonic_nanoseconds();
 
 class HostLink : public realtime::RealtimeIo {
  public:
-  HostLink(const RigSpec& rig, const CompiledDiagram& compiled, Transport& transport);
+  // `period`: the loop's period (the rate limit's time step); 0: the rig file's.
+  HostLink(const RigSpec& rig, const CompiledDiagram& compiled, Transport& transport, double period = 0);
   void bind(Workspace& workspace) override { signals_ = workspace.signals.data(); }
   bool read_inputs(std::int64_t tick, double time) override;
   bool write_outputs(std::int64_t tick, double time) override;
@@ -45,6 +51,14 @@ class HostLink : public realtime::RealtimeIo {
 
   // Before arming: sends safe commands and waits up to `timeout` s for the first sensor frame.
   bool wait_for_rig(double timeout);
+  // Between arming and the loop's first tick the host has nothing to send: a thread sends a
+  // heartbeat every rig.heartbeat s, so the firmware keeps streaming. Stop it (from the loop's
+  // begin hook) before the loop sends anything; the destructor stops it too.
+  void start_heartbeats();
+  void stop_heartbeats();
+  ~HostLink() override { stop_heartbeats(); }
+  long heartbeats_sent() const { return heartbeats_sent_; }
+  long heartbeats_received() const { return heartbeats_received_; }
   long frames_received() const { return frames_; }
   long crc_errors() const { return parser_.crc_errors(); }
   long frames_lost() const { return tracker_.lost(); }
@@ -57,8 +71,10 @@ class HostLink : public realtime::RealtimeIo {
 
   const RigSpec& rig_;
   Transport& transport_;
+  double period_;
   std::vector<int> sensor_offsets_, actuator_offsets_;
   std::vector<double> sensor_values_, command_values_, last_command_;
+  bool inputs_ok_ = true;  // logged: false on the tick whose inputs were lost
   std::vector<std::int32_t> last_raw_;         // per sensor: the last raw value ...
   std::vector<std::int64_t> raw_changed_;      // ... and when it last changed
   std::vector<std::string> stuck_messages_;    // prepared: the loop builds no strings
@@ -70,6 +86,9 @@ class HostLink : public realtime::RealtimeIo {
   std::int64_t last_sensor_ = 0;
   std::uint8_t rig_flags_ = 0;
   long frames_ = 0, timeouts_ = 0;
+  long heartbeats_sent_ = 0, heartbeats_received_ = 0;
+  std::thread heartbeat_thread_;
+  std::atomic<bool> heartbeating_{false};
   bool started_ = false;
   const char* failure_ = "";
   std::string timeout_message_;
@@ -94,6 +113,9 @@ class FirmwareLink : public realtime::RealtimeIo {
   long holds() const { return hold_window_.windows_begun(); }  // sensor frames held back (delay-every)
   long cuts() const { return cut_window_.windows_begun(); }
   long crc_errors() const { return parser_.crc_errors(); }
+  long heartbeats_sent() const { return heartbeats_sent_; }
+  long heartbeats_received() const { return heartbeats_received_; }
+  bool host_present() const { return host_present_; }
 
  private:
   void apply_safe();
@@ -110,6 +132,9 @@ class FirmwareLink : public realtime::RealtimeIo {
   std::uint8_t count_ = 0;
   bool armed_ = false, tripped_ = false, initialised_ = false;
   std::int64_t last_command_ = 0;
+  std::int64_t last_host_frame_ = 0, last_heartbeat_ = 0;  // monotonic ns; 0: never
+  bool host_present_ = false;
+  long heartbeats_sent_ = 0, heartbeats_received_ = 0;
   long watchdog_trips_ = 0, commands_ = 0, dropped_ = 0, corrupted_ = 0, duplicated_ = 0;
   FaultRandom random_;
   FaultWindow cut_window_, hold_window_;

@@ -27,6 +27,54 @@ realtime::RealtimeOptions realtime_options(const hwio::RigSpec& rig, double peri
   return options;
 }
 
+std::vector<int> replaced_block_indices(const hwio::RigSpec& rig, const CompiledDiagram& compiled,
+                                        const std::string& diagram_path) {
+  std::vector<int> blocks;
+  for (const std::string& name : rig.replaces) {
+    const int block = compiled.diagram().block_index(name);
+    if (block < 0)
+      throw UserError(SourceLocation{rig.file, 0, 0},
+                      "'replaces' names '" + name + "', which " + diagram_path + " does not have");
+    blocks.push_back(block);
+  }
+  return blocks;
+}
+
+void check_rig_bindings(const hwio::RigSpec& rig, const CompiledDiagram& compiled, const std::vector<int>& replaced) {
+  const Diagram& diagram = compiled.diagram();
+  std::vector<char> is_replaced(diagram.num_blocks(), 0);
+  for (int b : replaced) is_replaced[b] = 1;
+  auto bound = [](const std::vector<hwio::RigChannelSpec>& channels, const std::string& block, const std::string& port,
+                  int element) {
+    for (const auto& c : channels)
+      if (c.block == block && c.port == port && c.element == element) return true;
+    return false;
+  };
+  const SourceLocation where{rig.file, 0, 0};
+  for (int b = 0; b < diagram.num_blocks(); ++b) {
+    const Block& block = diagram.block(b);
+    for (int p = 0; p < static_cast<int>(block.inputs().size()); ++p) {
+      const SignalSource& source = diagram.source(b, p);
+      if (source.block < 0 || is_replaced[b] == is_replaced[source.block]) continue;
+      const Block& from = diagram.block(source.block);
+      const std::string& output = from.outputs()[source.port].name;
+      if (is_replaced[source.block]) {
+        for (int i = source.offset; i < source.offset + source.width; ++i)
+          if (!bound(rig.sensors, from.name(), output, i))
+            throw UserError(where, block.name() + "." + block.inputs()[p].name + " reads " + from.name() + "." + output +
+                                       "[" + std::to_string(i) + "], which the hardware replaces, but no sensor "
+                                       "channel measures it");
+      } else {
+        for (int i = 0; i < source.width; ++i)
+          if (!bound(rig.actuators, block.name(), block.inputs()[p].name, i))
+            throw UserError(where, from.name() + "." + output + " drives " + block.name() + "." +
+                                       block.inputs()[p].name + "[" + std::to_string(i) +
+                                       "], which the hardware replaces, but no actuator channel sends it");
+      }
+    }
+  }
+}
+
 void block_stop_signals() {
   sigset_t set;
   sigemptyset(&set);

@@ -49,6 +49,8 @@ int run_emulator(const EmulatorOptions& o) {
             << " watchdog trips, " << link.crc_errors() << " bad CRCs received; injected: " << link.frames_dropped()
             << " dropped, " << link.frames_corrupted() << " corrupted, " << link.frames_duplicated() << " duplicated, "
             << link.holds() << " held back (delay-every), " << link.cuts() << " link cut(s)\n";
+  std::cout << "heartbeats: " << link.heartbeats_sent() << " heartbeats sent (no host), " << link.heartbeats_received()
+            << " received\n";
   return 0;
 }
 

@@ -1,5 +1,5 @@
-// A LogConsumer writing CSV (a header of column names, then one row per tick at full
-// precision). Runs on the executor's writer thread, never on the loop thread.
+// A LogConsumer writing CSV (optional '#' comment lines, a header of column names, then one
+// row per tick at full precision). Runs on the executor's writer thread, never on the loop thread.
 #pragma once
 
 #include <cstdio>
@@ -13,8 +13,11 @@ namespace rigflow::realtime {
 
 class CsvLog : public LogConsumer {
  public:
-  explicit CsvLog(const std::string& path) : file_(std::fopen(path.c_str(), "w")) {
+  // `preamble`: lines written first, each as a comment "# LINE" (what `rigflow replay` needs).
+  explicit CsvLog(const std::string& path, const std::vector<std::string>& preamble = {})
+      : file_(std::fopen(path.c_str(), "w")) {
     if (!file_) throw std::runtime_error("cannot write the log file " + path);
+    for (const std::string& line : preamble) std::fprintf(file_, "# %s\n", line.c_str());
   }
   ~CsvLog() override {
     if (file_) std::fclose(file_);

@@ -289,6 +289,21 @@ double RealtimeExecutor::preflight() {
   return worst_seconds;
 }
 
+void RealtimeExecutor::begin_offline() {
+  reset_run();
+  offline_previous_tick_ = -1;
+}
+
+bool RealtimeExecutor::offline_tick(std::int64_t tick) {
+  if (offline_previous_tick_ < 0 ? tick != 0 : tick <= offline_previous_tick_)
+    throw std::invalid_argument("offline ticks must start at 0 and increase");
+  // Exactly the loop's arithmetic: t from the tick number, h from the previous computed tick.
+  const double t = compiled_.diagram().simulation.t_start + static_cast<double>(tick) * options_.period;
+  const double h = static_cast<double>(tick - std::max<std::int64_t>(offline_previous_tick_, 0)) * options_.period;
+  offline_previous_tick_ = tick;
+  return tick_once(tick, t, h, /*timed=*/false) == 0;
+}
+
 void RealtimeExecutor::start(LoopHooks hooks) {
   if (loop_thread_.joinable()) throw std::logic_error("the executor was already started");
   preflight();
@@ -380,6 +395,7 @@ void RealtimeExecutor::loop(LoopHooks hooks) {
       if (io_) io_->fill_log_columns(record + kFixedColumns + logged);
       if (!ring_->try_push(record)) dropped_counter_.fetch_add(1, std::memory_order_relaxed);
     }
+    if (options_.observer) options_.observer->after_tick(tick, t, wake - deadline, end - wake, overrun);
     if (failed) {
       if (io_) io_->write_safe_outputs();
       reason = StopReason::kIoFailure;

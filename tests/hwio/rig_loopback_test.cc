@@ -12,81 +12,13 @@
 #include <string>
 #include <vector>
 
-#include "tests/support/test_support.h"
+#include "tests/hwio/loopback_support.h"
 
 namespace rigflow::testing {
 namespace {
 
-struct Csv {
-  std::vector<std::string> header;
-  std::vector<std::vector<double>> rows;
-  int column(const std::string& name) const {
-    for (size_t i = 0; i < header.size(); ++i)
-      if (header[i] == name) return static_cast<int>(i);
-    return -1;
-  }
-};
-
-Csv read_csv(const std::string& path) {
-  Csv csv;
-  std::ifstream in(path);
-  std::string line;
-  if (!std::getline(in, line)) return csv;
-  std::stringstream header(line);
-  for (std::string cell; std::getline(header, cell, ',');) csv.header.push_back(cell);
-  while (std::getline(in, line)) {
-    std::vector<double> row;
-    std::stringstream cells(line);
-    for (std::string cell; std::getline(cells, cell, ',');) row.push_back(std::stod(cell));
-    csv.rows.push_back(row);
-  }
-  return csv;
-}
-
-// Starts `rigflow ARGS` in the background; returns its process id.
-pid_t spawn_rigflow(const std::vector<std::string>& arguments, const std::string& output) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    std::vector<char*> argv;
-    std::string binary = RIGFLOW_BINARY;
-    argv.push_back(binary.data());
-    std::vector<std::string> copy = arguments;
-    for (auto& a : copy) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    freopen(output.c_str(), "w", stdout);
-    freopen((output + ".err").c_str(), "w", stderr);
-    execv(binary.c_str(), argv.data());
-    _exit(127);
-  }
-  return pid;
-}
-
-int wait_exit(pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-class RigLoopback : public ::testing::Test {
- protected:
-  void SetUp() override {
-    directory_ = std::filesystem::temp_directory_path() / ("rigflow_rig_" + std::to_string(getpid()));
-    std::filesystem::create_directories(directory_);
-  }
-  void TearDown() override { std::filesystem::remove_all(directory_); }
-  std::string path(const std::string& name) const { return (directory_ / name).string(); }
-  std::filesystem::path directory_;
-};
-
 TEST_F(RigLoopback, UdpPendulumStaysBalancedAndEveryTickIsLogged) {
-  const std::string rig = source_path("tests/hwio/rigs/tlip_udp_test.yaml");
+  const std::string rig = private_rig("tests/hwio/rigs/tlip_udp_test.yaml");
   const pid_t emulator = spawn_rigflow({"rig-emulator", "--rig", rig, "--plant", source_path("diagrams/rigs/tlip_plant.yaml"),
                                         "--duration", "6.5", "--log", path("plant.csv")},
                                        path("emulator.out"));
@@ -121,10 +53,10 @@ TEST_F(RigLoopback, UdpPendulumStaysBalancedAndEveryTickIsLogged) {
 }
 
 TEST_F(RigLoopback, SerialPendulumStaysBalancedAndEveryTickIsLogged) {
-  const std::string rig = source_path("tests/hwio/rigs/tlip_serial_test.yaml");
+  const std::string rig = private_rig("tests/hwio/rigs/tlip_serial_test.yaml");
   const pid_t emulator = spawn_rigflow({"rig-emulator", "--rig", rig, "--plant", source_path("diagrams/rigs/tlip_plant.yaml"),
                                         "--duration", "6.5", "--log", path("plant.csv"), "--pty",
-                                        "/tmp/rigflow-tlip-test-pty"},
+                                        pseudo_terminal()},
                                        path("emulator.out"));
   usleep(300000);  // the emulator creates the device the host opens
   CommandResult rt = run_rigflow("rt " + source_path("diagrams/tlip_momentum.yaml") + " --rig " + rig +
@@ -151,7 +83,7 @@ TEST_F(RigLoopback, SerialPendulumStaysBalancedAndEveryTickIsLogged) {
 }
 
 TEST_F(RigLoopback, KilledEmulatorIsASensorTimeOutWithACompleteLog) {
-  const std::string rig = source_path("tests/hwio/rigs/tlip_udp_test.yaml");
+  const std::string rig = private_rig("tests/hwio/rigs/tlip_udp_test.yaml");
   const pid_t emulator = spawn_rigflow({"rig-emulator", "--rig", rig, "--plant", source_path("diagrams/rigs/tlip_plant.yaml"),
                                         "--duration", "10"},
                                        path("emulator.out"));
@@ -179,7 +111,7 @@ TEST_F(RigLoopback, KilledEmulatorIsASensorTimeOutWithACompleteLog) {
 }
 
 TEST_F(RigLoopback, CorruptedFramesAreCountedAndRejected) {
-  const std::string rig = source_path("tests/hwio/rigs/tlip_udp_test.yaml");
+  const std::string rig = private_rig("tests/hwio/rigs/tlip_udp_test.yaml");
   const pid_t emulator = spawn_rigflow({"rig-emulator", "--rig", rig, "--plant", source_path("diagrams/rigs/tlip_plant.yaml"),
                                         "--duration", "3.5", "--fault", "corrupt=0.05,seed=3"},
                                        path("emulator.out"));
@@ -199,7 +131,7 @@ TEST_F(RigLoopback, CorruptedFramesAreCountedAndRejected) {
 }
 
 TEST_F(RigLoopback, SigtermDisarmsFlushesTheLogAndExitsZero) {
-  const std::string rig = source_path("tests/hwio/rigs/tlip_udp_test.yaml");
+  const std::string rig = private_rig("tests/hwio/rigs/tlip_udp_test.yaml");
   const pid_t emulator = spawn_rigflow({"rig-emulator", "--rig", rig, "--plant", source_path("diagrams/rigs/tlip_plant.yaml"),
                                         "--duration", "4", "--log", path("plant.csv")},
                                        path("emulator.out"));
@@ -225,7 +157,7 @@ TEST_F(RigLoopback, SigtermDisarmsFlushesTheLogAndExitsZero) {
 }
 
 TEST_F(RigLoopback, StuckGyroIsDetected) {
-  const std::string rig = source_path("tests/hwio/rigs/tlip_udp_test.yaml");
+  const std::string rig = private_rig("tests/hwio/rigs/tlip_udp_test.yaml");
   const pid_t emulator = spawn_rigflow({"rig-emulator", "--rig", rig, "--plant", source_path("diagrams/rigs/tlip_plant.yaml"),
                                         "--duration", "4", "--fault", "stuck=1:0.01@1.5"},
                                        path("emulator.out"));
@@ -240,7 +172,7 @@ TEST_F(RigLoopback, StuckGyroIsDetected) {
 }
 
 TEST_F(RigLoopback, GapLongerThanTheTimeOutStopsAShorterOneDoesNot) {
-  const std::string rig = source_path("tests/hwio/rigs/tlip_udp_test.yaml");
+  const std::string rig = private_rig("tests/hwio/rigs/tlip_udp_test.yaml");
   for (const char* gap : {"gap=1:0.03", "gap=1:0.4"}) {
     const bool long_gap = std::string(gap) == "gap=1:0.4";
     const pid_t emulator = spawn_rigflow({"rig-emulator", "--rig", rig, "--plant", source_path("diagrams/rigs/tlip_plant.yaml"),
