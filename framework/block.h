@@ -27,6 +27,9 @@ struct Frame {
   double* discrete_states = nullptr;
   int* modes = nullptr;
   double* zero_crossings = nullptr;
+  // True while the solver evaluates trial states (right-hand side, zero crossings): then only
+  // outputs that feed another block are read, so a block may skip the others (output_needed).
+  bool inside_solver = false;
 };
 
 // Where one block's data sits inside a Frame, fixed at compile time.
@@ -37,6 +40,7 @@ struct BlockLayout {
   int discrete_state_offset = 0;
   int mode_offset = 0;
   int zero_crossing_offset = 0;
+  const char* output_wired = nullptr;   // one per output port: 1 if it feeds some block's input
 };
 
 // What a block sees while it computes: its inputs, outputs and state, nothing else.
@@ -55,6 +59,11 @@ class Context {
   double* discrete_state() const { return frame_->discrete_states + layout_->discrete_state_offset; }
   int* modes() const { return frame_->modes + layout_->mode_offset; }
   double* zero_crossings() const { return frame_->zero_crossings + layout_->zero_crossing_offset; }
+  // Whether output `port` will be read. False only inside the solver for an output that feeds
+  // no block (one that is only logged, or unused): a block may then skip computing it.
+  bool output_needed(int port) const {
+    return !frame_->inside_solver || !layout_->output_wired || layout_->output_wired[port] != 0;
+  }
 
  private:
   Frame* frame_;

@@ -74,6 +74,17 @@ CompiledDiagram::CompiledDiagram(Diagram diagram) : diagram_(std::move(diagram))
     offsets_.insert(offsets_.end(), output_offsets[b].begin(), output_offsets[b].end());
     ranges[b] = {inputs_at, outputs_at};
   }
+  // Which outputs feed some block's input (the others are only logged, or unused).
+  std::vector<size_t> wired_at(n);
+  for (int b = 0; b < n; ++b) {
+    wired_at[b] = output_wired_.size();
+    output_wired_.resize(output_wired_.size() + diagram_.block(b).outputs().size(), 0);
+  }
+  for (int b = 0; b < n; ++b)
+    for (size_t i = 0; i < diagram_.block(b).inputs().size(); ++i) {
+      const SignalSource& s = diagram_.source(b, static_cast<int>(i));
+      output_wired_[wired_at[s.block] + static_cast<size_t>(s.port)] = 1;
+    }
   layouts_.resize(n);
   rate_of_block_.assign(n, -1);
   for (int b = 0; b < n; ++b) {
@@ -81,6 +92,7 @@ CompiledDiagram::CompiledDiagram(Diagram diagram) : diagram_(std::move(diagram))
     BlockLayout& layout = layouts_[b];
     layout.input_offsets = offsets_.data() + ranges[b].first;
     layout.output_offsets = offsets_.data() + ranges[b].second;
+    layout.output_wired = output_wired_.data() + wired_at[b];
     layout.state_offset = num_states_;
     layout.discrete_state_offset = num_discrete_states_;
     layout.mode_offset = num_modes_;
@@ -111,6 +123,19 @@ CompiledDiagram::CompiledDiagram(Diagram diagram) : diagram_(std::move(diagram))
   // layouts_ no longer changes size, so pointers into it stay valid.
   for (int b : continuous_order_) continuous_schedule_.push_back({&diagram_.block(b), &layouts_[b]});
   for (int b : blocks_with_states_) state_schedule_.push_back({&diagram_.block(b), &layouts_[b]});
+  // Blocks with zero crossings and everything upstream of them, in evaluation order.
+  std::vector<char> feeds_crossing(n, 0);
+  std::vector<int> stack(blocks_with_zero_crossings_.begin(), blocks_with_zero_crossings_.end());
+  while (!stack.empty()) {
+    const int b = stack.back();
+    stack.pop_back();
+    if (feeds_crossing[b]) continue;
+    feeds_crossing[b] = 1;
+    for (size_t i = 0; i < diagram_.block(b).inputs().size(); ++i)
+      stack.push_back(diagram_.source(b, static_cast<int>(i)).block);
+  }
+  for (int b : continuous_order_)
+    if (feeds_crossing[b]) zero_crossing_schedule_.push_back({&diagram_.block(b), &layouts_[b]});
 }
 
 std::vector<std::string> CompiledDiagram::state_labels() const {
@@ -162,6 +187,11 @@ void CompiledDiagram::calc_outputs_at_hits(Workspace& ws, double t, const unsign
 void CompiledDiagram::calc_derivatives(Workspace& ws, double t) const {
   calc_outputs(ws, t);
   for (const Scheduled& s : state_schedule_) s.block->calc_derivatives(Context(&ws.frame, s.layout));
+}
+
+void CompiledDiagram::calc_outputs_for_zero_crossings(Workspace& ws, double t) const {
+  ws.frame.time = t;
+  for (const Scheduled& s : zero_crossing_schedule_) s.block->calc_outputs(Context(&ws.frame, s.layout));
 }
 
 void CompiledDiagram::calc_zero_crossings(Workspace& ws, double t) const {

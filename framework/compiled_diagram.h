@@ -66,6 +66,9 @@ class CompiledDiagram {
   // calc_outputs, then every continuous block's derivatives.
   void calc_derivatives(Workspace& ws, double t) const;
   void calc_zero_crossings(Workspace& ws, double t) const;  // outputs must be current
+  // The outputs calc_zero_crossings reads: those of the continuous blocks with zero crossings
+  // and of everything upstream of them (the solver's root function needs no others).
+  void calc_outputs_for_zero_crossings(Workspace& ws, double t) const;
   void update_discrete_states(Workspace& ws, const unsigned char* hits) const;
   // Lets every moded block choose its modes; repeats until they settle. Returns true if any changed.
   bool settle_modes(Workspace& ws, double t) const;
@@ -89,8 +92,10 @@ class CompiledDiagram {
   };
   std::vector<Scheduled> continuous_schedule_;  // continuous_order_
   std::vector<Scheduled> state_schedule_;       // blocks_with_states_
+  std::vector<Scheduled> zero_crossing_schedule_;  // continuous blocks feeding zero crossings
   std::vector<BlockLayout> layouts_;
   std::vector<int> offsets_;  // storage behind layouts_' pointers
+  std::vector<char> output_wired_;  // storage behind BlockLayout::output_wired
   std::vector<int> rate_of_block_;
   std::vector<SampleTime> sample_times_;
   std::vector<std::pair<int, int>> zero_crossing_owner_;

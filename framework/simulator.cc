@@ -232,6 +232,7 @@ class Simulator::Cvode {
     Frame& frame = sim.ws_.frame;
     double* saved_states = frame.states;
     double* saved_derivatives = frame.derivatives;
+    frame.inside_solver = true;  // outputs only logged may be skipped (Context::output_needed)
     try {
       if (sim.compiled_.num_states() > 0) {
         frame.states = N_VGetArrayPointer(y);
@@ -244,10 +245,12 @@ class Simulator::Cvode {
       self->callback_error_ = e.what();
       frame.states = saved_states;
       frame.derivatives = saved_derivatives;
+      frame.inside_solver = false;
       return -1;
     }
     frame.states = saved_states;
     frame.derivatives = saved_derivatives;
+    frame.inside_solver = false;
     return 0;
   }
 
@@ -257,19 +260,22 @@ class Simulator::Cvode {
     Frame& frame = sim.ws_.frame;
     double* saved_states = frame.states;
     double* saved_zc = frame.zero_crossings;
+    frame.inside_solver = true;
     try {
       if (sim.compiled_.num_states() > 0) frame.states = N_VGetArrayPointer(y);
       frame.zero_crossings = gout;
-      sim.compiled_.calc_outputs(sim.ws_, t);
+      sim.compiled_.calc_outputs_for_zero_crossings(sim.ws_, t);
       sim.compiled_.calc_zero_crossings(sim.ws_, t);
     } catch (const std::exception& e) {
       self->callback_error_ = e.what();
       frame.states = saved_states;
       frame.zero_crossings = saved_zc;
+      frame.inside_solver = false;
       return -1;
     }
     frame.states = saved_states;
     frame.zero_crossings = saved_zc;
+    frame.inside_solver = false;
     return 0;
   }
 
@@ -334,6 +340,9 @@ bool Simulator::process_hits(double t) {
 }
 
 void Simulator::check_finite(double t) const {
+  // Fast path (every output row): one pass over the contiguous signal buffer; the name of a
+  // bad signal is looked for only when there is one.
+  if (ws_.signals.allFinite()) return;
   const std::string bad = non_finite_signal(compiled_, ws_);
   if (bad.empty()) return;
   std::ostringstream message;

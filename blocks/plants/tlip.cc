@@ -45,6 +45,9 @@ void Tlip::calc_outputs(const Context& context) const {
   const double* x = context.state();
   double* out = context.output(0);
   for (int i = 0; i < 4; ++i) out[i] = x[i];
+  // Inside the solver the centre of mass and the energy are usually only logged: skip their
+  // trigonometry then (a third of the pendulum's evaluation time, bench/tlip_bench.cc).
+  if (!context.output_needed(1) && !context.output_needed(2)) return;
   const double theta1 = x[0], rate1 = x[1], theta2 = x[2], rate2 = x[3];
   const double s1 = std::sin(theta1), s12 = std::sin(theta1 + theta2);
   const double c1 = std::cos(theta1), c12 = std::cos(theta1 + theta2);
