@@ -14,3 +14,10 @@ add_executable(tlip_bench tlip_bench.cc)
 target_compile_options(tlip_bench PRIVATE ${RIGFLOW_WARNINGS})
 target_compile_definitions(tlip_bench PRIVATE RIGFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(tlip_bench PRIVATE rigflow_blocks benchmark::benchmark)
+
+# rt_latency_bench: the real-time executor's wake-up lateness and compute per tick against a
+# bare clock_nanosleep loop, and the highest rate each sustains (plain program, prints figures)
+add_executable(rt_latency_bench rt_latency_bench.cc)
+target_compile_options(rt_latency_bench PRIVATE ${RIGFLOW_WARNINGS})
+target_compile_definitions(rt_latency_bench PRIVATE RIGFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(rt_latency_bench PRIVATE rigflow_hwio rigflow_blocks)

@@ -14,4 +14,5 @@ target_link_libraries(rigflow_framework PUBLIC
   PkgConfig::MATIO)
 
 add_subdirectory(draw)  # diagram pictures laid out by Graphviz: only the rigflow command links it
+add_subdirectory(monitor)  # the live monitor of rigflow rt (Qt WebSockets, Qt HTTP server)
 add_subdirectory(cli)

@@ -122,6 +122,21 @@ class Block {
   // Throw std::invalid_argument for a problem the user can fix; it is reported at the block.
   virtual void prepare(const class Diagram&) {}
 
+  // --- live tuning (docs/monitor.md) ---
+  // Numeric parameters this block can take new values of while it runs (a diagram marks the ones
+  // a monitor may change with `tunable:`). Read once, before a run.
+  struct Tunable {
+    std::string name;  // the parameter's YAML key
+    int size = 1;      // elements (row-major for a matrix)
+  };
+  virtual std::vector<Tunable> tunable_parameters() const { return {}; }
+  // The current value of element `element` of tunable parameter `parameter` (indices into
+  // tunable_parameters()). Only for indices the block declared.
+  virtual double tunable_value(int /*parameter*/, int /*element*/) const { return 0.0; }
+  // A new value, already range-checked by the caller. Called on the real-time thread between
+  // ticks (never while an evaluation function runs): must not allocate, lock or block.
+  virtual void set_tunable(int /*parameter*/, int /*element*/, double /*value*/) {}
+
   // Called by the diagram builder once the widths of inherited-width inputs are known.
   // The block then fixes its remaining widths and state sizes. Default: outputs of inherited
   // width take the width of input 0.

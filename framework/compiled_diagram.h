@@ -37,6 +37,8 @@ class CompiledDiagram {
   CompiledDiagram& operator=(const CompiledDiagram&) = delete;
 
   const Diagram& diagram() const { return diagram_; }
+  // For live parameter changes between ticks (Block::set_tunable); the schedule is unaffected.
+  Diagram& mutable_diagram() { return diagram_; }
   int num_signals() const { return num_signals_; }
   int num_states() const { return num_states_; }
   int num_discrete_states() const { return num_discrete_states_; }

@@ -197,6 +197,10 @@ class DiagramBuilder {
         throw UserError(diagram_.block_locations_[b], "block '" + diagram_.block(b).name() + "': " + e.what());
       }
     }
+    for (std::size_t i = 0; i < specs_.size(); ++i)  // after prepare(): designed values are known
+      for (auto& mark : read_tunables(*specs_[i], registry_.doc(specs_[i]->type), *diagram_.blocks_[i],
+                                      static_cast<int>(i)))
+        diagram_.tunables.push_back(std::move(mark));
     return std::move(diagram_);
   }
 

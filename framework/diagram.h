@@ -10,6 +10,7 @@
 #include "framework/block.h"
 #include "framework/diagram_spec.h"
 #include "framework/registry.h"
+#include "framework/tunable.h"
 
 namespace rigflow {
 
@@ -52,6 +53,7 @@ class Diagram {
   std::vector<LoggedSignal>& mutable_logged() { return logged_; }
 
   SimulationSpec simulation;
+  std::vector<TunableMark> tunables;  // parameters marked `tunable:` (framework/tunable.h)
   std::string name;
   std::string file;
 

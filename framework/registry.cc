@@ -115,6 +115,7 @@ const std::vector<ParameterDoc>& common_block_keys() {
   static const std::vector<ParameterDoc> keys = {
       {"type", "string", "", "the block type"},
       {"initial", "vector", "declared", "overrides the block's initial continuous state"},
+      {"tunable", "list", "none", "parameters a live monitor may change while running (docs/monitor.md)"},
   };
   return keys;
 }

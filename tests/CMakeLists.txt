@@ -23,3 +23,4 @@ endforeach()
 find_package(Qt6 REQUIRED COMPONENTS Core Gui)
 target_link_libraries(draw_picture_test PRIVATE rigflow_draw)
 target_link_libraries(draw_test PRIVATE Qt6::Core Qt6::Gui)
+target_compile_definitions(draw_test PRIVATE QT_NO_KEYWORDS)  # Qt's `signals` macro would rename our members

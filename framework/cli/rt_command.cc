@@ -8,6 +8,7 @@
 
 #include "framework/cli/commands.h"
 #include "framework/cli/rig_common.h"
+#include "framework/cli/rt_monitor.h"
 #include "framework/cli/rt_log.h"
 #include "framework/realtime/csv_log.h"
 #include "hwio/rig_link.h"
@@ -20,6 +21,7 @@ struct RtOptions {
   double duration = 0, period = 0, connect_timeout = 2.0;
   int cpu = -1;
   bool no_realtime = false;
+  MonitorCliOptions monitor;  // --monitor (rt_monitor.h)
 };
 
 int run_rt(const RtOptions& o) {
@@ -28,12 +30,14 @@ int run_rt(const RtOptions& o) {
   realtime::RealtimeOptions options = realtime_options(rig, o.period, o.duration, o.cpu, o.no_realtime);
   options.replaced_blocks = replaced_block_indices(rig, *compiled, o.diagram);
   check_rig_bindings(rig, *compiled, options.replaced_blocks);
+  auto monitor = RtMonitor::create(o.monitor, *compiled, options);  // null without --monitor
   auto transport = hwio::open_transport(rig.transport, /*firmware_side=*/false);
   hwio::HostLink link(rig, *compiled, *transport, options.period);
   std::unique_ptr<realtime::CsvLog> log;
   if (!o.log.empty()) log = std::make_unique<realtime::CsvLog>(o.log, replay_preamble(o.diagram, o.rig, options.period));
   realtime::RealtimeExecutor executor(*compiled, options, &link, log.get());
   block_stop_signals();
+  if (monitor) monitor->start(executor);
   std::cerr << "rt: pre-flight...\n";
   const double worst = executor.preflight();
   std::cerr << "rt: worst compute " << worst * 1e6 << " us at a period of " << options.period * 1e6
@@ -82,6 +86,7 @@ Action add_rt_command(CLI::App& app) {
   cmd->add_option("--cpu", o->cpu, "pin the loop thread to this CPU");
   cmd->add_option("--connect-timeout", o->connect_timeout, "seconds to wait for the rig's first frame");
   cmd->add_flag("--no-realtime", o->no_realtime, "do not ask for SCHED_FIFO and mlockall");
+  add_monitor_options(cmd, o->monitor);
   return [o]() { return run_rt(*o); };
 }
 

@@ -55,6 +55,16 @@ class LogConsumer {
   virtual void end() {}
 };
 
+// Sees every tick on the loop thread, after its outputs were written and its record logged (a
+// live monitor, framework/monitor/). Must not allocate, lock or block. A parameter it changes
+// there (Block::set_tunable) takes effect from the next tick.
+class TickObserver {
+ public:
+  virtual ~TickObserver() = default;
+  virtual void after_tick(std::int64_t tick, double time, std::int64_t lateness_nanoseconds,
+                          std::int64_t compute_nanoseconds, bool overrun) = 0;
+};
+
 // Test hooks, called on the loop thread right before the first tick and after the last.
 struct LoopHooks {
   std::function<void()> loop_begin;
@@ -79,6 +89,7 @@ struct RealtimeOptions {
   // continuous states frozen. With any, the executor's own masked fixed step advances the
   // other blocks' states; without, framework/fixed_step.h does.
   std::vector<int> replaced_blocks;
+  TickObserver* observer = nullptr;  // not owned; may be null
 };
 
 enum class StopReason { kNone, kDuration, kRequested, kOverruns, kIoFailure };

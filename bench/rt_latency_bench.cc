@@ -1,0 +1,362 @@
+// Real-time figures of the rigflow executor (issue 5, "Speed"), against a bare loop measured
+// in the same run on the same machine.
+//
+// What runs: the executor of `rigflow rt` on diagrams/tlip_momentum.yaml with the rig file
+// diagrams/rigs/tlip_udp.yaml (the plant replaced by the rig), talking to the rig through the
+// real HostLink (frame encoding, CRC, sequence tracking, safety envelope) over an in-memory
+// loopback transport that answers every command frame with a sensor frame. The emulator and
+// the UDP socket are left out on purpose: the emulator is a second real-time process fighting
+// for the same cores and the socket adds the kernel's network path, both of which would be
+// charged to the executor; the soak (scripts/soak.sh) covers that path end to end.
+//
+// The baseline: a bare absolute-time `clock_nanosleep` loop on a thread set up the same way
+// (same scheduling policy request, same overrun rule), run in 1-second slices alternating with
+// the executor's, so both see the same machine load.
+//
+// Prints, at 1 kHz and 20 kHz: wake-up lateness p50/p99/max of both, the ratio of the p99s
+// and their difference (target: rigflow p99 <= 1.2 x bare p99 + 5 us); compute time per tick
+// p50/p99 (target under 2 us); then the highest rate each sustains with fewer than 0.1 %
+// overruns (doubling, then bisection, ~1 s per trial); and the scheduling policy in effect.
+//
+// rt_latency_bench [--seconds S (10)] [--trial-seconds S (1)] [--no-realtime] [--rates-only]
+#include <pthread.h>
+#include <sched.h>
+#include <sys/mman.h>
+#include <time.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "framework/compiled_diagram.h"
+#include "framework/loader.h"
+#include "framework/realtime/realtime_executor.h"
+#include "framework/realtime/statistics.h"
+#include "hwio/protocol.h"
+#include "hwio/register.h"
+#include "hwio/rig_file.h"
+#include "hwio/rig_link.h"
+#include "hwio/transport.h"
+
+namespace {
+
+using rigflow::realtime::DurationHistogram;
+
+constexpr std::int64_t kSecond = 1000000000;
+constexpr int kPriority = 80;  // as RealtimeOptions' default
+
+std::int64_t now_ns() {
+  timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * kSecond + ts.tv_nsec;
+}
+
+void sleep_until(std::int64_t deadline) {
+  timespec ts{static_cast<time_t>(deadline / kSecond), static_cast<long>(deadline % kSecond)};
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+  }
+}
+
+std::string policy_name(int policy) {
+  switch (policy) {
+    case SCHED_FIFO: return "SCHED_FIFO";
+    case SCHED_RR: return "SCHED_RR";
+    case SCHED_OTHER: return "SCHED_OTHER";
+    default: return "policy " + std::to_string(policy);
+  }
+}
+
+std::string current_policy() {
+  int policy = 0;
+  sched_param parameter{};
+  pthread_getschedparam(pthread_self(), &policy, &parameter);
+  std::string name = policy_name(policy);
+  if (policy == SCHED_FIFO || policy == SCHED_RR) name += " priority " + std::to_string(parameter.sched_priority);
+  return name;
+}
+
+// ---- the rig, in memory: every command frame is answered by one sensor frame ----
+class LoopbackRig : public rigflow::hwio::Transport {
+ public:
+  explicit LoopbackRig(const rigflow::hwio::RigSpec& rig) : rig_(rig) {}
+  bool send(const std::uint8_t*, std::size_t) override {
+    rigflow::hwio::Frame frame;
+    frame.type = rigflow::hwio::FrameType::kSensors;
+    frame.sequence = ++sequence_;
+    frame.flags = rigflow::hwio::flags::kArmed;
+    frame.count = 0;
+    // Near the pendulum's trim (theta1 0.1356 rad, theta2 -20 deg), moving a little so the
+    // stuck-sensor check never fires; the values do not change the controller's cost.
+    const double wobble = 1e-3 * static_cast<double>(sequence_ % 200) - 0.1;
+    const double state[4] = {0.1356 + wobble, wobble, -0.349 - wobble, -wobble};
+    for (const auto& channel : rig_.sensors) {
+      frame.values[channel.channel] =
+          static_cast<std::int32_t>(std::lround((state[channel.channel % 4] - channel.offset) / channel.scale));
+      frame.count = static_cast<std::uint8_t>(std::max<int>(frame.count, channel.channel + 1));
+    }
+    size_ = rigflow::hwio::encode(frame, bytes_);
+    return true;
+  }
+  long receive(std::uint8_t* buffer, std::size_t capacity) override {
+    if (size_ == 0 || size_ > capacity) return 0;
+    std::memcpy(buffer, bytes_, size_);
+    const long got = static_cast<long>(size_);
+    size_ = 0;
+    return got;
+  }
+  std::string describe() const override { return "in-memory loopback rig"; }
+
+ private:
+  const rigflow::hwio::RigSpec& rig_;
+  std::uint16_t sequence_ = 0;
+  std::uint8_t bytes_[rigflow::hwio::kMaxFrameBytes] = {};
+  std::size_t size_ = 0;
+};
+
+// Collects each tick's lateness and compute time from the executor's own log records (on the
+// writer thread), so several runs add up into one histogram.
+class TimingLog : public rigflow::realtime::LogConsumer {
+ public:
+  TimingLog(DurationHistogram& lateness, DurationHistogram& compute) : lateness_(lateness), compute_(compute) {}
+  void begin(const std::vector<std::string>& columns) override {
+    if (columns.size() < 5 || columns[2] != "lateness" || columns[3] != "compute") {
+      std::fprintf(stderr, "rt_latency_bench: unexpected log columns\n");
+      std::exit(1);
+    }
+  }
+  void record(const double* values) override {
+    lateness_.add(std::llround(values[2] * 1e9));
+    compute_.add(std::llround(values[3] * 1e9));
+  }
+
+ private:
+  DurationHistogram& lateness_;
+  DurationHistogram& compute_;
+};
+
+struct Setup {
+  rigflow::hwio::RigSpec rig;
+  std::unique_ptr<rigflow::CompiledDiagram> compiled;
+  std::vector<int> replaced;
+  bool realtime = true;
+};
+
+Setup load(const std::string& root, bool realtime) {
+  Setup setup;
+  setup.rig = rigflow::hwio::load_rig_file(root + "/diagrams/rigs/tlip_udp.yaml");
+  // The pre-flight and the thread's start come between the first frame and the first tick; on a
+  // loaded machine that can exceed the rig's 10 ms sensor time-out, which is not what is measured.
+  setup.rig.sensor_timeout = 1.0;
+  setup.compiled = std::make_unique<rigflow::CompiledDiagram>(rigflow::build_diagram(
+      rigflow::load_diagram_file(root + "/diagrams/tlip_momentum.yaml"), rigflow::hwio::standard_and_hwio_registry()));
+  for (const std::string& name : setup.rig.replaces) setup.replaced.push_back(setup.compiled->diagram().block_index(name));
+  setup.realtime = realtime;
+  return setup;
+}
+
+struct RunResult {
+  bool refused = false;  // the pre-flight refused the period
+  std::int64_t ticks = 0, overruns = 0, skipped = 0;
+  std::string policy;
+};
+
+// One run of the executor as `rigflow rt` runs it; timings go to `log` when given.
+RunResult run_executor(const Setup& setup, double period, double seconds, rigflow::realtime::LogConsumer* log) {
+  rigflow::realtime::RealtimeOptions options;
+  options.period = period;
+  options.duration = seconds;
+  options.realtime_priority = setup.realtime;
+  options.priority = kPriority;
+  options.max_consecutive_overruns = 1 << 30;  // measure overruns, do not stop on them
+  options.replaced_blocks = setup.replaced;
+  options.warn = [](const std::string&) {};  // the policy in effect is printed instead
+  LoopbackRig transport(setup.rig);
+  rigflow::hwio::HostLink link(setup.rig, *setup.compiled, transport);
+  RunResult result;
+  std::string policy;
+  try {
+    rigflow::realtime::RealtimeExecutor executor(*setup.compiled, options, &link, log);
+    if (!link.wait_for_rig(1.0)) throw std::runtime_error("the loopback rig did not answer");
+    rigflow::realtime::LoopHooks hooks;
+    hooks.loop_begin = [&policy] { policy = current_policy(); };
+    executor.start(hooks);
+    const rigflow::realtime::StopReason reason = executor.wait();
+    if (reason != rigflow::realtime::StopReason::kDuration) {
+      std::fprintf(stderr, "rt_latency_bench: the run stopped early (%s: %s)\n", rigflow::realtime::to_string(reason),
+                   link.failure_message());
+      std::exit(1);
+    }
+    result.ticks = executor.statistics().ticks;
+    result.overruns = executor.statistics().overruns;
+    result.skipped = executor.statistics().skipped_periods;
+  } catch (const std::runtime_error& refusal) {  // the pre-flight's refusal of a too short period
+    result.refused = true;
+  }
+  result.policy = policy;
+  return result;
+}
+
+// The baseline: an absolute-time clock_nanosleep loop doing nothing else, with the executor's
+// thread setup and overrun rule (a wake-up after the next deadline skips whole periods).
+RunResult run_bare(const Setup& setup, double period_seconds, double seconds, DurationHistogram* lateness) {
+  RunResult result;
+  std::thread thread([&] {
+    if (setup.realtime) {
+      sched_param parameter{};
+      parameter.sched_priority = kPriority;
+      pthread_setschedparam(pthread_self(), SCHED_FIFO, &parameter);
+    }
+    result.policy = current_policy();
+    const std::int64_t period = std::llround(period_seconds * 1e9);
+    const std::int64_t last = std::llround(seconds / period_seconds);
+    const std::int64_t start = now_ns() + period;
+    for (std::int64_t tick = 0; tick <= last;) {
+      const std::int64_t deadline = start + tick * period;
+      sleep_until(deadline);
+      const std::int64_t wake = now_ns();
+      if (lateness) lateness->add(wake - deadline);
+      ++result.ticks;
+      std::int64_t next = tick + 1;
+      const std::int64_t end = now_ns();
+      if (end > start + next * period) {
+        next = (end - start) / period + 1;
+        result.skipped += next - tick - 1;
+        ++result.overruns;
+      }
+      tick = next;
+    }
+  });
+  thread.join();
+  return result;
+}
+
+double microseconds(std::int64_t nanoseconds) { return static_cast<double>(nanoseconds) * 1e-3; }
+
+void latency_at(const Setup& setup, double rate, double seconds) {
+  const double period = 1.0 / rate;
+  DurationHistogram bare, rigflow, compute, unused;
+  TimingLog log(rigflow, compute);
+  std::int64_t bare_overruns = 0, rigflow_overruns = 0;
+  std::string bare_policy, rigflow_policy;
+  const int slices = std::max(1, static_cast<int>(std::lround(seconds)));
+  const double slice = seconds / slices;
+  for (int i = 0; i < slices; ++i) {
+    const RunResult b = run_bare(setup, period, slice, &bare);
+    const RunResult r = run_executor(setup, period, slice, &log);
+    if (r.refused) {
+      std::printf("%g Hz: the pre-flight refused the period\n", rate);
+      return;
+    }
+    bare_overruns += b.overruns;
+    rigflow_overruns += r.overruns;
+    bare_policy = b.policy;
+    rigflow_policy = r.policy;
+  }
+  const std::int64_t p99_bare = bare.percentile(0.99), p99_rigflow = rigflow.percentile(0.99);
+  std::printf("== %g Hz, %g s each (%d interleaved slices), policy: bare %s, rigflow %s\n", rate, seconds, slices,
+              bare_policy.c_str(), rigflow_policy.c_str());
+  std::printf("wake-up lateness bare:    p50 %7.1f us  p99 %7.1f us  max %8.1f us  (%lld ticks, %lld overruns)\n",
+              microseconds(bare.percentile(0.5)), microseconds(p99_bare), microseconds(bare.max()),
+              static_cast<long long>(bare.count()), static_cast<long long>(bare_overruns));
+  std::printf("wake-up lateness rigflow: p50 %7.1f us  p99 %7.1f us  max %8.1f us  (%lld ticks, %lld overruns)\n",
+              microseconds(rigflow.percentile(0.5)), microseconds(p99_rigflow), microseconds(rigflow.max()),
+              static_cast<long long>(rigflow.count()), static_cast<long long>(rigflow_overruns));
+  const double ratio = p99_bare > 0 ? static_cast<double>(p99_rigflow) / static_cast<double>(p99_bare) : INFINITY;
+  const bool met = static_cast<double>(p99_rigflow) <= 1.2 * static_cast<double>(p99_bare) + 5000.0;
+  std::printf("p99 ratio rigflow/bare %.3f, difference %+.1f us (target p99 <= 1.2 x bare + 5 us: %s)\n", ratio,
+              microseconds(p99_rigflow - p99_bare), met ? "ok" : "MISSED");
+  std::printf("compute per tick (read sensors .. commands sent, with per-block timing): p50 %.1f us  p99 %.1f us  "
+              "max %.1f us (target p99 < 2 us: %s)\n",
+              microseconds(compute.percentile(0.5)), microseconds(compute.percentile(0.99)),
+              microseconds(compute.max()), compute.percentile(0.99) < 2000 ? "ok" : "MISSED");
+}
+
+// Highest rate with fewer than 0.1 % of the ticks overrunning: doubling from 1 kHz, then
+// bisection to within 5 %. `trial` runs one rate and returns (ticks, overruns), or ticks < 0
+// for a refusal.
+template <class Trial>
+double highest_rate(const char* name, double trial_seconds, Trial trial) {
+  auto passes = [&](double rate) {
+    const RunResult r = trial(rate, trial_seconds);
+    const double fraction = r.ticks > 0 ? static_cast<double>(r.overruns) / static_cast<double>(r.ticks) : 1.0;
+    const bool ok = !r.refused && fraction < 1e-3;
+    std::printf("  %-8s %9.0f Hz: %s\n", name, rate,
+                r.refused ? "refused by the pre-flight"
+                          : (std::to_string(r.overruns) + " overruns in " + std::to_string(r.ticks) + " ticks (" +
+                             std::to_string(100.0 * fraction) + " %)" + (ok ? "" : " FAIL"))
+                                .c_str());
+    std::fflush(stdout);
+    return ok;
+  };
+  double good = 0, bad = 0;
+  for (double rate = 1000; rate <= 2.0e6; rate *= 2) {
+    if (!passes(rate)) {
+      bad = rate;
+      break;
+    }
+    good = rate;
+  }
+  if (bad == 0) return good;
+  if (good == 0) return 0;
+  while (bad - good > 0.05 * good) {
+    const double middle = std::round(0.5 * (good + bad));
+    (passes(middle) ? good : bad) = middle;
+  }
+  return good;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  double seconds = 10, trial_seconds = 1;
+  bool realtime = true, rates_only = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--seconds" && i + 1 < argc) seconds = std::atof(argv[++i]);
+    else if (arg == "--trial-seconds" && i + 1 < argc) trial_seconds = std::atof(argv[++i]);
+    else if (arg == "--no-realtime") realtime = false;
+    else if (arg == "--rates-only") rates_only = true;
+    else {
+      std::fprintf(stderr, "usage: rt_latency_bench [--seconds S] [--trial-seconds S] [--no-realtime] [--rates-only]\n");
+      return 2;
+    }
+  }
+  if (!(seconds > 0) || !(trial_seconds > 0)) {
+    std::fprintf(stderr, "rt_latency_bench: durations must be positive\n");
+    return 2;
+  }
+  const Setup setup = load(RIGFLOW_SOURCE_DIR, realtime);
+  if (realtime && mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
+    std::printf("mlockall: not permitted (%s); page faults may add to both loops\n", std::strerror(errno));
+  std::printf("rt_latency_bench: diagrams/tlip_momentum.yaml with diagrams/rigs/tlip_udp.yaml, the executor of "
+              "`rigflow rt` and its HostLink over an in-memory loopback rig; load average %s",
+              [] {
+                static char text[64] = "?\n";
+                if (FILE* f = std::fopen("/proc/loadavg", "r")) {
+                  if (!std::fgets(text, sizeof(text), f)) std::strcpy(text, "?\n");
+                  std::fclose(f);
+                }
+                return text;
+              }());
+  if (!rates_only) {
+    latency_at(setup, 1000, seconds);
+    latency_at(setup, 20000, seconds);
+  }
+  std::printf("== highest rate with < 0.1 %% overruns (%g s per trial)\n", trial_seconds);
+  const double bare = highest_rate("bare", trial_seconds,
+                                   [&](double rate, double s) { return run_bare(setup, 1.0 / rate, s, nullptr); });
+  const double rigflow = highest_rate("rigflow", trial_seconds, [&](double rate, double s) {
+    return run_executor(setup, 1.0 / rate, s, nullptr);
+  });
+  std::printf("highest rate sustained: bare %.0f Hz, rigflow %.0f Hz (ratio %.3f)\n", bare, rigflow,
+              bare > 0 ? rigflow / bare : 0.0);
+  return 0;
+}
