@@ -39,3 +39,11 @@ fuzz: deps
 	CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRIGFLOW_FUZZ=ON
 	cmake --build build-fuzz -j $(JOBS) --target loader_fuzz
 	bash scripts/fuzz.sh build-fuzz $(SECONDS)
+
+# The fault-injected soak of the rig path (issue 8; docs/rig.md, "Soak"): emulator and
+# `rigflow rt` on UDP loopback at 1 kHz for MINUTES minutes with random faults.
+MINUTES ?= 10
+.PHONY: soak
+soak: configure
+	cmake --build $(BUILD) -j $(JOBS) --target rigflow
+	bash scripts/soak.sh --minutes $(MINUTES) --build $(BUILD)

@@ -24,3 +24,8 @@ find_package(Qt6 REQUIRED COMPONENTS Core Gui)
 target_link_libraries(draw_picture_test PRIVATE rigflow_draw)
 target_link_libraries(draw_test PRIVATE Qt6::Core Qt6::Gui)
 target_compile_definitions(draw_test PRIVATE QT_NO_KEYWORDS)  # Qt's `signals` macro would rename our members
+
+# The fault-injected soak of the rig path, 30 s (scripts/soak.py; `make soak` runs it longer).
+add_test(NAME rig_soak_30s COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/soak.py --seconds 30
+                                   --build ${CMAKE_BINARY_DIR} --out ${CMAKE_BINARY_DIR}/soak-ctest)
+set_tests_properties(rig_soak_30s PROPERTIES LABELS "rig;soak" TIMEOUT 60)

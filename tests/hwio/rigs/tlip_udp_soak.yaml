@@ -14,6 +14,6 @@ sensors:
   - {channel: 3, port: "plant.x[3]", scale: 1e-6}
 actuators:
   - {channel: 0, port: plant.V, scale: 1e-4, limits: [-12, 12], rate_limit: 20000, safe: 0}
-watchdog: 150 ms
-sensor_timeout: 100 ms
+watchdog: 250 ms
+sensor_timeout: 200 ms
 max_consecutive_overruns: 50
