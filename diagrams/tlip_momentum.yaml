@@ -25,6 +25,8 @@ blocks:
     fix: {theta2: -20 deg}
     Q: [10, 0.1, 10, 0.1]
     R: 1
+    # `rigflow rt --monitor` may change these while running (docs/monitor.md).
+    tunable: [K, x0, u0]
 wires:
   - plant.x[0] -> measured.in0
   - plant.x[1] -> gyro.in

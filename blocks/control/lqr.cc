@@ -141,6 +141,23 @@ void Lqr::calc_outputs(const Context& context) const {
   }
 }
 
+std::vector<Block::Tunable> Lqr::tunable_parameters() const {
+  return {{"K", static_cast<int>(K_.size())}, {"x0", static_cast<int>(x0_.size())}, {"u0", static_cast<int>(u0_.size())}};
+}
+
+double Lqr::tunable_value(int parameter, int element) const {
+  if (parameter == 0) return K_(element / K_.cols(), element % K_.cols());
+  return parameter == 1 ? x0_[element] : u0_[element];
+}
+
+void Lqr::set_tunable(int parameter, int element, double value) {
+  if (parameter == 0) {
+    K_(element / K_.cols(), element % K_.cols()) = value;
+  } else {
+    (parameter == 1 ? x0_ : u0_)[element] = value;
+  }
+}
+
 void register_lqr(BlockRegistry& registry) {
   registry.add(
       {"lqr", "control", "Linear-quadratic regulator; designs K from A, B or from a named plant's trim.",

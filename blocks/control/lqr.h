@@ -38,6 +38,10 @@ class Lqr : public Block {
   std::string type_name() const override { return "lqr"; }
   void calc_outputs(const Context& context) const override;
   void prepare(const Diagram& diagram) override;
+  // K (row-major) and the operating point x0, u0 (set-points) can change while running.
+  std::vector<Tunable> tunable_parameters() const override;
+  double tunable_value(int parameter, int element) const override;
+  void set_tunable(int parameter, int element, double value) override;
 
   // The design, for `rigflow analyze` and tests (complete after prepare()).
   const Eigen::MatrixXd& K() const { return K_; }
