@@ -29,3 +29,8 @@ target_compile_definitions(draw_test PRIVATE QT_NO_KEYWORDS)  # Qt's `signals` m
 add_test(NAME rig_soak_30s COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/soak.py --seconds 30
                                    --build ${CMAKE_BINARY_DIR} --out ${CMAKE_BINARY_DIR}/soak-ctest)
 set_tests_properties(rig_soak_30s PROPERTIES LABELS "rig;soak" TIMEOUT 60)
+
+# The live monitor's protocol test drives the server with a Qt WebSocket client of its own.
+if(TARGET monitor_protocol_test)
+  target_link_libraries(monitor_protocol_test PRIVATE rigflow_monitor)
+endif()
