@@ -396,7 +396,6 @@ void RealtimeExecutor::loop(LoopHooks hooks) {
       if (!ring_->try_push(record)) dropped_counter_.fetch_add(1, std::memory_order_relaxed);
     }
     if (options_.observer) options_.observer->after_tick(tick, t, wake - deadline, end - wake, overrun);
-    if (options_.observer) options_.observer->after_tick(tick, t, wake - deadline, end - wake, overrun);
     if (failed) {
       if (io_) io_->write_safe_outputs();
       reason = StopReason::kIoFailure;
