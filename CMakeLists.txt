@@ -32,6 +32,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
+find_package(Qt6 REQUIRED COMPONENTS Gui Svg)  # rigflow_plot (framework/plot) only
 
 set(RIGFLOW_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 

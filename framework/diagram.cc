@@ -54,7 +54,7 @@ void Diagram::log(const std::string& block, const std::string& port) {
   if (b < 0) throw std::invalid_argument("log: unknown block '" + block + "'");
   const int p = blocks_[b]->output_index(port);
   if (p < 0) throw std::invalid_argument("log: unknown port '" + port + "'");
-  logged_.push_back({block + "." + port, {b, p, 0, -1}});
+  logged_.push_back({block + "." + port, {b, p, 0, -1}, {}});
 }
 
 void Diagram::validate() {
@@ -186,9 +186,15 @@ class DiagramBuilder {
         diagram_.input_locations_[b][i] = it->second->from.where;
       }
     }
-    for (const auto& e : spec_.log) diagram_.logged_.push_back({e.text, resolve(e, 0)});
+    for (const auto& e : spec_.log) diagram_.logged_.push_back({e.text, resolve(e, 0), e.units});
     if (spec_.log.empty()) log_everything();
     diagram_.validate();
+    for (size_t i = 0; i < spec_.log.size(); ++i) {  // widths are known now
+      const size_t n = spec_.log[i].units.size(), width = static_cast<size_t>(diagram_.logged_[i].source.width);
+      if (n > 1 && n != width)
+        throw UserError(spec_.log[i].where, std::to_string(n) + " units for " + spec_.log[i].text + ", which has " +
+                                                std::to_string(width) + " elements (give one unit, or one each)");
+    }
     apply_initial_states();
     for (int b = 0; b < diagram_.num_blocks(); ++b) {
       try {
@@ -265,7 +271,7 @@ class DiagramBuilder {
     for (int b = 0; b < diagram_.num_blocks(); ++b) {
       const Block& block = diagram_.block(b);
       for (size_t p = 0; p < block.outputs().size(); ++p)
-        diagram_.logged_.push_back({block.name() + "." + block.outputs()[p].name, {b, static_cast<int>(p), 0, -1}});
+        diagram_.logged_.push_back({block.name() + "." + block.outputs()[p].name, {b, static_cast<int>(p), 0, -1}, {}});
     }
   }
 

@@ -25,6 +25,7 @@ struct SignalSource {
 struct LoggedSignal {
   std::string label;  // "block.port" or "block.port[i:j]"
   SignalSource source;
+  std::vector<std::string> units;  // as written in the log entry: none, one for all, or one each
 };
 
 class Diagram {

@@ -23,6 +23,7 @@ struct Endpoint {
   int count = -1;  // -1: the whole port
   std::string text;
   SourceLocation where;
+  std::vector<std::string> units;  // log entries only: one SI unit for every element, or one each
 
   std::string port_path() const { return block + "." + port; }
 };

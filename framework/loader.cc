@@ -1,4 +1,5 @@
 #include "framework/loader.h"
+#include "framework/units.h"
 
 #include <algorithm>
 #include <cctype>
@@ -238,9 +239,38 @@ class Expander {
     if (!log.IsDefined() || log.IsNull()) return;
     if (!log.IsSequence()) throw UserError(location_of(log, file), "'log' must be a list of block.port");
     for (const auto& item : log) {
-      if (!item.IsScalar()) throw UserError(location_of(item, file), "expected block.port");
+      if (item.IsMap() && item.size() == 1) {  // {block.port: unit} or {block.port: [unit, ...]}
+        const auto entry = item.begin();
+        if (!entry->first.IsScalar()) throw UserError(location_of(item, file), "expected block.port");
+        Endpoint e = parse_endpoint(entry->first.Scalar(), location_of(entry->first, file), false);
+        e.units = read_log_units(entry->second, file);
+        spec_.log.push_back(std::move(e));
+        continue;
+      }
+      if (!item.IsScalar()) throw UserError(location_of(item, file), "expected block.port or {block.port: unit}");
       spec_.log.push_back(parse_endpoint(item.Scalar(), location_of(item, file), false));
     }
+  }
+
+  // The units of a logged signal label its values, which are SI: "rad/s", not "deg/s".
+  static std::vector<std::string> read_log_units(const YAML::Node& node, const std::string& file) {
+    std::vector<std::string> units;
+    const auto read = [&](const YAML::Node& u) {
+      if (!u.IsScalar() || u.Scalar().empty()) throw UserError(location_of(u, file), "expected a unit such as rad/s");
+      const std::string text = u.Scalar();
+      const auto scale = text == "1" ? std::optional<double>(1.0) : unit_scale(text);
+      if (!scale) throw UserError(location_of(u, file), "unknown unit '" + text + "'");
+      if (*scale != 1.0)
+        throw UserError(location_of(u, file), "'" + text + "' is not an SI unit: logged values are SI (e.g. rad/s, not deg/s)");
+      units.push_back(text);
+    };
+    if (node.IsSequence()) {
+      for (const auto& u : node) read(u);
+    } else {
+      read(node);
+    }
+    if (units.empty()) throw UserError(location_of(node, file), "expected a unit or a list of units");
+    return units;
   }
 
  private:

@@ -339,6 +339,11 @@ bool Simulator::process_hits(double t) {
   return true;
 }
 
+void Simulator::record_crossing(double t, int index, int direction) {
+  const auto [block, own] = compiled_.zero_crossing_owner(index);
+  fired_.push_back(FiredCrossing{t, block, own, direction});
+}
+
 void Simulator::check_finite(double t) const {
   // Fast path (every output row): one pass over the contiguous signal buffer; the name of a
   // bad signal is looked for only when there is one.
@@ -360,6 +365,7 @@ void Simulator::start(ResultSink& sink) {
   compiled_.reset(ws_);
   stats_ = SolverStatistics{};
   event_times_.clear();
+  fired_.clear();
   const double t0 = settings_.t_start;
   const auto& rates = compiled_.sample_times();
   next_hit_index_.assign(rates.size(), 0);
@@ -388,7 +394,10 @@ void Simulator::run_cvode(ResultSink& sink) {
         cvode.root_directions(directions);
         compiled_.calc_outputs(ws_, t);
         for (size_t i = 0; i < directions.size(); ++i)
-          if (directions[i] != 0) compiled_.on_zero_crossing(ws_, static_cast<int>(i), directions[i]);
+          if (directions[i] != 0) {
+            compiled_.on_zero_crossing(ws_, static_cast<int>(i), directions[i]);
+            record_crossing(t, static_cast<int>(i), directions[i]);
+          }
         compiled_.settle_modes(ws_, t);
         event_times_.push_back(t);
         ++stats_.events;
@@ -450,6 +459,7 @@ void Simulator::run_fixed_step(ResultSink& sink) {
         const int direction = (before < 0 && now >= 0) ? 1 : (before > 0 && now <= 0) ? -1 : 0;
         if (direction == 0) continue;
         compiled_.on_zero_crossing(ws_, i, direction);
+        record_crossing(t, i, direction);
         fired = true;
       }
       if (fired) {

@@ -67,6 +67,14 @@ class Simulator {
   const SolverStatistics& statistics() const { return stats_; }
   // Times at which zero crossings fired during the run.
   const std::vector<double>& event_times() const { return event_times_; }
+  // Which zero crossings fired, in order (one entry per crossing; an event may fire several).
+  struct FiredCrossing {
+    double t;
+    int block;      // index in the compiled diagram
+    int crossing;   // the block's own zero-crossing index
+    int direction;  // +1 rising, -1 falling
+  };
+  const std::vector<FiredCrossing>& fired_crossings() const { return fired_; }
 
  private:
   class Cvode;
@@ -78,12 +86,14 @@ class Simulator {
   double next_hit_after(double t) const;
   void advance_hit_counters(double t);
   void check_finite(double t) const;
+  void record_crossing(double t, int index, int direction);
 
   const CompiledDiagram& compiled_;
   SimulationSpec settings_;
   Workspace ws_;
   SolverStatistics stats_;
   std::vector<double> event_times_;
+  std::vector<FiredCrossing> fired_;
   std::vector<long> next_hit_index_;  // per sample time
   std::vector<unsigned char> hits_;
   std::vector<double> row_;

@@ -19,4 +19,11 @@ echo
 echo "== rigflow analyze diagrams/tlip_momentum.yaml"
 "$rigflow" analyze "$diagram" --nyquist-csv "$out/tlip_nyquist.csv"
 echo
+echo "== rigflow plot out/tlip_momentum.csv"
+mkdir -p "$out/demo"
+"$rigflow" plot "$out/tlip_momentum.csv" -o "$out/demo/tlip.png" \
+  --signals 'plant.x[0],plant.x[2],gyro.out,controller.u' --subplots \
+  --title 'Two-link inverted pendulum, momentum balancing (paper 000, Fig. 4 loop)'
+echo
 echo "results: $out/tlip_momentum.csv ($(($(wc -l < "$out/tlip_momentum.csv") - 1)) rows), Nyquist locus: $out/tlip_nyquist.csv"
+echo "plot of the pendulum run: $out/demo/tlip.png"

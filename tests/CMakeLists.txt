@@ -15,6 +15,10 @@ foreach(source ${TEST_SOURCES})
   add_executable(${name} ${source})
   target_compile_options(${name} PRIVATE ${RIGFLOW_WARNINGS})
   target_link_libraries(${name} PRIVATE rigflow_test_support GTest::gtest_main)
+  if(source MATCHES "/tests/plot/")
+    target_link_libraries(${name} PRIVATE rigflow_plot Qt6::Gui)  # only these tests need Qt
+    target_compile_definitions(${name} PRIVATE QT_NO_KEYWORDS)  # Qt's `signals` macro clashes with ours
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endforeach()
 

@@ -1,4 +1,6 @@
 // rigflow run FILE [...]: simulates a diagram and writes its logged signals.
+#include <algorithm>
+#include <filesystem>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -6,10 +8,13 @@
 #include "blocks/standard_blocks.h"
 #include "hwio/register.h"  // the hwio blocks belong to every command's registry
 #include "framework/cli/commands.h"
+#include "framework/cli/scope_pictures.h"
 #include "framework/compiled_diagram.h"
 #include "framework/csv_writer.h"
 #include "framework/loader.h"
 #include "framework/mat_writer.h"
+#include "framework/plot/result_file.h"
+#include "framework/progress.h"
 #include "framework/simulator.h"
 
 namespace rigflow::cli {
@@ -22,6 +27,7 @@ struct RunOptions {
   std::string solver;
   std::vector<std::string> sets;
   std::string out = "results.csv";
+  std::string plot;
   bool stats = false, json = false;
 };
 
@@ -35,6 +41,39 @@ std::map<std::string, std::string> parse_sets(const std::vector<std::string>& se
   }
   return overrides;
 }
+
+class NullSink : public ResultSink {
+ public:
+  void begin(const std::vector<std::string>&) override {}
+  void write(double, const double*) override {}
+};
+
+// Passes rows on to the results file, keeps them for the pictures if asked, and moves the
+// progress bar (shown on a terminal once the run takes longer than a second).
+class RunSink : public ResultSink {
+ public:
+  RunSink(ResultSink& file, ResultTable* keep, ProgressBar& progress, double t0)
+      : file_(file), keep_(keep), progress_(progress), t0_(t0) {}
+  void begin(const std::vector<std::string>& labels) override {
+    file_.begin(labels);
+    if (keep_) keep_->begin(labels);
+  }
+  void write(double t, const double* values) override {
+    file_.write(t, values);
+    if (keep_) keep_->write(t, values);
+    progress_.update(t - t0_);
+  }
+  void end() override {
+    progress_.finish();
+    file_.end();
+  }
+
+ private:
+  ResultSink& file_;
+  ResultTable* keep_;
+  ProgressBar& progress_;
+  double t0_;
+};
 
 bool ends_with(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
@@ -76,6 +115,7 @@ Action add_run_command(CLI::App& app) {
   cmd->add_option("--dt-out", o->dt_out, "output interval in seconds")->check(CLI::PositiveNumber);
   cmd->add_option("--set", o->sets, "BLOCK.PARAM=VALUE or PARAMETER=VALUE (repeatable)");
   cmd->add_option("--out", o->out, "results file: .csv or .mat (default results.csv)");
+  cmd->add_option("--plot", o->plot, "also draw every logged port into this .png or .svg (one subplot each)");
   cmd->add_flag("--stats", o->stats, "print solver statistics");
   cmd->add_flag("--json", o->json, "print statistics and the result path as JSON");
   return [o]() {
@@ -91,13 +131,20 @@ Action add_run_command(CLI::App& app) {
     if (o->step > 0) sim.solver.step = o->step;
     if (o->dt_out > 0) sim.dt_out = o->dt_out;
     const SimulationSpec settings = sim;
+    if (!o->plot.empty() && !ends_with(o->plot, ".png") && !ends_with(o->plot, ".svg"))
+      throw UserError("--plot " + o->plot + ": the picture's name must end in .png or .svg");
+    const bool scopes = log_scope_inputs(diagram);
     CompiledDiagram compiled(std::move(diagram));
     Simulator simulator(compiled, settings);
+    ProgressBar progress("run", settings.t_end - settings.t_start, "s");
     const auto start = std::chrono::steady_clock::now();
+    ResultTable table;  // every row, for a .mat file or the pictures
+    const bool pictures = scopes || !o->plot.empty();
     if (ends_with(o->out, ".mat")) {
-      ResultTable table;
+      NullSink none;
+      RunSink sink(none, &table, progress, settings.t_start);
       try {
-        simulator.run(table);
+        simulator.run(sink);
       } catch (const SimulationError&) {
         write_mat_file(o->out, table);  // keep what was computed
         throw;
@@ -105,15 +152,33 @@ Action add_run_command(CLI::App& app) {
       write_mat_file(o->out, table);
     } else {
       CsvWriter writer(o->out);
-      simulator.run(writer);
+      RunSink sink(writer, pictures ? &table : nullptr, progress, settings.t_start);
+      simulator.run(sink);
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    // the sidecar that event markers come from; a stale one of an earlier run must not stay
+    const std::string events_path = plot::events_sidecar_path(o->out);
+    if (compiled.num_zero_crossings() > 0)
+      plot::write_events(events_path, plot::fired_events(simulator, compiled));
+    else
+      std::filesystem::remove(events_path);
+    const auto units = plot::column_units(compiled);
+    const std::string units_path = plot::units_sidecar_path(o->out);
+    if (std::any_of(units.begin(), units.end(), [](const std::string& u) { return !u.empty(); }))
+      plot::write_units(units_path, column_labels(compiled), units);
+    else
+      std::filesystem::remove(units_path);
+    std::vector<std::string> drawn;
+    if (pictures) drawn = draw_run_pictures(compiled, simulator, table, o->out, o->plot);
     if (o->json) {
-      std::cout << "{\"results\": " << json_string(o->out) << ", \"statistics\": ";
+      std::cout << "{\"results\": " << json_string(o->out) << ", \"pictures\": [";
+      for (size_t i = 0; i < drawn.size(); ++i) std::cout << (i ? ", " : "") << json_string(drawn[i]);
+      std::cout << "], \"statistics\": ";
       print_statistics(simulator.statistics(), true, wall);
       std::cout << "}\n";
     } else {
       std::cout << "wrote " << o->out << "\n";
+      for (const auto& picture : drawn) std::cout << "wrote " << picture << "\n";
       if (o->stats) print_statistics(simulator.statistics(), false, wall);
     }
     return 0;

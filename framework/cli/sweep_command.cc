@@ -9,6 +9,7 @@
 
 #include "blocks/standard_blocks.h"
 #include "framework/cli/commands.h"
+#include "framework/progress.h"
 #include "framework/sweep/sweep_runner.h"
 
 namespace rigflow::cli {
@@ -45,7 +46,16 @@ Action add_sweep_command(CLI::App& app) {
     std::signal(SIGINT, request_interrupt);
     std::signal(SIGTERM, request_interrupt);
     options->stop = &interrupt_requested;
+    // every sweep shows its progress on a terminal (the runner calls this under its lock)
+    ProgressBar::Options shown_at_once;
+    shown_at_once.delay = 0;
+    auto progress = std::make_shared<ProgressBar>("sweep", 0, "runs", shown_at_once);
+    options->progress = [progress](long done, long total) {
+      progress->set_total(static_cast<double>(total));
+      progress->update(static_cast<double>(done));
+    };
     const sweep::SweepSummary summary = sweep::run_sweep(spec, standard_registry(), *options);
+    progress->finish();
     if (summary.interrupted) {
       std::cerr << "interrupted: " << summary.finished + summary.skipped << " of " << summary.total
                 << " runs are kept in " << options->out << ".partial; run again with --resume\n";

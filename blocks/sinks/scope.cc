@@ -1,0 +1,71 @@
+#include "blocks/sinks/scope.h"
+
+#include <filesystem>
+#include <stdexcept>
+
+namespace rigflow {
+
+ScopeBlock::ScopeBlock(int inputs, ScopeSettings settings) : settings_(std::move(settings)) {
+  if (inputs < 1 || inputs > 64) throw std::invalid_argument("'inputs' must be between 1 and 64");
+  for (int i = 0; i < inputs; ++i) declare_input("in" + std::to_string(i), kInheritedWidth);
+}
+
+std::string scope_path_problem(const std::string& path) {
+  if (path.empty()) return "'file' must name a picture";
+  const std::filesystem::path p(path);
+  // a diagram may only write inside the output folder the user chose
+  if (p.is_absolute() || path[0] == '/' || path[0] == '~') return "'file' must be a relative path (got '" + path + "')";
+  for (const auto& part : p)
+    if (part == "..") return "'file' must not leave the output folder with '..' (got '" + path + "')";
+  if (path.find('\\') != std::string::npos || path.find(':') != std::string::npos)
+    return "'file' may not contain '\\' or ':' (got '" + path + "')";
+  const std::string ext = p.extension().string();
+  if (ext != ".png" && ext != ".svg") return "'file' must end in .png or .svg (got '" + path + "')";
+  return "";
+}
+
+namespace {
+
+void read_size(const BlockParameters& p, ScopeSettings& s) {
+  if (!p.has("size")) return;
+  const std::string text = p.text("size");
+  const size_t x = text.find('x');
+  try {
+    size_t a = 0, b = 0;
+    if (x == std::string::npos) throw std::invalid_argument("");
+    s.width = std::stoi(text.substr(0, x), &a);
+    s.height = std::stoi(text.substr(x + 1), &b);
+    if (a != x || b != text.size() - x - 1) throw std::invalid_argument("");
+  } catch (const std::exception&) {
+    p.fail("size", "'size' must be WIDTHxHEIGHT in pixels, e.g. 1000x600 (got '" + text + "')");
+  }
+  if (s.width < 50 || s.height < 50 || s.width > 20000 || s.height > 20000)
+    p.fail("size", "'size' must be between 50 and 20000 pixels each way (got '" + text + "')");
+}
+
+}  // namespace
+
+void register_scope(BlockRegistry& registry) {
+  registry.add({"scope", "sinks",
+                "Draws its inputs against time into a PNG or SVG picture at the end of `rigflow run`.",
+                {{"in0..in{n-1}", "inherited", "signals to draw; each input is one signal (one subplot with subplots)"}},
+                {},
+                {{"file", "string", "", "picture to write (.png or .svg), relative to the folder of the results file; "
+                                        "absolute paths and '..' are refused"},
+                 {"inputs", "integer", "1", "number of inputs"},
+                 {"title", "string", "\"\"", "title above the plot"},
+                 {"subplots", "boolean", "false", "one subplot per input, sharing the time axis"},
+                 {"size", "string", "1000x600", "picture size WIDTHxHEIGHT in pixels (taller by default with subplots)"}},
+                "none: the inputs are logged at the output times and drawn after the run"},
+               [](const BlockParameters& p) {
+                 ScopeSettings s;
+                 s.file = p.text("file");
+                 if (const std::string problem = scope_path_problem(s.file); !problem.empty()) p.fail("file", problem);
+                 s.title = p.text("title", "");
+                 s.subplots = p.boolean("subplots", false);
+                 read_size(p, s);
+                 return std::make_unique<ScopeBlock>(p.integer("inputs", 1), std::move(s));
+               });
+}
+
+}  // namespace rigflow
