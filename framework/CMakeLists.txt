@@ -16,5 +16,4 @@ target_link_libraries(rigflow_framework PUBLIC
 add_subdirectory(plot)  # Qt-drawn plots: a library of its own, so the rest needs no Qt
 add_subdirectory(draw)  # diagram pictures laid out by Graphviz: only the rigflow command links it
 add_subdirectory(monitor)  # the live monitor of rigflow rt (Qt WebSockets, Qt HTTP server)
-add_subdirectory(draw)  # diagram pictures laid out by Graphviz: only the rigflow command links it
 add_subdirectory(cli)

@@ -38,10 +38,3 @@ set_tests_properties(rig_soak_30s PROPERTIES LABELS "rig;soak" TIMEOUT 60)
 if(TARGET monitor_protocol_test)
   target_link_libraries(monitor_protocol_test PRIVATE rigflow_monitor)
 endif()
-
-# Diagram pictures: the picture model is tested on rigflow_draw itself; the command's SVG is read
-# back with Qt's XML reader and its PNG decoded with QImage.
-find_package(Qt6 REQUIRED COMPONENTS Core Gui)
-target_link_libraries(draw_picture_test PRIVATE rigflow_draw)
-target_link_libraries(draw_test PRIVATE Qt6::Core Qt6::Gui)
-target_compile_definitions(draw_test PRIVATE QT_NO_KEYWORDS)  # Qt's `signals` macro would rename our members

@@ -22,7 +22,6 @@ Action add_rig_emulator_command(CLI::App& app);  // rig_emulator_command.cc
 Action add_plot_command(CLI::App& app);  // result files drawn as PNG/SVG (plot_command.cc)
 Action add_replay_command(CLI::App& app);  // a rt log re-run offline (replay_command.cc)
 Action add_draw_command(CLI::App& app);  // diagram pictures (draw_command.cc)
-Action add_draw_command(CLI::App& app);  // diagram pictures (draw_command.cc)
 // Under mpirun, `rigflow sweep` becomes rigflow-mpi (beside this binary); elsewhere a no-op.
 void hand_sweep_to_mpi_if_under_mpirun(int argc, char** argv);
 
