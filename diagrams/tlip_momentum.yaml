@@ -35,7 +35,7 @@ wires:
   - plant.x[3] -> measured.in3
   - measured.out -> controller.x
   - controller.u -> plant.V
-log: [plant.x, gyro.out, controller.u, plant.center_of_mass_angle]
+log: [{plant.x: [rad, rad/s, rad, rad/s]}, {gyro.out: rad/s}, {controller.u: V}, {plant.center_of_mass_angle: rad}]
 simulation:
   t_end: 6 s
   dt_out: 0.01 s
