@@ -1,0 +1,185 @@
+// Faults on a loopback rig (emulator + rt, real processes on 127.0.0.1), each detected,
+// counted and handled as docs/rig.md says: duplicated and dropped sensor frames are counted
+// and the run goes on; a cut link is a sensor time-out (exit 1, the log complete up to the
+// tick that found it, which is within a period of the time-out) and, on the rig, the
+// firmware watchdog sets the motor safe; a host killed mid-run leaves the firmware watchdog
+// to set the motor safe, after which the rig only sends heartbeats.
+// (Killed emulator, corrupted frames, gaps and a stuck gyro: rig_loopback_test.cc.)
+#include <cmath>
+#include <regex>
+#include <string>
+
+#include "tests/hwio/loopback_support.h"
+
+namespace rigflow::testing {
+namespace {
+
+constexpr double kPeriod = 1e-3, kWatchdog = 0.150, kSensorTimeout = 0.100;  // tlip_udp_test.yaml
+
+// The number before `label` in `text` ("... 12 duplicated ..."), or -1.
+long count_before(const std::string& text, const std::string& label) {
+  std::smatch match;
+  if (!std::regex_search(text, match, std::regex("(\\d+) " + label))) return -1;
+  return std::stol(match[1]);
+}
+
+class RigFaults : public RigLoopback {
+ protected:
+  // Runs the emulator with `faults` and rt for `seconds`; returns rt's result.
+  CommandResult run(const std::string& faults, double seconds, double emulator_seconds) {
+    rig_ = private_rig("tests/hwio/rigs/tlip_udp_test.yaml");
+    const pid_t emulator = spawn_rigflow({"rig-emulator", "--rig", rig_, "--plant", source_path("diagrams/rigs/tlip_plant.yaml"),
+                                          "--duration", std::to_string(emulator_seconds), "--log", path("plant.csv"),
+                                          "--fault", faults},
+                                         path("emulator.out"));
+    CommandResult rt = run_rigflow("rt " + source_path("diagrams/tlip_momentum.yaml") + " --rig " + rig_ +
+                                   " --duration " + std::to_string(seconds) + " --log " + path("rt.csv"));
+    emulator_exit_ = wait_exit(emulator);
+    return rt;
+  }
+  void expect_balanced() {
+    const Csv plant = read_csv(path("plant.csv"));
+    const int theta1 = plant.column("plant.x[0]"), armed = plant.column("firmware.armed");
+    ASSERT_GE(theta1, 0);
+    double worst = 0;
+    for (const auto& row : plant.rows)
+      if (row[armed] != 0) worst = std::max(worst, std::abs(row[theta1]));
+    EXPECT_LT(worst, 0.6) << "the pendulum fell";
+  }
+  void expect_complete_log(const CommandResult& rt, const Csv& log) {
+    ASSERT_FALSE(log.rows.empty());
+    EXPECT_NE(rt.out.find("log: " + std::to_string(log.rows.size()) + " records written, 0 dropped"), std::string::npos)
+        << rt.out;
+    const int tick = log.column("tick"), overrun = log.column("overrun");
+    for (std::size_t r = 1; r < log.rows.size(); ++r)
+      if (log.rows[r - 1][overrun] == 0) ASSERT_EQ(log.rows[r][tick], log.rows[r - 1][tick] + 1) << "row " << r;
+  }
+  std::string rig_;
+  int emulator_exit_ = -1;
+};
+
+TEST_F(RigFaults, DuplicatedSensorFramesAreIgnoredAndCounted) {
+  const CommandResult rt = run("duplicate=0.2,seed=5", 2, 3.5);
+  ASSERT_EQ(rt.exit_code, 0) << rt.err;
+  EXPECT_EQ(emulator_exit_, 0);
+  const Csv log = read_csv(path("rt.csv"));
+  expect_complete_log(rt, log);
+  const double frames = log.rows.back()[log.column("rig.frames")];
+  const long duplicates = count_before(rt.out, "duplicated or late");
+  // About a fifth of the frames came twice; each second copy was recognised and not used.
+  EXPECT_GT(duplicates, 0.12 * frames) << rt.out;
+  EXPECT_LT(duplicates, 0.28 * frames) << rt.out;
+  EXPECT_LE(duplicates, count_before(slurp(path("emulator.out")), "duplicated"));
+  EXPECT_EQ(log.rows.back()[log.column("rig.lost")], 0);
+  expect_balanced();
+}
+
+TEST_F(RigFaults, DroppedSensorFramesAreCountedAsLostAndTheRunGoesOn) {
+  const CommandResult rt = run("drop=0.1,seed=9", 2, 3.5);
+  ASSERT_EQ(rt.exit_code, 0) << rt.err;
+  const Csv log = read_csv(path("rt.csv"));
+  expect_complete_log(rt, log);
+  const double frames = log.rows.back()[log.column("rig.frames")], lost = log.rows.back()[log.column("rig.lost")];
+  EXPECT_GT(lost, 0.06 * (frames + lost));
+  EXPECT_LT(lost, 0.14 * (frames + lost));
+  expect_balanced();
+}
+
+TEST_F(RigFaults, ACutLinkIsASensorTimeOutAndTheFirmwareWatchdogSetsTheMotorSafe) {
+  const double cut = 1.5;  // emulator time
+  const CommandResult rt = run("cut=" + std::to_string(cut), 5, 3);
+  EXPECT_EQ(rt.exit_code, 1) << rt.err;
+  EXPECT_NE(rt.err.find("error: sensor time-out"), std::string::npos) << rt.err;
+  EXPECT_NE(rt.err.find("actuators set to their safe values"), std::string::npos) << rt.err;
+  const Csv log = read_csv(path("rt.csv"));
+  expect_complete_log(rt, log);
+  // The last row is the tick that found the time-out (its inputs lost); the row before it was
+  // still within the time-out: the time-out was found within one period of expiring.
+  ASSERT_GE(log.rows.size(), 2u);
+  const int age = log.column("rig.sensor_age"), ok = log.column("rig.inputs_ok");
+  EXPECT_EQ(log.rows.back()[ok], 0);
+  EXPECT_GT(log.rows.back()[age], kSensorTimeout);
+  EXPECT_EQ(log.rows[log.rows.size() - 2][ok], 1);
+  EXPECT_LT(log.rows[log.rows.size() - 2][age], kSensorTimeout + 2 * kPeriod);
+  // The rig heard nothing after the cut (not even the host's safe commands): its watchdog
+  // set the motor to the safe value one watchdog time after the last command.
+  const Csv plant = read_csv(path("plant.csv"));
+  const int t = plant.column("t"), applied = plant.column("firmware.applied.plant.V[0]"),
+            trips = plant.column("firmware.watchdog_trips");
+  double off_at = -1;
+  for (const auto& row : plant.rows)
+    if (row[t] > cut && row[applied] == 0 && off_at < 0) off_at = row[t];
+  ASSERT_GT(off_at, 0) << "the motor was never set safe";
+  EXPECT_GE(off_at - cut, kWatchdog - 2 * kPeriod);
+  EXPECT_LT(off_at - cut, kWatchdog + 0.03);  // two periods, and slack for a loaded test machine
+  EXPECT_EQ(plant.rows.back()[trips], 1);
+  EXPECT_EQ(plant.rows.back()[applied], 0);
+}
+
+TEST_F(RigFaults, AHostKilledMidRunLeavesTheFirmwareWatchdogToSetTheMotorSafe) {
+  rig_ = private_rig("tests/hwio/rigs/tlip_udp_test.yaml");
+  const pid_t emulator = spawn_rigflow({"rig-emulator", "--rig", rig_, "--plant", source_path("diagrams/rigs/tlip_plant.yaml"),
+                                        "--duration", "6", "--log", path("plant.csv")},
+                                       path("emulator.out"));
+  const pid_t rt = spawn_rigflow({"rt", source_path("diagrams/tlip_momentum.yaml"), "--rig", rig_, "--duration", "10",
+                                  "--log", path("rt.csv")},
+                                 path("rt.out"));
+  // Killed once its loop has run for a while (its log has grown past ~1000 rows), at most
+  // after 4 s: a loaded machine may take long to start it.
+  for (int i = 0; i < 400; ++i) {
+    std::error_code error;
+    if (std::filesystem::file_size(path("rt.csv"), error) > 300000 && !error) break;
+    usleep(10000);
+  }
+  kill(rt, SIGKILL);
+  EXPECT_EQ(wait_exit(rt), -SIGKILL);
+  EXPECT_EQ(wait_exit(emulator), 0) << slurp(path("emulator.out.err"));
+  const Csv plant = read_csv(path("plant.csv"));
+  ASSERT_FALSE(plant.rows.empty());
+  const int t = plant.column("t"), applied = plant.column("firmware.applied.plant.V[0]"),
+            commands = plant.column("firmware.commands"), armed = plant.column("firmware.armed");
+  // The last command's tick, and the first tick after it with the motor off.
+  double last_command = -1, off_at = -1;
+  for (std::size_t r = 1; r < plant.rows.size(); ++r) {
+    if (plant.rows[r][commands] != plant.rows[r - 1][commands]) last_command = plant.rows[r][t];
+  }
+  for (const auto& row : plant.rows)
+    if (row[t] > last_command && row[applied] == 0 && off_at < 0) off_at = row[t];
+  ASSERT_GT(last_command, 0.5);
+  ASSERT_GT(off_at, 0) << "the motor was never set safe";
+  EXPECT_GE(off_at - last_command, kWatchdog - kPeriod);
+  EXPECT_LT(off_at - last_command, kWatchdog + 0.03);
+  EXPECT_EQ(plant.rows.back()[plant.column("firmware.watchdog_trips")], 1);
+  EXPECT_EQ(plant.rows.back()[armed], 0);
+  // Without a host, the rig sends heartbeats only.
+  EXPECT_GT(count_before(slurp(path("emulator.out")), "heartbeats sent"), 10) << slurp(path("emulator.out"));
+}
+
+// A rig file that leaves a signal the controller reads unmeasured, or a command unsent, is
+// refused before anything is sent, naming the signal.
+TEST_F(RigLoopback, RigFileMustMeasureWhatTheControllerReadsAndSendWhatItComputes) {
+  std::string text = slurp(source_path("tests/hwio/rigs/tlip_udp_test.yaml"));
+  const std::string gyro_line = "  - {channel: 3, port: \"plant.x[3]\", scale: 1e-6}\n";
+  ASSERT_NE(text.find(gyro_line), std::string::npos);
+  std::string unmeasured = text;
+  unmeasured.erase(unmeasured.find(gyro_line), gyro_line.size());
+  std::ofstream(path("unmeasured.yaml")) << unmeasured;
+  CommandResult rt = run_rigflow("rt " + source_path("diagrams/tlip_momentum.yaml") + " --rig " + path("unmeasured.yaml"));
+  EXPECT_EQ(rt.exit_code, 1);
+  EXPECT_NE(rt.err.find("unmeasured.yaml: error: measured.in3 reads plant.x[3], which the hardware replaces, but no "
+                        "sensor channel measures it"),
+            std::string::npos)
+      << rt.err;
+  std::string unsent = text;
+  const auto actuators = unsent.find("actuators:");
+  unsent.erase(actuators, unsent.find("watchdog:") - actuators);
+  std::ofstream(path("unsent.yaml")) << unsent;
+  rt = run_rigflow("rt " + source_path("diagrams/tlip_momentum.yaml") + " --rig " + path("unsent.yaml"));
+  EXPECT_EQ(rt.exit_code, 1);
+  EXPECT_NE(rt.err.find("controller.u drives plant.V[0], which the hardware replaces, but no actuator channel sends it"),
+            std::string::npos)
+      << rt.err;
+}
+
+}  // namespace
+}  // namespace rigflow::testing
