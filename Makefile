@@ -47,3 +47,9 @@ MINUTES ?= 10
 soak: configure
 	cmake --build $(BUILD) -j $(JOBS) --target rigflow
 	bash scripts/soak.sh --minutes $(MINUTES) --build $(BUILD)
+
+# The papers' figures (issue 6): PNG, SVG and the CSV of each figure's series under figures/
+# (examples/figures/README.md).
+.PHONY: figures
+figures: build
+	bash examples/figures/make_figures.sh --build $(BUILD) --out figures

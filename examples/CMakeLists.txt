@@ -11,3 +11,14 @@ set_target_properties(custom_block_example PROPERTIES RUNTIME_OUTPUT_DIRECTORY $
 # targets are defined after this directory, hence the deferred call at the end of the top level.
 cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR}
                CALL add_dependencies rigflow_test_support custom_block_example)
+
+# figures: the papers' figures drawn from what the rigflow commands write (`make figures`,
+# examples/figures/README.md). Guarded: the plot library is what draws them.
+if(TARGET rigflow_plot)
+  add_executable(figure_maker figures/figure_maker.cc figures/figure_data.cc)
+  target_compile_options(figure_maker PRIVATE ${RIGFLOW_WARNINGS})
+  target_link_libraries(figure_maker PRIVATE rigflow_plot)
+  set_target_properties(figure_maker PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/examples)
+  cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR}
+                 CALL add_dependencies rigflow_test_support figure_maker)
+endif()
