@@ -68,7 +68,7 @@ void expect_curve(const QImage& image, double x_min, double x_max, double y_min,
 
 TEST_F(PlotCommand, SineFromAResultFileLandsWhereTheDataSays) {
   const std::string results = write_known_results(), picture = path("sine.png");
-  const auto r = run_rigflow(results + " -o " + picture + " --signals sig.out --size 900x520");
+  const auto r = run_rigflow("plot " + results + " -o " + picture + " --signals sig.out --size 900x520");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const QImage image(QString::fromStdString(picture));
   ASSERT_EQ(image.size(), QSize(900, 520));
@@ -201,6 +201,26 @@ TEST_F(PlotCommand, ScopeMayNotWriteOutsideTheOutputFolder) {
     EXPECT_NE(r.err.find("error: "), std::string::npos) << r.err;
   }
   EXPECT_FALSE(fs::exists(dir_.parent_path() / "escape.png"));
+}
+
+TEST_F(PlotCommand, LogUnitsReachTheAxisLabels) {
+  std::ofstream(path("units.yaml")) << "rigflow: 1\nblocks:\n  wave: {type: sine, amplitude: 2, frequency: 1 Hz}\n"
+                                       "wires: []\nlog: [{wave.out: m}]\nsimulation: {t_end: 1 s}\n";
+  auto r = run_rigflow("run " + path("units.yaml") + " --out " + path("u.csv"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const ResultData data = read_results(path("u.csv"));
+  ASSERT_EQ(data.units, std::vector<std::string>{"m"});
+  r = run_rigflow("plot " + path("u.csv") + " -o " + path("u.svg"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream in(path("u.svg"));
+  const std::string svg((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(svg.find("wave.out [m]"), std::string::npos);
+  // values are SI: a non-SI unit is refused where it is written (line 5, column 18)
+  std::ofstream(path("units.yaml")) << "rigflow: 1\nblocks:\n  wave: {type: sine, amplitude: 2, frequency: 1 Hz}\n"
+                                       "wires: []\nlog: [{wave.out: mm}]\nsimulation: {t_end: 1 s}\n";
+  r = run_rigflow("check " + path("units.yaml"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("units.yaml:5:18: error: 'mm' is not an SI unit"), std::string::npos) << r.err;
 }
 
 TEST_F(PlotCommand, NoProgressBarWhenStderrIsNotATerminal) {
