@@ -77,7 +77,9 @@ void MonitorChannel::after_tick(std::int64_t tick, double time, std::int64_t lat
   const double tick_record[3] = {static_cast<double>(lateness_nanoseconds), static_cast<double>(compute_nanoseconds),
                                  overrun ? 1.0 : 0.0};
   if (!ticks_->try_push(tick_record)) ticks_dropped_.fetch_add(1, std::memory_order_relaxed);
-  if (signals_ && tick % options_.sample_every == 0) {
+  // The first tick at or after each multiple of sample_every (an overrun may skip the multiple).
+  if (signals_ && tick >= next_sample_) {
+    next_sample_ = (tick / options_.sample_every + 1) * options_.sample_every;
     double* record = sample_.data();
     record[0] = static_cast<double>(tick);
     record[1] = time;

@@ -82,6 +82,7 @@ class MonitorChannel : public realtime::TickObserver {
   std::vector<TunableSlot> slots_;
   std::vector<SupervisorView> supervisors_;
   const double* signals_ = nullptr;
+  std::int64_t next_sample_ = 0;  // loop thread only
   std::vector<double> sample_;  // scratch record, sized once
   std::unique_ptr<realtime::RecordRing> samples_, ticks_, changes_, applied_;
   std::atomic<std::int64_t> samples_dropped_{0}, ticks_dropped_{0}, acknowledgements_dropped_{0};

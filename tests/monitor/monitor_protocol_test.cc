@@ -105,6 +105,7 @@ class MonitorRun : public ::testing::Test {
     options.duration = 3.0;
     options.realtime_priority = false;
     options.preflight_ticks = 20;
+    options.max_consecutive_overruns = 1000000;  // a loaded test machine must not end the run
     options.observer = channel_.get();
     executor_ = std::make_unique<realtime::RealtimeExecutor>(*compiled_, options, nullptr, &log_);
     channel_->attach(executor_->workspace());
@@ -179,6 +180,7 @@ TEST_F(MonitorRun, ChangesWithoutTheTokenAreRefusedAndAcceptedOnesApplyBetweenTi
   client.send(QJsonObject{{"type", "set"}, {"name", "k.k"}, {"value", "20"}, {"token", token()}, {"request", "text"}});
   EXPECT_EQ(client.reply("text")["type"].toString(), "error");
   EXPECT_FALSE(client.has("applied"));
+  wait_until([] { return false; }, 300);  // some ticks with the old values first
   // Accepted: the gain and the set-point, each applied from a tick the loop reports.
   EXPECT_EQ(set(client, "gain", "k.k", 20, token())["type"].toString(), "accepted");
   EXPECT_EQ(set(client, "setpoint", "setpoint.value", 1.5, token())["type"].toString(), "accepted");
@@ -195,8 +197,9 @@ TEST_F(MonitorRun, ChangesWithoutTheTokenAreRefusedAndAcceptedOnesApplyBetweenTi
     (m["name"].toString() == "k.k" ? gain_tick : setpoint_tick) = m["tick"].toDouble();
   }
   ASSERT_EQ(executor_->wait(), realtime::StopReason::kDuration);
-  const int tick = log_.column("tick"), error = log_.column("error.out"), out = log_.column("k.out"),
-            setpoint = log_.column("setpoint.out");
+  const int tick = log_.column("tick"), error = log_.column("error.out[0]"), out = log_.column("k.out[0]"),
+            setpoint = log_.column("setpoint.out[0]");
+  ASSERT_TRUE(tick >= 0 && error >= 0 && out >= 0 && setpoint >= 0);
   ASSERT_GT(gain_tick, 0);
   ASSERT_GT(setpoint_tick, 0);
   int before = 0, after = 0;
@@ -238,15 +241,16 @@ TEST_F(MonitorRun, StreamsAtLeastFiftySamplesASecondEqualToTheLog) {
   EXPECT_TRUE(client.has("stats"));
   EXPECT_GT(client.find("stats")["lateness_us"].toObject()["max"].toDouble(), 0.0);
   ASSERT_EQ(executor_->wait(), realtime::StopReason::kDuration);
-  // Each streamed sample is the logged value at its tick (every 10th tick, none lost).
-  const int t_column = log_.column("t"), y = log_.column("y.out"), tick = log_.column("tick");
+  // Each streamed sample is the logged value at its tick: one per 10-tick window (the first
+  // computed tick in it, if an overrun skipped the 10th), none lost.
+  const int t_column = log_.column("t"), y = log_.column("y.out[0]"), tick = log_.column("tick");
+  ASSERT_TRUE(y >= 0 && tick >= 0);
   std::map<long, double> logged;
   for (const auto& row : log_.rows) logged[std::lround(row[tick])] = row[y];
   ASSERT_GT(streamed.size(), 10u);
   for (std::size_t k = 0; k < streamed.size(); ++k) {
     const long at = std::lround(streamed[k].first / kPeriod);
-    EXPECT_EQ(at % 10, 0);
-    if (k > 0) EXPECT_NEAR(streamed[k].first - streamed[k - 1].first, 10 * kPeriod, 1e-9);
+    if (k > 0) EXPECT_GT(at / 10, std::lround(streamed[k - 1].first / kPeriod) / 10) << at;
     ASSERT_TRUE(logged.count(at)) << at;
     EXPECT_EQ(streamed[k].second, logged[at]);
   }
