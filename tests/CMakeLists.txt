@@ -38,3 +38,7 @@ set_tests_properties(rig_soak_30s PROPERTIES LABELS "rig;soak" TIMEOUT 60)
 if(TARGET monitor_protocol_test)
   target_link_libraries(monitor_protocol_test PRIVATE rigflow_monitor)
 endif()
+
+# The papers' figures (examples/figures, `make figures`): the test decodes the PNGs with Qt and
+# takes the series colours from the plot library's palette.
+target_link_libraries(figures_test PRIVATE rigflow_plot Qt6::Gui)

@@ -55,6 +55,8 @@ void save(const Figure& figure, const std::string& out, int width, int height) {
   for (int a = 0; a < figure.subplot_count(); ++a)
     for (const plot::Series& s : figure.axes(a).series())
       for (size_t i = 0; i < s.x.size(); ++i) {
+        if (s.name.find_first_of(",\"\n") != std::string::npos)
+          throw UserError("series name '" + s.name + "' cannot go into a CSV cell unquoted");
         std::snprintf(number, sizeof number, "%.17g,%.17g", s.x[i], s.y[i]);
         csv << a << ',' << s.name << ',' << number << '\n';
       }
@@ -86,9 +88,9 @@ void nyquist(const std::string& out, const std::vector<std::string>& in) {
   figure.title("Paper 000, Fig. 5: Nyquist plot of equation (9)");
   auto& ax = figure.axes(0);
   ax.x_label("real part [–]").y_label("imaginary part [–]");
-  ax.line("k2 g2 / (1 + k1 g1 + k3 g3 + k4 g4), ω > 0", re, im);
-  ax.line("same, ω < 0", re, scaled(im, -1), style(LineStyle::kDashed));
-  ax.line("−1/α, 0 < α ≤ 1", {-1.0, -1e6}, {0.0, 0.0}, style(LineStyle::kSolid, MarkerShape::kNone, 3.2));
+  ax.line("k2 g2 / (1 + k1 g1 + k3 g3 + k4 g4) for ω > 0", re, im);
+  ax.line("the same for ω < 0", re, scaled(im, -1), style(LineStyle::kDashed));
+  ax.line("−1/α for 0 < α ≤ 1", {-1.0, -1e6}, {0.0, 0.0}, style(LineStyle::kSolid, MarkerShape::kNone, 3.2));
   char label[64];
   std::snprintf(label, sizeof label, "−1/α_min = −%.4f (α_min = %.4f)", 1 / alpha_min, alpha_min);
   ax.line(label, {-1 / alpha_min}, {0.0}, style(LineStyle::kNone, MarkerShape::kCircle));
