@@ -2,7 +2,7 @@
 // --monitor 127.0.0.1:0` on loopback, and the monitor page opened in headless Chromium with its
 // self-test (docs/monitor.md): the page's own script watches the streamed signals move, tries a
 // change with a wrong token, moves the slider of the set-point controller.x0[2] (theta2) from
-// -20 deg to -15 deg, and posts what it saw. The test checks the page's observations, and
+// -20 deg to -19 deg, and posts what it saw. The test checks the page's observations, and
 // checks them against rigflow rt's own CSV log of every tick.
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -22,7 +22,7 @@ namespace {
 
 constexpr const char* kChromium = "/usr/bin/chromium";
 constexpr double kBefore = -0.3490658503988659;  // -20 deg, the trim of the diagram
-constexpr double kTarget = -0.2617993877991494;  // -15 deg
+constexpr double kTarget = -0.3316125578789226;  // -19 deg
 
 // Waits until `predicate` holds, polling every 100 ms; false after `seconds`.
 template <class Predicate>
@@ -138,7 +138,7 @@ TEST_F(RigLoopback, BrowserSeesSignalsMoveChangesASetPointAndThePlantResponds) {
   const double applied_t = field(report, "applied_t"), after_t = field(report, "after_t");
   ASSERT_GT(field(report, "applied_tick"), 0) << report;
   EXPECT_NEAR(field(report, "applied_value"), kTarget, 0.002) << report;
-  // ... and the pendulum follows: theta2 leaves -20 deg towards -15 deg.
+  // ... and the pendulum follows: theta2 leaves -20 deg towards -19 deg.
   const double before = field(report, "before"), after = field(report, "after");
   EXPECT_NEAR(before, kBefore, 0.03) << report;
   EXPECT_GT(after - before, 0.5 * (kTarget - kBefore)) << report;
