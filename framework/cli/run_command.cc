@@ -171,10 +171,13 @@ Action add_run_command(CLI::App& app) {
     std::vector<std::string> drawn;
     if (pictures) drawn = draw_run_pictures(compiled, simulator, table, o->out, o->plot);
     if (o->json) {
-      std::cout << "{\"results\": " << json_string(o->out) << ", \"pictures\": [";
-      for (size_t i = 0; i < drawn.size(); ++i) std::cout << (i ? ", " : "") << json_string(drawn[i]);
-      std::cout << "], \"statistics\": ";
+      std::cout << "{\"results\": " << json_string(o->out) << ", \"statistics\": ";
       print_statistics(simulator.statistics(), true, wall);
+      if (!drawn.empty()) {  // after the statistics: readers of the older output keep working
+        std::cout << ", \"pictures\": [";
+        for (size_t i = 0; i < drawn.size(); ++i) std::cout << (i ? ", " : "") << json_string(drawn[i]);
+        std::cout << "]";
+      }
       std::cout << "}\n";
     } else {
       std::cout << "wrote " << o->out << "\n";
