@@ -172,7 +172,14 @@ def check_session(session):
 
     # ---- rt's range of sensor frames: from the one accepted by its first logged tick to the
     # last; counters are compared as differences between its first and last log rows ----
+    # The comparison starts at rt's second tick: its first tick drains the frames queued since
+    # its first frame (pre-flight, heartbeats), and when that wait is long (a machine stall) the
+    # socket's receive buffer overflows and the kernel drops frames that were never injected
+    # faults. rt counts those too (as lost); they are reported apart.
     hseq = unwrap(r[rc["rig.sequence"]] for r in rrows)
+    if len(rrows) > 1:
+        session.figures["startup_lost"] = int(rrows[1][rc["rig.lost"]] - rrows[0][rc["rig.lost"]])
+        rrows, hseq = rrows[1:], hseq[1:]
     first_row, last_row = rrows[0], rrows[-1]
     delta = lambda name: int(last_row[rc[name]]) - int(first_row[rc[name]])
     frames, lost, crc = delta("rig.frames"), delta("rig.lost"), delta("rig.crc_errors")
@@ -337,6 +344,7 @@ def main():
           f"({total_of('rt_overruns')} overruns), {total_of('frames')} sensor frames accepted")
     print(f"soak: injected {total_of('injected_dropped')} dropped + {total_of('injected_corrupted')} corrupted in rt's "
           f"ranges; rt counted {total_of('lost')} lost, {total_of('crc')} CRC errors")
+    print(f"soak: frames lost between rt's first and second tick (not compared): {total_of('startup_lost')}")
     print(f"soak: thresholds crossed: {total_of('holds')} holds, {total_of('cuts')} cuts; "
           f"rt sensor time-outs: {sum(1 for s in sessions if s.figures.get('ended') == 'time-out')}")
     safe = [s.figures["safe_after"][1] for s in sessions if "safe_after" in s.figures]
