@@ -89,7 +89,13 @@ TEST_F(RigLoopback, KilledEmulatorIsASensorTimeOutWithACompleteLog) {
                                        path("emulator.out"));
   const pid_t killer = fork();
   if (killer == 0) {
-    usleep(1500000);
+    // Once rt's loop has run a while (its log past ~1000 rows; at most 5 s: a loaded machine
+    // may take long to start it), not at a fixed time that could come before rt connects.
+    for (int i = 0; i < 500; ++i) {
+      std::error_code error;
+      if (std::filesystem::file_size(path("rt.csv"), error) > 300000 && !error) break;
+      usleep(10000);
+    }
     kill(emulator, SIGKILL);
     _exit(0);
   }
