@@ -23,6 +23,7 @@ for program in "$rigflow" "$maker"; do
   [[ -x $program ]] || { echo "error: $program not built (make build)" >&2; exit 1; }
 done
 mkdir -p "$out/data"
+out=$(cd "$out" && pwd)  # absolute: the commands below run from the source root
 data=$out/data
 cd "$root"
 

@@ -14,6 +14,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <unistd.h>
 
 #include <Eigen/Dense>
 
@@ -57,7 +58,10 @@ std::vector<std::string> split(const std::string& line) {
   return cells;
 }
 
-std::string out_dir() { return (fs::temp_directory_path() / "rigflow_figures_test").string(); }
+// One folder per process: the suite may run beside another copy of itself.
+std::string out_dir() {
+  return (fs::temp_directory_path() / ("rigflow_figures_test_" + std::to_string(::getpid()))).string();
+}
 
 Exported read_exported(const std::string& base) {
   Exported e;
@@ -97,63 +101,59 @@ std::vector<std::map<std::string, std::string>> read_rows(const std::string& pat
   return rows;
 }
 
-class Figures : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    fs::remove_all(out_dir());
-    const std::string build = fs::path(RIGFLOW_BINARY).parent_path().string();
-    const std::string command = "bash " + source_path("examples/figures/make_figures.sh") + " --quick --build '" +
-                                build + "' --out '" + out_dir() + "' > '" + out_dir() + ".log' 2>&1";
-    ok_ = std::system(command.c_str()) == 0;
-  }
-  void SetUp() override { ASSERT_TRUE(ok_) << "make_figures.sh failed; see " << out_dir() << ".log"; }
+// Runs the script once; the figures land in out_dir().
+bool make_figures() {
+  fs::remove_all(out_dir());
+  const std::string build = fs::path(RIGFLOW_BINARY).parent_path().string();
+  const std::string command = "bash " + source_path("examples/figures/make_figures.sh") + " --quick --build '" +
+                              build + "' --out '" + out_dir() + "' > '" + out_dir() + ".log' 2>&1";
+  return std::system(command.c_str()) == 0;
+}
 
-  // The picture check described at the top; `size` the requested one.
-  static void check_picture(const std::string& base, int width, int height) {
-    QImage image(QString::fromStdString(out_dir() + "/" + base + ".png"));
-    ASSERT_FALSE(image.isNull()) << base;
-    EXPECT_EQ(image.width(), width) << base;
-    EXPECT_EQ(image.height(), height) << base;
-    const Exported exported = read_exported(base);
-    const auto axes = read_rows(out_dir() + "/" + base + ".axes.csv");
-    ASSERT_FALSE(axes.empty());
-    std::map<int, int> colour_index;  // default colours: the palette in turn, per subplot
-    for (const auto& key : exported.order) {
-      const auto& geometry = axes.at(key.first);
-      const double left = std::stod(geometry.at("left")), top = std::stod(geometry.at("top"));
-      const double w = std::stod(geometry.at("width")), h = std::stod(geometry.at("height"));
-      const double x0 = std::stod(geometry.at("x_min")), x1 = std::stod(geometry.at("x_max"));
-      const double y0 = std::stod(geometry.at("y_min")), y1 = std::stod(geometry.at("y_max"));
-      // The frame as the picture shows it, from a point inside the rectangle.
-      const auto frame = plot::testing::frame_around(image, int(left + 0.5 * w), int(top + 0.37 * h));
-      EXPECT_NEAR(frame.left, left, 2.5) << base;
-      EXPECT_NEAR(frame.right, left + w, 2.5) << base;
-      EXPECT_NEAR(frame.top, top, 2.5) << base;
-      EXPECT_NEAR(frame.bottom, top + h, 2.5) << base;
+// The picture check described at the top; `size` the requested one.
+void check_picture(const std::string& base, int width, int height) {
+  QImage image(QString::fromStdString(out_dir() + "/" + base + ".png"));
+  ASSERT_FALSE(image.isNull()) << base;
+  EXPECT_EQ(image.width(), width) << base;
+  EXPECT_EQ(image.height(), height) << base;
+  const Exported exported = read_exported(base);
+  const auto axes = read_rows(out_dir() + "/" + base + ".axes.csv");
+  ASSERT_FALSE(axes.empty());
+  std::map<int, int> colour_index;  // default colours: the palette in turn, per subplot
+  for (const auto& key : exported.order) {
+    const auto& geometry = axes.at(key.first);
+    const double left = std::stod(geometry.at("left")), top = std::stod(geometry.at("top"));
+    const double w = std::stod(geometry.at("width")), h = std::stod(geometry.at("height"));
+    const double x0 = std::stod(geometry.at("x_min")), x1 = std::stod(geometry.at("x_max"));
+    const double y0 = std::stod(geometry.at("y_min")), y1 = std::stod(geometry.at("y_max"));
+    // The frame as the picture shows it, from a point inside the rectangle.
+    const auto frame = plot::testing::frame_around(image, int(left + 0.5 * w), int(top + 0.37 * h));
+    EXPECT_NEAR(frame.left, left, 2.5) << base;
+    EXPECT_NEAR(frame.right, left + w, 2.5) << base;
+    EXPECT_NEAR(frame.top, top, 2.5) << base;
+    EXPECT_NEAR(frame.bottom, top + h, 2.5) << base;
 
-      const plot::Rgb rgb = plot::palette().at(colour_index[key.first]++);
-      const QColor colour(rgb.r, rgb.g, rgb.b);
-      const Points& p = exported.series.at(key);
-      int inside = 0, hit = 0;
-      const size_t stride = std::max<size_t>(1, p.x.size() / 200);
-      for (size_t i = 0; i < p.x.size(); i += stride) {
-        if (p.x[i] < x0 || p.x[i] > x1 || p.y[i] < y0 || p.y[i] > y1) continue;
-        const int px = int(std::lround(left + (p.x[i] - x0) / (x1 - x0) * w));
-        const int py = int(std::lround(top + (y1 - p.y[i]) / (y1 - y0) * h));
-        ++inside;
-        if (plot::testing::count_color(image, colour, std::max(px - 3, 0), std::max(py - 3, 0),
-                                       std::min(px + 3, width - 1), std::min(py + 3, height - 1)) > 0)
-          ++hit;
-      }
-      // A point may be covered by a later series or fall into a dash's gap, not often.
-      EXPECT_GT(inside, 0) << base << ": " << key.second << " has no point inside the axes";
-      EXPECT_GE(hit, 0.5 * inside) << base << ": " << key.second << " drawn at " << hit << " of " << inside << " points";
+    const plot::Rgb rgb = plot::palette().at(colour_index[key.first]++);
+    const QColor colour(rgb.r, rgb.g, rgb.b);
+    const Points& p = exported.series.at(key);
+    int inside = 0, hit = 0;
+    const size_t stride = std::max<size_t>(1, p.x.size() / 200);
+    for (size_t i = 0; i < p.x.size(); i += stride) {
+      if (p.x[i] < x0 || p.x[i] > x1 || p.y[i] < y0 || p.y[i] > y1) continue;
+      const int px = int(std::lround(left + (p.x[i] - x0) / (x1 - x0) * w));
+      const int py = int(std::lround(top + (y1 - p.y[i]) / (y1 - y0) * h));
+      ++inside;
+      if (plot::testing::count_color(image, colour, std::max(px - 3, 0), std::max(py - 3, 0),
+                                     std::min(px + 3, width - 1), std::min(py + 3, height - 1)) > 0)
+        ++hit;
     }
+    // A point may be covered by a later series or fall into a dash's gap, not often.
+    EXPECT_GT(inside, 0) << base << ": " << key.second << " has no point inside the axes";
+    EXPECT_GE(hit, 0.5 * inside) << base << ": " << key.second << " drawn at " << hit << " of " << inside << " points";
   }
+}
 
-  static bool ok_;
-};
-bool Figures::ok_ = false;
+
 
 // A run's column against the exported series (time and values), elementwise.
 void expect_series(const ResultTable& run, const std::string& column, const Points& p, double scale = 1) {
@@ -182,7 +182,7 @@ std::complex<double> equation_nine(double w) {
   return kPrintedK(1) * g(1) / rest;
 }
 
-TEST_F(Figures, NyquistLocusIsEquationNineOfThePrintedMatrices) {
+void NyquistLocusIsEquationNineOfThePrintedMatrices() {
   const Exported e = read_exported("paper000_fig5_nyquist");
   const Points& locus = e.at(0, "k2 g2 / (1 + k1 g1 + k3 g3 + k4 g4) for ω > 0");
   ASSERT_GT(locus.x.size(), 100u);
@@ -216,7 +216,7 @@ TEST_F(Figures, NyquistLocusIsEquationNineOfThePrintedMatrices) {
   check_picture("paper000_fig5_nyquist", 900, 750);
 }
 
-TEST_F(Figures, PendulumStatesAreTheSwitchingRun) {
+void PendulumStatesAreTheSwitchingRun() {
   const ResultTable run = simulate(*compile_file(source_path("diagrams/tlip_switching.yaml")));
   const Exported e = read_exported("paper000_fig7_states");
   expect_series(run, "plant.x[0]", e.at(0, "θ1"));
@@ -241,7 +241,7 @@ Eigen::Vector4d equation_nineteen_coefficients() {
   return peak;
 }
 
-TEST_F(Figures, RegionStatesBalanceOrFailAsReSimulatedAndBoundaryIsEquationNineteen) {
+void RegionStatesBalanceOrFailAsReSimulatedAndBoundaryIsEquationNineteen() {
   const Exported e = read_exported("paper000_region_of_attraction");
   const Eigen::Vector4d c = equation_nineteen_coefficients();
   EXPECT_NEAR(c(0), 63.5, 0.1);  // the paper's printed coefficients
@@ -283,7 +283,7 @@ TEST_F(Figures, RegionStatesBalanceOrFailAsReSimulatedAndBoundaryIsEquationNinet
   check_picture("paper000_region_of_attraction", 900, 700);
 }
 
-TEST_F(Figures, TurnSweepIsStepsOneAndTwoOfTheOptimalPosture) {
+void TurnSweepIsStepsOneAndTwoOfTheOptimalPosture() {
   auto compiled = compile_file(source_path("diagrams/bicycle_free.yaml"));
   const Block& bike = compiled->diagram().block(compiled->diagram().block_index("bike"));
   const Exported fig4 = read_exported("paper002_fig4_steer_lean");
@@ -306,7 +306,7 @@ TEST_F(Figures, TurnSweepIsStepsOneAndTwoOfTheOptimalPosture) {
   check_picture("paper002_fig5_lean_torque", 900, 600);
 }
 
-TEST_F(Figures, TrajectoryAndResponsesAreTheTwoLqRuns) {
+void TrajectoryAndResponsesAreTheTwoLqRuns() {
   const ResultTable turn = simulate(*compile_file(source_path("diagrams/bicycle_turn_lq.yaml")));
   const ResultTable straight = simulate(*compile_file(source_path("diagrams/bicycle_straight_lq.yaml")));
   const Exported fig6 = read_exported("paper002_fig6_trajectory");
@@ -325,6 +325,33 @@ TEST_F(Figures, TrajectoryAndResponsesAreTheTwoLqRuns) {
   check_picture("paper002_fig6_trajectory", 800, 800);
   check_picture("paper002_fig7_lean", 900, 600);
   check_picture("paper002_fig8_steer", 900, 600);
+}
+
+// One test, so that the script runs once (ctest runs every TEST of a binary as its own process).
+TEST(Figures, EachFigureMatchesAnIndependentComputationAndIsDrawnWhereItsDataSays) {
+  ASSERT_TRUE(make_figures()) << "make_figures.sh failed; see " << out_dir() << ".log";
+  {
+    SCOPED_TRACE("NyquistLocusIsEquationNineOfThePrintedMatrices");
+    NyquistLocusIsEquationNineOfThePrintedMatrices();
+  }
+  {
+    SCOPED_TRACE("PendulumStatesAreTheSwitchingRun");
+    PendulumStatesAreTheSwitchingRun();
+  }
+  {
+    SCOPED_TRACE("RegionStatesBalanceOrFailAsReSimulatedAndBoundaryIsEquationNineteen");
+    RegionStatesBalanceOrFailAsReSimulatedAndBoundaryIsEquationNineteen();
+  }
+  {
+    SCOPED_TRACE("TurnSweepIsStepsOneAndTwoOfTheOptimalPosture");
+    TurnSweepIsStepsOneAndTwoOfTheOptimalPosture();
+  }
+  {
+    SCOPED_TRACE("TrajectoryAndResponsesAreTheTwoLqRuns");
+    TrajectoryAndResponsesAreTheTwoLqRuns();
+  }
+  fs::remove_all(out_dir());
+  fs::remove(out_dir() + ".log");
 }
 
 }  // namespace
