@@ -68,7 +68,7 @@ MonitorChannel::MonitorChannel(CompiledDiagram& compiled, ChannelOptions options
   sample_.assign(2 + offsets_.size(), 0.0);
   samples_ = std::make_unique<realtime::RecordRing>(options_.sample_capacity, sample_.size());
   ticks_ = std::make_unique<realtime::RecordRing>(options_.tick_capacity, 3);
-  changes_ = std::make_unique<realtime::RecordRing>(options_.change_capacity, 3);
+  changes_ = std::make_unique<realtime::RecordRing>(options_.change_capacity, 4);
   applied_ = std::make_unique<realtime::RecordRing>(options_.change_capacity, 4);
 }
 
@@ -87,12 +87,17 @@ void MonitorChannel::after_tick(std::int64_t tick, double time, std::int64_t lat
     for (std::size_t i = 0; i < n; ++i) record[2 + i] = signals_[offsets_[i]];
     if (!samples_->try_push(record)) samples_dropped_.fetch_add(1, std::memory_order_relaxed);
   }
-  // Between ticks: this tick's outputs are out, the next tick has not begun.
+  // Between ticks: this tick's outputs are out, the next tick has not begun. A record is
+  // [slot, value, serial, records after it in its group]; a group is applied only once all of
+  // it is in the ring (the monitor thread pushes it record by record), so no tick ever
+  // computes with part of a group.
   while (const double* change = changes_->front()) {
+    const auto following = static_cast<std::size_t>(change[3]);
+    if (changes_->size() < 1 + following) break;  // the rest of the group comes by the next tick
     const auto slot_index = static_cast<std::size_t>(change[0]);
     const double value = change[1], serial = change[2];
     changes_->pop();
-    if (slot_index >= slots_.size()) continue;  // checked by request_change; never trusted blindly
+    if (slot_index >= slots_.size()) continue;  // checked by request_changes; never trusted blindly
     const TunableSlot& slot = slots_[slot_index];
     slot.block->set_tunable(slot.block_parameter, slot.element, value);
     // Effective from the next tick.
@@ -102,9 +107,21 @@ void MonitorChannel::after_tick(std::int64_t tick, double time, std::int64_t lat
 }
 
 bool MonitorChannel::request_change(int slot, double value, std::int64_t serial) {
-  if (slot < 0 || slot >= static_cast<int>(slots_.size())) return false;
-  const double change[3] = {static_cast<double>(slot), value, static_cast<double>(serial)};
-  return changes_->try_push(change);
+  return request_changes(&slot, &value, 1, serial);
+}
+
+bool MonitorChannel::request_changes(const int* slots, const double* values, int count, std::int64_t serial) {
+  if (count < 1) return false;
+  for (int i = 0; i < count; ++i)
+    if (slots[i] < 0 || slots[i] >= static_cast<int>(slots_.size())) return false;
+  // Only this thread pushes, and the loop only frees room, so the room seen here cannot shrink.
+  if (changes_->capacity() - changes_->size() < static_cast<std::size_t>(count)) return false;
+  for (int i = 0; i < count; ++i) {
+    const double change[4] = {static_cast<double>(slots[i]), values[i], static_cast<double>(serial),
+                              static_cast<double>(count - 1 - i)};
+    changes_->try_push(change);
+  }
+  return true;
 }
 
 }  // namespace rigflow::monitor

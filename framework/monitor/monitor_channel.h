@@ -3,7 +3,8 @@
 // single-producer/single-consumer rings allocated here, before the run:
 //   loop -> monitor: one sample of the monitored signals every `sample_every` ticks, and every
 //                    tick's lateness, compute time and overrun flag (for live statistics);
-//   monitor -> loop: parameter changes, already checked, applied by the loop between ticks;
+//   monitor -> loop: parameter changes, already checked, applied by the loop between ticks (a
+//                    group of changes sent together is applied in one and the same gap);
 //   loop -> monitor: which change was applied at which tick.
 // after_tick() allocates nothing, takes no lock and looks nothing up by name.
 #pragma once
@@ -65,6 +66,10 @@ class MonitorChannel : public realtime::TickObserver {
   int sample_every() const { return options_.sample_every; }
   // Queues a change of tunable slot `slot` (range already checked). False if the queue is full.
   bool request_change(int slot, double value, std::int64_t serial);
+  // Queues `count` changes that the loop applies together, between the same two ticks (a new
+  // operating point: x0 and u0 at once). All or nothing: false (nothing queued) if the queue
+  // has no room for all of them or a slot is unknown.
+  bool request_changes(const int* slots, const double* values, int count, std::int64_t serial);
   // Sample records: [tick, t, value...] (width 2 + columns().size()).
   realtime::RecordRing& samples() { return *samples_; }
   // Tick records: [lateness ns, compute ns, overrun 0/1].

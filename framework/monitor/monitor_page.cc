@@ -194,6 +194,8 @@ socket.onmessage = (event) => {
   else if (m.type === "applied") {
     const slider = $("tune" + m.id);
     if (slider) slider.value = m.value;
+    const p = tunables.find((q) => q.id === m.id);
+    if (p) p.value = m.value;  // exact (a slider's position is rounded to its step)
     $("value" + m.id).textContent = format(m.value);
     $("message").textContent = `${m.name} = ${format(m.value)} from tick ${m.tick}`;
     $("message").className = "note";
@@ -204,8 +206,8 @@ socket.onmessage = (event) => {
 };
 requestAnimationFrame(draw);
 
-// --- self-test (?selftest=PARAMETER&to=VALUE&watch=SIGNAL): the end-to-end test drives the
-// page as a user would and posts what it saw to /selftest. ---
+// --- self-test (?selftest=1&set=NAME:V,...&watch=SIGNAL,...[&scale=PARAM&by=F][&settle=S]):
+// the end-to-end test drives the page as a user would and posts what it saw to /selftest. ---
 const sleep = (ms) => new Promise((resolve) => setTimeout(resolve, ms));
 function waitFor(predicate, ms) {
   return new Promise((resolve) => {
@@ -220,20 +222,70 @@ function meanOver(s, from, to) {
   for (let k = 0; k < s.t.length; ++k) if (s.t[k] >= from && s.t[k] <= to) { sum += s.v[k]; ++n; }
   return n ? sum / n : NaN;
 }
+function spreadOver(s, from, to) {  // max - min
+  let lo = Infinity, hi = -Infinity;
+  for (let k = 0; k < s.t.length; ++k) if (s.t[k] >= from && s.t[k] <= to) { lo = Math.min(lo, s.v[k]); hi = Math.max(hi, s.v[k]); }
+  return hi - lo;
+}
 function inkPixels(canvas) {  // pixels drawn in the plot's line colour
   const data = canvas.getContext("2d").getImageData(0, 0, canvas.width, canvas.height).data;
   let n = 0;
   for (let i = 0; i < data.length; i += 4) if (data[i + 2] > 150 && data[i] < 90) ++n;
   return n;
 }
+// Moves the sliders of `changes` ([{tunable, value}]) and sends them as one message, which the
+// loop applies between the same two ticks; resolves with the "applied" replies (null on timeout).
+function applyTogether(changes) {
+  const pending = new Set(changes.map((c) => c.tunable.id)), replies = [];
+  const done = waitFor((m) => {
+    if (m.type === "error") return true;
+    if (m.type === "applied" && pending.delete(m.id)) replies.push(m);
+    return pending.size === 0;
+  }, 3000);
+  for (const c of changes) {
+    const slider = $("tune" + c.tunable.id);
+    slider.value = c.value;
+    slider.dispatchEvent(new Event("input"));
+  }
+  socket.send(JSON.stringify({ type: "set", token: token, changes: changes.map((c) => ({ id: c.tunable.id, value: c.value })) }));
+  return done.then((m) => (m && m.type === "applied" ? replies : null));
+}
+// Means (and spreads, max - min) of the watched signals over the last 0.5 s, as report[prefix + i].
+function observe(report, prefix, watched) {
+  const tEnd = watched[0].t[watched[0].t.length - 1];
+  watched.forEach((s, i) => {
+    report[prefix + "mean_" + i] = meanOver(s, tEnd - 0.5, tEnd);
+    report[prefix + "spread_" + i] = spreadOver(s, tEnd - 0.5, tEnd);
+  });
+  report[prefix + "t"] = tEnd;
+}
+function recordApplied(report, prefix, replies) {
+  report[prefix + "applied_count"] = replies ? replies.length : 0;
+  report[prefix + "applied_distinct_ticks"] = replies ? new Set(replies.map((m) => m.tick)).size : 0;
+  report[prefix + "applied_tick"] = replies && replies.length ? replies[0].tick : -1;
+  report[prefix + "applied_t"] = replies && replies.length ? replies[0].t : NaN;
+}
 async function selftest() {
-  const report = { parameter: query.get("selftest"), to: Number(query.get("to")), watch: query.get("watch") };
+  const report = { set: query.get("set") || "", watch: query.get("watch") || "", scale: query.get("scale") || "" };
   try {
     if (!hello) await waitFor((m) => m.type === "hello", 5000);
-    const column = columns.indexOf(report.watch);
-    const tunable = tunables.find((p) => p.name === report.parameter);
-    if (column < 0 || !tunable) throw new Error("unknown signal or parameter: " + JSON.stringify([columns, tunables.map((p) => p.name)]));
-    const s = series[column];
+    const byName = (name) => {
+      const p = tunables.find((q) => q.name === name);
+      if (!p) throw new Error("unknown parameter " + name + " (the diagram marks " + tunables.map((q) => q.name).join(", ") + ")");
+      return p;
+    };
+    const changes = report.set.split(",").filter((x) => x).map((pair) => {
+      const at = pair.lastIndexOf(":");
+      return { tunable: byName(pair.slice(0, at)), value: Number(pair.slice(at + 1)) };
+    });
+    const watched = report.watch.split(",").map((name) => {
+      const column = columns.indexOf(name);
+      if (column < 0) throw new Error("unknown signal " + name + " (streamed: " + columns.join(", ") + ")");
+      return series[column];
+    });
+    if (!changes.length) throw new Error("no set=NAME:VALUE,... given");
+    const settleMs = 1000 * Number(query.get("settle") || 3);
+    const s = watched[0], column = columns.indexOf(report.watch.split(",")[0]);
     const received0 = samplesReceived, wall0 = performance.now();
     await sleep(1500);
     report.samples_per_second = (samplesReceived - received0) / ((performance.now() - wall0) / 1000);
@@ -241,27 +293,25 @@ async function selftest() {
     report.time_span = s.t.length ? s.t[s.t.length - 1] - s.t[0] : 0;
     report.ink_pixels = inkPixels($("plot" + column));
     const wrong = waitFor((m) => m.request === "wrong-token", 3000);
-    requestChange(tunable.id, tunable.value, "not-the-token", "wrong-token");
+    requestChange(changes[0].tunable.id, changes[0].tunable.value, "not-the-token", "wrong-token");
     const refused = await wrong;
     report.wrong_token_reply = refused ? refused.type : "none";
     report.wrong_token_message = refused ? refused.message : "";
-    const tBefore = s.t[s.t.length - 1];
-    report.before = meanOver(s, tBefore - 0.5, tBefore);
-    // As a user would: move the slider and let go.
-    const applied = waitFor((m) => m.type === "applied" && m.id === tunable.id, 3000);
-    const slider = $("tune" + tunable.id);
-    slider.value = report.to;
-    slider.dispatchEvent(new Event("input"));
-    slider.dispatchEvent(new Event("change"));
-    const done = await applied;
-    report.applied_tick = done ? done.tick : -1;
-    report.applied_value = done ? done.value : NaN;
-    report.applied_t = done ? done.t : NaN;
-    await sleep(2500);
-    const tAfter = s.t[s.t.length - 1];
-    report.after = meanOver(s, tAfter - 0.5, tAfter);
-    report.after_t = tAfter;
+    observe(report, "before_", watched);
+    // A new operating point: all its values at once.
+    recordApplied(report, "", await applyTogether(changes));
+    await sleep(settleMs);
+    observe(report, "after_", watched);
     report.message_shown = $("message").textContent;
+    if (report.scale) {  // then every element of one parameter (a gain matrix) scaled at once
+      const factor = Number(query.get("by"));
+      const scaled = tunables.filter((p) => p.name.startsWith(report.scale + "["))
+                             .map((p) => ({ tunable: p, value: p.value * factor }));
+      if (!scaled.length) throw new Error("no elements of " + report.scale);
+      recordApplied(report, "scale_", await applyTogether(scaled));
+      await sleep(settleMs);
+      observe(report, "scaled_", watched);
+    }
     report.lateness_p99_shown = $("lat99").textContent;
     report.ticks_shown = $("ticks").textContent;
   } catch (e) {

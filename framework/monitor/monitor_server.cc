@@ -29,6 +29,7 @@ namespace {
 constexpr int kPumpMilliseconds = 20;    // samples leave at 50 messages a second
 constexpr int kStatsMilliseconds = 250;  // statistics four times a second
 constexpr qint64 kMaxMessageBytes = 4096;
+constexpr int kMaxGroup = 64;  // changes in one message (the loop's queue holds 256)
 constexpr qsizetype kMaxSelftestBytes = 65536;
 
 bool same_token(const std::string& given, const std::string& expected) {
@@ -177,7 +178,8 @@ void MonitorServer::run() {
     return message;
   };
 
-  // A change: {"type": "set", "token": T, "id": N or "name": "block.param[i]", "value": V}.
+  // A change: {"type": "set", "token": T, "id": N or "name": "block.param[i]", "value": V}, or
+  // several at once: {"type": "set", "token": T, "changes": [{"id" or "name", "value"}, ...]}.
   const auto handle = [&](QWebSocket* socket, const QString& raw) {
     QJsonParseError parse_error;
     const QJsonDocument document = QJsonDocument::fromJson(raw.toUtf8(), &parse_error);
@@ -192,26 +194,44 @@ void MonitorServer::run() {
     if (request["type"].toString() != "set") return refuse("unknown message type '" + request["type"].toString() + "'");
     if (!same_token(request["token"].toString().toStdString(), token))
       return refuse("refused: a change needs the session token that rigflow rt printed at start");
-    int slot = -1;
-    if (request["id"].isDouble()) {
-      const double id = request["id"].toDouble();
-      if (id == std::floor(id) && id >= 0 && id < static_cast<double>(tunable_slots.size())) slot = static_cast<int>(id);
-    } else if (request["name"].isString()) {
-      for (std::size_t i = 0; i < tunable_slots.size(); ++i)
-        if (text(tunable_slots[i].label) == request["name"].toString()) slot = static_cast<int>(i);
+    // One change ("id"/"name" and "value" in the message), or several applied together
+    // between the same two ticks ("changes": [{"id" or "name", "value"}, ...]); every one is
+    // checked before any is queued.
+    const bool group = request.contains("changes");
+    QJsonArray items;
+    if (!group) items.append(request);
+    else if (request["changes"].isArray()) items = request["changes"].toArray();
+    if (items.isEmpty()) return refuse("'changes' must be a non-empty array of {\"id\" or \"name\", \"value\"}");
+    if (items.size() > kMaxGroup) return refuse(QString("at most %1 changes in one message").arg(kMaxGroup));
+    std::vector<int> slots;
+    std::vector<double> values;
+    for (const QJsonValue& entry : items) {
+      const QJsonObject item = entry.toObject();
+      int slot = -1;
+      if (item["id"].isDouble()) {
+        const double id = item["id"].toDouble();
+        if (id == std::floor(id) && id >= 0 && id < static_cast<double>(tunable_slots.size())) slot = static_cast<int>(id);
+      } else if (item["name"].isString()) {
+        for (std::size_t i = 0; i < tunable_slots.size(); ++i)
+          if (text(tunable_slots[i].label) == item["name"].toString()) slot = static_cast<int>(i);
+      }
+      if (slot < 0) return refuse("no tunable parameter with that id or name (the hello message lists them)");
+      if (!item["value"].isDouble()) return refuse("'value' must be a number");
+      const double value = item["value"].toDouble();
+      const TunableSlot& s = tunable_slots[slot];
+      if (!std::isfinite(value) || value < s.min || value > s.max)
+        return refuse(QString("%1 = %2 is outside its range [%3, %4]").arg(text(s.label)).arg(value).arg(s.min).arg(s.max));
+      slots.push_back(slot);
+      values.push_back(value);
     }
-    if (slot < 0) return refuse("no tunable parameter with that id or name (the hello message lists them)");
-    if (!request["value"].isDouble()) return refuse("'value' must be a number");
-    const double value = request["value"].toDouble();
-    const TunableSlot& s = tunable_slots[slot];
-    if (!std::isfinite(value) || value < s.min || value > s.max)
-      return refuse(QString("%1 = %2 is outside its range [%3, %4]").arg(text(s.label)).arg(value).arg(s.min).arg(s.max));
-    if (!channel_.request_change(slot, value, ++serial))
+    if (!channel_.request_changes(slots.data(), values.data(), static_cast<int>(slots.size()), ++serial))
       return refuse("the loop has not yet taken the previous changes; try again");
-    QJsonObject accepted{{"type", "accepted"}, {"id", slot}, {"name", text(s.label)}, {"value", value},
-                         {"serial", static_cast<double>(serial)}};
-    if (request.contains("request")) accepted["request"] = request["request"];
-    send(socket, accepted);
+    for (std::size_t i = 0; i < slots.size(); ++i) {
+      QJsonObject accepted{{"type", "accepted"}, {"id", slots[i]}, {"name", text(tunable_slots[slots[i]].label)},
+                           {"value", values[i]}, {"serial", static_cast<double>(serial)}};
+      if (request.contains("request")) accepted["request"] = request["request"];
+      send(socket, accepted);
+    }
   };
 
   const QString host = text(options_.address.host);

@@ -1,9 +1,11 @@
 // End to end in a real browser: the rig emulator and `rigflow rt diagrams/tlip_momentum.yaml
 // --monitor 127.0.0.1:0` on loopback, and the monitor page opened in headless Chromium with its
 // self-test (docs/monitor.md): the page's own script watches the streamed signals move, tries a
-// change with a wrong token, moves the slider of the set-point controller.x0[2] (theta2) from
-// -20 deg to -19 deg, and posts what it saw. The test checks the page's observations, and
-// checks them against rigflow rt's own CSV log of every tick.
+// change with a wrong token, moves the LQR's operating point from the trim at theta2 = -20 deg
+// to the trim at theta2 = -19 deg (x0 and u0 in one message, applied between the same two
+// ticks), lets the pendulum settle, scales the gain K by 1.2, and posts what it saw. The new
+// trim is computed here by `rigflow trim`, not by the page or the loop. The test checks the
+// page's observations, and checks them against rigflow rt's own CSV log of every tick.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -11,9 +13,12 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <regex>
+#include <sstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "tests/hwio/loopback_support.h"
 
@@ -21,8 +26,8 @@ namespace rigflow::testing {
 namespace {
 
 constexpr const char* kChromium = "/usr/bin/chromium";
-constexpr double kBefore = -0.3490658503988659;  // -20 deg, the trim of the diagram
-constexpr double kTarget = -0.3316125578789226;  // -19 deg
+constexpr double kDegree = 3.14159265358979323846 / 180;
+constexpr double kGainFactor = 1.2;
 
 // Waits until `predicate` holds, polling every 100 ms; false after `seconds`.
 template <class Predicate>
@@ -47,6 +52,20 @@ std::string text_field(const std::string& json, const std::string& name) {
   return match[1].str();
 }
 
+// The plant's equilibrium with theta2 fixed at `degrees`, from `rigflow trim --json`:
+// {theta1, theta2, V, centre-of-mass angle}.
+struct Trim {
+  double theta1 = NAN, theta2 = NAN, voltage = NAN, mass_angle = NAN;
+};
+std::vector<double> json_array(const std::string& json, const std::string& name) {
+  std::smatch match;
+  std::vector<double> out;
+  if (!std::regex_search(json, match, std::regex("\"" + name + "\": *\\[([^\\]]*)\\]"))) return out;
+  std::stringstream items(match[1].str());
+  for (std::string item; std::getline(items, item, ',');) out.push_back(std::strtod(item.c_str(), nullptr));
+  return out;
+}
+
 // Mean of `column` over log rows with t in [from, to].
 double log_mean(const Csv& log, const std::string& column, double from, double to) {
   const int c = log.column(column), t = log.column("t");
@@ -57,13 +76,33 @@ double log_mean(const Csv& log, const std::string& column, double from, double t
   return n ? sum / n : NAN;
 }
 
-TEST_F(RigLoopback, BrowserSeesSignalsMoveChangesASetPointAndThePlantResponds) {
+TEST_F(RigLoopback, BrowserMovesTheOperatingPointAndThePendulumSettlesThere) {
   if (access(kChromium, X_OK) != 0) GTEST_SKIP() << kChromium << " is not installed (scripts/install-deps.sh)";
+  const auto trim = [&](int degrees) {
+    const std::string out = path("trim" + std::to_string(degrees) + ".json");
+    const int status = wait_exit(spawn_rigflow({"trim", source_path("diagrams/tlip_momentum.yaml"), "--block", "plant",
+                                                "--fix", "theta2=" + std::to_string(degrees) + " deg", "--json"},
+                                               out));
+    EXPECT_EQ(status, 0) << slurp(out + ".err");
+    const std::string json = slurp(out);
+    const auto x = json_array(json, "x"), u = json_array(json, "u"), y = json_array(json, "y");
+    Trim t;
+    if (x.size() == 4 && u.size() == 1 && y.size() >= 5) t = {x[0], x[2], u[0], y[4]};
+    return t;
+  };
+  const Trim from = trim(-20), to = trim(-19);
+  ASSERT_TRUE(std::isfinite(from.theta1) && std::isfinite(to.theta1)) << slurp(path("trim-19.json"));
+  // An independent check of the trims: balanced, the centre of mass is above the edge.
+  EXPECT_NEAR(from.mass_angle, 0, 1e-9);
+  EXPECT_NEAR(to.mass_angle, 0, 1e-9);
+  EXPECT_NEAR(to.theta2, -19 * kDegree, 1e-12);
+  std::cout << "trim at theta2 = -19 deg: theta1 = " << to.theta1 << " rad, V0 = " << to.voltage
+            << " V (at -20 deg: " << from.theta1 << " rad, " << from.voltage << " V)" << std::endl;  // flushed: forks follow
   const std::string rig = private_rig("tests/hwio/rigs/tlip_udp_test.yaml");
   const pid_t emulator = spawn_rigflow({"rig-emulator", "--rig", rig, "--plant", source_path("diagrams/rigs/tlip_plant.yaml"),
-                                        "--duration", "17"},
+                                        "--duration", "21"},
                                        path("emulator.out"));
-  const pid_t rt = spawn_rigflow({"rt", source_path("diagrams/tlip_momentum.yaml"), "--rig", rig, "--duration", "15",
+  const pid_t rt = spawn_rigflow({"rt", source_path("diagrams/tlip_momentum.yaml"), "--rig", rig, "--duration", "19",
                                   "--log", path("rt.csv"), "--monitor", "127.0.0.1:0"},
                                  path("rt.out"));
   std::string url;
@@ -83,9 +122,17 @@ TEST_F(RigLoopback, BrowserSeesSignalsMoveChangesASetPointAndThePlantResponds) {
     wait_exit(emulator);
     FAIL() << "rigflow rt did not start its monitor and arm:\n" << slurp(path("rt.out.err"));
   }
-  // The page's self-test: parameter, target and the signal to watch (brackets URL-encoded).
-  const std::string page = url + "&selftest=controller.x0%5B2%5D&to=" + std::to_string(kTarget) +
-                           "&watch=plant.x%5B2%5D";
+  // The page's self-test: the new operating point (one message), the signals to watch
+  // (theta2 first), the gain to scale afterwards; brackets URL-encoded.
+  const auto number = [](double v) {
+    char text[40];
+    std::snprintf(text, sizeof text, "%.17g", v);
+    return std::string(text);
+  };
+  const std::string page = url + "&selftest=1&set=controller.x0%5B0%5D:" + number(to.theta1) +
+                           ",controller.x0%5B2%5D:" + number(to.theta2) + ",controller.u0:" + number(to.voltage) +
+                           "&watch=plant.x%5B2%5D,plant.x%5B0%5D&scale=controller.K&by=" + number(kGainFactor) +
+                           "&settle=3";
   const pid_t browser = fork();
   if (browser == 0) {
     setpgid(0, 0);  // its own group: the test ends the browser and its helpers together
@@ -134,19 +181,44 @@ TEST_F(RigLoopback, BrowserSeesSignalsMoveChangesASetPointAndThePlantResponds) {
   // A change with a wrong token is refused with a message.
   EXPECT_EQ(text_field(report, "wrong_token_reply"), "error") << report;
   EXPECT_NE(text_field(report, "wrong_token_message").find("token"), std::string::npos) << report;
-  // The slider's change is applied (to within the slider's step) ...
-  const double applied_t = field(report, "applied_t"), after_t = field(report, "after_t");
+  // The three values of the new operating point are applied together, at one tick ...
   ASSERT_GT(field(report, "applied_tick"), 0) << report;
-  EXPECT_NEAR(field(report, "applied_value"), kTarget, 0.002) << report;
-  // ... and the pendulum follows: theta2 leaves -20 deg towards -19 deg.
-  const double before = field(report, "before"), after = field(report, "after");
-  EXPECT_NEAR(before, kBefore, 0.03) << report;
-  EXPECT_GT(after - before, 0.5 * (kTarget - kBefore)) << report;
-  // What the page saw is what the loop logged.
+  EXPECT_EQ(field(report, "applied_count"), 3) << report;
+  EXPECT_EQ(field(report, "applied_distinct_ticks"), 1) << report;
+  // ... before it the pendulum balances at the old trim, 3 s after it at the new one: theta2's
+  // mean over the last 0.5 s within 0.2 deg of -19 deg, still (spread under 0.5 deg), and
+  // theta1 at its new trim (within a third of the 0.39 deg it moves).
+  const double settle_tolerance = 0.2 * kDegree, spread_limit = 0.5 * kDegree;
+  const double theta1_tolerance = std::abs(to.theta1 - from.theta1) / 3;
+  EXPECT_NEAR(field(report, "before_mean_0"), from.theta2, settle_tolerance) << report;
+  EXPECT_NEAR(field(report, "before_mean_1"), from.theta1, theta1_tolerance) << report;
+  EXPECT_NEAR(field(report, "after_mean_0"), to.theta2, settle_tolerance) << report;
+  EXPECT_LT(field(report, "after_spread_0"), spread_limit) << report;
+  EXPECT_NEAR(field(report, "after_mean_1"), to.theta1, theta1_tolerance) << report;
+  // K scaled by 1.2 (all four elements at one tick): the loop stays balanced at the new trim.
+  EXPECT_EQ(field(report, "scale_applied_count"), 4) << report;
+  EXPECT_EQ(field(report, "scale_applied_distinct_ticks"), 1) << report;
+  EXPECT_GT(field(report, "scale_applied_tick"), field(report, "applied_tick")) << report;
+  EXPECT_NEAR(field(report, "scaled_mean_0"), to.theta2, settle_tolerance) << report;
+  EXPECT_LT(field(report, "scaled_spread_0"), spread_limit) << report;
+  EXPECT_NEAR(field(report, "scaled_mean_1"), to.theta1, theta1_tolerance) << report;
+  // What the page saw is what the loop logged (every tick, not every 10th).
   const Csv log = read_csv(path("rt.csv"));
   ASSERT_FALSE(log.rows.empty());
-  EXPECT_NEAR(log_mean(log, "plant.x[2]", applied_t - 0.5, applied_t), before, 0.005) << report;
-  EXPECT_NEAR(log_mean(log, "plant.x[2]", after_t - 0.5, after_t), after, 0.005) << report;
+  const auto logged = [&](const char* column, const char* at) {
+    const double t = field(report, at);
+    return log_mean(log, column, t - 0.5, t);
+  };
+  const double logged_before = logged("plant.x[2]", "before_t");
+  const double logged_after = logged("plant.x[2]", "after_t"), logged_scaled = logged("plant.x[2]", "scaled_t");
+  std::cout << "theta2 logged by rt, mean of the last 0.5 s: before " << logged_before / kDegree << " deg, settled "
+            << logged_after / kDegree << " deg, with K x1.2 " << logged_scaled / kDegree << " deg; theta1 settled "
+            << logged("plant.x[0]", "after_t") << " rad (trim " << to.theta1 << ")\n";
+  EXPECT_NEAR(logged_before, field(report, "before_mean_0"), 0.1 * kDegree) << report;
+  EXPECT_NEAR(logged_after, field(report, "after_mean_0"), 0.1 * kDegree) << report;
+  EXPECT_NEAR(logged_scaled, field(report, "scaled_mean_0"), 0.1 * kDegree) << report;
+  EXPECT_NEAR(logged_after, to.theta2, settle_tolerance);
+  EXPECT_NEAR(logged("plant.x[0]", "after_t"), to.theta1, theta1_tolerance);
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <map>
 #include <thread>
+#include <vector>
 
 // rigflow's headers first: Qt's `signals` keyword macro would break Frame::signals.
 #include "framework/monitor/monitor_channel.h"
@@ -214,6 +215,54 @@ TEST_F(MonitorRun, ChangesWithoutTheTokenAreRefusedAndAcceptedOnesApplyBetweenTi
       ASSERT_EQ(row[out], 20.0 * row[error]) << "tick " << row[tick];
     }
     ASSERT_EQ(row[setpoint], row[tick] < setpoint_tick ? 1.0 : 1.5) << "tick " << row[tick];
+  }
+  EXPECT_GT(before, 100);
+  EXPECT_GT(after, 1000);
+}
+
+TEST_F(MonitorRun, ChangesSentTogetherApplyAtOneTickOrNotAtAll) {
+  JsonClient client(server_->socket_port());
+  ASSERT_TRUE(wait_until([&] { return client.has("hello"); }, 3000));
+  start_loop();
+  ASSERT_TRUE(wait_until([&] { return client.has("samples"); }, 3000));
+  const auto send_group = [&](const QString& request, double gain, double setpoint) {
+    client.send(QJsonObject{{"type", "set"}, {"token", token()}, {"request", request},
+                            {"changes", QJsonArray{QJsonObject{{"name", "k.k"}, {"value", gain}},
+                                                   QJsonObject{{"name", "setpoint.value"}, {"value", setpoint}}}}});
+    return client.reply(request);
+  };
+  // One element out of its range: the whole message is refused, nothing reaches the loop.
+  const QJsonObject refused = send_group("partly-outside", 20, 3.0);
+  EXPECT_EQ(refused["type"].toString(), "error");
+  EXPECT_TRUE(refused["message"].toString().contains("outside")) << refused["message"].toString().toStdString();
+  client.send(QJsonObject{{"type", "set"}, {"token", token()}, {"request", "empty"}, {"changes", QJsonArray{}}});
+  EXPECT_EQ(client.reply("empty")["type"].toString(), "error");
+  wait_until([] { return false; }, 300);  // some ticks with the old values first
+  EXPECT_FALSE(client.has("applied"));
+  EXPECT_EQ(send_group("together", 20, 1.5)["type"].toString(), "accepted");
+  ASSERT_TRUE(wait_until(
+      [&] {
+        int applied = 0;
+        for (const auto& m : client.messages) applied += m["type"].toString() == "applied";
+        return applied == 2;
+      },
+      3000));
+  std::vector<double> ticks;
+  for (const auto& m : client.messages)
+    if (m["type"].toString() == "applied") ticks.push_back(m["tick"].toDouble());
+  ASSERT_EQ(ticks.size(), 2u);
+  EXPECT_EQ(ticks[0], ticks[1]);
+  ASSERT_EQ(executor_->wait(), realtime::StopReason::kDuration);
+  const int tick = log_.column("tick"), error = log_.column("error.out[0]"), out = log_.column("k.out[0]"),
+            setpoint = log_.column("setpoint.out[0]");
+  ASSERT_TRUE(tick >= 0 && error >= 0 && out >= 0 && setpoint >= 0);
+  int before = 0, after = 0;
+  for (const auto& row : log_.rows) {
+    // Each logged tick computed with the old pair (5, 1) or the new pair (20, 1.5), never a mixture.
+    const bool old_values = row[tick] < ticks[0];
+    (old_values ? before : after) += 1;
+    ASSERT_EQ(row[out], (old_values ? 5.0 : 20.0) * row[error]) << "tick " << row[tick];
+    ASSERT_EQ(row[setpoint], old_values ? 1.0 : 1.5) << "tick " << row[tick];
   }
   EXPECT_GT(before, 100);
   EXPECT_GT(after, 1000);
