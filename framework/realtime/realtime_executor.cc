@@ -81,6 +81,7 @@ RealtimeExecutor::RealtimeExecutor(const CompiledDiagram& compiled, RealtimeOpti
     block_.push_back(&diagram.block(b));
     timing_slot_.push_back(static_cast<int>(statistics_.blocks.size()));
     statistics_.blocks.push_back({diagram.block(b).name()});
+    if (!replaced_by_index_[b] && diagram.block(b).num_modes() > 0) moded_.push_back(static_cast<int>(order_.size()) - 1);
   }
   statistics_.blocks.push_back({"(continuous states, fixed step)"});
   const double t0 = diagram.simulation.t_start;
@@ -137,7 +138,27 @@ void RealtimeExecutor::reset_run() {
   compiled_.reset(ws_);
   ws_.derivatives.setZero();  // replaced blocks' derivatives stay zero: their states are frozen
   rate_next_ = rate_first_;
-  compiled_.settle_modes(ws_, compiled_.diagram().simulation.t_start);
+  settle_modes(compiled_.diagram().simulation.t_start);
+}
+
+void RealtimeExecutor::settle_modes(double t) {
+  if (!masked_) {
+    compiled_.settle_modes(ws_, t);
+    return;
+  }
+  // The same fixed-point iteration, over the blocks the executor evaluates.
+  const int modes = compiled_.num_modes();
+  for (int pass = 0; pass <= modes + 1; ++pass) {
+    masked_continuous_outputs(t);
+    ws_.previous_modes = ws_.modes;  // same size: a copy, no allocation
+    for (int i : moded_) block_[i]->update_modes(Context(&ws_.frame, &compiled_.layout(order_[i])));
+    if (ws_.previous_modes == ws_.modes) {
+      masked_continuous_outputs(t);
+      return;
+    }
+  }
+  throw SimulationError("modes do not settle at t = " + std::to_string(t) +
+                        ": blocks keep switching each other (chattering)");
 }
 
 void RealtimeExecutor::compute_outputs(double t, bool timed) {
@@ -214,7 +235,7 @@ void RealtimeExecutor::advance(double t, double h) {
     compiled_.on_zero_crossing(ws_, i, direction);
     fired = true;
   }
-  if (fired) compiled_.settle_modes(ws_, t + h);
+  if (fired) settle_modes(t + h);
 }
 
 // One tick at time t = t0 + tick * period; `h` is the time since the previous computed tick
@@ -244,7 +265,7 @@ std::int64_t RealtimeExecutor::tick_once(std::int64_t tick, double t, double h, 
   compute_outputs(t, timed);
   if (any_hit) {
     compiled_.update_discrete_states(ws_, hits_.data());
-    compiled_.settle_modes(ws_, t);
+    settle_modes(t);
   }
   if (compiled_.num_zero_crossings() > 0) {
     compiled_.calc_zero_crossings(ws_, t);
@@ -278,6 +299,7 @@ double RealtimeExecutor::preflight() {
   reset_run();
   const double worst_seconds = static_cast<double>(worst) * 1e-9;
   statistics_.preflight_worst_compute_seconds = worst_seconds;
+  preflight_done_ = false;
   if (worst_seconds > options_.preflight_budget * options_.period) {
     std::ostringstream message;
     message << "pre-flight: the worst compute time over " << options_.preflight_ticks << " ticks is "
@@ -286,10 +308,12 @@ double RealtimeExecutor::preflight() {
             << worst_seconds / options_.preflight_budget * 1e6 << " us";
     throw std::runtime_error(message.str());
   }
+  preflight_done_ = true;
   return worst_seconds;
 }
 
 void RealtimeExecutor::begin_offline() {
+  preflight_done_ = false;  // offline ticks move the run away from the pre-flight's reset
   reset_run();
   offline_previous_tick_ = -1;
 }
@@ -306,7 +330,9 @@ bool RealtimeExecutor::offline_tick(std::int64_t tick) {
 
 void RealtimeExecutor::start(LoopHooks hooks) {
   if (loop_thread_.joinable()) throw std::logic_error("the executor was already started");
-  preflight();
+  // A caller that ran the pre-flight itself (rigflow rt, before waiting for the rig's first
+  // frame) is not made to wait for a second one while the rig's frames queue on its socket.
+  if (!preflight_done_) preflight();
   if (options_.realtime_priority && mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
     setup_warnings_.push_back(std::string("warning: mlockall failed (") + std::strerror(errno) +
                               "): page faults may delay the loop; raise the memlock limit or run with CAP_IPC_LOCK");

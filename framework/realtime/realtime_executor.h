@@ -107,7 +107,8 @@ class RealtimeExecutor {
   // Runs the diagram's ticks without waiting and without the IO; returns the worst compute
   // time in seconds. Throws std::runtime_error if it exceeds preflight_budget * period.
   double preflight();
-  // Pre-flight, then starts the loop thread (and the writer thread). Throws on refusal.
+  // Pre-flight (unless preflight() already ran and nothing ticked since), then starts the loop
+  // thread (and the writer thread). Throws on refusal.
   void start(LoopHooks hooks = {});
   // Asks the loop to stop at the next tick (safe to call from a signal-watching thread).
   void request_stop() { stop_requested_.store(true, std::memory_order_relaxed); }
@@ -135,6 +136,9 @@ class RealtimeExecutor {
   void masked_step(double t, double h);         // as FixedStepIntegrator, skipping replaced blocks
   void masked_derivative(double t, const Eigen::VectorXd& x, Eigen::VectorXd& dx);
   void masked_continuous_outputs(double t);
+  // CompiledDiagram::settle_modes with the masked output pass: a replaced block's outputs
+  // (written by the IO) are never recomputed and its modes never change.
+  void settle_modes(double t);
   std::int64_t tick_once(std::int64_t tick, double t, double h, bool timed);
   void loop(LoopHooks hooks);
   void writer();
@@ -154,6 +158,7 @@ class RealtimeExecutor {
   std::vector<int> timing_slot_;       // per block in order_: index into statistics_.blocks
   std::vector<unsigned char> active_;  // per block in order_: 0 if the hardware replaces it
   std::vector<unsigned char> replaced_by_index_;  // per block index
+  std::vector<int> moded_;             // indices into order_ of active blocks with modes
   bool masked_ = false;
   Eigen::VectorXd x0_, stage_, k1_, k2_, k3_, k4_;  // the masked step's stages
   std::vector<std::int64_t> rate_ticks_;  // per rate: period in ticks (>= 1)
@@ -174,6 +179,7 @@ class RealtimeExecutor {
   std::atomic<std::int64_t> overrun_counter_{0};
   std::atomic<std::int64_t> dropped_counter_{0};
   std::int64_t offline_previous_tick_ = 0;
+  bool preflight_done_ = false;  // preflight() passed and the run was reset after it
   StopReason stop_reason_ = StopReason::kNone;
   std::thread loop_thread_, writer_thread_;
 };
