@@ -30,6 +30,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 #include <vector>
 
+#include "bench/timing.h"
 #include "blocks/continuous/integrator.h"
 #include "blocks/math/gain.h"
 #include "blocks/math/sum.h"
@@ -170,24 +171,9 @@ RunResult run_handwritten(const Plant& p) {
 
 // ---------- comparison ----------
 
-struct Timing {
-  double wall = 0, cpu = 0;
-};
-
-template <typename Function>
-Timing time_of(Function&& function) {
-  const auto start = std::chrono::steady_clock::now();
-  const std::clock_t cpu_start = std::clock();
-  function();
-  const std::clock_t cpu_end = std::clock();
-  return {std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
-          static_cast<double>(cpu_end - cpu_start) / CLOCKS_PER_SEC};
-}
-
-double median(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  return values[values.size() / 2];
-}
+using rigflow::bench::median;
+using rigflow::bench::time_of;
+using rigflow::bench::Timing;
 
 // Largest deviation from expm(closed_loop t) x0 over the output grid.
 double trajectory_error(const RunResult& result, const Eigen::Matrix4d& closed_loop, const Eigen::Vector4d& x0) {

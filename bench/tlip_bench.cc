@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/timing.h"
 #include "bench/tlip_problem.h"
 #include "framework/simulator.h"
 
@@ -51,24 +52,9 @@ RigflowRun run_rigflow(const rigflow::CompiledDiagram& compiled) {
   return run;
 }
 
-struct Timing {
-  double wall = 0, cpu = 0;
-};
-
-template <typename Function>
-Timing time_of(Function&& function) {
-  const auto start = std::chrono::steady_clock::now();
-  const std::clock_t cpu_start = std::clock();
-  function();
-  const std::clock_t cpu_end = std::clock();
-  return {std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(),
-          static_cast<double>(cpu_end - cpu_start) / CLOCKS_PER_SEC};
-}
-
-double median(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  return values[values.size() / 2];
-}
+using rigflow::bench::median;
+using rigflow::bench::time_of;
+using rigflow::bench::Timing;
 
 // Largest |difference| of the logged signals over the common output grid (inf if the grids
 // or the columns differ).

@@ -9,37 +9,13 @@
 #include <fstream>
 #include <sstream>
 
+#include "tests/support/csv_table.h"
 #include "tests/support/test_support.h"
 
 namespace rigflow::testing {
 namespace {
 
 constexpr double kDegree = M_PI / 180;
-
-struct Csv {
-  std::vector<std::string> header;
-  std::vector<std::vector<double>> rows;
-  int column(const std::string& name) const {
-    for (size_t i = 0; i < header.size(); ++i)
-      if (header[i] == name) return static_cast<int>(i);
-    ADD_FAILURE() << "no column " << name;
-    return 0;
-  }
-};
-
-Csv read_csv(const std::string& path) {
-  Csv csv;
-  std::ifstream in(path);
-  std::string line, cell;
-  std::getline(in, line);
-  for (std::stringstream s(line); std::getline(s, cell, ',');) csv.header.push_back(cell);
-  while (std::getline(in, line)) {
-    std::vector<double> row;
-    for (std::stringstream s(line); std::getline(s, cell, ',');) row.push_back(std::stod(cell));
-    csv.rows.push_back(row);
-  }
-  return csv;
-}
 
 double json_value(const std::string& json, const std::string& key) {
   const size_t at = json.find("\"" + key + "\": ");
@@ -89,6 +65,9 @@ TEST_P(TurnTrimAtSpeed, SweepRowsAreSteadyTurnsOfTheNonlinearModel) {
   ASSERT_EQ(result.exit_code, 0) << result.err;
   const Csv csv = read_csv(csv_path);
   ASSERT_EQ(csv.rows.size(), 41u);
+  for (const char* name : {"lean_rad", "steer_rad", "lean_torque_N_m", "steer_torque_N_m", "lean_deg", "steer_deg",
+                           "turn_radius_m", "forward_speed_m_per_s"})
+    ASSERT_GE(csv.column(name), 0) << "no column " << name;
   const int lean = csv.column("lean_rad"), steer = csv.column("steer_rad");
   const int lean_torque = csv.column("lean_torque_N_m"), steer_torque = csv.column("steer_torque_N_m");
   for (size_t r = 0; r < csv.rows.size(); ++r) {

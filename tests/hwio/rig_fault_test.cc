@@ -51,8 +51,13 @@ class RigFaults : public RigLoopback {
     EXPECT_NE(rt.out.find("log: " + std::to_string(log.rows.size()) + " records written, 0 dropped"), std::string::npos)
         << rt.out;
     const int tick = log.column("tick"), overrun = log.column("overrun");
-    for (std::size_t r = 1; r < log.rows.size(); ++r)
-      if (log.rows[r - 1][overrun] == 0) ASSERT_EQ(log.rows[r][tick], log.rows[r - 1][tick] + 1) << "row " << r;
+    ASSERT_GE(tick, 0);
+    ASSERT_GE(overrun, 0);
+    for (std::size_t r = 1; r < log.rows.size(); ++r) {
+      if (log.rows[r - 1][overrun] == 0) {
+        ASSERT_EQ(log.rows[r][tick], log.rows[r - 1][tick] + 1) << "row " << r;
+      }
+    }
   }
   std::string rig_;
   int emulator_exit_ = -1;
