@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <charconv>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -70,6 +71,13 @@ std::string number_text(double v) {
   return text;
 }
 
+// The shortest text that reads back as the same double (1e-07 rather than 9.9999999999999995e-08).
+std::string exact_text(double v) {
+  char text[32];
+  const auto end = std::to_chars(text, text + sizeof text, v).ptr;
+  return std::string(text, end);
+}
+
 }  // namespace
 
 RunResult run_one(const SweepSpec& spec, const RunPoint& point, const BlockRegistry& registry) {
@@ -130,6 +138,15 @@ std::string results_preamble(const SweepSpec& spec) {
       << "# diagram: " << spec.diagram_path << "\n"
       << "# diagram_hash: fnv1a64:" << content_hash(spec.diagram_text) << "\n"
       << "# seed: " << spec.seed << "\n";
+  const SimulationSpec& sim = spec.simulation;
+  const SolverSpec& solver = sim.solver;
+  // The settings every run simulates with; numbers read back exactly, 0 means the default.
+  out << "# simulation: t_start=" << exact_text(sim.t_start) << " t_end=" << exact_text(sim.t_end)
+      << " dt_out=" << exact_text(sim.dt_out) << "\n"
+      << "# solver: method=" << solver.method << " rtol=" << exact_text(solver.rtol)
+      << " atol=" << exact_text(solver.atol) << " max_step=" << exact_text(solver.max_step)
+      << " initial_step=" << exact_text(solver.initial_step) << " step=" << exact_text(solver.step)
+      << " max_steps=" << solver.max_steps << "\n";
   out << "run";
   for (const auto& v : spec.variables) out << "," << v.name;
   out << ",status";

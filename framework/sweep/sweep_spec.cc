@@ -8,6 +8,7 @@
 #include <numeric>
 #include <sstream>
 
+#include "framework/loader.h"
 #include "framework/values.h"
 
 namespace rigflow::sweep {
@@ -167,6 +168,8 @@ SweepSpec load_sweep_file(const std::string& path) {
       (std::filesystem::path(path).parent_path() / root["diagram"].Scalar()).lexically_normal().string();
   spec.diagram_text = read_file(spec.diagram_path, location_of(root["diagram"], path));
   if (root["t_end"].IsDefined()) spec.t_end = read_scalar(root["t_end"], scope, path);
+  spec.simulation = load_diagram_text(spec.diagram_text, spec.diagram_path).simulation;
+  if (spec.t_end > 0) spec.simulation.t_end = spec.t_end;
   const YAML::Node variables = root["variables"];
   if (!variables.IsMap() || variables.size() == 0)
     throw UserError({path, 1, 1}, "'variables' must name at least one variable");

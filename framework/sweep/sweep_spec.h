@@ -53,6 +53,9 @@ struct SweepSpec {
   std::vector<Setting> settings;
   std::vector<Metric> metrics;
   double t_end = 0;  // 0: the diagram's own
+  // The diagram's simulation settings as loaded (t_end above applied), for the provenance. A
+  // `set:` entry that changes a parameter the solver settings use is not reflected here.
+  SimulationSpec simulation;
 };
 
 // Reads a sweep file. Throws UserError with the file position on any problem.

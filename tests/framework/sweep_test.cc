@@ -2,6 +2,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "framework/sweep/sweep_runner.h"
@@ -124,6 +125,51 @@ TEST(Sweep, BadSweepFilesArePlaced) {
         << e.what();
   }
   std::filesystem::remove(path);
+}
+
+// The provenance names the solver settings every run used: values typed here in the diagram,
+// read back from the results file's "# simulation:" and "# solver:" lines.
+TEST(Sweep, ProvenanceRecordsTheSolverSettings) {
+  const std::string diagram = temp_path("provenance_lag.yaml");
+  const std::string sweep_file = temp_path("provenance.yaml");
+  std::ofstream(diagram) << "rigflow: 1\nname: lag\nparameters: {tau: 0.5}\nblocks:\n"
+                            "  u: {type: constant, value: 1}\n  error: {type: sum, signs: \"+-\"}\n"
+                            "  rate: {type: gain, k: 1/tau}\n  y: {type: integrator, x0: 0}\n"
+                            "wires: [u.out -> error.in0, y.out -> error.in1, error.out -> rate.in, rate.out -> y.in]\n"
+                            "simulation:\n  t_end: 5 s\n  dt_out: 0.05 s\n"
+                            "  solver: {method: adams, rtol: 1e-7, atol: 3e-10, max_step: 0.02, initial_step: 1e-5,"
+                            " max_steps: 20000}\n";
+  std::ofstream(sweep_file) << "rigflow_sweep: 1\ndiagram: " << std::filesystem::path(diagram).filename().string()
+                            << "\nt_end: 0.5 s\nvariables:\n  tau: {list: [0.1, 0.2]}\nset:\n  tau: tau\n"
+                               "metrics:\n  y_final: {final: \"y.out[0]\"}\n";
+  const auto spec = sweep::load_sweep_file(sweep_file);
+  sweep::SweepOptions options;
+  options.out = temp_path("provenance.csv");
+  ASSERT_EQ(sweep::run_sweep(spec, standard_registry(), options).finished, 2);
+  // key=value pairs of the line starting with `prefix`.
+  auto fields = [&](const std::string& prefix) {
+    std::istringstream file(slurp(options.out));
+    std::map<std::string, std::string> found;
+    for (std::string line; std::getline(file, line);) {
+      if (line.rfind(prefix, 0) != 0) continue;
+      std::istringstream words(line.substr(prefix.size()));
+      for (std::string word; words >> word;) found[word.substr(0, word.find('='))] = word.substr(word.find('=') + 1);
+    }
+    return found;
+  };
+  auto solver = fields("# solver:");
+  EXPECT_EQ(solver["method"], "adams");
+  EXPECT_EQ(std::stod(solver["rtol"]), 1e-7);
+  EXPECT_EQ(std::stod(solver["atol"]), 3e-10);
+  EXPECT_EQ(std::stod(solver["max_step"]), 0.02);
+  EXPECT_EQ(std::stod(solver["initial_step"]), 1e-5);
+  EXPECT_EQ(solver["max_steps"], "20000");
+  EXPECT_EQ(solver["rtol"], "1e-07");  // the shortest exact text
+  auto simulation = fields("# simulation:");
+  EXPECT_EQ(std::stod(simulation["t_end"]), 0.5);  // the sweep's t_end, not the diagram's 5 s
+  EXPECT_EQ(simulation["t_end"], "0.5");
+  EXPECT_EQ(std::stod(simulation["dt_out"]), 0.05);
+  for (const auto& path : {diagram, sweep_file, options.out}) std::filesystem::remove(path);
 }
 
 }  // namespace
