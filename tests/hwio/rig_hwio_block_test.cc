@@ -3,7 +3,8 @@
 // on the rig"). The emulator models the gyro with the same block offline (saturation and
 // 12-bit quantisation), so the controller must see quantised rates: each logged gyro.out on
 // the host is a whole number of counts, equals the value the channel delivered on that tick,
-// and the pendulum stays balanced.
+// and the pendulum stays balanced. The emulator's plant diagram has a discrete block (its gyro)
+// and a replaced one (the motor command): its input must be the host's command at every tick.
 #include <cmath>
 #include <string>
 
@@ -38,9 +39,19 @@ TEST_F(RigLoopback, ReplacedGyroBlockTakesItsOutputFromTheRigChannel) {
   EXPECT_GT(nonzero, 100);  // the rate moved: the check above is not about zeros only
   const Csv plant = read_csv(path("plant.csv"));
   const int theta1 = plant.column("plant.x[0]"), armed = plant.column("firmware.armed");
+  const int motor = plant.column("motor.out[0]");  // the replaced command source: the host's voltage
+  ASSERT_GE(motor, 0);
   double worst = 0;
-  for (const auto& row : plant.rows)
-    if (row[armed] != 0) worst = std::max(worst, std::abs(row[theta1]));
+  long armed_rows = 0, commanded = 0;
+  for (const auto& row : plant.rows) {
+    if (row[armed] == 0) continue;
+    worst = std::max(worst, std::abs(row[theta1]));
+    ++armed_rows;
+    commanded += row[motor] != 0;
+  }
+  // The plant's input is the host's command on (nearly) every armed tick; a sample hit of the
+  // gyro once reset it to the replaced constant's 0 on all of them.
+  EXPECT_GT(commanded, armed_rows * 9 / 10) << commanded << " of " << armed_rows;
   EXPECT_LT(worst, 0.6) << "the pendulum fell";
 }
 

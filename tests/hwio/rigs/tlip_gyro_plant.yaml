@@ -15,4 +15,4 @@ blocks:
 wires:
   - motor.out -> plant.V
   - plant.x[1] -> gyro.rate
-log: [plant.x, gyro.out]
+log: [plant.x, gyro.out, motor.out]
