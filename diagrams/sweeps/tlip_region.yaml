@@ -5,8 +5,11 @@
 # closed-loop pole is -1.2/s) and whether
 # the state satisfies the paper's switching condition, equation (19):
 #   63.5|x1| + 10.2|x2| + 24.9|x3| + 4.7|x4| < 1.86 rad/s     (x3 = x4 = 0 here).
-# The condition is sufficient if no state inside it fails; the share of balancing states
-# outside it says how conservative it is (tests/diagrams/tlip_region_test.cc).
+# The condition would be sufficient if no state inside it failed; the share of balancing states
+# outside it says how conservative it is. tests/diagrams/tlip_region_test.cc runs this file and
+# asserts: every state below 0.9 of the bound balances; the few failures inside (above 0.9 of
+# it) clip the gyro; many balancing states lie outside. Strict sufficiency is asserted for the
+# linearised loop with its own coefficients (docs/pendulum.md).
 rigflow_sweep: 1
 diagram: ../tlip_momentum.yaml
 t_end: 10 s
