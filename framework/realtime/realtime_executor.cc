@@ -275,7 +275,18 @@ std::int64_t RealtimeExecutor::tick_once(std::int64_t tick, double t, double h, 
   return 0;
 }
 
+void RealtimeExecutor::lock_memory() {
+  if (memory_locked_ || !options_.realtime_priority) return;
+  memory_locked_ = true;
+  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
+    setup_warnings_.push_back(std::string("warning: mlockall failed (") + std::strerror(errno) +
+                              "): page faults may delay the loop; raise the memlock limit or run with CAP_IPC_LOCK");
+}
+
 double RealtimeExecutor::preflight() {
+  // Locked before the pre-flight (which then measures without page faults, as the loop runs)
+  // and not between rt's arming and its first tick, where mlockall took tens of milliseconds.
+  lock_memory();
   reset_run();
   const double t0 = compiled_.diagram().simulation.t_start;
   RealtimeIo* io = io_;
@@ -333,9 +344,7 @@ void RealtimeExecutor::start(LoopHooks hooks) {
   // A caller that ran the pre-flight itself (rigflow rt, before waiting for the rig's first
   // frame) is not made to wait for a second one while the rig's frames queue on its socket.
   if (!preflight_done_) preflight();
-  if (options_.realtime_priority && mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
-    setup_warnings_.push_back(std::string("warning: mlockall failed (") + std::strerror(errno) +
-                              "): page faults may delay the loop; raise the memlock limit or run with CAP_IPC_LOCK");
+  lock_memory();
   std::atomic<bool> go{false};
   running_.store(true, std::memory_order_release);
   loop_thread_ = std::thread([this, hooks, &go] {

@@ -139,6 +139,7 @@ class RealtimeExecutor {
   // CompiledDiagram::settle_modes with the masked output pass: a replaced block's outputs
   // (written by the IO) are never recomputed and its modes never change.
   void settle_modes(double t);
+  void lock_memory();  // mlockall once, if realtime_priority
   std::int64_t tick_once(std::int64_t tick, double t, double h, bool timed);
   void loop(LoopHooks hooks);
   void writer();
@@ -180,6 +181,7 @@ class RealtimeExecutor {
   std::atomic<std::int64_t> dropped_counter_{0};
   std::int64_t offline_previous_tick_ = 0;
   bool preflight_done_ = false;  // preflight() passed and the run was reset after it
+  bool memory_locked_ = false;
   StopReason stop_reason_ = StopReason::kNone;
   std::thread loop_thread_, writer_thread_;
 };
