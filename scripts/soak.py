@@ -53,8 +53,16 @@ def read_csv(path):
         header = next(reader, None)
         if header is None:
             return {}, []
-        rows = [list(map(float, row)) for row in reader]
-    return {name: i for i, name in enumerate(header)}, rows
+        rows = [row for row in reader]
+    # A row shorter than the header is a line cut off mid-write: the log is not complete.
+    complete = [list(map(float, row)) for row in rows if len(row) == len(header)]
+    if len(complete) != len(rows):
+        raise TruncatedLog(f"{path}: {len(rows) - len(complete)} row(s) cut short")
+    return {name: i for i, name in enumerate(header)}, complete
+
+
+class TruncatedLog(Exception):
+    pass
 
 
 def unwrap(values):
@@ -148,8 +156,12 @@ def check_session(session):
     if not os.path.exists(session.path("rt.csv")) or not os.path.exists(session.path("plant.csv")):
         session.fail("a log is missing")
         return
-    rc, rrows = read_csv(session.path("rt.csv"))
-    pc, prows = read_csv(session.path("plant.csv"))
+    try:
+        rc, rrows = read_csv(session.path("rt.csv"))
+        pc, prows = read_csv(session.path("plant.csv"))
+    except TruncatedLog as e:
+        session.fail(f"a log is not complete: {e}")
+        return
     check_log_complete(session, "rt", rc, rrows, rt_out)
     check_log_complete(session, "emulator", pc, prows, emu_out)
     if not rrows or not prows:

@@ -19,6 +19,7 @@ struct EmulatorOptions {
 };
 
 int run_emulator(const EmulatorOptions& o) {
+  block_stop_signals();  // first: every thread started from here on (links, log writer) inherits the mask
   const hwio::RigSpec rig = hwio::load_rig_file(o.rig);
   const hwio::FaultSpec faults = hwio::parse_faults(o.faults);
   auto compiled = compile_for_rig(o.plant, /*on_rig=*/false);
@@ -38,7 +39,6 @@ int run_emulator(const EmulatorOptions& o) {
   std::unique_ptr<realtime::CsvLog> log;
   if (!o.log.empty()) log = std::make_unique<realtime::CsvLog>(o.log);
   realtime::RealtimeExecutor executor(*compiled, options, &link, log.get());
-  block_stop_signals();
   executor.start();
   std::cerr << "rig-emulator: " << transport->describe() << ", plant " << o.plant << ", period "
             << options.period * 1e6 << " us\n";

@@ -25,6 +25,7 @@ struct RtOptions {
 };
 
 int run_rt(const RtOptions& o) {
+  block_stop_signals();  // first: every thread started from here on (monitor, links, log writer) inherits the mask
   const hwio::RigSpec rig = hwio::load_rig_file(o.rig);
   auto compiled = compile_for_rig(o.diagram, /*on_rig=*/true);
   realtime::RealtimeOptions options = realtime_options(rig, o.period, o.duration, o.cpu, o.no_realtime);
@@ -36,7 +37,6 @@ int run_rt(const RtOptions& o) {
   std::unique_ptr<realtime::CsvLog> log;
   if (!o.log.empty()) log = std::make_unique<realtime::CsvLog>(o.log, replay_preamble(o.diagram, o.rig, options.period));
   realtime::RealtimeExecutor executor(*compiled, options, &link, log.get());
-  block_stop_signals();
   if (monitor) monitor->start(executor);
   std::cerr << "rt: pre-flight...\n";
   const double worst = executor.preflight();
