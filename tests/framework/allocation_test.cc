@@ -190,6 +190,8 @@ const std::vector<Fixture>& fixtures() {
       {"zero_order_hold", "zero_order_hold", "period: 0.05, offset: 0.01", 2},
       {"lqr", "lqr", "A: [[0, 1], [0, 0]], B: [[0], [1]], Q: [[1, 0], [0, 1]], R: [[1]]"},
       {"product", "product", "ops: \"*/\"", 2},
+      {"bumpless_transfer", "bumpless_transfer", "time_constant: 0.1"},
+      {"scope", "scope", "file: allocation.png"},
       {"switch_supervisor", "switch_supervisor",
        "inputs: {y: [a, b]}, expressions: {e: \"a*a + b\"}, modes: [calm, busy], "
        "transitions: [{from: calm, to: busy, guard: \"e > 0.1\", hysteresis: 0.01}, "
