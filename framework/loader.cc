@@ -466,16 +466,19 @@ void apply_block_overrides(DiagramSpec& spec, const std::map<std::string, std::s
   }
 }
 
+// An endpoint as the user wrote it, without surrounding blanks.
+std::string shown_endpoint(const std::string& raw) {
+  const size_t begin = raw.find_first_not_of(" \t"), end = raw.find_last_not_of(" \t");
+  return begin == std::string::npos ? "" : raw.substr(begin, end - begin + 1);
+}
 }  // namespace
 
 Endpoint parse_endpoint(const std::string& raw, const SourceLocation& where, bool allow_bare) {
   static const std::regex pattern(R"(^\s*([A-Za-z_][A-Za-z0-9_/]*)(?:\.([A-Za-z_][A-Za-z0-9_]*))?(?:\[\s*(\d+)\s*(?:(:)\s*(\d+)\s*)?\])?\s*$)");
   std::smatch m;
-  if (!std::regex_match(raw, m, pattern)) {
-    const size_t begin = raw.find_first_not_of(" \t"), end = raw.find_last_not_of(" \t");
-    const std::string shown = begin == std::string::npos ? "" : raw.substr(begin, end - begin + 1);
-    throw UserError(where, "cannot read signal '" + shown + "': expected block.port, block.port[i] or block.port[i:j]");
-  }
+  if (!std::regex_match(raw, m, pattern))
+    throw UserError(where, "cannot read signal '" + shown_endpoint(raw) +
+                               "': expected block.port, block.port[i] or block.port[i:j]");
   Endpoint e;
   e.text = raw;
   e.where = where;
@@ -487,10 +490,17 @@ Endpoint parse_endpoint(const std::string& raw, const SourceLocation& where, boo
       throw UserError(where, "signal '" + std::string(m[1]) + "' needs a port: write block.port");
     e.port = m[1];
   }
+  // An element index: digits only (the pattern says so), but possibly more than an int holds.
+  const auto index = [&](const std::string& digits) {
+    constexpr size_t kMaxIndexDigits = 9;  // below INT_MAX; no port is that wide anyway
+    if (digits.size() > kMaxIndexDigits)
+      throw UserError(where, "element index " + digits + " in '" + shown_endpoint(raw) + "' is out of range");
+    return std::stoi(digits);
+  };
   if (m[3].matched) {
-    e.first = std::stoi(m[3]);
+    e.first = index(m[3]);
     if (m[4].matched) {
-      const int last = std::stoi(m[5]);
+      const int last = index(m[5]);
       if (last <= e.first)
         throw UserError(where, "empty element range in '" + std::string(m[1]) + (m[2].matched ? "." + std::string(m[2]) : "") +
                                    "[" + std::string(m[3]) + ":" + std::string(m[5]) + "]': [i:j] needs j > i");

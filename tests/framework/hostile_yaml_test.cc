@@ -130,6 +130,17 @@ TEST(HostileYaml, HugeNumbers) {
   }
 }
 
+// An element index with more digits than an int holds (found by the fuzzer: an uncaught
+// std::out_of_range from std::stoi ended the process).
+TEST(HostileYaml, HugeElementIndexInAWire) {
+  for (const std::string wire : {"c.out[99999999999999999999] -> g.in", "c.out[0:4294967296] -> g.in"}) {
+    const std::string message = load_error("rigflow: 1\nblocks:\n  c: {type: constant, value: [1, 2]}\n"
+                                           "  g: {type: gain, k: 2}\nwires:\n  - " + wire + "\n");
+    EXPECT_NE(message.find("test.yaml:6:5: error: element index "), std::string::npos) << message;
+    EXPECT_NE(message.find("is out of range"), std::string::npos) << message;
+  }
+}
+
 TEST(HostileYaml, NanAndInfinityInParameters) {
   for (const std::string value : {".nan", ".NaN", ".inf", "-.inf", "+.Inf", "nan", "inf", "1/0", "0/0", "sqrt(-1)"}) {
     const std::string message = load_error("rigflow: 1\nparameters:\n  k: " + value +
