@@ -10,12 +10,6 @@
 namespace rigflow::testing {
 namespace {
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 TEST(SweepCommand, ThreadedAndMpiResultsAreIdentical) {
   const std::string dir = std::filesystem::temp_directory_path() / ("rigflow_sweep_cli_" + std::to_string(::getpid()));
@@ -27,9 +21,9 @@ TEST(SweepCommand, ThreadedAndMpiResultsAreIdentical) {
   const std::string mpi = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 "
                           "mpirun --oversubscribe -np 3 " + std::string(RIGFLOW_BINARY) + " sweep " + sweep +
                           " --out " + dir + "/mpi.csv > " + dir + "/mpi.log 2>&1";
-  ASSERT_EQ(std::system(mpi.c_str()), 0) << slurp(dir + "/mpi.log");
-  EXPECT_NE(slurp(dir + "/mpi.log").find("on 3 MPI ranks"), std::string::npos) << slurp(dir + "/mpi.log");
-  const std::string a = slurp(dir + "/threaded.csv"), b = slurp(dir + "/mpi.csv");
+  ASSERT_EQ(std::system(mpi.c_str()), 0) << file_text(dir + "/mpi.log");
+  EXPECT_NE(file_text(dir + "/mpi.log").find("on 3 MPI ranks"), std::string::npos) << file_text(dir + "/mpi.log");
+  const std::string a = file_text(dir + "/threaded.csv"), b = file_text(dir + "/mpi.csv");
   EXPECT_FALSE(a.empty());
   EXPECT_EQ(a, b);
   std::filesystem::remove_all(dir);

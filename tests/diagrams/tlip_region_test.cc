@@ -25,12 +25,6 @@
 namespace rigflow::testing {
 namespace {
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 std::string replaced(std::string text, const std::string& from, const std::string& to) {
   const size_t at = text.find(from);
@@ -52,7 +46,7 @@ struct Row {
 
 // The rows of a results file (columns run,d_theta1,d_rate1,status,balanced,peak_rate,inside_eq19,...).
 std::vector<Row> read_rows(const std::string& path) {
-  std::istringstream file(slurp(path));
+  std::istringstream file(file_text(path));
   std::vector<Row> rows;
   bool header = true;
   for (std::string line; std::getline(file, line);) {
@@ -103,19 +97,19 @@ const std::string kFastSolver = "solver: {method: bdf, rtol: 1e-9, atol: 1e-11, 
 // The gyro's range from the diagram's parameter (rad/s).
 double gyro_range() {
   std::smatch m;
-  const std::string text = slurp(source_path(kDiagram));
+  const std::string text = file_text(source_path(kDiagram));
   EXPECT_TRUE(std::regex_search(text, m, std::regex(R"(gyro_range: ([0-9.]+) deg/s)")));
   return std::stod(m[1]) * M_PI / 180;
 }
 
 TEST(TlipRegion, NonlinearLoopNextToEquationNineteen) {
   Workspace work;
-  const std::string region = slurp(source_path("diagrams/sweeps/tlip_region.yaml"));
+  const std::string region = file_text(source_path("diagrams/sweeps/tlip_region.yaml"));
   // Equation (19) as the sweep file states it: c1 |d_theta1| + c2 |d_rate1| < threshold.
   std::smatch m;
   ASSERT_TRUE(std::regex_search(region, m, std::regex(R"re(value: "([0-9.]+)\*abs\(d_theta1\) \+ ([0-9.]+)\*abs\(d_rate1\) < ([0-9.]+)")re")));
   const double c1 = std::stod(m[1]), c2 = std::stod(m[2]), threshold = std::stod(m[3]);
-  work.write("tlip_fast.yaml", replaced(slurp(source_path(kDiagram)), kSolver, kFastSolver));
+  work.write("tlip_fast.yaml", replaced(file_text(source_path(kDiagram)), kSolver, kFastSolver));
   const auto rows = run(work.write("region.yaml", replaced(region, "diagram: ../tlip_momentum.yaml", "diagram: tlip_fast.yaml")));
   ASSERT_EQ(rows.size(), 441u);
   const double range = gyro_range();

@@ -11,12 +11,6 @@
 namespace rigflow::testing {
 namespace {
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 std::string temp_path(const std::string& name) {
   return (std::filesystem::temp_directory_path() / ("rigflow_sweep_" + std::to_string(::getpid()) + "_" + name)).string();
@@ -67,8 +61,8 @@ TEST(Sweep, ThreadsProduceTheSameFileAsOneThread) {
   const auto b = sweep::run_sweep(spec, standard_registry(), two);
   EXPECT_EQ(a.finished, 20);
   EXPECT_EQ(b.finished, 20);
-  EXPECT_EQ(slurp(one.out), slurp(two.out));
-  EXPECT_NE(slurp(one.out).find("# diagram_hash: fnv1a64:"), std::string::npos);
+  EXPECT_EQ(file_text(one.out), file_text(two.out));
+  EXPECT_NE(file_text(one.out).find("# diagram_hash: fnv1a64:"), std::string::npos);
   EXPECT_FALSE(std::filesystem::exists(one.out + ".partial"));
   std::filesystem::remove(one.out);
   std::filesystem::remove(two.out);
@@ -93,7 +87,7 @@ TEST(Sweep, ResumeKeepsJournalledRunsAndFinishesTheRest) {
   const auto summary = sweep::run_sweep(spec, standard_registry(), resumed);
   EXPECT_EQ(summary.skipped, 5);
   EXPECT_EQ(summary.finished, 15);
-  EXPECT_EQ(slurp(full.out), slurp(resumed.out));
+  EXPECT_EQ(file_text(full.out), file_text(resumed.out));
   std::filesystem::remove(full.out);
   std::filesystem::remove(resumed.out);
 }
@@ -148,7 +142,7 @@ TEST(Sweep, ProvenanceRecordsTheSolverSettings) {
   ASSERT_EQ(sweep::run_sweep(spec, standard_registry(), options).finished, 2);
   // key=value pairs of the line starting with `prefix`.
   auto fields = [&](const std::string& prefix) {
-    std::istringstream file(slurp(options.out));
+    std::istringstream file(file_text(options.out));
     std::map<std::string, std::string> found;
     for (std::string line; std::getline(file, line);) {
       if (line.rfind(prefix, 0) != 0) continue;

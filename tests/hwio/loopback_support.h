@@ -47,12 +47,6 @@ inline int wait_exit(pid_t pid) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : WIFSIGNALED(status) ? -WTERMSIG(status) : -1000;
 }
 
-inline std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 class RigLoopback : public ::testing::Test {
  protected:
@@ -67,7 +61,7 @@ class RigLoopback : public ::testing::Test {
   // ports and the pseudo-terminal path made unique to this process: ctest runs tests of this
   // binary in parallel, and other builds may run theirs on the same machine.
   std::string private_rig(const std::string& relative) {
-    std::string text = slurp(source_path(relative));
+    std::string text = file_text(source_path(relative));
     const int base = 20000 + static_cast<int>(getpid() % 20000) * 2;
     text = std::regex_replace(text, std::regex(R"(\bport: \d+)"), "port: " + std::to_string(base));
     text = std::regex_replace(text, std::regex(R"(\bhost_port: \d+)"), "host_port: " + std::to_string(base + 1));

@@ -13,7 +13,7 @@ namespace {
 TEST_F(RigLoopback, BicycleStaysUpInTheTurn) {
   const std::string rig = private_rig("diagrams/rigs/bicycle_udp.yaml");
   // The shared test machine stalls for longer than the real rig's 10 ms time-out.
-  std::string text = slurp(rig);
+  std::string text = file_text(rig);
   text.replace(text.find("sensor_timeout: 10 ms"), 21, "sensor_timeout: 100 ms");
   text.replace(text.find("watchdog: 50 ms"), 15, "watchdog: 150 ms");
   std::ofstream(rig) << text;
@@ -22,7 +22,7 @@ TEST_F(RigLoopback, BicycleStaysUpInTheTurn) {
                                        path("emulator.out"));
   CommandResult rt = run_rigflow("rt " + source_path("diagrams/bicycle_turn_lq.yaml") + " --rig " + rig +
                                  " --duration 3.5 --log " + path("rt.csv"));
-  EXPECT_EQ(wait_exit(emulator), 0) << slurp(path("emulator.out.err"));
+  EXPECT_EQ(wait_exit(emulator), 0) << file_text(path("emulator.out.err"));
   ASSERT_EQ(rt.exit_code, 0) << rt.err << rt.out;
   const Csv log = read_csv(path("rt.csv"));
   ASSERT_GT(log.rows.size(), 3000u);

@@ -74,7 +74,7 @@ TEST_F(RigFaults, DuplicatedSensorFramesAreIgnoredAndCounted) {
   // About a fifth of the frames came twice; each second copy was recognised and not used.
   EXPECT_GT(duplicates, 0.12 * frames) << rt.out;
   EXPECT_LT(duplicates, 0.28 * frames) << rt.out;
-  EXPECT_LE(duplicates, count_before(slurp(path("emulator.out")), "duplicated"));
+  EXPECT_LE(duplicates, count_before(file_text(path("emulator.out")), "duplicated"));
   EXPECT_EQ(log.rows.back()[log.column("rig.lost")], 0);
   expect_balanced();
 }
@@ -138,7 +138,7 @@ TEST_F(RigFaults, AHostKilledMidRunLeavesTheFirmwareWatchdogToSetTheMotorSafe) {
   }
   kill(rt, SIGKILL);
   EXPECT_EQ(wait_exit(rt), -SIGKILL);
-  EXPECT_EQ(wait_exit(emulator), 0) << slurp(path("emulator.out.err"));
+  EXPECT_EQ(wait_exit(emulator), 0) << file_text(path("emulator.out.err"));
   const Csv plant = read_csv(path("plant.csv"));
   ASSERT_FALSE(plant.rows.empty());
   const int t = plant.column("t"), applied = plant.column("firmware.applied.plant.V[0]"),
@@ -157,13 +157,13 @@ TEST_F(RigFaults, AHostKilledMidRunLeavesTheFirmwareWatchdogToSetTheMotorSafe) {
   EXPECT_EQ(plant.rows.back()[plant.column("firmware.watchdog_trips")], 1);
   EXPECT_EQ(plant.rows.back()[armed], 0);
   // Without a host, the rig sends heartbeats only.
-  EXPECT_GT(count_before(slurp(path("emulator.out")), "heartbeats sent"), 10) << slurp(path("emulator.out"));
+  EXPECT_GT(count_before(file_text(path("emulator.out")), "heartbeats sent"), 10) << file_text(path("emulator.out"));
 }
 
 // A rig file that leaves a signal the controller reads unmeasured, or a command unsent, is
 // refused before anything is sent, naming the signal.
 TEST_F(RigLoopback, RigFileMustMeasureWhatTheControllerReadsAndSendWhatItComputes) {
-  std::string text = slurp(source_path("tests/hwio/rigs/tlip_udp_test.yaml"));
+  std::string text = file_text(source_path("tests/hwio/rigs/tlip_udp_test.yaml"));
   const std::string gyro_line = "  - {channel: 3, port: \"plant.x[3]\", scale: 1e-6}\n";
   ASSERT_NE(text.find(gyro_line), std::string::npos);
   std::string unmeasured = text;

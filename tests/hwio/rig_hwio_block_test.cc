@@ -21,7 +21,7 @@ TEST_F(RigLoopback, ReplacedGyroBlockTakesItsOutputFromTheRigChannel) {
                                        path("emulator.out"));
   CommandResult rt = run_rigflow("rt " + source_path("tests/hwio/rigs/tlip_gyro_host.yaml") + " --rig " + rig +
                                  " --duration 2 --log " + path("rt.csv"));
-  EXPECT_EQ(wait_exit(emulator), 0) << slurp(path("emulator.out.err"));
+  EXPECT_EQ(wait_exit(emulator), 0) << file_text(path("emulator.out.err"));
   ASSERT_EQ(rt.exit_code, 0) << rt.err << rt.out;
   const Csv log = read_csv(path("rt.csv"));
   ASSERT_GT(log.rows.size(), 1500u);

@@ -26,7 +26,7 @@ TEST_F(RigLoopback, UdpPendulumStaysBalancedAndEveryTickIsLogged) {
                                  " --duration 5 --log " + path("rt.csv"));
   const int emulator_exit = wait_exit(emulator);
   ASSERT_EQ(rt.exit_code, 0) << rt.err << rt.out;
-  EXPECT_EQ(emulator_exit, 0) << slurp(path("emulator.out.err"));
+  EXPECT_EQ(emulator_exit, 0) << file_text(path("emulator.out.err"));
   // Statistics are printed.
   EXPECT_NE(rt.out.find("wake-up lateness: p50"), std::string::npos) << rt.out;
   EXPECT_NE(rt.out.find("compute per tick"), std::string::npos) << rt.out;
@@ -63,7 +63,7 @@ TEST_F(RigLoopback, SerialPendulumStaysBalancedAndEveryTickIsLogged) {
                                  " --duration 5 --log " + path("rt.csv"));
   const int emulator_exit = wait_exit(emulator);
   ASSERT_EQ(rt.exit_code, 0) << rt.err << rt.out;
-  EXPECT_EQ(emulator_exit, 0) << slurp(path("emulator.out.err"));
+  EXPECT_EQ(emulator_exit, 0) << file_text(path("emulator.out.err"));
   const Csv log = read_csv(path("rt.csv"));
   ASSERT_GT(log.rows.size(), 4000u);
   EXPECT_NE(rt.out.find("log: " + std::to_string(log.rows.size()) + " records written, 0 dropped"), std::string::npos)
@@ -132,7 +132,7 @@ TEST_F(RigLoopback, CorruptedFramesAreCountedAndRejected) {
   // About 5 % of the frames were corrupted; every one was caught by the CRC.
   EXPECT_GT(crc_errors, 0.02 * frames);
   EXPECT_LT(crc_errors, 0.10 * frames);
-  const std::string emulator_out = slurp(path("emulator.out"));
+  const std::string emulator_out = file_text(path("emulator.out"));
   EXPECT_NE(emulator_out.find("corrupted"), std::string::npos);
 }
 
@@ -146,10 +146,10 @@ TEST_F(RigLoopback, SigtermDisarmsFlushesTheLogAndExitsZero) {
                                  path("rt.out"));
   usleep(2000000);
   kill(rt, SIGTERM);
-  EXPECT_EQ(wait_exit(rt), 0) << slurp(path("rt.out.err"));
+  EXPECT_EQ(wait_exit(rt), 0) << file_text(path("rt.out.err"));
   EXPECT_EQ(wait_exit(emulator), 0);
-  EXPECT_NE(slurp(path("rt.out.err")).find("disarmed (signal)"), std::string::npos) << slurp(path("rt.out.err"));
-  const std::string out = slurp(path("rt.out"));
+  EXPECT_NE(file_text(path("rt.out.err")).find("disarmed (signal)"), std::string::npos) << file_text(path("rt.out.err"));
+  const std::string out = file_text(path("rt.out"));
   EXPECT_NE(out.find("wake-up lateness"), std::string::npos);
   const Csv log = read_csv(path("rt.csv"));
   ASSERT_FALSE(log.rows.empty());

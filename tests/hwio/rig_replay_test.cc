@@ -50,7 +50,7 @@ TEST_F(RigLoopback, ReplayReproducesEveryCommandAndReportsTheFirstDifference) {
 
   // 2. A changed gain (R = 1.05 instead of 1): replay names the first tick that differs; the
   // test finds that tick itself in the changed replay's output.
-  std::string text = slurp(diagram);
+  std::string text = file_text(diagram);
   text = std::regex_replace(text, std::regex(R"(\n    R: 1\n)"), "\n    R: 1.05\n");
   ASSERT_NE(text.find("R: 1.05"), std::string::npos);
   std::ofstream(path("changed.yaml")) << text;

@@ -83,15 +83,15 @@ TEST_F(RigLoopback, BrowserMovesTheOperatingPointAndThePendulumSettlesThere) {
     const int status = wait_exit(spawn_rigflow({"trim", source_path("diagrams/tlip_momentum.yaml"), "--block", "plant",
                                                 "--fix", "theta2=" + std::to_string(degrees) + " deg", "--json"},
                                                out));
-    EXPECT_EQ(status, 0) << slurp(out + ".err");
-    const std::string json = slurp(out);
+    EXPECT_EQ(status, 0) << file_text(out + ".err");
+    const std::string json = file_text(out);
     const auto x = json_array(json, "x"), u = json_array(json, "u"), y = json_array(json, "y");
     Trim t;
     if (x.size() == 4 && u.size() == 1 && y.size() >= 5) t = {x[0], x[2], u[0], y[4]};
     return t;
   };
   const Trim from = trim(-20), to = trim(-19);
-  ASSERT_TRUE(std::isfinite(from.theta1) && std::isfinite(to.theta1)) << slurp(path("trim-19.json"));
+  ASSERT_TRUE(std::isfinite(from.theta1) && std::isfinite(to.theta1)) << file_text(path("trim-19.json"));
   // An independent check of the trims: balanced, the centre of mass is above the edge.
   EXPECT_NEAR(from.mass_angle, 0, 1e-9);
   EXPECT_NEAR(to.mass_angle, 0, 1e-9);
@@ -109,7 +109,7 @@ TEST_F(RigLoopback, BrowserMovesTheOperatingPointAndThePendulumSettlesThere) {
   const bool armed = eventually(
       [&] {
         std::smatch match;
-        const std::string err = slurp(path("rt.out.err"));
+        const std::string err = file_text(path("rt.out.err"));
         if (std::regex_search(err, match, std::regex("rt: monitor on (http://127\\.0\\.0\\.1:[0-9]+/\\?token=[0-9a-f]{32})")))
           url = match[1].str();
         return !url.empty() && err.find("rt: armed") != std::string::npos;
@@ -120,7 +120,7 @@ TEST_F(RigLoopback, BrowserMovesTheOperatingPointAndThePendulumSettlesThere) {
     kill(emulator, SIGTERM);
     wait_exit(rt);
     wait_exit(emulator);
-    FAIL() << "rigflow rt did not start its monitor and arm:\n" << slurp(path("rt.out.err"));
+    FAIL() << "rigflow rt did not start its monitor and arm:\n" << file_text(path("rt.out.err"));
   }
   // The page's self-test: the new operating point (one message), the signals to watch
   // (theta2 first), the gain to scale afterwards; brackets URL-encoded.
@@ -149,7 +149,7 @@ TEST_F(RigLoopback, BrowserMovesTheOperatingPointAndThePendulumSettlesThere) {
   bool browser_ended = false;
   eventually(
       [&] {
-        const std::string err = slurp(path("rt.out.err"));
+        const std::string err = file_text(path("rt.out.err"));
         const auto at = err.find("monitor: selftest: ");
         if (at != std::string::npos) {
           const auto end = err.find('\n', at);
@@ -166,10 +166,10 @@ TEST_F(RigLoopback, BrowserMovesTheOperatingPointAndThePendulumSettlesThere) {
   const int rt_exit = wait_exit(rt);
   wait_exit(emulator);
   if (report.empty() && browser_ended)
-    GTEST_SKIP() << "Chromium could not start (it exited before the page reported):\n" << slurp(path("chromium.err"));
+    GTEST_SKIP() << "Chromium could not start (it exited before the page reported):\n" << file_text(path("chromium.err"));
   ASSERT_FALSE(report.empty()) << "the page posted no self-test report\nrt:\n"
-                               << slurp(path("rt.out.err")) << "\nchromium:\n" << slurp(path("chromium.err"));
-  ASSERT_EQ(rt_exit, 0) << slurp(path("rt.out.err"));
+                               << file_text(path("rt.out.err")) << "\nchromium:\n" << file_text(path("chromium.err"));
+  ASSERT_EQ(rt_exit, 0) << file_text(path("rt.out.err"));
   std::cout << "page report: " << report << "\n";
   EXPECT_EQ(text_field(report, "error"), "") << report;
   // Seen in the browser: the signals move, at >= 50 samples a second, and are drawn.

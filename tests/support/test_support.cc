@@ -43,7 +43,7 @@ std::string load_error(const std::string& yaml, const std::string& file) {
   return "";
 }
 
-static std::string slurp(const std::string& path) {
+std::string file_text(const std::string& path) {
   std::ifstream in(path);
   std::ostringstream s;
   s << in.rdbuf();
@@ -60,8 +60,8 @@ CommandResult run_rigflow(const std::string& arguments) {
   const int status = std::system(command.c_str());
   CommandResult result;
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  result.out = slurp(base + ".out");
-  result.err = slurp(base + ".err");
+  result.out = file_text(base + ".out");
+  result.err = file_text(base + ".err");
   std::filesystem::remove(base + ".out");
   std::filesystem::remove(base + ".err");
   return result;

@@ -21,6 +21,8 @@ Eigen::VectorXd vec(std::initializer_list<double> values);
 
 // Path of a file in the source tree, e.g. source_path("diagrams/first_order_lag.yaml").
 std::string source_path(const std::string& relative);
+// The whole text of a file (empty if it cannot be read).
+std::string file_text(const std::string& path);
 
 std::unique_ptr<CompiledDiagram> compile_text(const std::string& yaml, const std::string& file = "test.yaml");
 std::unique_ptr<CompiledDiagram> compile_file(const std::string& path, const LoadOptions& options = {});
