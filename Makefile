@@ -28,10 +28,11 @@ clean:
 	rm -rf $(BUILD)
 
 # Hardening (issue 8): the whole suite under ASan+UBSan, and the loader fuzzer.
+# -O1 keeps the sanitized suite within a few times the normal run time (-O0 is ~10x slower).
 SECONDS ?= 60
 .PHONY: test-asan fuzz
 test-asan: deps
-	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DRIGFLOW_SANITIZE=ON
+	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g -O1" -DRIGFLOW_SANITIZE=ON
 	cmake --build build-asan -j $(JOBS)
 	cd build-asan && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j $(JOBS)
 

@@ -15,10 +15,15 @@
 //
 // Prints, at 1 kHz and 20 kHz: wake-up lateness p50/p99/max of both, the ratio of the p99s
 // and their difference (target: rigflow p99 <= 1.2 x bare p99 + 5 us); compute time per tick
-// p50/p99 (target under 2 us); then the highest rate each sustains with fewer than 0.1 %
-// overruns (doubling, then bisection, ~1 s per trial); and the scheduling policy in effect.
+// p50/p99 with per-block timing on and off, whole and without the rig link's I/O (the target,
+// under 2 us, is for the diagram's compute: the I/O is the transport's); then the highest rate each
+// sustains with fewer than 0.1 % overruns (doubling, then bisection); and the scheduling policy
+// in effect. A trial lasts --trial-seconds but at least --trial-ticks ticks, so that one stall
+// of the machine (in a virtual machine the host can take the core for a millisecond) is not by
+// itself 0.1 % of a short trial.
 //
-// rt_latency_bench [--seconds S (10)] [--trial-seconds S (1)] [--no-realtime] [--rates-only]
+// rt_latency_bench [--seconds S (10)] [--trial-seconds S (1)] [--trial-ticks N (10000)]
+//                  [--no-realtime] [--rates-only | --no-rates]
 #include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
@@ -168,9 +173,14 @@ struct RunResult {
   std::string policy;
 };
 
-// One run of the executor as `rigflow rt` runs it; timings go to `log` when given.
-RunResult run_executor(const Setup& setup, double period, double seconds, rigflow::realtime::LogConsumer* log) {
+// One run of the executor as `rigflow rt` runs it (per-block timing on, as rt's default, unless
+// `time_blocks` is false); timings go to `log` when given.
+// The executor's histogram of diagram time per tick (compute without the rig link's I/O) is
+// added to `diagram` when given.
+RunResult run_executor(const Setup& setup, double period, double seconds, rigflow::realtime::LogConsumer* log,
+                       bool time_blocks = true, DurationHistogram* diagram = nullptr) {
   rigflow::realtime::RealtimeOptions options;
+  options.time_blocks = time_blocks;
   options.period = period;
   options.duration = seconds;
   options.realtime_priority = setup.realtime;
@@ -197,6 +207,7 @@ RunResult run_executor(const Setup& setup, double period, double seconds, rigflo
     result.ticks = executor.statistics().ticks;
     result.overruns = executor.statistics().overruns;
     result.skipped = executor.statistics().skipped_periods;
+    if (diagram) diagram->add_all(executor.statistics().diagram);
   } catch (const std::runtime_error& refusal) {  // the pre-flight's refusal of a too short period
     result.refused = true;
   }
@@ -242,16 +253,18 @@ double microseconds(std::int64_t nanoseconds) { return static_cast<double>(nanos
 
 void latency_at(const Setup& setup, double rate, double seconds) {
   const double period = 1.0 / rate;
-  DurationHistogram bare, rigflow, compute, unused;
-  TimingLog log(rigflow, compute);
+  DurationHistogram bare, rigflow, compute, untimed_lateness, untimed_compute, diagram, untimed_diagram;
+  TimingLog log(rigflow, compute), untimed_log(untimed_lateness, untimed_compute);
   std::int64_t bare_overruns = 0, rigflow_overruns = 0;
   std::string bare_policy, rigflow_policy;
   const int slices = std::max(1, static_cast<int>(std::lround(seconds)));
   const double slice = seconds / slices;
   for (int i = 0; i < slices; ++i) {
     const RunResult b = run_bare(setup, period, slice, &bare);
-    const RunResult r = run_executor(setup, period, slice, &log);
-    if (r.refused) {
+    const RunResult r = run_executor(setup, period, slice, &log, true, &diagram);
+    // A third slice without per-block timing: what the timing itself costs a tick.
+    const RunResult u = run_executor(setup, period, slice, &untimed_log, false, &untimed_diagram);
+    if (r.refused || u.refused) {
       std::printf("%g Hz: the pre-flight refused the period\n", rate);
       return;
     }
@@ -273,19 +286,27 @@ void latency_at(const Setup& setup, double rate, double seconds) {
   const bool met = static_cast<double>(p99_rigflow) <= 1.2 * static_cast<double>(p99_bare) + 5000.0;
   std::printf("p99 ratio rigflow/bare %.3f, difference %+.1f us (target p99 <= 1.2 x bare + 5 us: %s)\n", ratio,
               microseconds(p99_rigflow - p99_bare), met ? "ok" : "MISSED");
-  std::printf("compute per tick (read sensors .. commands sent, with per-block timing): p50 %.1f us  p99 %.1f us  "
-              "max %.1f us (target p99 < 2 us: %s)\n",
-              microseconds(compute.percentile(0.5)), microseconds(compute.percentile(0.99)),
-              microseconds(compute.max()), compute.percentile(0.99) < 2000 ? "ok" : "MISSED");
+  const auto print_compute = [](const char* what, const DurationHistogram& h, bool target) {
+    std::printf("%s: p50 %.1f us  p99 %.1f us  max %.1f us", what, microseconds(h.percentile(0.5)),
+                microseconds(h.percentile(0.99)), microseconds(h.max()));
+    if (target) std::printf(" (target p99 < 2 us: %s)", h.percentile(0.99) < 2000 ? "ok" : "MISSED");
+    std::printf("\n");
+  };
+  std::printf("compute per tick, wake-up to commands sent (includes the loopback rig's own frame encoding):\n");
+  print_compute("  per-block timing on (rt's default)        ", compute, false);
+  print_compute("  per-block timing off (rt --no-block-timing)", untimed_compute, false);
+  std::printf("compute per tick of the diagram (the same without the rig link's I/O):\n");
+  print_compute("  per-block timing on (rt's default)        ", diagram, true);
+  print_compute("  per-block timing off (rt --no-block-timing)", untimed_diagram, true);
 }
 
 // Highest rate with fewer than 0.1 % of the ticks overrunning: doubling from 1 kHz, then
 // bisection to within 5 %. `trial` runs one rate and returns (ticks, overruns), or ticks < 0
 // for a refusal.
 template <class Trial>
-double highest_rate(const char* name, double trial_seconds, Trial trial) {
+double highest_rate(const char* name, double trial_seconds, double trial_ticks, Trial trial) {
   auto passes = [&](double rate) {
-    const RunResult r = trial(rate, trial_seconds);
+    const RunResult r = trial(rate, std::max(trial_seconds, trial_ticks / rate));
     const double fraction = r.ticks > 0 ? static_cast<double>(r.overruns) / static_cast<double>(r.ticks) : 1.0;
     const bool ok = !r.refused && fraction < 1e-3;
     std::printf("  %-8s %9.0f Hz: %s\n", name, rate,
@@ -316,20 +337,24 @@ double highest_rate(const char* name, double trial_seconds, Trial trial) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  double seconds = 10, trial_seconds = 1;
-  bool realtime = true, rates_only = false;
+  double seconds = 10, trial_seconds = 1, trial_ticks = 10000;
+  bool realtime = true, rates_only = false, no_rates = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--seconds" && i + 1 < argc) seconds = std::atof(argv[++i]);
     else if (arg == "--trial-seconds" && i + 1 < argc) trial_seconds = std::atof(argv[++i]);
+    else if (arg == "--trial-ticks" && i + 1 < argc) trial_ticks = std::atof(argv[++i]);
+    else if (arg == "--no-rates") no_rates = true;
     else if (arg == "--no-realtime") realtime = false;
     else if (arg == "--rates-only") rates_only = true;
     else {
-      std::fprintf(stderr, "usage: rt_latency_bench [--seconds S] [--trial-seconds S] [--no-realtime] [--rates-only]\n");
+      std::fprintf(stderr,
+                   "usage: rt_latency_bench [--seconds S] [--trial-seconds S] [--trial-ticks N] [--no-realtime] "
+                   "[--rates-only | --no-rates]\n");
       return 2;
     }
   }
-  if (!(seconds > 0) || !(trial_seconds > 0)) {
+  if (!(seconds > 0) || !(trial_seconds > 0) || !(trial_ticks >= 0)) {
     std::fprintf(stderr, "rt_latency_bench: durations must be positive\n");
     return 2;
   }
@@ -350,10 +375,12 @@ int main(int argc, char** argv) {
     latency_at(setup, 1000, seconds);
     latency_at(setup, 20000, seconds);
   }
-  std::printf("== highest rate with < 0.1 %% overruns (%g s per trial)\n", trial_seconds);
-  const double bare = highest_rate("bare", trial_seconds,
+  if (no_rates) return 0;
+  std::printf("== highest rate with < 0.1 %% overruns (%g s but at least %g ticks per trial)\n", trial_seconds,
+              trial_ticks);
+  const double bare = highest_rate("bare", trial_seconds, trial_ticks,
                                    [&](double rate, double s) { return run_bare(setup, 1.0 / rate, s, nullptr); });
-  const double rigflow = highest_rate("rigflow", trial_seconds, [&](double rate, double s) {
+  const double rigflow = highest_rate("rigflow", trial_seconds, trial_ticks, [&](double rate, double s) {
     return run_executor(setup, 1.0 / rate, s, nullptr);
   });
   std::printf("highest rate sustained: bare %.0f Hz, rigflow %.0f Hz (ratio %.3f)\n", bare, rigflow,

@@ -68,11 +68,14 @@ std::string read_text_file(const std::string& path, const SourceLocation& refere
   if (!ec && size > kMaxFileBytes) throw UserError(referenced_from, "'" + path + "'" + kTooLarge);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw UserError(referenced_from, "cannot open '" + path + "'");
-  // Read at most one byte past the limit: the file may grow, or report no size (/proc).
-  std::string text(kMaxFileBytes + 1, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  text.resize(static_cast<size_t>(in.gcount()));
-  if (text.size() > kMaxFileBytes) throw UserError(referenced_from, "'" + path + "'" + kTooLarge);
+  // Read in chunks and stop one chunk past the limit: the file may grow, or report no size
+  // (/proc), so the size above is only a first check.
+  std::string text;
+  char chunk[1 << 16];
+  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
+    text.append(chunk, static_cast<size_t>(in.gcount()));
+    if (text.size() > kMaxFileBytes) throw UserError(referenced_from, "'" + path + "'" + kTooLarge);
+  }
   return text;
 }
 

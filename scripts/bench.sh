@@ -74,7 +74,7 @@ PY
 grep -E "^(steps|ratio)" "$out/tlip.txt" | sed 's/^/tlip_momentum: /'
 grep -E "^ratio" "$out/tlip_scipy.txt" | sed 's/^/tlip_momentum: /'
 grep -E "efficiency|memory" "$out/sweep_scaling.txt" || true
-grep -E "^(== [0-9]+ Hz|p99 ratio|compute per tick|highest rate)" "$out/rt_latency.txt" | sed 's/^/rt: /'
+grep -E "^(== [0-9]+ Hz|p99 ratio|compute per tick|  per-block|highest rate)" "$out/rt_latency.txt" | sed 's/^/rt: /'
 echo "load average: $(cut -d' ' -f1-3 /proc/loadavg) on $(nproc) cores"
 for check in "tlip_bench:$tlip_status" "tlip_scipy.py:$scipy_status" "sweep_scaling.sh:$sweep_status"; do
   if [ "${check#*:}" -ne 0 ]; then

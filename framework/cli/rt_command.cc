@@ -20,7 +20,7 @@ struct RtOptions {
   std::string diagram, rig, log;
   double duration = 0, period = 0, connect_timeout = 2.0;
   int cpu = -1;
-  bool no_realtime = false;
+  bool no_realtime = false, no_block_timing = false;
   MonitorCliOptions monitor;  // --monitor (rt_monitor.h)
 };
 
@@ -30,6 +30,7 @@ int run_rt(const RtOptions& o) {
   auto compiled = compile_for_rig(o.diagram, /*on_rig=*/true);
   realtime::RealtimeOptions options = realtime_options(rig, o.period, o.duration, o.cpu, o.no_realtime);
   options.replaced_blocks = replaced_block_indices(rig, *compiled, o.diagram);
+  options.time_blocks = !o.no_block_timing;
   check_rig_bindings(rig, *compiled, options.replaced_blocks);
   auto monitor = RtMonitor::create(o.monitor, *compiled, options);  // null without --monitor
   auto transport = hwio::open_transport(rig.transport, /*firmware_side=*/false);
@@ -86,6 +87,8 @@ Action add_rt_command(CLI::App& app) {
   cmd->add_option("--cpu", o->cpu, "pin the loop thread to this CPU");
   cmd->add_option("--connect-timeout", o->connect_timeout, "seconds to wait for the rig's first frame");
   cmd->add_flag("--no-realtime", o->no_realtime, "do not ask for SCHED_FIFO and mlockall");
+  cmd->add_flag("--no-block-timing", o->no_block_timing,
+                "do not time each block (saves two clock reads per block per tick; the report then has no per-block table)");
   add_monitor_options(cmd, o->monitor);
   return [o]() { return run_rt(*o); };
 }

@@ -252,7 +252,13 @@ std::int64_t RealtimeExecutor::tick_once(std::int64_t tick, double t, double h, 
       ++timing.calls;
     }
   }
-  if (io_ && !io_->read_inputs(tick, t)) return 1;
+  last_io_nanoseconds_ = 0;
+  if (io_) {
+    const std::int64_t begin = now_nanoseconds();
+    const bool read = io_->read_inputs(tick, t);
+    last_io_nanoseconds_ = now_nanoseconds() - begin;
+    if (!read) return 1;
+  }
   bool any_hit = false;
   for (std::size_t r = 0; r < rate_next_.size(); ++r) {
     hits_[r] = tick >= rate_next_[r] ? 1 : 0;
@@ -271,7 +277,12 @@ std::int64_t RealtimeExecutor::tick_once(std::int64_t tick, double t, double h, 
     compiled_.calc_zero_crossings(ws_, t);
     previous_zero_crossings_ = ws_.zero_crossings;  // same size: no allocation
   }
-  if (io_ && !io_->write_outputs(tick, t)) return 1;
+  if (io_) {
+    const std::int64_t begin = now_nanoseconds();
+    const bool written = io_->write_outputs(tick, t);
+    last_io_nanoseconds_ += now_nanoseconds() - begin;
+    if (!written) return 1;
+  }
   return 0;
 }
 
@@ -403,6 +414,7 @@ void RealtimeExecutor::loop(LoopHooks hooks) {
     const std::int64_t end = now_nanoseconds();
     statistics_.lateness.add(wake - deadline);
     statistics_.compute.add(end - wake);
+    statistics_.diagram.add(end - wake - last_io_nanoseconds_);
     ++statistics_.ticks;
     std::int64_t next = tick + 1;
     const bool overrun = end > start + next * period;

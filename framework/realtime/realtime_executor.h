@@ -140,6 +140,7 @@ class RealtimeExecutor {
   // (written by the IO) are never recomputed and its modes never change.
   void settle_modes(double t);
   void lock_memory();  // mlockall once, if realtime_priority
+  // Returns 0, or 1 if the IO failed; the time spent in the IO goes to last_io_nanoseconds_.
   std::int64_t tick_once(std::int64_t tick, double t, double h, bool timed);
   void loop(LoopHooks hooks);
   void writer();
@@ -172,6 +173,7 @@ class RealtimeExecutor {
   std::unique_ptr<RecordRing> ring_;
 
   RunStatistics statistics_;
+  std::int64_t last_io_nanoseconds_ = 0;  // the last tick's time in read_inputs and write_outputs
   std::vector<std::string> setup_warnings_;
   std::atomic<bool> stop_requested_{false};
   std::atomic<bool> running_{false};

@@ -16,6 +16,13 @@ void DurationHistogram::add(std::int64_t nanoseconds) {
   max_ = std::max(max_, nanoseconds);
 }
 
+void DurationHistogram::add_all(const DurationHistogram& other) {
+  for (std::size_t bin = 0; bin < counts_.size(); ++bin) counts_[bin] += other.counts_[bin];
+  count_ += other.count_;
+  sum_ += other.sum_;
+  max_ = std::max(max_, other.max_);
+}
+
 void DurationHistogram::clear() {
   std::fill(counts_.begin(), counts_.end(), 0);
   count_ = sum_ = max_ = 0;
@@ -53,13 +60,17 @@ std::string RunStatistics::report(double period_seconds) const {
       << microseconds(compute.percentile(0.99)) << ", max " << microseconds(compute.max())
       << " (pre-flight worst " << microseconds(static_cast<std::int64_t>(preflight_worst_compute_seconds * 1e9))
       << ")\n";
+  out << "  of which the diagram (without the rig link's I/O): mean "
+      << microseconds(static_cast<std::int64_t>(diagram.mean())) << ", p99 " << microseconds(diagram.percentile(0.99))
+      << ", max " << microseconds(diagram.max()) << "\n";
   out << "log: " << log_records_written << " records written, " << log_records_dropped
       << " dropped (ring buffer full)\n";
   std::vector<const BlockTiming*> sorted;
   for (const auto& block : blocks) sorted.push_back(&block);
   std::sort(sorted.begin(), sorted.end(),
             [](const BlockTiming* a, const BlockTiming* b) { return a->total_nanoseconds > b->total_nanoseconds; });
-  out << "time per block (mean per call, max):\n";
+  const bool timed = std::any_of(blocks.begin(), blocks.end(), [](const BlockTiming& b) { return b.calls > 0; });
+  out << "time per block (mean per call, max):" << (timed ? "" : " not measured (--no-block-timing)") << "\n";
   for (const BlockTiming* block : sorted) {
     if (block->calls == 0) continue;
     out << "  " << std::left << std::setw(28) << block->name << std::right << " "

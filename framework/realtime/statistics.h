@@ -17,6 +17,7 @@ class DurationHistogram {
   DurationHistogram() : counts_(kBins + 1, 0) {}
   void add(std::int64_t nanoseconds);  // negative values count as 0
   void clear();
+  void add_all(const DurationHistogram& other);  // as if every sample of `other` were added here
 
   std::int64_t count() const { return count_; }
   std::int64_t max() const { return max_; }
@@ -39,7 +40,8 @@ struct BlockTiming {
 
 struct RunStatistics {
   DurationHistogram lateness;      // wake-up time minus the deadline, per tick
-  DurationHistogram compute;       // read inputs to end of the state update, per tick
+  DurationHistogram compute;       // wake-up to commands sent, per tick
+  DurationHistogram diagram;       // the same without the time in the rig link (sensors in, commands out)
   std::vector<BlockTiming> blocks;  // output calculation per block, plus the state advance
   std::int64_t ticks = 0;          // computed ticks
   std::int64_t overruns = 0;       // ticks that ended after the next deadline

@@ -140,7 +140,9 @@ TEST(RealtimeExecutor, MatchesOfflineFixedStepRun) {
     comparable = 0;
     while (comparable < static_cast<int>(log.rows.size()) && log.rows[comparable][0] == comparable) ++comparable;
     report = executor.statistics().report(period);
-    if (executor.statistics().overruns == 0) ASSERT_EQ(static_cast<int>(log.rows.size()), 81);  // ticks 0..80
+    if (executor.statistics().overruns == 0) {
+      ASSERT_EQ(static_cast<int>(log.rows.size()), 81);  // ticks 0..80
+    }
   }
   ASSERT_GE(comparable, 60) << report;
   SimulationSpec spec;
@@ -319,6 +321,30 @@ TEST(RealtimeExecutor, TimesEveryBlock) {
   ASSERT_NE(slow, blocks.end());
   EXPECT_GE(static_cast<double>(slow->total_nanoseconds) / static_cast<double>(slow->calls), 50e3);
   EXPECT_NE(executor.statistics().report(1e-3).find("slow"), std::string::npos);
+}
+
+// The diagram's share of a tick leaves out the IO: a link that spends 300 us reading its
+// sensors on every tick shows in the compute time, not in the diagram time. Without block
+// timing the report says the per-block table was not measured.
+TEST(RealtimeExecutor, DiagramTimeLeavesOutTheIo) {
+  const double period = 2e-3;
+  auto compiled = compile(lag_diagram(period));
+  FakeIo io;
+  io.stall_every = 1;
+  io.stall_seconds = 300e-6;
+  RealtimeOptions options = quiet_options(period, 0.1);
+  options.time_blocks = false;
+  RealtimeExecutor executor(*compiled, options, &io);
+  executor.start();
+  EXPECT_EQ(executor.wait(), StopReason::kDuration);
+  const auto& statistics = executor.statistics();
+  ASSERT_GT(statistics.diagram.count(), 0);
+  EXPECT_EQ(statistics.diagram.count(), statistics.compute.count());
+  EXPECT_GE(statistics.compute.percentile(0.01), 300'000);
+  // The lag diagram takes microseconds; 150 us leaves room for a preempted tick or two.
+  EXPECT_LT(statistics.diagram.percentile(0.5), 150'000);
+  EXPECT_NE(statistics.report(period).find("not measured (--no-block-timing)"), std::string::npos);
+  for (const auto& block : statistics.blocks) EXPECT_EQ(block.calls, 0) << block.name;
 }
 
 }  // namespace

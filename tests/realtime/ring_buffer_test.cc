@@ -77,5 +77,20 @@ TEST(DurationHistogram, PercentilesMatchSortedSamples) {
   EXPECT_EQ(histogram.percentile(1.0), 50'000'000);
 }
 
+TEST(DurationHistogram, AddAllCountsEverySampleOfTheOther) {
+  DurationHistogram first, second, together;
+  for (std::int64_t i = 0; i < 1000; ++i) {
+    const std::int64_t a = 37 * i % 5000, b = 20'000 + 11 * i;
+    first.add(a), together.add(a);
+    second.add(b), together.add(b);
+  }
+  second.add(40'000'000), together.add(40'000'000);  // one in the overflow bin
+  first.add_all(second);
+  EXPECT_EQ(first.count(), together.count());
+  EXPECT_EQ(first.max(), 40'000'000);
+  EXPECT_DOUBLE_EQ(first.mean(), together.mean());
+  for (double q : {0.1, 0.5, 0.9, 0.999, 1.0}) EXPECT_EQ(first.percentile(q), together.percentile(q)) << q;
+}
+
 }  // namespace
 }  // namespace rigflow::realtime

@@ -3,7 +3,10 @@
 // rigflow binary never needs MPI. Rank 0 hands out run indices one at a time (dynamic load
 // balancing) and gathers the rows; every rank simulates, rank 0 too: its main thread hands out
 // work (polling, so it does not spin a core) while a second thread of it simulates, so
-// `-np N` puts N processes to work. Only rank 0's main thread calls MPI (MPI_THREAD_FUNNELED).
+// `-np N` puts N processes to work. Work goes out in batches that shrink as the sweep nears its
+// end (guided self-scheduling): one message per run cost a fifth of a rank's time in waiting
+// for the reply (bench/sweep_scaling.sh), while small final batches keep the ranks finishing
+// together. Only rank 0's main thread calls MPI (MPI_THREAD_FUNNELED).
 // The results file is the same as the threaded one: same rows, same order, same provenance.
 // The C API only: OpenMPI's deprecated C++ bindings would need another library.
 #define OMPI_SKIP_MPICXX 1
@@ -11,6 +14,7 @@
 #include <mpi.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -27,23 +31,42 @@ using rigflow::sweep::RunPoint;
 
 enum Tag { kReady = 1, kResult = 2, kWork = 3, kFailure = 4 };
 
-// A worker: asks for work, simulates, sends the row back; stops on index -1.
+constexpr int kLargestBatch = 32;
+
+// A worker: asks for work, simulates a batch of runs, sends their rows back in one message
+// (one line each, in the order given); stops on an empty batch.
 void serve(const rigflow::sweep::SweepSpec& spec, const std::vector<RunPoint>& runs) {
   MPI_Send(nullptr, 0, MPI_CHAR, 0, kReady, MPI_COMM_WORLD);
+  std::vector<long> batch(kLargestBatch);
   for (;;) {
-    long index = -1;
-    MPI_Recv(&index, 1, MPI_LONG, 0, kWork, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-    if (index < 0) return;
-    std::string row;
+    MPI_Status status;
+    MPI_Recv(batch.data(), kLargestBatch, MPI_LONG, 0, kWork, MPI_COMM_WORLD, &status);
+    int count = 0;
+    MPI_Get_count(&status, MPI_LONG, &count);
+    if (count == 0) return;
+    std::string rows;
     int tag = kResult;
     try {
-      row = rigflow::sweep::format_row(runs[index], rigflow::sweep::run_one(spec, runs[index], rigflow::standard_registry()));
+      for (int i = 0; i < count; ++i) {
+        const RunPoint& point = runs[static_cast<size_t>(batch[i])];
+        rows += rigflow::sweep::format_row(point, rigflow::sweep::run_one(spec, point, rigflow::standard_registry()));
+        rows += '\n';
+      }
     } catch (const std::exception& e) {
-      row = e.what();
+      rows = e.what();
       tag = kFailure;
     }
-    MPI_Send(row.data(), static_cast<int>(row.size()), MPI_CHAR, 0, tag, MPI_COMM_WORLD);
+    MPI_Send(rows.data(), static_cast<int>(rows.size()), MPI_CHAR, 0, tag, MPI_COMM_WORLD);
   }
+}
+
+// Splits a worker's message back into its rows.
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  size_t start = 0;
+  for (size_t end; (end = text.find('\n', start)) != std::string::npos; start = end + 1)
+    lines.push_back(text.substr(start, end - start));
+  return lines;
 }
 
 // Rank 0: hands out the runs not yet journalled, journals each row, writes the file at the end.
@@ -66,17 +89,25 @@ int coordinate(const rigflow::sweep::SweepSpec& spec, const std::vector<RunPoint
     journal << row << "\n" << std::flush;
     rows.emplace_back(index, row);
   };
-  // The next run to do, or -1 when there is none left (or a run threw).
-  auto take = [&]() -> long {
+  // Up to `most` of the next runs to do; none when there are none left (or a run threw).
+  auto take = [&](size_t most) {
     std::lock_guard<std::mutex> guard(lock);
-    if (pending.empty() || !failure.empty()) return -1;
-    const long next = pending.back();
-    pending.pop_back();
-    return next;
+    std::vector<long> batch;
+    while (failure.empty() && !pending.empty() && batch.size() < most) {
+      batch.push_back(pending.back());
+      pending.pop_back();
+    }
+    return batch;
+  };
+  // Guided self-scheduling: a share of what is left, so the last batches are single runs.
+  auto batch_size = [&]() -> size_t {
+    std::lock_guard<std::mutex> guard(lock);
+    return std::clamp<size_t>(pending.size() / (2 * static_cast<size_t>(ranks)), 1, kLargestBatch);
   };
   // Rank 0's own simulations, in a thread beside the coordinating loop (no MPI calls in it).
   auto simulate_here = [&]() {
-    for (long index = take(); index >= 0; index = take()) {
+    for (std::vector<long> one = take(1); !one.empty(); one = take(1)) {
+      const long index = one.front();
       std::string row, error;
       try {
         row = rigflow::sweep::format_row(runs[index], rigflow::sweep::run_one(spec, runs[index], rigflow::standard_registry()));
@@ -92,16 +123,16 @@ int coordinate(const rigflow::sweep::SweepSpec& spec, const std::vector<RunPoint
     }
   };
   std::thread local(simulate_here);
-  std::vector<long> working_on(ranks, -1);
+  std::vector<std::vector<long>> working_on(static_cast<size_t>(ranks));
   int active = ranks - 1;
   while (active > 0) {
     // Poll with a short sleep: a blocking probe busy-waits in OpenMPI and would take a core
-    // from the simulations. 100 us is small beside one run (milliseconds).
+    // from the simulations. 200 us is small beside a batch of runs (milliseconds each).
     int arrived = 0;
     MPI_Status status;
     MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &arrived, &status);
     if (!arrived) {
-      std::this_thread::sleep_for(std::chrono::microseconds(100));
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
       continue;
     }
     int length = 0;
@@ -110,13 +141,20 @@ int coordinate(const rigflow::sweep::SweepSpec& spec, const std::vector<RunPoint
     MPI_Recv(message.data(), length, MPI_CHAR, status.MPI_SOURCE, status.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
     {
       std::lock_guard<std::mutex> guard(lock);
-      if (status.MPI_TAG == kResult) record(working_on[status.MPI_SOURCE], message);
+      const std::vector<long>& batch = working_on[static_cast<size_t>(status.MPI_SOURCE)];
+      if (status.MPI_TAG == kResult) {
+        const std::vector<std::string> lines = lines_of(message);
+        if (lines.size() != batch.size() && failure.empty())
+          failure = "rank " + std::to_string(status.MPI_SOURCE) + " returned " + std::to_string(lines.size()) +
+                    " rows for " + std::to_string(batch.size()) + " runs";
+        for (size_t i = 0; i < std::min(lines.size(), batch.size()); ++i) record(batch[i], lines[i]);
+      }
       if (status.MPI_TAG == kFailure && failure.empty()) failure = message;
     }
-    const long next = take();
-    working_on[status.MPI_SOURCE] = next;
-    MPI_Send(&next, 1, MPI_LONG, status.MPI_SOURCE, kWork, MPI_COMM_WORLD);
-    if (next < 0) --active;
+    std::vector<long>& next = working_on[static_cast<size_t>(status.MPI_SOURCE)];
+    next = take(batch_size());
+    MPI_Send(next.data(), static_cast<int>(next.size()), MPI_LONG, status.MPI_SOURCE, kWork, MPI_COMM_WORLD);
+    if (next.empty()) --active;
   }
   local.join();
   journal.close();
