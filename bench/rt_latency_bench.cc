@@ -45,11 +45,10 @@
 #include "framework/loader.h"
 #include "framework/realtime/realtime_executor.h"
 #include "framework/realtime/statistics.h"
-#include "hwio/protocol.h"
+#include "hwio/in_memory_rig.h"
 #include "hwio/register.h"
 #include "hwio/rig_file.h"
 #include "hwio/rig_link.h"
-#include "hwio/transport.h"
 
 namespace {
 
@@ -87,44 +86,6 @@ std::string current_policy() {
   if (policy == SCHED_FIFO || policy == SCHED_RR) name += " priority " + std::to_string(parameter.sched_priority);
   return name;
 }
-
-// ---- the rig, in memory: every command frame is answered by one sensor frame ----
-class LoopbackRig : public rigflow::hwio::Transport {
- public:
-  explicit LoopbackRig(const rigflow::hwio::RigSpec& rig) : rig_(rig) {}
-  bool send(const std::uint8_t*, std::size_t) override {
-    rigflow::hwio::Frame frame;
-    frame.type = rigflow::hwio::FrameType::kSensors;
-    frame.sequence = ++sequence_;
-    frame.flags = rigflow::hwio::flags::kArmed;
-    frame.count = 0;
-    // Near the pendulum's trim (theta1 0.1356 rad, theta2 -20 deg), moving a little so the
-    // stuck-sensor check never fires; the values do not change the controller's cost.
-    const double wobble = 1e-3 * static_cast<double>(sequence_ % 200) - 0.1;
-    const double state[4] = {0.1356 + wobble, wobble, -0.349 - wobble, -wobble};
-    for (const auto& channel : rig_.sensors) {
-      frame.values[channel.channel] =
-          static_cast<std::int32_t>(std::lround((state[channel.channel % 4] - channel.offset) / channel.scale));
-      frame.count = static_cast<std::uint8_t>(std::max<int>(frame.count, channel.channel + 1));
-    }
-    size_ = rigflow::hwio::encode(frame, bytes_);
-    return true;
-  }
-  long receive(std::uint8_t* buffer, std::size_t capacity) override {
-    if (size_ == 0 || size_ > capacity) return 0;
-    std::memcpy(buffer, bytes_, size_);
-    const long got = static_cast<long>(size_);
-    size_ = 0;
-    return got;
-  }
-  std::string describe() const override { return "in-memory loopback rig"; }
-
- private:
-  const rigflow::hwio::RigSpec& rig_;
-  std::uint16_t sequence_ = 0;
-  std::uint8_t bytes_[rigflow::hwio::kMaxFrameBytes] = {};
-  std::size_t size_ = 0;
-};
 
 // Collects each tick's lateness and compute time from the executor's own log records (on the
 // writer thread), so several runs add up into one histogram.
@@ -188,7 +149,7 @@ RunResult run_executor(const Setup& setup, double period, double seconds, rigflo
   options.max_consecutive_overruns = 1 << 30;  // measure overruns, do not stop on them
   options.replaced_blocks = setup.replaced;
   options.warn = [](const std::string&) {};  // the policy in effect is printed instead
-  LoopbackRig transport(setup.rig);
+  rigflow::hwio::InMemoryRig transport(setup.rig);
   rigflow::hwio::HostLink link(setup.rig, *setup.compiled, transport);
   RunResult result;
   std::string policy;

@@ -15,6 +15,10 @@
 
 #include "framework/diagram.h"
 #include "framework/loader.h"
+#include "hwio/in_memory_rig.h"
+#include "hwio/register.h"
+#include "hwio/rig_file.h"
+#include "hwio/rig_link.h"
 #include "tests/realtime/test_blocks.h"
 #include "tests/support/test_support.h"
 
@@ -192,6 +196,31 @@ TEST(RealtimeExecutor, LoopAllocatesNothingAndLocksNoMutex) {
   // Every period is either computed or skipped (a busy machine may skip some).
   EXPECT_EQ(executor.statistics().ticks + executor.statistics().skipped_periods, 201);
   EXPECT_GT(executor.statistics().ticks, 20);
+  EXPECT_EQ(allocations_on_watched.load(), 0);
+  EXPECT_EQ(mutex_locks_on_watched.load(), 0);
+}
+
+// The same on the rig path as `rigflow rt` runs it: the pendulum's controller with the plant
+// replaced by the rig (the masked evaluation), the real HostLink decoding sensor frames,
+// checking the safety envelope and encoding commands, over an in-memory rig.
+TEST(RealtimeExecutor, RigLoopWithReplacedBlocksAllocatesNothingAndLocksNoMutex) {
+  hwio::RigSpec rig = hwio::load_rig_file(source_path("diagrams/rigs/tlip_udp.yaml"));
+  rig.sensor_timeout = 1.0;  // a loaded test machine may be slow to start the loop
+  const CompiledDiagram compiled(
+      build_diagram(load_diagram_file(source_path("diagrams/tlip_momentum.yaml")), hwio::standard_and_hwio_registry()));
+  RealtimeOptions options = quiet_options(0.001, 0.3);
+  for (const std::string& name : rig.replaces) options.replaced_blocks.push_back(compiled.diagram().block_index(name));
+  ASSERT_FALSE(options.replaced_blocks.empty());
+  hwio::InMemoryRig transport(rig);
+  hwio::HostLink link(rig, compiled, transport);
+  CollectingLog log;
+  RealtimeExecutor executor(compiled, options, &link, &log);
+  ASSERT_TRUE(link.wait_for_rig(1.0));
+  executor.start({[] { watched = true; }, [] { watched = false; }});
+  EXPECT_EQ(executor.wait(), StopReason::kDuration) << link.failure_message();
+  EXPECT_GT(executor.statistics().ticks, 20);
+  EXPECT_GE(transport.frames_answered(), executor.statistics().ticks);  // every tick sent its commands
+  EXPECT_EQ(link.frames_lost(), 0);
   EXPECT_EQ(allocations_on_watched.load(), 0);
   EXPECT_EQ(mutex_locks_on_watched.load(), 0);
 }
