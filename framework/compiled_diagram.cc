@@ -123,16 +123,27 @@ CompiledDiagram::CompiledDiagram(Diagram diagram) : diagram_(std::move(diagram))
   // layouts_ no longer changes size, so pointers into it stay valid.
   for (int b : continuous_order_) continuous_schedule_.push_back({&diagram_.block(b), &layouts_[b]});
   for (int b : blocks_with_states_) state_schedule_.push_back({&diagram_.block(b), &layouts_[b]});
-  // Blocks with zero crossings and everything upstream of them, in evaluation order.
+  // Blocks with zero crossings and the blocks their inputs depend on at the same instant, in
+  // evaluation order. A zero-crossing function may read any input of its block; an upstream
+  // block is followed further only through inputs that feed one of its outputs directly (a
+  // plant's outputs come from its state, so the controller that drives it is not evaluated at
+  // every root-function call: a quarter of the pendulum's diagram time, bench/tlip_bench.cc).
   std::vector<char> feeds_crossing(n, 0);
   std::vector<int> stack(blocks_with_zero_crossings_.begin(), blocks_with_zero_crossings_.end());
+  std::vector<char> has_crossing(n, 0);
+  for (int b : blocks_with_zero_crossings_) has_crossing[b] = 1;
   while (!stack.empty()) {
     const int b = stack.back();
     stack.pop_back();
     if (feeds_crossing[b]) continue;
     feeds_crossing[b] = 1;
-    for (size_t i = 0; i < diagram_.block(b).inputs().size(); ++i)
-      stack.push_back(diagram_.source(b, static_cast<int>(i)).block);
+    const Block& block = diagram_.block(b);
+    for (size_t i = 0; i < block.inputs().size(); ++i) {
+      bool needed = has_crossing[b] != 0;
+      for (size_t o = 0; o < block.outputs().size() && !needed; ++o)
+        needed = block.has_direct_feedthrough(static_cast<int>(o), static_cast<int>(i));
+      if (needed) stack.push_back(diagram_.source(b, static_cast<int>(i)).block);
+    }
   }
   for (int b : continuous_order_)
     if (feeds_crossing[b]) zero_crossing_schedule_.push_back({&diagram_.block(b), &layouts_[b]});
