@@ -10,6 +10,11 @@ if(TARGET rigflow-mpi)
 endif()
 
 file(GLOB_RECURSE TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+if(RIGFLOW_SANITIZE)
+  # It replaces malloc and free with glibc's own to count them, which AddressSanitizer (owning
+  # malloc itself) cannot share; the ordinary build runs it.
+  list(FILTER TEST_SOURCES EXCLUDE REGEX "/framework/allocation_test\\.cc$")
+endif()
 foreach(source ${TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})

@@ -50,6 +50,19 @@ bool log_scope_inputs(Diagram& diagram) {
   return any;
 }
 
+// The first symbolic link met on the way from `folder` down to folder/relative (the file
+// included), or "" if there is none: through a link, a diagram's relative path could still
+// lead outside the output folder the user gave.
+std::string symbolic_link_on_the_way(const std::filesystem::path& folder, const std::string& relative) {
+  std::filesystem::path at = folder;
+  for (const auto& part : std::filesystem::path(relative)) {
+    at /= part;
+    std::error_code ec;
+    if (std::filesystem::is_symlink(std::filesystem::symlink_status(at, ec))) return at.string();
+  }
+  return "";
+}
+
 std::vector<std::string> draw_run_pictures(const CompiledDiagram& compiled, const Simulator& simulator,
                                            const ResultTable& table, const std::string& results_path,
                                            const std::string& plot_path) {
@@ -82,6 +95,9 @@ std::vector<std::string> draw_run_pictures(const CompiledDiagram& compiled, cons
     const plot::Figure figure = plot::signal_figure(data, options);
     auto [width, height] = plot::default_size(figure.subplot_count());
     if (s.width > 0) width = s.width, height = s.height;
+    if (const std::string link = symbolic_link_on_the_way(folder, s.file); !link.empty())
+      throw UserError(diagram.block_location(b), "'file' leads through the symbolic link '" + link +
+                                                     "', which may point outside the output folder; not written");
     const std::string path = (folder / s.file).string();
     const auto parent = std::filesystem::path(path).parent_path();
     if (!parent.empty()) std::filesystem::create_directories(parent);

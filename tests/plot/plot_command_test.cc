@@ -203,6 +203,24 @@ TEST_F(PlotCommand, ScopeMayNotWriteOutsideTheOutputFolder) {
   EXPECT_FALSE(fs::exists(dir_.parent_path() / "escape.png"));
 }
 
+// A symbolic link inside the output folder could lead a relative path anywhere: refused,
+// whether it is a folder on the way or the picture itself.
+TEST_F(PlotCommand, ScopeDoesNotWriteThroughASymbolicLink) {
+  fs::create_directories(path("out"));
+  fs::create_directories(path("elsewhere"));
+  fs::create_directory_symlink(path("elsewhere"), path("out/pictures"));
+  fs::create_symlink(path("elsewhere/target.png"), path("out/wave.png"));
+  for (const std::string file : {"pictures/wave.png", "wave.png"}) {
+    std::ofstream(path("scope.yaml")) << scope_diagram(file);
+    const auto r = run_rigflow("run " + path("scope.yaml") + " --out " + path("out/r.csv"));
+    EXPECT_EQ(r.exit_code, 1) << file;
+    EXPECT_NE(r.err.find(path("scope.yaml") + ":4:"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("symbolic link"), std::string::npos) << r.err;
+  }
+  EXPECT_TRUE(fs::is_empty(path("elsewhere")));
+  EXPECT_TRUE(fs::exists(path("out/r.csv")));  // the results are kept
+}
+
 TEST_F(PlotCommand, LogUnitsReachTheAxisLabels) {
   std::ofstream(path("units.yaml")) << "rigflow: 1\nblocks:\n  wave: {type: sine, amplitude: 2, frequency: 1 Hz}\n"
                                        "wires: []\nlog: [{wave.out: m}]\nsimulation: {t_end: 1 s}\n";
