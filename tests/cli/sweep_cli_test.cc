@@ -18,7 +18,15 @@ TEST(SweepCommand, ThreadedAndMpiResultsAreIdentical) {
   const auto threaded = run_rigflow("sweep " + sweep + " --threads 2 --out " + dir + "/threaded.csv");
   ASSERT_EQ(threaded.exit_code, 0) << threaded.err;
   EXPECT_NE(threaded.out.find("20 runs"), std::string::npos) << threaded.out;
-  const std::string mpi = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 "
+  // Under the sanitizers LeakSanitizer would report OpenMPI's own allocations, most of them from
+  // plugins it has unloaded by then (no names to suppress them by): leak checking is off for
+  // the ranks, and on for everything else the suite runs.
+#if defined(__SANITIZE_ADDRESS__)
+  const std::string no_leak_check = "ASAN_OPTIONS=detect_leaks=0 ";
+#else
+  const std::string no_leak_check;
+#endif
+  const std::string mpi = no_leak_check + "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 "
                           "mpirun --oversubscribe -np 3 " + std::string(RIGFLOW_BINARY) + " sweep " + sweep +
                           " --out " + dir + "/mpi.csv > " + dir + "/mpi.log 2>&1";
   ASSERT_EQ(std::system(mpi.c_str()), 0) << file_text(dir + "/mpi.log");

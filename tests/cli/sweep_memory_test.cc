@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <string>
 
 #include "tests/support/test_support.h"
 
@@ -31,6 +32,13 @@ void write_sweep(const std::string& path, int samples) {
 }
 
 TEST(SweepMemory, PeakResidentMemoryDoesNotGrowWithTheNumberOfRuns) {
+#if defined(__SANITIZE_ADDRESS__)
+  // AddressSanitizer holds freed memory back (a 256 MiB quarantine) to catch use after free,
+  // which would read as growth: the children reuse it at once instead.
+  const char* given = std::getenv("ASAN_OPTIONS");
+  const std::string options = std::string(given ? given : "") + ":quarantine_size_mb=0";
+  setenv("ASAN_OPTIONS", options.c_str(), 1);
+#endif
   const std::string dir = std::filesystem::temp_directory_path() / ("rigflow_sweep_memory_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   write_sweep(dir + "/small.yaml", 200);
