@@ -18,15 +18,6 @@ namespace rigflow {
 
 // ---------- results ----------
 
-void ResultTable::begin(const std::vector<std::string>& labels) {
-  labels_ = labels;
-  // Reserve what the run announced, but no more than 64 MiB: a long run still grows as needed.
-  const long cap = (64L << 20) / static_cast<long>(sizeof(double) * (labels_.size() + 1));
-  const auto rows = static_cast<size_t>(std::clamp(expected_rows_, 0L, cap));
-  times_.reserve(times_.size() + rows);
-  values_.reserve(values_.size() + rows * labels_.size());
-}
-
 void ResultTable::write(double t, const double* values) {
   times_.push_back(t);
   values_.insert(values_.end(), values, values + labels_.size());
@@ -382,8 +373,6 @@ void Simulator::start(ResultSink& sink) {
     next_hit_index_[r] = static_cast<long>(std::ceil((t0 - rates[r].offset) / rates[r].period - 1e-9));
   compiled_.settle_modes(ws_, t0);
   process_hits(t0);
-  if (settings_.dt_out > 0 && std::isfinite(settings_.t_end))
-    sink.expect_rows(static_cast<long>(std::min((settings_.t_end - t0) / settings_.dt_out, 1e9)) + 2);
   sink.begin(column_labels(compiled_));
   write_row(sink, t0);
 }

@@ -28,9 +28,6 @@ struct SolverStatistics {
 class ResultSink {
  public:
   virtual ~ResultSink() = default;
-  // Called before begin() with the number of output rows the run will write if it reaches
-  // t_end (a hint: a sink may reserve memory for them).
-  virtual void expect_rows(long /*rows*/) {}
   virtual void begin(const std::vector<std::string>& column_labels) = 0;  // without "t"
   virtual void write(double t, const double* values) = 0;
   virtual void end() {}
@@ -39,8 +36,7 @@ class ResultSink {
 // Keeps every row in memory (for tests and analysis).
 class ResultTable : public ResultSink {
  public:
-  void expect_rows(long rows) override { expected_rows_ = rows; }
-  void begin(const std::vector<std::string>& labels) override;
+  void begin(const std::vector<std::string>& labels) override { labels_ = labels; }
   void write(double t, const double* values) override;
 
   const std::vector<std::string>& labels() const { return labels_; }
@@ -54,7 +50,6 @@ class ResultTable : public ResultSink {
   std::vector<std::string> labels_;
   std::vector<double> times_;
   std::vector<double> values_;
-  long expected_rows_ = 0;
 };
 
 // "block.port" expands to "block.port[0]", "block.port[1]", ... for every element.

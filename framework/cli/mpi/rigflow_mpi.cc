@@ -4,9 +4,9 @@
 // balancing) and gathers the rows; every rank simulates, rank 0 too: its main thread hands out
 // work (polling, so it does not spin a core) while a second thread of it simulates, so
 // `-np N` puts N processes to work. Work goes out in batches that shrink as the sweep nears its
-// end (guided self-scheduling): one message per run cost a fifth of a rank's time in waiting
-// for the reply (bench/sweep_scaling.sh), while small final batches keep the ranks finishing
-// together. Only rank 0's main thread calls MPI (MPI_THREAD_FUNNELED).
+// end (guided self-scheduling), and each worker keeps one batch in hand while it works on
+// another, so it never waits for rank 0's reply: with one run per message and a round trip
+// after each, 2 ranks reached 78 % of twice one rank's rate (bench/sweep_scaling.sh). Only rank 0's main thread calls MPI (MPI_THREAD_FUNNELED).
 // The results file is the same as the threaded one: same rows, same order, same provenance.
 // The C API only: OpenMPI's deprecated C++ bindings would need another library.
 #define OMPI_SKIP_MPICXX 1
@@ -16,6 +16,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -33,30 +34,43 @@ enum Tag { kReady = 1, kResult = 2, kWork = 3, kFailure = 4 };
 
 constexpr int kLargestBatch = 32;
 
-// A worker: asks for work, simulates a batch of runs, sends their rows back in one message
-// (one line each, in the order given); stops on an empty batch.
+// Every message a worker sends gets exactly one batch in reply (empty when nothing is left); a
+// worker has this many requests open at a time: one batch to work on, one on its way.
+constexpr int kRequestsInFlight = 2;
+
+// A worker: asks for work, simulates each batch it receives, sends the batch's rows back in one
+// message (one line each, in the order given), which asks for the next batch. Stops when every
+// request has been answered and the answers have run dry.
 void serve(const rigflow::sweep::SweepSpec& spec, const std::vector<RunPoint>& runs) {
-  MPI_Send(nullptr, 0, MPI_CHAR, 0, kReady, MPI_COMM_WORLD);
+  for (int i = 0; i < kRequestsInFlight; ++i) MPI_Send(nullptr, 0, MPI_CHAR, 0, kReady, MPI_COMM_WORLD);
+  int open_requests = kRequestsInFlight;
+  bool failed = false;
   std::vector<long> batch(kLargestBatch);
-  for (;;) {
+  while (open_requests > 0) {
     MPI_Status status;
     MPI_Recv(batch.data(), kLargestBatch, MPI_LONG, 0, kWork, MPI_COMM_WORLD, &status);
+    --open_requests;
     int count = 0;
     MPI_Get_count(&status, MPI_LONG, &count);
-    if (count == 0) return;
-    std::string rows;
-    int tag = kResult;
+    if (count == 0) continue;  // nothing left: no new request
+    std::string rows = "an earlier run on this rank failed";
+    int tag = kFailure;
     try {
-      for (int i = 0; i < count; ++i) {
-        const RunPoint& point = runs[static_cast<size_t>(batch[i])];
-        rows += rigflow::sweep::format_row(point, rigflow::sweep::run_one(spec, point, rigflow::standard_registry()));
-        rows += '\n';
+      if (!failed) {
+        rows.clear();
+        for (int i = 0; i < count; ++i) {
+          const RunPoint& point = runs[static_cast<size_t>(batch[i])];
+          rows += rigflow::sweep::format_row(point, rigflow::sweep::run_one(spec, point, rigflow::standard_registry()));
+          rows += '\n';
+        }
+        tag = kResult;
       }
     } catch (const std::exception& e) {
       rows = e.what();
-      tag = kFailure;
+      failed = true;
     }
     MPI_Send(rows.data(), static_cast<int>(rows.size()), MPI_CHAR, 0, tag, MPI_COMM_WORLD);
+    ++open_requests;
   }
 }
 
@@ -102,7 +116,7 @@ int coordinate(const rigflow::sweep::SweepSpec& spec, const std::vector<RunPoint
   // Guided self-scheduling: a share of what is left, so the last batches are single runs.
   auto batch_size = [&]() -> size_t {
     std::lock_guard<std::mutex> guard(lock);
-    return std::clamp<size_t>(pending.size() / (2 * static_cast<size_t>(ranks)), 1, kLargestBatch);
+    return std::clamp<size_t>(pending.size() / (2 * kRequestsInFlight * static_cast<size_t>(ranks)), 1, kLargestBatch);
   };
   // Rank 0's own simulations, in a thread beside the coordinating loop (no MPI calls in it).
   auto simulate_here = [&]() {
@@ -123,25 +137,29 @@ int coordinate(const rigflow::sweep::SweepSpec& spec, const std::vector<RunPoint
     }
   };
   std::thread local(simulate_here);
-  std::vector<std::vector<long>> working_on(static_cast<size_t>(ranks));
-  int active = ranks - 1;
-  while (active > 0) {
+  // Per worker, the batches sent and not yet answered, oldest first (MPI keeps the order of the
+  // messages between two ranks, so answers come back in this order).
+  std::vector<std::deque<std::vector<long>>> working_on(static_cast<size_t>(ranks));
+  long open_requests = static_cast<long>(ranks - 1) * kRequestsInFlight;
+  while (open_requests > 0) {
     // Poll with a short sleep: a blocking probe busy-waits in OpenMPI and would take a core
-    // from the simulations. 200 us is small beside a batch of runs (milliseconds each).
+    // from the simulations. A worker has its next batch in hand, so the delay costs nothing.
     int arrived = 0;
     MPI_Status status;
     MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &arrived, &status);
     if (!arrived) {
-      std::this_thread::sleep_for(std::chrono::microseconds(200));
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
       continue;
     }
     int length = 0;
     MPI_Get_count(&status, MPI_CHAR, &length);
     std::string message(static_cast<size_t>(length), '\0');
     MPI_Recv(message.data(), length, MPI_CHAR, status.MPI_SOURCE, status.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-    {
+    auto& queue = working_on[static_cast<size_t>(status.MPI_SOURCE)];
+    if (status.MPI_TAG == kResult || status.MPI_TAG == kFailure) {
       std::lock_guard<std::mutex> guard(lock);
-      const std::vector<long>& batch = working_on[static_cast<size_t>(status.MPI_SOURCE)];
+      const std::vector<long> batch = std::move(queue.front());
+      queue.pop_front();
       if (status.MPI_TAG == kResult) {
         const std::vector<std::string> lines = lines_of(message);
         if (lines.size() != batch.size() && failure.empty())
@@ -151,10 +169,10 @@ int coordinate(const rigflow::sweep::SweepSpec& spec, const std::vector<RunPoint
       }
       if (status.MPI_TAG == kFailure && failure.empty()) failure = message;
     }
-    std::vector<long>& next = working_on[static_cast<size_t>(status.MPI_SOURCE)];
-    next = take(batch_size());
+    std::vector<long> next = take(batch_size());
     MPI_Send(next.data(), static_cast<int>(next.size()), MPI_LONG, status.MPI_SOURCE, kWork, MPI_COMM_WORLD);
-    if (next.empty()) --active;
+    if (next.empty()) --open_requests;  // the worker makes no new request for an empty batch
+    else queue.push_back(std::move(next));
   }
   local.join();
   journal.close();
