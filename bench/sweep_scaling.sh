@@ -53,18 +53,26 @@ for config in threads1 threads2 mpi1 mpi2; do
 done
 read -r small_wall small_rss < <(measure small "$rigflow" sweep "$work/small.yaml" --threads 1 --out "$work/small.csv")
 
+# The sweep's own timing line ("sweep: N runs in T s ..."): from the first run to the file written.
+sweep_seconds() { sed -n 's/^sweep: [0-9]* runs in \([0-9.]*\) s.*/\1/p' "$work/$1.log"; }
+
 python3 - "$runs" "${wall[threads1]}" "${wall[threads2]}" "${wall[mpi1]}" "${wall[mpi2]}" \
-  "$small_rss" "${rss[threads1]}" "${rss[mpi1]}" "$small_wall" <<'PY'
+  "$small_rss" "${rss[threads1]}" "${rss[mpi1]}" "$small_wall" \
+  "$(sweep_seconds threads1)" "$(sweep_seconds threads2)" "$(sweep_seconds mpi1)" "$(sweep_seconds mpi2)" <<'PY'
 import sys
 runs = int(sys.argv[1])
 t1, t2, m1, m2 = (float(v) for v in sys.argv[2:6])
 small_rss, big_rss, mpi_rss = (int(v) for v in sys.argv[6:9])
+s_t1, s_t2, s_m1, s_m2 = (float(v) for v in sys.argv[10:14])
 print(f"sweep throughput, {runs} runs of 2 s of tlip_momentum.yaml (identical result files):")
-for label, one, two in (("threads", t1, t2), ("MPI ranks", m1, m2)):
-    r1, r2 = runs / one, runs / two
-    efficiency = r2 / (2 * r1)
-    print(f"  {label:9s}: 1 -> {r1:7.1f} runs/s, 2 -> {r2:7.1f} runs/s; scaling efficiency at 2: "
-          f"{100 * efficiency:5.1f} % (target >= 90 %: {'ok' if efficiency >= 0.9 else 'MISSED'})")
+# Whole command (process start, and under mpirun the launch of the ranks, included), then the
+# sweep itself as it reports it (first run to results written): the target is judged on both.
+for label, one, two, s_one, s_two in (("threads", t1, t2, s_t1, s_t2), ("MPI ranks", m1, m2, s_m1, s_m2)):
+    for what, a, b in (("whole command", one, two), ("sweep itself ", s_one, s_two)):
+        r1, r2 = runs / a, runs / b
+        efficiency = r2 / (2 * r1)
+        print(f"  {label:9s}, {what}: 1 -> {r1:7.1f} runs/s, 2 -> {r2:7.1f} runs/s; scaling efficiency at 2: "
+              f"{100 * efficiency:5.1f} % (target >= 90 %: {'ok' if efficiency >= 0.9 else 'MISSED'})")
 print(f"peak memory (max RSS), 1 thread: {runs // 10} runs {small_rss / 1024:.1f} MiB, {runs} runs "
       f"{big_rss / 1024:.1f} MiB, ratio {big_rss / small_rss:.3f} (flat: {'ok' if big_rss < small_rss * 1.1 else 'MISSED'})")
 print(f"peak memory (max RSS), mpirun -np 1 (mpirun's own RSS): {mpi_rss / 1024:.1f} MiB")

@@ -1,6 +1,7 @@
 // rigflow sweep SWEEP.yaml [--threads N] [--out FILE] [--resume]: many runs of one diagram.
 #include <unistd.h>
 
+#include <chrono>
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
@@ -54,7 +55,9 @@ Action add_sweep_command(CLI::App& app) {
       progress->set_total(static_cast<double>(total));
       progress->update(static_cast<double>(done));
     };
+    const auto started = std::chrono::steady_clock::now();
     const sweep::SweepSummary summary = sweep::run_sweep(spec, standard_registry(), *options);
+    const std::chrono::duration<double> took = std::chrono::steady_clock::now() - started;
     progress->finish();
     if (summary.interrupted) {
       std::cerr << "interrupted: " << summary.finished + summary.skipped << " of " << summary.total
@@ -63,6 +66,7 @@ Action add_sweep_command(CLI::App& app) {
     }
     std::cout << "wrote " << options->out << ": " << summary.total << " runs (" << summary.failed << " failed, "
               << summary.skipped << " resumed)\n";
+    std::cout << sweep::timing_line(summary.finished, took.count());
     return 0;
   };
 }

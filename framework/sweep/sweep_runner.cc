@@ -6,6 +6,7 @@
 #include <charconv>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <limits>
 #include <mutex>
 #include <sstream>
@@ -250,6 +251,14 @@ SweepSummary run_sweep(const SweepSpec& spec, const BlockRegistry& registry, con
   write_results(options.out, spec, rows);
   std::filesystem::remove(journal_path);
   return summary;
+}
+
+std::string timing_line(long runs, double seconds) {
+  std::ostringstream line;
+  line << std::fixed << std::setprecision(3) << "sweep: " << runs << " runs in " << seconds << " s ("
+       << std::setprecision(1) << (seconds > 0 ? static_cast<double>(runs) / seconds : 0.0)
+       << " runs/s), not counting start-up\n";
+  return line.str();
 }
 
 }  // namespace rigflow::sweep

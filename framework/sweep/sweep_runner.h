@@ -47,6 +47,11 @@ struct SweepSummary {
 // sorted by run index and removes the journal.
 SweepSummary run_sweep(const SweepSpec& spec, const BlockRegistry& registry, const SweepOptions& options);
 
+// "sweep: N runs in T s (R runs/s), not counting start-up\n": the time from the first run handed
+// out to the results file written, printed by the threaded and the MPI sweep alike (under
+// mpirun the launch of the ranks takes a constant few tenths of a second more).
+std::string timing_line(long runs, double seconds);
+
 // Indices already in a journal file (for resuming), with their row text.
 std::vector<std::pair<long, std::string>> read_journal(const std::string& path);
 // Writes the final results file from row texts (sorted by index here).

@@ -18,6 +18,8 @@ TEST(SweepCommand, ThreadedAndMpiResultsAreIdentical) {
   const auto threaded = run_rigflow("sweep " + sweep + " --threads 2 --out " + dir + "/threaded.csv");
   ASSERT_EQ(threaded.exit_code, 0) << threaded.err;
   EXPECT_NE(threaded.out.find("20 runs"), std::string::npos) << threaded.out;
+  // Both report the sweep's own time (bench/sweep_scaling.sh reads it).
+  EXPECT_NE(threaded.out.find("sweep: 20 runs in "), std::string::npos) << threaded.out;
   // Under the sanitizers LeakSanitizer would report OpenMPI's own allocations, most of them from
   // plugins it has unloaded by then (no names to suppress them by): leak checking is off for
   // the ranks, and on for everything else the suite runs.
@@ -31,6 +33,7 @@ TEST(SweepCommand, ThreadedAndMpiResultsAreIdentical) {
                           " --out " + dir + "/mpi.csv > " + dir + "/mpi.log 2>&1";
   ASSERT_EQ(std::system(mpi.c_str()), 0) << file_text(dir + "/mpi.log");
   EXPECT_NE(file_text(dir + "/mpi.log").find("on 3 MPI ranks"), std::string::npos) << file_text(dir + "/mpi.log");
+  EXPECT_NE(file_text(dir + "/mpi.log").find("sweep: 20 runs in "), std::string::npos) << file_text(dir + "/mpi.log");
   const std::string a = file_text(dir + "/threaded.csv"), b = file_text(dir + "/mpi.csv");
   EXPECT_FALSE(a.empty());
   EXPECT_EQ(a, b);

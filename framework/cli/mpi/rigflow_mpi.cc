@@ -86,6 +86,7 @@ std::vector<std::string> lines_of(const std::string& text) {
 // Rank 0: hands out the runs not yet journalled, journals each row, writes the file at the end.
 int coordinate(const rigflow::sweep::SweepSpec& spec, const std::vector<RunPoint>& runs, const std::string& out,
                bool resume, int ranks) {
+  const auto started = std::chrono::steady_clock::now();
   const std::string journal_path = out + ".partial";
   std::vector<std::pair<long, std::string>> rows;
   std::vector<char> done(runs.size(), 0);
@@ -93,6 +94,7 @@ int coordinate(const rigflow::sweep::SweepSpec& spec, const std::vector<RunPoint
   else std::filesystem::remove(journal_path);
   for (const auto& [index, text] : rows)
     if (index >= 0 && index < static_cast<long>(runs.size())) done[index] = 1;
+  const size_t done_before = static_cast<size_t>(std::count(done.begin(), done.end(), 1));
   std::ofstream journal(journal_path, std::ios::app);
   std::vector<long> pending;
   for (size_t i = runs.size(); i-- > 0;)
@@ -182,7 +184,9 @@ int coordinate(const rigflow::sweep::SweepSpec& spec, const std::vector<RunPoint
   }
   rigflow::sweep::write_results(out, spec, rows);
   std::filesystem::remove(journal_path);
+  const std::chrono::duration<double> took = std::chrono::steady_clock::now() - started;
   std::cout << "wrote " << out << ": " << runs.size() << " runs on " << ranks << " MPI ranks\n";
+  std::cout << rigflow::sweep::timing_line(static_cast<long>(runs.size() - done_before), took.count());
   return 0;
 }
 
