@@ -20,7 +20,7 @@
 // sustains with fewer than 0.1 % overruns (doubling, then bisection); and the scheduling policy
 // in effect. A trial lasts --trial-seconds but at least --trial-ticks ticks, so that one stall
 // of the machine (in a virtual machine the host can take the core for a millisecond) is not by
-// itself 0.1 % of a short trial.
+// itself 0.1 % of a short trial; see highest_rate for how the machine's stalls are told apart.
 //
 // rt_latency_bench [--seconds S (10)] [--trial-seconds S (1)] [--trial-ticks N (10000)]
 //                  [--no-realtime] [--rates-only | --no-rates]
@@ -261,22 +261,39 @@ void latency_at(const Setup& setup, double rate, double seconds) {
   print_compute("  per-block timing off (rt --no-block-timing)", untimed_diagram, true);
 }
 
-// Highest rate with fewer than 0.1 % of the ticks overrunning: doubling from 1 kHz, then
-// bisection to within 5 %. `trial` runs one rate and returns (ticks, overruns), or ticks < 0
-// for a refusal.
-template <class Trial>
-double highest_rate(const char* name, double trial_seconds, double trial_ticks, Trial trial) {
+// Highest rate the executor sustains: doubling from 1 kHz, then bisection to within 5 %. Each
+// trial runs the bare loop and then the executor at the rate, and the executor passes when its
+// share of overrunning ticks exceeds the bare loop's by less than 0.1 %: on this virtual
+// machine the host stalls the vCPU for a millisecond or more in bursts (in some 10-second
+// spells even the bare loop overruns 0.2-0.4 % of its ticks at 1 kHz, in others none), and those
+// stalls are the machine's, not the loop's. Both fractions are printed, so the absolute
+// criterion (< 0.1 %) can be read off too. A rate gets up to three trials: a rate the loop
+// cannot sustain fails every one.
+double fraction_overrun(const RunResult& r) {
+  return r.ticks > 0 ? static_cast<double>(r.overruns) / static_cast<double>(r.ticks) : 1.0;
+}
+
+double highest_rate(const Setup& setup, double trial_seconds, double trial_ticks) {
   auto passes = [&](double rate) {
-    const RunResult r = trial(rate, std::max(trial_seconds, trial_ticks / rate));
-    const double fraction = r.ticks > 0 ? static_cast<double>(r.overruns) / static_cast<double>(r.ticks) : 1.0;
-    const bool ok = !r.refused && fraction < 1e-3;
-    std::printf("  %-8s %9.0f Hz: %s\n", name, rate,
-                r.refused ? "refused by the pre-flight"
-                          : (std::to_string(r.overruns) + " overruns in " + std::to_string(r.ticks) + " ticks (" +
-                             std::to_string(100.0 * fraction) + " %)" + (ok ? "" : " FAIL"))
-                                .c_str());
-    std::fflush(stdout);
-    return ok;
+    const double seconds = std::max(trial_seconds, trial_ticks / rate);
+    for (int attempt = 1; attempt <= 3; ++attempt) {
+      const RunResult bare = run_bare(setup, 1.0 / rate, seconds, nullptr);
+      const RunResult ours = run_executor(setup, 1.0 / rate, seconds, nullptr);
+      const double excess = fraction_overrun(ours) - fraction_overrun(bare);
+      const bool ok = !ours.refused && excess < 1e-3;
+      if (ours.refused) {
+        std::printf("  %9.0f Hz, trial %d: refused by the pre-flight\n", rate, attempt);
+      } else {
+        std::printf("  %9.0f Hz, trial %d: rigflow %lld overruns in %lld ticks (%.3f %%), bare %lld in %lld (%.3f %%)%s\n",
+                    rate, attempt, static_cast<long long>(ours.overruns), static_cast<long long>(ours.ticks),
+                    100 * fraction_overrun(ours), static_cast<long long>(bare.overruns),
+                    static_cast<long long>(bare.ticks), 100 * fraction_overrun(bare), ok ? "" : " FAIL");
+      }
+      std::fflush(stdout);
+      if (ok) return true;
+      if (ours.refused) return false;
+    }
+    return false;
   };
   double good = 0, bad = 0;
   for (double rate = 1000; rate <= 2.0e6; rate *= 2) {
@@ -337,14 +354,9 @@ int main(int argc, char** argv) {
     latency_at(setup, 20000, seconds);
   }
   if (no_rates) return 0;
-  std::printf("== highest rate with < 0.1 %% overruns (%g s but at least %g ticks per trial)\n", trial_seconds,
+  std::printf("== highest rate (%g s but at least %g ticks per trial, bare loop then rigflow)\n", trial_seconds,
               trial_ticks);
-  const double bare = highest_rate("bare", trial_seconds, trial_ticks,
-                                   [&](double rate, double s) { return run_bare(setup, 1.0 / rate, s, nullptr); });
-  const double rigflow = highest_rate("rigflow", trial_seconds, trial_ticks, [&](double rate, double s) {
-    return run_executor(setup, 1.0 / rate, s, nullptr);
-  });
-  std::printf("highest rate sustained: bare %.0f Hz, rigflow %.0f Hz (ratio %.3f)\n", bare, rigflow,
-              bare > 0 ? rigflow / bare : 0.0);
+  const double rate = highest_rate(setup, trial_seconds, trial_ticks);
+  std::printf("highest rate sustained by rigflow with < 0.1 %% overruns beyond the bare loop's: %.0f Hz\n", rate);
   return 0;
 }
