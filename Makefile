@@ -30,12 +30,15 @@ clean:
 # Hardening (issue 8): the whole suite under ASan+UBSan, and the loader fuzzer.
 # -O1 keeps the sanitized suite within a few times the normal run time (-O0 is ~10x slower).
 SECONDS ?= 60
+# The sanitized tests one at a time: the real-time and browser tests keep their timing margins
+# (measured times in docs/hardening.md).
+ASAN_TEST_JOBS ?= 1
 .PHONY: test-asan fuzz
 test-asan: deps
 	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g -O1" -DRIGFLOW_SANITIZE=ON
 	cmake --build build-asan -j $(JOBS)
 	cd build-asan && ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0 \
-	  UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j $(JOBS)
+	  UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j $(ASAN_TEST_JOBS)
 
 fuzz: deps
 	CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRIGFLOW_FUZZ=ON
