@@ -72,11 +72,6 @@ std::string lag_diagram(double period) {
          "log: [y.out, hold.out]\n";
 }
 
-std::unique_ptr<CompiledDiagram> compile(const std::string& yaml) {
-  static const BlockRegistry registry = realtime_test_registry();
-  return std::make_unique<CompiledDiagram>(build_diagram(load_diagram_text(yaml, "test.yaml"), registry));
-}
-
 class CollectingLog : public LogConsumer {
  public:
   void begin(const std::vector<std::string>& columns) override { columns_ = columns; }

@@ -33,11 +33,6 @@ const char* kDiagram =
     "  clip: {type: saturation, lower: -5, upper: 5}\n"
     "wires: [command.out -> hold.in, command.out -> twice.in, command.out -> clip.in]\n";
 
-std::unique_ptr<CompiledDiagram> compile(const std::string& yaml) {
-  static const BlockRegistry registry = realtime_test_registry();
-  return std::make_unique<CompiledDiagram>(build_diagram(load_diagram_text(yaml, "test.yaml"), registry));
-}
-
 int block_index(const CompiledDiagram& compiled, const std::string& name) {
   for (int b = 0; b < compiled.diagram().num_blocks(); ++b)
     if (compiled.diagram().block(b).name() == name) return b;

@@ -5,8 +5,11 @@
 #include <time.h>
 
 #include <memory>
+#include <string>
 
 #include "blocks/standard_blocks.h"
+#include "framework/compiled_diagram.h"
+#include "framework/loader.h"
 #include "framework/registry.h"
 
 namespace rigflow::testing {
@@ -57,6 +60,12 @@ inline BlockRegistry realtime_test_registry() {
   registry.add({"busy", "test", "spins", {{"in", "1", ""}}, {{"out", "1", ""}}, {{"seconds", "number", "", ""}}, ""},
                [](const BlockParameters& p) { return std::make_unique<Busy>(p.number("seconds")); });
   return registry;
+}
+
+// A diagram given as YAML text, built with the registry above and compiled.
+inline std::unique_ptr<CompiledDiagram> compile(const std::string& yaml) {
+  static const BlockRegistry registry = realtime_test_registry();
+  return std::make_unique<CompiledDiagram>(build_diagram(load_diagram_text(yaml, "test.yaml"), registry));
 }
 
 }  // namespace rigflow::testing
