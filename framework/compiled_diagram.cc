@@ -127,7 +127,7 @@ CompiledDiagram::CompiledDiagram(Diagram diagram) : diagram_(std::move(diagram))
   // evaluation order. A zero-crossing function may read any input of its block; an upstream
   // block is followed further only through inputs that feed one of its outputs directly (a
   // plant's outputs come from its state, so the controller that drives it is not evaluated at
-  // every root-function call: a quarter of the pendulum's diagram time, bench/tlip_bench.cc).
+  // every root-function call: a fifth of rigflow's own instructions in bench/tlip_bench.cc).
   std::vector<char> feeds_crossing(n, 0);
   std::vector<int> stack(blocks_with_zero_crossings_.begin(), blocks_with_zero_crossings_.end());
   std::vector<char> has_crossing(n, 0);

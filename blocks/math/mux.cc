@@ -5,7 +5,7 @@
 
 namespace rigflow {
 
-Mux::Mux(const std::vector<int>& widths) : widths_(widths) {
+Mux::Mux(const std::vector<int>& widths) {
   if (widths.empty()) throw std::invalid_argument("a mux needs at least one input");
   int total = 0;
   for (size_t i = 0; i < widths.size(); ++i) {
@@ -18,12 +18,10 @@ Mux::Mux(const std::vector<int>& widths) : widths_(widths) {
 
 void Mux::calc_outputs(const Context& context) const {
   double* out = context.output(0);
-  const int count = static_cast<int>(widths_.size());
-  for (int i = 0; i < count; ++i) {
-    const double* in = context.input(i);
-    const int width = widths_[static_cast<size_t>(i)];
-    for (int k = 0; k < width; ++k) out[k] = in[k];
-    out += width;
+  for (size_t i = 0; i < inputs().size(); ++i) {
+    const double* in = context.input(static_cast<int>(i));
+    const int width = inputs()[i].width;
+    for (int k = 0; k < width; ++k) *out++ = in[k];
   }
 }
 

@@ -17,9 +17,6 @@ class Mux : public Block {
   explicit Mux(const std::vector<int>& widths);
   std::string type_name() const override { return "mux"; }
   void calc_outputs(const Context& context) const override;
-
- private:
-  std::vector<int> widths_;  // a copy of the input widths: the loop then reads one small array
 };
 
 void register_mux(BlockRegistry& registry);
