@@ -8,6 +8,14 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
 
+# Full -g made every test binary ~100 MB of DWARF (Eigen's templates): the build plus the
+# sanitizer build took 23 GB and once filled CI's disk. Line tables (-g1) keep file:line in
+# backtraces and sanitizer reports at a ninth of the size, and compile 30 % faster.
+option(RIGFLOW_LINE_TABLES_ONLY "Limit debug information to line tables (-g1)" ON)
+if(RIGFLOW_LINE_TABLES_ONLY)
+  add_compile_options($<$<CONFIG:RelWithDebInfo,Debug>:-g1>)
+endif()
+
 option(RIGFLOW_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(RIGFLOW_FUZZ "Build the libFuzzer target (needs clang)" OFF)
 if(RIGFLOW_SANITIZE OR RIGFLOW_FUZZ)
