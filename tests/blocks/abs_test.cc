@@ -77,11 +77,8 @@ simulation:
   dt_out: 0.01
   solver: {method: bdf, rtol: 1e-10, atol: 1e-12}
 )");
-  Simulator simulator(*compiled, compiled->diagram().simulation);
-  ResultTable table;
-  simulator.run(table);
-  ASSERT_EQ(simulator.event_times().size(), 1u);
-  EXPECT_NEAR(simulator.event_times()[0], M_PI, 1e-9);
+  const auto [table, events] = simulate_with_events(*compiled);
+  expect_events_near(events, {M_PI}, 1e-9);
   const auto magnitude = table.series("magnitude.out[0]"), area = table.series("area.out[0]");
   for (int r = 0; r < table.rows(); ++r) {
     const double t = table.times()[r];

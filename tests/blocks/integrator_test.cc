@@ -105,15 +105,10 @@ simulation:
   dt_out: 0.01
   solver: {method: bdf, rtol: 1e-10, atol: 1e-12}
 )");
-  Simulator simulator(*compiled, compiled->diagram().simulation);
-  ResultTable table;
-  simulator.run(table);
-  const std::vector<double> expected = {M_PI / 6, M_PI / 2, M_PI, 1.5 * M_PI, 2 * M_PI};
-  const std::vector<double>& events = simulator.event_times();
-  ASSERT_EQ(events.size(), expected.size());
+  const auto [table, events] = simulate_with_events(*compiled);
   // Reaching a limit is located where the state meets it: to the solver's tolerance on the state
   // (divided by the rate there, about 1). Leaving is where the input changes sign.
-  for (size_t i = 0; i < expected.size(); ++i) EXPECT_NEAR(events[i], expected[i], 1e-8) << "event " << i;
+  expect_events_near(events, {M_PI / 6, M_PI / 2, M_PI, 1.5 * M_PI, 2 * M_PI}, 1e-8);
   const auto y = table.series("y.out[0]");
   for (int r = 0; r < table.rows(); ++r) {
     const double t = table.times()[r];

@@ -71,11 +71,8 @@ simulation:
   dt_out: 0.01
   solver: {method: bdf, rtol: 1e-10, atol: 1e-12}
 )");
-  Simulator simulator(*compiled, compiled->diagram().simulation);
-  ResultTable table;
-  simulator.run(table);
-  ASSERT_EQ(simulator.event_times().size(), 1u);
-  EXPECT_NEAR(simulator.event_times()[0], 0.7, 1e-12);
+  const auto [table, events] = simulate_with_events(*compiled);
+  expect_events_near(events, {0.7}, 1e-12);
   const auto r = table.series("r.out[0]"), area = table.series("area.out[0]");
   for (int row = 0; row < table.rows(); ++row) {
     const double t = table.times()[row], after = std::max(0.0, t - 0.7);

@@ -125,12 +125,8 @@ simulation:
   dt_out: 0.01
   solver: {method: bdf, rtol: 1e-10, atol: 1e-12}
 )");
-  Simulator simulator(*compiled, compiled->diagram().simulation);
-  ResultTable table;
-  simulator.run(table);
-  const std::vector<double> expected = {M_PI / 6, 5 * M_PI / 6, 7 * M_PI / 6, 11 * M_PI / 6};
-  ASSERT_EQ(simulator.event_times().size(), expected.size());
-  for (size_t i = 0; i < expected.size(); ++i) EXPECT_NEAR(simulator.event_times()[i], expected[i], 1e-9);
+  const auto [table, events] = simulate_with_events(*compiled);
+  expect_events_near(events, {M_PI / 6, 5 * M_PI / 6, 7 * M_PI / 6, 11 * M_PI / 6}, 1e-9);
   const auto clipped = table.series("clip.out[0]"), area = table.series("area.out[0]");
   for (int r = 0; r < table.rows(); ++r) {
     const double t = table.times()[r];

@@ -123,9 +123,7 @@ wires: [gravity.out -> ball.a]
 log: [ball.x, ball.v]
 simulation: {t_end: 6, dt_out: 0.5, solver: {rtol: 1e-10, atol: 1e-12}}
 )");
-  Simulator simulator(*compiled, compiled->diagram().simulation);
-  ResultTable table;
-  simulator.run(table);
+  const auto [table, events] = simulate_with_events(*compiled);
   double t = std::sqrt(2 * h / g), impact_speed = std::sqrt(2 * g * h);
   int impacts = 1;
   while (e * impact_speed >= rest_speed) {
@@ -133,7 +131,6 @@ simulation: {t_end: 6, dt_out: 0.5, solver: {rtol: 1e-10, atol: 1e-12}}
     impact_speed *= e;
     ++impacts;
   }
-  const auto& events = simulator.event_times();
   ASSERT_EQ(static_cast<int>(events.size()), impacts);
   EXPECT_NEAR(events.back(), t, 1e-8);
   EXPECT_EQ(table.series("ball.x[0]").back(), 0.0);  // exactly on the floor

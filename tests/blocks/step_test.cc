@@ -63,11 +63,8 @@ simulation:
   dt_out: 0.1
   solver: {method: bdf, rtol: 1e-10, atol: 1e-12}
 )");
-  Simulator simulator(*compiled, compiled->diagram().simulation);
-  ResultTable table;
-  simulator.run(table);
-  ASSERT_EQ(simulator.event_times().size(), 1u);
-  EXPECT_NEAR(simulator.event_times()[0], 0.337, 1e-12);
+  const auto [table, events] = simulate_with_events(*compiled);
+  expect_events_near(events, {0.337}, 1e-12);
   // The integral's kink sits exactly at the step: checked at output times on both sides.
   const auto area = table.series("area.out[0]");
   for (int r = 0; r < table.rows(); ++r) {

@@ -209,11 +209,8 @@ struct RunResult {
 };
 RunResult run(const std::string& yaml) {
   auto compiled = compile_text(yaml);
-  Simulator simulator(*compiled, compiled->diagram().simulation);
-  ResultTable table;
-  simulator.run(table);
-  RunResult r{simulator.event_times(), table.times(), table.series("s.mode[0]")};
-  return r;
+  const auto [table, events] = simulate_with_events(*compiled);
+  return RunResult{events, table.times(), table.series("s.mode[0]")};
 }
 
 // The times at which the logged mode differs from the previous row's must match `switches`:

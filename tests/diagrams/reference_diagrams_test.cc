@@ -9,23 +9,13 @@
 namespace rigflow::testing {
 namespace {
 
-struct Run {
-  ResultTable table;
-  std::vector<double> events;
-};
-
-Run run_diagram(const std::string& name, const LoadOptions& options = {}) {
-  auto compiled = compile_file(source_path("diagrams/" + name), options);
-  Simulator simulator(*compiled, compiled->diagram().simulation);
-  Run run;
-  simulator.run(run.table);
-  run.events = simulator.event_times();
-  return run;
+SimulationRun run_diagram(const std::string& name, const LoadOptions& options = {}) {
+  return simulate_with_events(*compile_file(source_path("diagrams/" + name), options));
 }
 
 // ---------- harmonic oscillator: x'' = -omega^2 x ----------
 
-void check_oscillator(const Run& run, double omega, double x0, double v0) {
+void check_oscillator(const SimulationRun& run, double omega, double x0, double v0) {
   const auto x = run.table.series("position.out[0]");
   const auto v = run.table.series("velocity.out[0]");
   const double amplitude = std::hypot(x0, v0 / omega);
@@ -88,7 +78,7 @@ struct SaturationSolution {
   }
 };
 
-void check_saturation(const Run& run, const SaturationSolution& exact, double t_end) {
+void check_saturation(const SimulationRun& run, const SaturationSolution& exact, double t_end) {
   const std::vector<double> expected = exact.event_times(t_end);
   ASSERT_EQ(run.events.size(), expected.size());
   for (size_t i = 0; i < expected.size(); ++i)
@@ -141,7 +131,7 @@ struct BallSolution {
   }
 };
 
-void check_ball(const Run& run, const BallSolution& exact) {
+void check_ball(const SimulationRun& run, const BallSolution& exact) {
   const std::vector<double> expected = exact.impacts();
   ASSERT_EQ(run.events.size(), expected.size());
   double worst_time = 0;

@@ -8,7 +8,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -72,6 +74,61 @@ class RigLoopback : public ::testing::Test {
     return copy;
   }
   const std::string& pseudo_terminal() const { return pseudo_terminal_; }
+
+  // Starts `rigflow rig-emulator` with the pendulum of paper 000 (diagrams/rigs/tlip_plant.yaml)
+  // on `rig` for `seconds`, plus `extra` arguments; its output goes to emulator.out(.err) here.
+  pid_t start_pendulum_emulator(const std::string& rig, double seconds, const std::vector<std::string>& extra = {}) {
+    std::vector<std::string> arguments = {"rig-emulator", "--rig", rig, "--plant",
+                                          source_path("diagrams/rigs/tlip_plant.yaml"), "--duration",
+                                          std::to_string(seconds)};
+    arguments.insert(arguments.end(), extra.begin(), extra.end());
+    return spawn_rigflow(arguments, path("emulator.out"));
+  }
+  // The pendulum's controller, `rigflow rt diagrams/tlip_momentum.yaml` on `rig` for `seconds`
+  // with its log in rt.csv here: run to its end, or started in the background (output to rt.out).
+  CommandResult run_pendulum_rt(const std::string& rig, double seconds) {
+    return run_rigflow("rt " + source_path("diagrams/tlip_momentum.yaml") + " --rig " + rig + " --duration " +
+                       std::to_string(seconds) + " --log " + path("rt.csv"));
+  }
+  pid_t start_pendulum_rt(const std::string& rig, double seconds, const std::vector<std::string>& extra = {}) {
+    std::vector<std::string> arguments = {"rt",         source_path("diagrams/tlip_momentum.yaml"), "--rig", rig,
+                                          "--duration", std::to_string(seconds), "--log", path("rt.csv")};
+    arguments.insert(arguments.end(), extra.begin(), extra.end());
+    return spawn_rigflow(arguments, path("rt.out"));
+  }
+
+  // rt's summary (`rt_output`) reports every row of `log` written and none dropped, and the
+  // ticks are consecutive except after an overrun, whose skipped periods show as a gap.
+  static void expect_complete_log(const std::string& rt_output, const Csv& log) {
+    ASSERT_FALSE(log.rows.empty());
+    EXPECT_NE(rt_output.find("log: " + std::to_string(log.rows.size()) + " records written, 0 dropped"),
+              std::string::npos)
+        << rt_output;
+    const int tick = log.column("tick"), overrun = log.column("overrun");
+    ASSERT_GE(tick, 0);
+    ASSERT_GE(overrun, 0);
+    for (std::size_t r = 1; r < log.rows.size(); ++r) {
+      if (log.rows[r - 1][overrun] == 0) {
+        ASSERT_EQ(log.rows[r][tick], log.rows[r - 1][tick] + 1) << "row " << r;
+      }
+    }
+  }
+  // The emulated pendulum (its log `plant`) never came near falling while the firmware was
+  // armed; returns theta1 at the last armed row (NaN if it never was armed).
+  static double expect_pendulum_upright(const Csv& plant) {
+    const int theta1 = plant.column("plant.x[0]"), armed = plant.column("firmware.armed");
+    EXPECT_GE(theta1, 0);
+    EXPECT_GE(armed, 0);
+    if (theta1 < 0 || armed < 0) return NAN;
+    double last_armed_theta1 = NAN, worst = 0;
+    for (const auto& row : plant.rows) {
+      if (row[armed] == 0) continue;
+      worst = std::max(worst, std::abs(row[theta1]));
+      last_armed_theta1 = row[theta1];
+    }
+    EXPECT_LT(worst, 0.6) << "the pendulum fell";
+    return last_armed_theta1;
+  }
 
   std::filesystem::path directory_;
   std::string pseudo_terminal_;

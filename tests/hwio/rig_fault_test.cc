@@ -28,37 +28,13 @@ class RigFaults : public RigLoopback {
   // Runs the emulator with `faults` and rt for `seconds`; returns rt's result.
   CommandResult run(const std::string& faults, double seconds, double emulator_seconds) {
     rig_ = private_rig("tests/hwio/rigs/tlip_udp_test.yaml");
-    const pid_t emulator = spawn_rigflow({"rig-emulator", "--rig", rig_, "--plant", source_path("diagrams/rigs/tlip_plant.yaml"),
-                                          "--duration", std::to_string(emulator_seconds), "--log", path("plant.csv"),
-                                          "--fault", faults},
-                                         path("emulator.out"));
-    CommandResult rt = run_rigflow("rt " + source_path("diagrams/tlip_momentum.yaml") + " --rig " + rig_ +
-                                   " --duration " + std::to_string(seconds) + " --log " + path("rt.csv"));
+    const pid_t emulator =
+        start_pendulum_emulator(rig_, emulator_seconds, {"--log", path("plant.csv"), "--fault", faults});
+    CommandResult rt = run_pendulum_rt(rig_, seconds);
     emulator_exit_ = wait_exit(emulator);
     return rt;
   }
-  void expect_balanced() {
-    const Csv plant = read_csv(path("plant.csv"));
-    const int theta1 = plant.column("plant.x[0]"), armed = plant.column("firmware.armed");
-    ASSERT_GE(theta1, 0);
-    double worst = 0;
-    for (const auto& row : plant.rows)
-      if (row[armed] != 0) worst = std::max(worst, std::abs(row[theta1]));
-    EXPECT_LT(worst, 0.6) << "the pendulum fell";
-  }
-  void expect_complete_log(const CommandResult& rt, const Csv& log) {
-    ASSERT_FALSE(log.rows.empty());
-    EXPECT_NE(rt.out.find("log: " + std::to_string(log.rows.size()) + " records written, 0 dropped"), std::string::npos)
-        << rt.out;
-    const int tick = log.column("tick"), overrun = log.column("overrun");
-    ASSERT_GE(tick, 0);
-    ASSERT_GE(overrun, 0);
-    for (std::size_t r = 1; r < log.rows.size(); ++r) {
-      if (log.rows[r - 1][overrun] == 0) {
-        ASSERT_EQ(log.rows[r][tick], log.rows[r - 1][tick] + 1) << "row " << r;
-      }
-    }
-  }
+  void expect_balanced() { expect_pendulum_upright(read_csv(path("plant.csv"))); }
   std::string rig_;
   int emulator_exit_ = -1;
 };
@@ -68,7 +44,7 @@ TEST_F(RigFaults, DuplicatedSensorFramesAreIgnoredAndCounted) {
   ASSERT_EQ(rt.exit_code, 0) << rt.err;
   EXPECT_EQ(emulator_exit_, 0);
   const Csv log = read_csv(path("rt.csv"));
-  expect_complete_log(rt, log);
+  expect_complete_log(rt.out, log);
   const double frames = log.rows.back()[log.column("rig.frames")];
   const long duplicates = count_before(rt.out, "duplicated or late");
   // About a fifth of the frames came twice; each second copy was recognised and not used.
@@ -83,7 +59,7 @@ TEST_F(RigFaults, DroppedSensorFramesAreCountedAsLostAndTheRunGoesOn) {
   const CommandResult rt = run("drop=0.1,seed=9", 2, 3.5);
   ASSERT_EQ(rt.exit_code, 0) << rt.err;
   const Csv log = read_csv(path("rt.csv"));
-  expect_complete_log(rt, log);
+  expect_complete_log(rt.out, log);
   const double frames = log.rows.back()[log.column("rig.frames")], lost = log.rows.back()[log.column("rig.lost")];
   EXPECT_GT(lost, 0.06 * (frames + lost));
   EXPECT_LT(lost, 0.14 * (frames + lost));
@@ -97,7 +73,7 @@ TEST_F(RigFaults, ACutLinkIsASensorTimeOutAndTheFirmwareWatchdogSetsTheMotorSafe
   EXPECT_NE(rt.err.find("error: sensor time-out"), std::string::npos) << rt.err;
   EXPECT_NE(rt.err.find("actuators set to their safe values"), std::string::npos) << rt.err;
   const Csv log = read_csv(path("rt.csv"));
-  expect_complete_log(rt, log);
+  expect_complete_log(rt.out, log);
   // The last row is the tick that found the time-out (its inputs lost); the row before it was
   // still within the time-out: the time-out was found within one period of expiring.
   ASSERT_GE(log.rows.size(), 2u);
@@ -123,12 +99,8 @@ TEST_F(RigFaults, ACutLinkIsASensorTimeOutAndTheFirmwareWatchdogSetsTheMotorSafe
 
 TEST_F(RigFaults, AHostKilledMidRunLeavesTheFirmwareWatchdogToSetTheMotorSafe) {
   rig_ = private_rig("tests/hwio/rigs/tlip_udp_test.yaml");
-  const pid_t emulator = spawn_rigflow({"rig-emulator", "--rig", rig_, "--plant", source_path("diagrams/rigs/tlip_plant.yaml"),
-                                        "--duration", "6", "--log", path("plant.csv")},
-                                       path("emulator.out"));
-  const pid_t rt = spawn_rigflow({"rt", source_path("diagrams/tlip_momentum.yaml"), "--rig", rig_, "--duration", "10",
-                                  "--log", path("rt.csv")},
-                                 path("rt.out"));
+  const pid_t emulator = start_pendulum_emulator(rig_, 6, {"--log", path("plant.csv")});
+  const pid_t rt = start_pendulum_rt(rig_, 10);
   // Killed once its loop has run for a while (its log has grown past ~1000 rows), at most
   // after 4 s: a loaded machine may take long to start it.
   for (int i = 0; i < 400; ++i) {

@@ -19,74 +19,43 @@ namespace {
 
 TEST_F(RigLoopback, UdpPendulumStaysBalancedAndEveryTickIsLogged) {
   const std::string rig = private_rig("tests/hwio/rigs/tlip_udp_test.yaml");
-  const pid_t emulator = spawn_rigflow({"rig-emulator", "--rig", rig, "--plant", source_path("diagrams/rigs/tlip_plant.yaml"),
-                                        "--duration", "6.5", "--log", path("plant.csv")},
-                                       path("emulator.out"));
-  CommandResult rt = run_rigflow("rt " + source_path("diagrams/tlip_momentum.yaml") + " --rig " + rig +
-                                 " --duration 5 --log " + path("rt.csv"));
+  const pid_t emulator = start_pendulum_emulator(rig, 6.5, {"--log", path("plant.csv")});
+  CommandResult rt = run_pendulum_rt(rig, 5);
   const int emulator_exit = wait_exit(emulator);
   ASSERT_EQ(rt.exit_code, 0) << rt.err << rt.out;
   EXPECT_EQ(emulator_exit, 0) << file_text(path("emulator.out.err"));
   // Statistics are printed.
   EXPECT_NE(rt.out.find("wake-up lateness: p50"), std::string::npos) << rt.out;
   EXPECT_NE(rt.out.find("compute per tick"), std::string::npos) << rt.out;
-  // Every computed tick is in the log, none dropped; skipped periods show as gaps in `tick`.
   const Csv log = read_csv(path("rt.csv"));
   ASSERT_GT(log.rows.size(), 4000u);
-  EXPECT_NE(rt.out.find("log: " + std::to_string(log.rows.size()) + " records written, 0 dropped"), std::string::npos)
-      << rt.out;
+  expect_complete_log(rt.out, log);
   EXPECT_EQ(log.rows.back()[log.column("tick")], 5000);
   // The emulated pendulum stays balanced while the controller runs: theta1 heads back to the
   // trim 0.135607 rad of the paper and never comes near falling over.
-  const Csv plant = read_csv(path("plant.csv"));
-  const int theta1 = plant.column("plant.x[0]"), time = plant.column("t"), armed = plant.column("firmware.armed");
-  ASSERT_GE(theta1, 0);
-  double last_armed_theta1 = NAN, worst = 0;
-  for (const auto& row : plant.rows) {
-    if (row[armed] == 0) continue;
-    worst = std::max(worst, std::abs(row[theta1]));
-    last_armed_theta1 = row[theta1];
-    (void)time;
-  }
-  EXPECT_LT(worst, 0.6) << "the pendulum fell";
-  EXPECT_NEAR(last_armed_theta1, 0.135607, 0.05);
+  EXPECT_NEAR(expect_pendulum_upright(read_csv(path("plant.csv"))), 0.135607, 0.05);
 }
 
 TEST_F(RigLoopback, SerialPendulumStaysBalancedAndEveryTickIsLogged) {
   const std::string rig = private_rig("tests/hwio/rigs/tlip_serial_test.yaml");
-  const pid_t emulator = spawn_rigflow({"rig-emulator", "--rig", rig, "--plant", source_path("diagrams/rigs/tlip_plant.yaml"),
-                                        "--duration", "6.5", "--log", path("plant.csv"), "--pty",
-                                        pseudo_terminal()},
-                                       path("emulator.out"));
+  const pid_t emulator =
+      start_pendulum_emulator(rig, 6.5, {"--log", path("plant.csv"), "--pty", pseudo_terminal()});
   usleep(300000);  // the emulator creates the device the host opens
-  CommandResult rt = run_rigflow("rt " + source_path("diagrams/tlip_momentum.yaml") + " --rig " + rig +
-                                 " --duration 5 --log " + path("rt.csv"));
+  CommandResult rt = run_pendulum_rt(rig, 5);
   const int emulator_exit = wait_exit(emulator);
   ASSERT_EQ(rt.exit_code, 0) << rt.err << rt.out;
   EXPECT_EQ(emulator_exit, 0) << file_text(path("emulator.out.err"));
   const Csv log = read_csv(path("rt.csv"));
   ASSERT_GT(log.rows.size(), 4000u);
-  EXPECT_NE(rt.out.find("log: " + std::to_string(log.rows.size()) + " records written, 0 dropped"), std::string::npos)
-      << rt.out;
+  expect_complete_log(rt.out, log);
   EXPECT_EQ(log.rows.back()[log.column("tick")], 5000);
   EXPECT_EQ(log.rows.back()[log.column("rig.crc_errors")], 0);
-  const Csv plant = read_csv(path("plant.csv"));
-  const int theta1 = plant.column("plant.x[0]"), armed = plant.column("firmware.armed");
-  double last_armed_theta1 = NAN, worst = 0;
-  for (const auto& row : plant.rows) {
-    if (row[armed] == 0) continue;
-    worst = std::max(worst, std::abs(row[theta1]));
-    last_armed_theta1 = row[theta1];
-  }
-  EXPECT_LT(worst, 0.6) << "the pendulum fell";
-  EXPECT_NEAR(last_armed_theta1, 0.135607, 0.05);
+  EXPECT_NEAR(expect_pendulum_upright(read_csv(path("plant.csv"))), 0.135607, 0.05);
 }
 
 TEST_F(RigLoopback, KilledEmulatorIsASensorTimeOutWithACompleteLog) {
   const std::string rig = private_rig("tests/hwio/rigs/tlip_udp_test.yaml");
-  const pid_t emulator = spawn_rigflow({"rig-emulator", "--rig", rig, "--plant", source_path("diagrams/rigs/tlip_plant.yaml"),
-                                        "--duration", "10"},
-                                       path("emulator.out"));
+  const pid_t emulator = start_pendulum_emulator(rig, 10);
   const pid_t killer = fork();
   if (killer == 0) {
     // Once rt's loop has run a while (its log past ~1000 rows; at most 5 s: a loaded machine
@@ -99,16 +68,13 @@ TEST_F(RigLoopback, KilledEmulatorIsASensorTimeOutWithACompleteLog) {
     kill(emulator, SIGKILL);
     _exit(0);
   }
-  CommandResult rt = run_rigflow("rt " + source_path("diagrams/tlip_momentum.yaml") + " --rig " + rig +
-                                 " --duration 5 --log " + path("rt.csv"));
+  CommandResult rt = run_pendulum_rt(rig, 5);
   wait_exit(killer);
   wait_exit(emulator);
   EXPECT_EQ(rt.exit_code, 1) << rt.err;
   EXPECT_NE(rt.err.find("sensor time-out"), std::string::npos) << rt.err;
   const Csv log = read_csv(path("rt.csv"));
-  ASSERT_FALSE(log.rows.empty());
-  EXPECT_NE(rt.out.find("log: " + std::to_string(log.rows.size()) + " records written, 0 dropped"), std::string::npos)
-      << rt.out;
+  expect_complete_log(rt.out, log);
   // The last logged tick is the one that detected the time-out: about 100 ms after the kill.
   const double last = log.rows.back()[log.column("t")];
   EXPECT_GT(last, 0.5);
@@ -118,11 +84,8 @@ TEST_F(RigLoopback, KilledEmulatorIsASensorTimeOutWithACompleteLog) {
 
 TEST_F(RigLoopback, CorruptedFramesAreCountedAndRejected) {
   const std::string rig = private_rig("tests/hwio/rigs/tlip_udp_test.yaml");
-  const pid_t emulator = spawn_rigflow({"rig-emulator", "--rig", rig, "--plant", source_path("diagrams/rigs/tlip_plant.yaml"),
-                                        "--duration", "3.5", "--fault", "corrupt=0.05,seed=3"},
-                                       path("emulator.out"));
-  CommandResult rt = run_rigflow("rt " + source_path("diagrams/tlip_momentum.yaml") + " --rig " + rig +
-                                 " --duration 2 --log " + path("rt.csv"));
+  const pid_t emulator = start_pendulum_emulator(rig, 3.5, {"--fault", "corrupt=0.05,seed=3"});
+  CommandResult rt = run_pendulum_rt(rig, 2);
   wait_exit(emulator);
   ASSERT_EQ(rt.exit_code, 0) << rt.err;
   const Csv log = read_csv(path("rt.csv"));
@@ -138,12 +101,8 @@ TEST_F(RigLoopback, CorruptedFramesAreCountedAndRejected) {
 
 TEST_F(RigLoopback, SigtermDisarmsFlushesTheLogAndExitsZero) {
   const std::string rig = private_rig("tests/hwio/rigs/tlip_udp_test.yaml");
-  const pid_t emulator = spawn_rigflow({"rig-emulator", "--rig", rig, "--plant", source_path("diagrams/rigs/tlip_plant.yaml"),
-                                        "--duration", "4", "--log", path("plant.csv")},
-                                       path("emulator.out"));
-  const pid_t rt = spawn_rigflow({"rt", source_path("diagrams/tlip_momentum.yaml"), "--rig", rig, "--duration", "20",
-                                  "--log", path("rt.csv")},
-                                 path("rt.out"));
+  const pid_t emulator = start_pendulum_emulator(rig, 4, {"--log", path("plant.csv")});
+  const pid_t rt = start_pendulum_rt(rig, 20);
   usleep(2000000);
   kill(rt, SIGTERM);
   EXPECT_EQ(wait_exit(rt), 0) << file_text(path("rt.out.err"));
@@ -151,9 +110,7 @@ TEST_F(RigLoopback, SigtermDisarmsFlushesTheLogAndExitsZero) {
   EXPECT_NE(file_text(path("rt.out.err")).find("disarmed (signal)"), std::string::npos) << file_text(path("rt.out.err"));
   const std::string out = file_text(path("rt.out"));
   EXPECT_NE(out.find("wake-up lateness"), std::string::npos);
-  const Csv log = read_csv(path("rt.csv"));
-  ASSERT_FALSE(log.rows.empty());
-  EXPECT_NE(out.find("log: " + std::to_string(log.rows.size()) + " records written, 0 dropped"), std::string::npos) << out;
+  expect_complete_log(out, read_csv(path("rt.csv")));
   // The firmware saw the disarm: not armed at the end, and its watchdog never had to act.
   const Csv plant = read_csv(path("plant.csv"));
   ASSERT_FALSE(plant.rows.empty());
@@ -164,11 +121,8 @@ TEST_F(RigLoopback, SigtermDisarmsFlushesTheLogAndExitsZero) {
 
 TEST_F(RigLoopback, StuckGyroIsDetected) {
   const std::string rig = private_rig("tests/hwio/rigs/tlip_udp_test.yaml");
-  const pid_t emulator = spawn_rigflow({"rig-emulator", "--rig", rig, "--plant", source_path("diagrams/rigs/tlip_plant.yaml"),
-                                        "--duration", "4", "--fault", "stuck=1:0.01@1.5"},
-                                       path("emulator.out"));
-  CommandResult rt = run_rigflow("rt " + source_path("diagrams/tlip_momentum.yaml") + " --rig " + rig +
-                                 " --duration 3 --log " + path("rt.csv"));
+  const pid_t emulator = start_pendulum_emulator(rig, 4, {"--fault", "stuck=1:0.01@1.5"});
+  CommandResult rt = run_pendulum_rt(rig, 3);
   wait_exit(emulator);
   EXPECT_EQ(rt.exit_code, 1) << rt.err;
   EXPECT_NE(rt.err.find("sensor plant.x[1] is stuck"), std::string::npos) << rt.err;
@@ -181,11 +135,8 @@ TEST_F(RigLoopback, GapLongerThanTheTimeOutStopsAShorterOneDoesNot) {
   const std::string rig = private_rig("tests/hwio/rigs/tlip_udp_test.yaml");
   for (const char* gap : {"gap=1:0.03", "gap=1:0.4"}) {
     const bool long_gap = std::string(gap) == "gap=1:0.4";
-    const pid_t emulator = spawn_rigflow({"rig-emulator", "--rig", rig, "--plant", source_path("diagrams/rigs/tlip_plant.yaml"),
-                                          "--duration", "3.5", "--fault", gap},
-                                         path("emulator.out"));
-    CommandResult rt = run_rigflow("rt " + source_path("diagrams/tlip_momentum.yaml") + " --rig " + rig +
-                                   " --duration 2 --log " + path("rt.csv"));
+    const pid_t emulator = start_pendulum_emulator(rig, 3.5, {"--fault", gap});
+    CommandResult rt = run_pendulum_rt(rig, 2);
     wait_exit(emulator);
     EXPECT_EQ(rt.exit_code, long_gap ? 1 : 0) << gap << ": " << rt.err;
     EXPECT_EQ(rt.err.find("sensor time-out") != std::string::npos, long_gap) << gap << ": " << rt.err;

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <fstream>
 #include <regex>
+#include <set>
 #include <string>
 
 #include "tests/hwio/loopback_support.h"
@@ -17,10 +18,8 @@ bool bitwise_equal(double a, double b) { return std::memcmp(&a, &b, sizeof(doubl
 TEST_F(RigLoopback, ReplayReproducesEveryCommandAndReportsTheFirstDifference) {
   const std::string rig = private_rig("tests/hwio/rigs/tlip_udp_test.yaml");
   const std::string diagram = source_path("diagrams/tlip_momentum.yaml");
-  const pid_t emulator = spawn_rigflow({"rig-emulator", "--rig", rig, "--plant", source_path("diagrams/rigs/tlip_plant.yaml"),
-                                        "--duration", "3.5"},
-                                       path("emulator.out"));
-  CommandResult rt = run_rigflow("rt " + diagram + " --rig " + rig + " --duration 2 --log " + path("rt.csv"));
+  const pid_t emulator = start_pendulum_emulator(rig, 3.5);
+  CommandResult rt = run_pendulum_rt(rig, 2);
   wait_exit(emulator);
   ASSERT_EQ(rt.exit_code, 0) << rt.err;
   const Csv log = read_csv(path("rt.csv"));
@@ -37,16 +36,17 @@ TEST_F(RigLoopback, ReplayReproducesEveryCommandAndReportsTheFirstDifference) {
   ASSERT_EQ(replayed.rows.size(), log.rows.size());
   const int replayed_command = replayed.column("replay.command.plant.V[0]");
   ASSERT_GE(replayed_command, 0);
-  double lowest = INFINITY, highest = -INFINITY;
+  std::set<double> distinct_commands;
   for (std::size_t r = 0; r < log.rows.size(); ++r) {
     ASSERT_EQ(replayed.rows[r][0], log.rows[r][tick]);
     ASSERT_TRUE(bitwise_equal(replayed.rows[r][replayed_command], log.rows[r][command]))
         << "tick " << log.rows[r][tick] << ": " << replayed.rows[r][replayed_command] << " vs " << log.rows[r][command];
-    lowest = std::min(lowest, log.rows[r][command]);
-    highest = std::max(highest, log.rows[r][command]);
+    distinct_commands.insert(log.rows[r][command]);
   }
-  // The comparison is not vacuous: the controller's command moved during the run.
-  EXPECT_GT(highest - lowest, 0.1);
+  // The comparison is not vacuous: the controller's command kept changing during the run. (How
+  // far it swings depends on how the emulated pendulum's start meets rt's arming, so the
+  // count of different values is asserted, not a range: under ASan one run swung 0.09 V.)
+  EXPECT_GT(distinct_commands.size(), log.rows.size() / 2) << "of " << log.rows.size() << " ticks";
 
   // 2. A changed gain (R = 1.05 instead of 1): replay names the first tick that differs; the
   // test finds that tick itself in the changed replay's output.

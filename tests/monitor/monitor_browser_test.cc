@@ -99,12 +99,8 @@ TEST_F(RigLoopback, BrowserMovesTheOperatingPointAndThePendulumSettlesThere) {
   std::cout << "trim at theta2 = -19 deg: theta1 = " << to.theta1 << " rad, V0 = " << to.voltage
             << " V (at -20 deg: " << from.theta1 << " rad, " << from.voltage << " V)" << std::endl;  // flushed: forks follow
   const std::string rig = private_rig("tests/hwio/rigs/tlip_udp_test.yaml");
-  const pid_t emulator = spawn_rigflow({"rig-emulator", "--rig", rig, "--plant", source_path("diagrams/rigs/tlip_plant.yaml"),
-                                        "--duration", "21"},
-                                       path("emulator.out"));
-  const pid_t rt = spawn_rigflow({"rt", source_path("diagrams/tlip_momentum.yaml"), "--rig", rig, "--duration", "19",
-                                  "--log", path("rt.csv"), "--monitor", "127.0.0.1:0"},
-                                 path("rt.out"));
+  const pid_t emulator = start_pendulum_emulator(rig, 21);
+  const pid_t rt = start_pendulum_rt(rig, 19, {"--monitor", "127.0.0.1:0"});
   std::string url;
   const bool armed = eventually(
       [&] {

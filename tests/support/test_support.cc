@@ -25,11 +25,19 @@ std::unique_ptr<CompiledDiagram> compile_file(const std::string& path, const Loa
   return std::make_unique<CompiledDiagram>(build_diagram(load_diagram_file(path, options), standard_registry()));
 }
 
-ResultTable simulate(const CompiledDiagram& compiled) {
+SimulationRun simulate_with_events(const CompiledDiagram& compiled) {
   Simulator simulator(compiled, compiled.diagram().simulation);
-  ResultTable table;
-  simulator.run(table);
-  return table;
+  SimulationRun run;
+  simulator.run(run.table);
+  run.events = simulator.event_times();
+  return run;
+}
+
+ResultTable simulate(const CompiledDiagram& compiled) { return simulate_with_events(compiled).table; }
+
+void expect_events_near(const std::vector<double>& events, const std::vector<double>& expected, double tolerance) {
+  ASSERT_EQ(events.size(), expected.size());
+  for (size_t i = 0; i < expected.size(); ++i) EXPECT_NEAR(events[i], expected[i], tolerance) << "event " << i;
 }
 
 ResultTable simulate_text(const std::string& yaml) { return simulate(*compile_text(yaml)); }

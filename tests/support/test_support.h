@@ -8,6 +8,7 @@
 #include <initializer_list>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "blocks/standard_blocks.h"
 #include "framework/compiled_diagram.h"
@@ -30,6 +31,15 @@ std::unique_ptr<CompiledDiagram> compile_file(const std::string& path, const Loa
 // Simulates with the diagram's own simulation settings.
 ResultTable simulate(const CompiledDiagram& compiled);
 ResultTable simulate_text(const std::string& yaml);
+
+// A simulation's logged table and the times of the events the solver located.
+struct SimulationRun {
+  ResultTable table;
+  std::vector<double> events;
+};
+SimulationRun simulate_with_events(const CompiledDiagram& compiled);
+// Expects exactly one located event per expected time, each within `tolerance` of it.
+void expect_events_near(const std::vector<double>& events, const std::vector<double>& expected, double tolerance);
 
 // The message of the UserError that loading/building/compiling `yaml` throws ("" if none).
 std::string load_error(const std::string& yaml, const std::string& file = "test.yaml");
