@@ -110,7 +110,9 @@ TEST(Cli, SetBlockParameterChangesTheResult) {
   const Csv csv = run_lag("--set u.after=2.5 --set rate.k=4", "set_block");  // k = 1/tau
   ASSERT_EQ(csv.rows.size(), 501u);
   for (const auto& row : csv.rows) {
-    if (std::abs(row[0] - 0.1) > 1e-9) EXPECT_EQ(row[1], row[0] < 0.1 ? 0.0 : 2.5) << "t = " << row[0];
+    if (std::abs(row[0] - 0.1) > 1e-9) {
+      EXPECT_EQ(row[1], row[0] < 0.1 ? 0.0 : 2.5) << "t = " << row[0];
+    }
     EXPECT_NEAR(row[2], lag(row[0], 0.25, 0.1, 2.5), 2.5e-6) << "t = " << row[0];
   }
 }

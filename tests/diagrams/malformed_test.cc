@@ -100,8 +100,8 @@ TEST_P(MalformedDiagram, ErrorNamesThePlaceAndTheFault) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Catalogue, MalformedDiagram, ::testing::ValuesIn(catalogue()),
-                         [](const ::testing::TestParamInfo<Fault>& info) {
-                           return std::filesystem::path(info.param.file).stem().string();
+                         [](const ::testing::TestParamInfo<Fault>& fault) {
+                           return std::filesystem::path(fault.param.file).stem().string();
                          });
 
 // Every file in the folder has an entry, so a new fault cannot be added without its check.

@@ -162,8 +162,8 @@ struct Fixture {
   std::string type;
   std::string parameters;
   int inherited_width = 1;
-  std::string extra_blocks;  // YAML lines for blocks the block under test needs (a plant it designs for)
-  std::string extra_wires;
+  std::string extra_blocks{};  // YAML lines for blocks the block under test needs (a plant it designs for)
+  std::string extra_wires{};
 };
 
 // Parameters for the block types that need some (or need exercising beyond their defaults).
