@@ -241,6 +241,7 @@ def check_session(session):
     events.sort()
     session.figures["holds"] = sum(1 for e in events if e[1] == "hold")
     session.figures["cuts"] = sum(1 for e in events if e[1] == "cut")
+    session.figures["armed_cuts"] = sum(1 for e in events if e[1] == "cut" and e[3])
     live = [e for e in events if e[3]]
     timed_out = session.rt_exit == 1 and "sensor time-out" in rt_err
     crossed = None
@@ -337,9 +338,12 @@ def main():
         session = Session(len(sessions), os.path.join(out, f"session{len(sessions):02d}"), faults, remaining)
         started = time.monotonic()
         run_session(rigflow, session, args.no_realtime)
-        if cut_in is not None and time.monotonic() - started > cut_in + 0.5:
-            cut_done = True
         check_session(session)
+        # Done once the emulator's log shows the cut beginning while the host was armed. A
+        # session that a hold ended before its cut (the emulator outlives rt a little, so the
+        # cut may still begin, disarmed) gets the cut again in the next session.
+        if session.figures.get("armed_cuts", 0) > 0:
+            cut_done = True
         f = session.figures
         print(f"session {session.index}: {time.monotonic() - started:6.1f} s, ended by {f.get('ended', '?')}, "
               f"{f.get('rt_rows', 0)} ticks, {f.get('frames', 0)} frames; injected {f.get('injected_dropped', 0)} "
@@ -357,7 +361,8 @@ def main():
     print(f"soak: injected {total_of('injected_dropped')} dropped + {total_of('injected_corrupted')} corrupted in rt's "
           f"ranges; rt counted {total_of('lost')} lost, {total_of('crc')} CRC errors")
     print(f"soak: frames lost between rt's first and second tick (not compared): {total_of('startup_lost')}")
-    print(f"soak: thresholds crossed: {total_of('holds')} holds, {total_of('cuts')} cuts; "
+    print(f"soak: thresholds crossed: {total_of('holds')} holds, {total_of('cuts')} cuts "
+          f"({total_of('armed_cuts')} while armed); "
           f"rt sensor time-outs: {sum(1 for s in sessions if s.figures.get('ended') == 'time-out')}")
     safe = [s.figures["safe_after"][1] for s in sessions if "safe_after" in s.figures]
     if safe:
@@ -367,8 +372,8 @@ def main():
         print(f"soak: rt wake-up lateness, worst session: p99 {max(l[1] for l in lateness):.1f} us, "
               f"max {max(l[3] for l in lateness):.1f} us")
     print(f"soak: pendulum |theta1| while armed at most {max(s.figures.get('worst_theta1', 0) for s in sessions):.3f} rad")
-    if total >= 20 and total_of("cuts") != 1:
-        problems.append(f"the soak should have had exactly one link cut, it had {total_of('cuts')}")
+    if total >= 20 and total_of("armed_cuts") != 1:
+        problems.append(f"the soak should have had exactly one link cut while armed, it had {total_of('armed_cuts')}")
     if problems:
         print(f"soak: FAILED ({len(problems)} problem(s))")
         for p in problems:
