@@ -42,6 +42,7 @@ RIG = os.path.join(ROOT, "tests/hwio/rigs/tlip_udp_soak.yaml")
 PLANT = os.path.join(ROOT, "diagrams/rigs/tlip_plant.yaml")
 DIAGRAM = os.path.join(ROOT, "diagrams/tlip_momentum.yaml")
 PERIOD = 1e-3
+EMULATOR_EXTRA_SECONDS = 30  # the emulator outlives rt; the soak stops it when rt has exited
 SENSOR_TIMEOUT, WATCHDOG = 0.200, 0.250  # as in the soak rig file
 SAFE_MARGIN = 0.100  # s of scheduling slack allowed on top of a threshold
 HOLD_LENGTH, CUT_LENGTH = 0.5, 1.0  # both well past the sensor time-out and the watchdog
@@ -103,7 +104,7 @@ def run_session(rigflow, session, no_realtime):
     extra = ["--no-realtime"] if no_realtime else []
     with open(session.path("emulator.out"), "w") as out, open(session.path("emulator.err"), "w") as err:
         emulator = subprocess.Popen(
-            [rigflow, "rig-emulator", "--rig", RIG, "--plant", PLANT, "--duration", f"{session.duration + 30:.3f}",
+            [rigflow, "rig-emulator", "--rig", RIG, "--plant", PLANT, "--duration", f"{session.duration + EMULATOR_EXTRA_SECONDS:.3f}",
              "--log", session.path("plant.csv"), "--fault", session.faults] + extra, stdout=out, stderr=err)
     time.sleep(0.2)
     with open(session.path("rt.out"), "w") as out, open(session.path("rt.err"), "w") as err:
@@ -120,8 +121,12 @@ def run_session(rigflow, session, no_realtime):
         session.emulator_exit = emulator.wait()
 
 
-def check_log_complete(session, name, columns, rows, printed):
-    """One row per computed tick; gaps only after flagged overruns, as many as were skipped."""
+def check_log_complete(session, name, columns, rows, printed, run_seconds):
+    """One row per computed tick; gaps only after flagged overruns, as many as were skipped.
+
+    When the last row itself overran, the periods it skipped come after it and leave no gap:
+    the printed count may exceed the gaps then, by at least one and by no more than the ticks
+    left before the run's end (`run_seconds`)."""
     if not rows:
         session.fail(f"{name}: empty log")
         return
@@ -140,8 +145,15 @@ def check_log_complete(session, name, columns, rows, printed):
     if int(m.group(1)) != len(rows) or int(m.group(2)) != 0:
         session.fail(f"{name}: {len(rows)} rows in the log, but printed '{m.group(0)}'")
     m = re.search(r"skipped periods (\d+)", printed)
-    if not m or int(m.group(1)) != skipped:
-        session.fail(f"{name}: {skipped} ticks missing from the log, printed {m.group(0) if m else 'nothing'}")
+    after_last = int(m.group(1)) - skipped if m else None
+    if rows[-1][overrun] == 1:
+        left = round(run_seconds / PERIOD) - int(rows[-1][tick])  # the run's last tick is duration / period
+        consistent = after_last is not None and 1 <= after_last <= left
+    else:
+        consistent = after_last == 0
+    if not consistent:
+        session.fail(f"{name}: {skipped} ticks missing from the log, printed {m.group(0) if m else 'nothing'}"
+                     + (" (the last row overran)" if rows[-1][overrun] == 1 else ""))
     session.figures[name + "_rows"] = len(rows)
     session.figures[name + "_overruns"] = sum(1 for r in rows if r[overrun] == 1)
 
@@ -162,8 +174,8 @@ def check_session(session):
     except TruncatedLog as e:
         session.fail(f"a log is not complete: {e}")
         return
-    check_log_complete(session, "rt", rc, rrows, rt_out)
-    check_log_complete(session, "emulator", pc, prows, emu_out)
+    check_log_complete(session, "rt", rc, rrows, rt_out, session.duration)
+    check_log_complete(session, "emulator", pc, prows, emu_out, session.duration + EMULATOR_EXTRA_SECONDS)
     if not rrows or not prows:
         return
 
