@@ -261,6 +261,10 @@ void latency_at(const Setup& setup, double rate, double seconds) {
   print_compute("  per-block timing off (rt --no-block-timing)", untimed_diagram, true);
 }
 
+double fraction_overrun(const RunResult& r) {
+  return r.ticks > 0 ? static_cast<double>(r.overruns) / static_cast<double>(r.ticks) : 1.0;
+}
+
 // Highest rate the executor sustains: doubling from 1 kHz, then bisection to within 5 %. Each
 // trial runs the bare loop and then the executor at the rate, and the executor passes when its
 // share of overrunning ticks exceeds the bare loop's by less than 0.1 %: on this virtual
@@ -269,10 +273,6 @@ void latency_at(const Setup& setup, double rate, double seconds) {
 // stalls are the machine's, not the loop's. Both fractions are printed, so the absolute
 // criterion (< 0.1 %) can be read off too. A rate gets up to three trials: a rate the loop
 // cannot sustain fails every one.
-double fraction_overrun(const RunResult& r) {
-  return r.ticks > 0 ? static_cast<double>(r.overruns) / static_cast<double>(r.ticks) : 1.0;
-}
-
 double highest_rate(const Setup& setup, double trial_seconds, double trial_ticks) {
   auto passes = [&](double rate) {
     const double seconds = std::max(trial_seconds, trial_ticks / rate);

@@ -340,13 +340,10 @@ def main():
             break
         remaining = max(remaining, 2.0)
         faults = f"{base},seed={args.seed * 1000 + len(sessions)}"
-        cut_in = None
         if not cut_done:
             cut_in = max(cut_at - elapsed, 2.0)  # after the host has armed
             if cut_in < remaining - 1.0:
                 faults += f",cut={cut_in:.3f}:{CUT_LENGTH:g}"
-            else:
-                cut_in = None
         session = Session(len(sessions), os.path.join(out, f"session{len(sessions):02d}"), faults, remaining)
         started = time.monotonic()
         run_session(rigflow, session, args.no_realtime)

@@ -26,8 +26,7 @@ TEST_F(RigLoopback, BicycleStaysUpInTheTurn) {
   ASSERT_EQ(rt.exit_code, 0) << rt.err << rt.out;
   const Csv log = read_csv(path("rt.csv"));
   ASSERT_GT(log.rows.size(), 3000u);
-  EXPECT_NE(rt.out.find("log: " + std::to_string(log.rows.size()) + " records written, 0 dropped"), std::string::npos)
-      << rt.out;
+  expect_complete_log(rt.out, log);
   const Csv plant = read_csv(path("plant.csv"));
   const int lean = plant.column("bike.lean[0]"), steer = plant.column("bike.steer[0]"),
             speed = plant.column("bike.forward_speed[0]"), armed = plant.column("firmware.armed");

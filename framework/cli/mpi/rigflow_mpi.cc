@@ -6,7 +6,8 @@
 // `-np N` puts N processes to work. Work goes out in batches that shrink as the sweep nears its
 // end (guided self-scheduling), and each worker keeps one batch in hand while it works on
 // another, so it never waits for rank 0's reply: with one run per message and a round trip
-// after each, 2 ranks reached 78 % of twice one rank's rate (bench/sweep_scaling.sh). Only rank 0's main thread calls MPI (MPI_THREAD_FUNNELED).
+// after each, 2 ranks reached 78 % of twice one rank's rate (bench/sweep_scaling.sh). Only
+// rank 0's main thread calls MPI (MPI_THREAD_FUNNELED).
 // The results file is the same as the threaded one: same rows, same order, same provenance.
 // The C API only: OpenMPI's deprecated C++ bindings would need another library.
 #define OMPI_SKIP_MPICXX 1
