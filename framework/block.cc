@@ -16,12 +16,25 @@ int Block::output_index(const std::string& port) const {
   return -1;
 }
 
-void Block::set_initial_state(const Eigen::VectorXd& x0) {
-  if (x0.size() != initial_state_.size())
-    throw std::invalid_argument("initial state of '" + name_ + "' needs " +
-                                std::to_string(initial_state_.size()) + " values, got " +
-                                std::to_string(x0.size()));
-  initial_state_ = x0;
+int Block::parameter_index(const std::string& name) const {
+  for (size_t i = 0; i < parameters_.size(); ++i)
+    if (parameters_[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+std::shared_ptr<const DesignResult> Block::design(DesignContext&) const { return nullptr; }
+
+int Block::declare_parameter(const std::string& name, const Eigen::VectorXd& value, bool tunable) {
+  if (parameter_index(name) >= 0) throw std::logic_error("parameter '" + name + "' declared twice");
+  parameters_.push_back({name, value, tunable});
+  return static_cast<int>(parameters_.size()) - 1;
+}
+
+Eigen::VectorXd Block::row_major(const Eigen::MatrixXd& m) {
+  Eigen::VectorXd v(m.size());
+  for (Eigen::Index r = 0; r < m.rows(); ++r)
+    for (Eigen::Index c = 0; c < m.cols(); ++c) v[r * m.cols() + c] = m(r, c);
+  return v;
 }
 
 void Block::resolve_widths(const std::vector<int>& input_widths) {

@@ -1,14 +1,20 @@
 // The block API. A block declares, in its constructor, everything about itself: ports and
 // widths, which outputs depend directly on which inputs, continuous and discrete state,
-// zero-crossing functions and modes, and its sample period. Once built a block never changes;
-// everything that does (time, states, signals, modes) lives in the buffers a Context points into.
+// zero-crossing functions and modes, its sample period, and its numeric parameters. Once built
+// a block never changes; everything that does (time, states, signals, modes, parameter values,
+// per-run scratch) lives in the workspace buffers a Context points into.
 #pragma once
 
 #include <Eigen/Core>
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace rigflow {
+
+class DesignContext;  // framework/design.h
+class DesignResult;
+struct PictureRequest;  // framework/picture_request.h
 
 // Width of a port that takes the width of whatever feeds it (resolved when the diagram is built).
 constexpr int kInheritedWidth = -1;
@@ -16,6 +22,30 @@ constexpr int kInheritedWidth = -1;
 struct PortDeclaration {
   std::string name;
   int width = 1;
+  // For an output carrying a small integer (a supervisor's mode): the name of each value 0, 1, ...
+  // Monitors and plots show these instead of the number.
+  std::vector<std::string> value_labels;
+};
+
+// A numeric parameter kept in the workspace (row-major for a matrix). Its value here is the
+// declared default; the design stage may replace it, and a tunable one may change while running.
+struct ParameterDeclaration {
+  std::string name;  // the YAML key it comes from
+  Eigen::VectorXd value;
+  bool tunable = false;
+};
+
+// Per-run scratch a block needs beyond numbers (e.g. expression parsers bound to a buffer of
+// their own). One per workspace, made by Block::make_scratch.
+class BlockScratch {
+ public:
+  virtual ~BlockScratch() = default;
+};
+
+// A block that designs from other blocks names them with the parameter key that named them.
+struct DesignDependency {
+  std::string key;   // "plant", "coefficients_from", ...
+  std::string name;  // the block name as written
 };
 
 // The mutable buffers of one running diagram, shared by all its blocks.
@@ -27,6 +57,8 @@ struct Frame {
   double* discrete_states = nullptr;
   int* modes = nullptr;
   double* zero_crossings = nullptr;
+  const double* parameters = nullptr;    // every block's parameter values
+  BlockScratch* const* scratch = nullptr;  // per block (by index), null where a block has none
   // True while the solver evaluates trial states (right-hand side, zero crossings): then only
   // outputs that feed another block are read, so a block may skip the others (output_needed).
   bool inside_solver = false;
@@ -41,6 +73,8 @@ struct BlockLayout {
   int mode_offset = 0;
   int zero_crossing_offset = 0;
   const char* output_wired = nullptr;   // one per output port: 1 if it feeds some block's input
+  const int* parameter_offsets = nullptr;  // into Frame::parameters, one per declared parameter
+  int block_index = 0;                     // into Frame::scratch
 };
 
 // What a block sees while it computes: its inputs, outputs and state, nothing else.
@@ -59,6 +93,13 @@ class Context {
   double* discrete_state() const { return frame_->discrete_states + layout_->discrete_state_offset; }
   int* modes() const { return frame_->modes + layout_->mode_offset; }
   double* zero_crossings() const { return frame_->zero_crossings + layout_->zero_crossing_offset; }
+  // The current value of declared parameter `index` (row-major), from the workspace.
+  const double* parameter(int index) const { return frame_->parameters + layout_->parameter_offsets[index]; }
+  // The block's own per-run scratch (the type it made in make_scratch).
+  template <class T>
+  T& scratch() const {
+    return *static_cast<T*>(frame_->scratch[layout_->block_index]);
+  }
   // Whether output `port` will be read. False only inside the solver for an output that feeds
   // no block (one that is only logged, or unused): a block may then skip computing it.
   bool output_needed(int port) const {
@@ -106,9 +147,8 @@ class Block {
   bool has_direct_feedthrough(int output, int input) const { return feedthrough_[output][input]; }
 
   int num_states() const { return static_cast<int>(initial_state_.size()); }
+  // The declared initial state; a diagram's `initial:` overrides it in the diagram (per run).
   const Eigen::VectorXd& initial_state() const { return initial_state_; }
-  // Overrides the initial continuous state (an initial condition from a sweep or --set).
-  void set_initial_state(const Eigen::VectorXd& x0);
   int num_discrete_states() const { return static_cast<int>(initial_discrete_state_.size()); }
   const Eigen::VectorXd& initial_discrete_state() const { return initial_discrete_state_; }
   double sample_period() const { return sample_period_; }  // 0 for a continuous block
@@ -117,25 +157,30 @@ class Block {
   int num_modes() const { return num_modes_; }
   const std::vector<std::string>& state_names() const { return state_names_; }
 
-  // Called once the whole diagram is built and validated, before it is compiled. A block that
-  // needs another block (an LQR that linearises a named plant) looks it up here, never later.
-  // Throw std::invalid_argument for a problem the user can fix; it is reported at the block.
-  virtual void prepare(const class Diagram&) {}
+  // --- parameters in the workspace ---
+  const std::vector<ParameterDeclaration>& parameters() const { return parameters_; }
+  int parameter_index(const std::string& name) const;  // -1 if none
 
-  // --- live tuning (docs/monitor.md) ---
-  // Numeric parameters this block can take new values of while it runs (a diagram marks the ones
-  // a monitor may change with `tunable:`). Read once, before a run.
-  struct Tunable {
-    std::string name;  // the parameter's YAML key
-    int size = 1;      // elements (row-major for a matrix)
-  };
-  virtual std::vector<Tunable> tunable_parameters() const { return {}; }
-  // The current value of element `element` of tunable parameter `parameter` (indices into
-  // tunable_parameters()). Only for indices the block declared.
-  virtual double tunable_value(int /*parameter*/, int /*element*/) const { return 0.0; }
-  // A new value, already range-checked by the caller. Called on the real-time thread between
-  // ticks (never while an evaluation function runs): must not allocate, lock or block.
-  virtual void set_tunable(int /*parameter*/, int /*element*/, double /*value*/) {}
+  // --- the design stage (framework/design.h), between build and compile ---
+  // The blocks this block's design reads (a plant to linearise, an LQR whose loop it analyses).
+  // The design stage runs designs in dependency order and reports a cycle at the block.
+  virtual std::vector<DesignDependency> design_dependencies() const { return {}; }
+  // Designs from the built diagram: reads its dependencies through `context`, may set its own
+  // parameters' values there, and returns what it designed (immutable, read by other blocks and
+  // by `rigflow analyze`), or null. Throw std::invalid_argument for a problem the user can fix.
+  // Called once per build, and only for blocks with dependencies or has_design().
+  virtual std::shared_ptr<const DesignResult> design(DesignContext& context) const;
+  // True for a block with a design of its own but no dependencies (an LQR on given A, B).
+  virtual bool has_design() const { return false; }
+
+  // A picture to draw after an offline run (a scope), or null.
+  virtual const PictureRequest* picture_request() const { return nullptr; }
+
+  // --- per-run scratch ---
+  // Called once per workspace with the final parameter values (after the design stage).
+  virtual std::unique_ptr<BlockScratch> make_scratch(const std::vector<Eigen::VectorXd>& /*parameters*/) const {
+    return nullptr;
+  }
 
   // Called by the diagram builder once the widths of inherited-width inputs are known.
   // The block then fixes its remaining widths and state sizes. Default: outputs of inherited
@@ -158,6 +203,11 @@ class Block {
   void declare_modes(int count) { num_modes_ = count; }
   void set_input_width(int port, int width) { inputs_[port].width = width; }
   void set_output_width(int port, int width) { outputs_[port].width = width; }
+  void label_output_values(int port, std::vector<std::string> labels) { outputs_[port].value_labels = std::move(labels); }
+  // A numeric parameter in the workspace (row-major for a matrix). Returns its index for
+  // Context::parameter. A tunable one may change while running (docs/monitor.md).
+  int declare_parameter(const std::string& name, const Eigen::VectorXd& value, bool tunable = false);
+  static Eigen::VectorXd row_major(const Eigen::MatrixXd& m);
 
  private:
   std::string name_;
@@ -171,6 +221,7 @@ class Block {
   double sample_offset_ = 0.0;
   int num_zero_crossings_ = 0;
   int num_modes_ = 0;
+  std::vector<ParameterDeclaration> parameters_;
 };
 
 }  // namespace rigflow

@@ -25,8 +25,21 @@ BlockEvaluator::BlockEvaluator(const Block& block) : block_(block) {
   discrete_states_ = block.initial_discrete_state();
   zero_crossings_ = Eigen::VectorXd::Zero(block.num_zero_crossings());
   modes_ = Eigen::VectorXi::Zero(block.num_modes());
-  frame_ = {0.0, signals_.data(), states_.data(), derivatives_.data(), discrete_states_.data(), modes_.data(),
-            zero_crossings_.data()};
+  std::vector<Eigen::VectorXd> values;
+  int parameters_at = 0;
+  for (const auto& p : block.parameters()) {
+    parameter_offsets_.push_back(parameters_at);
+    parameters_at += static_cast<int>(p.value.size());
+    values.push_back(p.value);
+  }
+  parameters_ = Eigen::VectorXd::Zero(parameters_at);
+  for (size_t p = 0; p < values.size(); ++p) parameters_.segment(parameter_offsets_[p], values[p].size()) = values[p];
+  layout_.parameter_offsets = parameter_offsets_.data();
+  layout_.block_index = 0;
+  scratch_ = block.make_scratch(values);
+  scratch_pointer_ = scratch_.get();
+  frame_ = {0.0,         signals_.data(),        states_.data(), derivatives_.data(), discrete_states_.data(),
+            modes_.data(), zero_crossings_.data(), parameters_.data(), &scratch_pointer_};
 }
 
 void BlockEvaluator::set_input(int port, const Eigen::VectorXd& value) {

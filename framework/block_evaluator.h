@@ -1,8 +1,10 @@
 // Runs one block on its own, with buffers of its own: set inputs and state, read outputs and
-// derivatives. Used to linearise and trim a single block and to test blocks in isolation.
+// derivatives. Used to linearise and trim a single block and to test blocks in isolation. The
+// block computes with its declared parameter values: no design stage runs here.
 #pragma once
 
 #include <Eigen/Core>
+#include <memory>
 #include <vector>
 
 #include "framework/block.h"
@@ -46,6 +48,11 @@ class BlockEvaluator {
   BlockLayout layout_;
   Eigen::VectorXd signals_, states_, derivatives_, discrete_states_, zero_crossings_;
   Eigen::VectorXi modes_;
+  // The block's declared parameter values (no design stage runs here) and its scratch.
+  std::vector<int> parameter_offsets_;
+  Eigen::VectorXd parameters_;
+  std::unique_ptr<BlockScratch> scratch_;
+  BlockScratch* scratch_pointer_ = nullptr;
   Frame frame_;
   int total_input_width_ = 0, total_output_width_ = 0;
 };

@@ -51,6 +51,9 @@ std::vector<int> block_evaluation_order(const Diagram& d) {
 }  // namespace
 
 CompiledDiagram::CompiledDiagram(Diagram diagram) : diagram_(std::move(diagram)) {
+  // A diagram assembled in C++ (add_block, connect, validate) has not been through the design
+  // stage that build_diagram runs; compiling needs its results.
+  if (!diagram_.designed()) run_design_stage(diagram_);
   const int n = diagram_.num_blocks();
   order_ = block_evaluation_order(diagram_);
   // Signal buffer: every output port gets a contiguous range, in evaluation order.
@@ -85,6 +88,15 @@ CompiledDiagram::CompiledDiagram(Diagram diagram) : diagram_(std::move(diagram))
       const SignalSource& s = diagram_.source(b, static_cast<int>(i));
       output_wired_[wired_at[s.block] + static_cast<size_t>(s.port)] = 1;
     }
+  // Parameters: one contiguous buffer, block by block.
+  std::vector<size_t> parameters_at(n);
+  for (int b = 0; b < n; ++b) {
+    parameters_at[b] = parameter_offsets_.size();
+    for (const Eigen::VectorXd& value : diagram_.parameter_values(b)) {
+      parameter_offsets_.push_back(num_parameters_);
+      num_parameters_ += static_cast<int>(value.size());
+    }
+  }
   layouts_.resize(n);
   rate_of_block_.assign(n, -1);
   for (int b = 0; b < n; ++b) {
@@ -93,6 +105,8 @@ CompiledDiagram::CompiledDiagram(Diagram diagram) : diagram_(std::move(diagram))
     layout.input_offsets = offsets_.data() + ranges[b].first;
     layout.output_offsets = offsets_.data() + ranges[b].second;
     layout.output_wired = output_wired_.data() + wired_at[b];
+    layout.parameter_offsets = parameter_offsets_.data() + parameters_at[b];
+    layout.block_index = b;
     layout.state_offset = num_states_;
     layout.discrete_state_offset = num_discrete_states_;
     layout.mode_offset = num_modes_;
@@ -165,8 +179,15 @@ Workspace CompiledDiagram::make_workspace() const {
   ws.modes = Eigen::VectorXi::Zero(num_modes_);
   ws.zero_crossings = Eigen::VectorXd::Zero(num_zero_crossings_);
   ws.previous_modes = Eigen::VectorXi::Zero(num_modes_);
+  ws.parameters = Eigen::VectorXd::Zero(num_parameters_);
+  ws.initial_states = Eigen::VectorXd::Zero(num_states_);
+  for (int b = 0; b < diagram_.num_blocks(); ++b) {
+    ws.initial_states.segment(layouts_[b].state_offset, diagram_.block(b).num_states()) = diagram_.initial_state(b);
+    ws.scratch.push_back(diagram_.block(b).make_scratch(diagram_.parameter_values(b)));
+    ws.scratch_pointers.push_back(ws.scratch.back().get());
+  }
   ws.frame = {0.0, ws.signals.data(), ws.states.data(), ws.derivatives.data(), ws.discrete_states.data(),
-              ws.modes.data(), ws.zero_crossings.data()};
+              ws.modes.data(), ws.zero_crossings.data(), ws.parameters.data(), ws.scratch_pointers.data()};
   reset(ws);
   return ws;
 }
@@ -174,11 +195,14 @@ Workspace CompiledDiagram::make_workspace() const {
 void CompiledDiagram::reset(Workspace& ws) const {
   ws.signals.setZero();
   ws.modes.setZero();
+  ws.states = ws.initial_states;  // same size: a copy, no allocation
   for (int b = 0; b < diagram_.num_blocks(); ++b) {
     const Block& block = diagram_.block(b);
-    ws.states.segment(layouts_[b].state_offset, block.num_states()) = block.initial_state();
     ws.discrete_states.segment(layouts_[b].discrete_state_offset, block.num_discrete_states()) =
         block.initial_discrete_state();
+    const auto& values = diagram_.parameter_values(b);
+    for (size_t p = 0; p < values.size(); ++p)
+      ws.parameters.segment(layouts_[b].parameter_offsets[p], values[p].size()) = values[p];
   }
 }
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,12 @@ struct Workspace {
   Eigen::VectorXi modes;
   Eigen::VectorXd zero_crossings;
   Eigen::VectorXi previous_modes;  // scratch for settle_modes, sized once so it never allocates
+  // Every block's parameter values (the diagram's, then live changes of tunable ones) and the
+  // initial continuous state reset() starts from (the diagram's, or a sweep run's own).
+  Eigen::VectorXd parameters;
+  Eigen::VectorXd initial_states;
+  std::vector<std::unique_ptr<BlockScratch>> scratch;  // per block; null where it has none
+  std::vector<BlockScratch*> scratch_pointers;         // what Frame::scratch points at
   Frame frame;  // points into the vectors above
 };
 
@@ -37,8 +44,6 @@ class CompiledDiagram {
   CompiledDiagram& operator=(const CompiledDiagram&) = delete;
 
   const Diagram& diagram() const { return diagram_; }
-  // For live parameter changes between ticks (Block::set_tunable); the schedule is unaffected.
-  Diagram& mutable_diagram() { return diagram_; }
   int num_signals() const { return num_signals_; }
   int num_states() const { return num_states_; }
   int num_discrete_states() const { return num_discrete_states_; }
@@ -56,8 +61,14 @@ class CompiledDiagram {
   // "block.state_name" for every continuous state.
   std::vector<std::string> state_labels() const;
 
+  int num_parameters() const { return num_parameters_; }
+  // Where element `element` of parameter `parameter` of block `block` sits in Workspace::parameters.
+  int parameter_offset(int block, int parameter) const { return layouts_[block].parameter_offsets[parameter]; }
+  int state_offset(int block) const { return layouts_[block].state_offset; }
+
   // A fresh workspace with initial states; modes and outputs not yet computed.
   Workspace make_workspace() const;
+  // Back to the start of a run: states from ws.initial_states, parameters from the diagram.
   void reset(Workspace& ws) const;
 
   // --- evaluation; none of these allocate ---
@@ -101,6 +112,8 @@ class CompiledDiagram {
   std::vector<int> rate_of_block_;
   std::vector<SampleTime> sample_times_;
   std::vector<std::pair<int, int>> zero_crossing_owner_;
+  std::vector<int> parameter_offsets_;  // storage behind BlockLayout::parameter_offsets
+  int num_parameters_ = 0;
   int num_signals_ = 0, num_states_ = 0, num_discrete_states_ = 0, num_zero_crossings_ = 0, num_modes_ = 0;
 };
 

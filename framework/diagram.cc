@@ -31,6 +31,9 @@ int Diagram::add_block(std::unique_ptr<Block> block) {
   block_locations_.push_back({file, 0, 0});
   sources_.emplace_back(block->inputs().size());
   input_locations_.emplace_back(block->inputs().size());
+  initial_states_.emplace_back();
+  parameter_values_.emplace_back();
+  designs_.emplace_back();
   blocks_.push_back(std::move(block));
   return index;
 }
@@ -164,6 +167,36 @@ void Diagram::validate() {
     const int width = blocks_[s.block]->outputs()[s.port].width;
     if (s.width < 0) s.width = width - s.offset;
   }
+  // Widths, and with them state and parameter sizes, are final now: the diagram's own copies
+  // start from what each block declared (unless already set: validate may run twice).
+  for (int b = 0; b < n; ++b) {
+    const Block& block = *blocks_[b];
+    if (initial_states_[b].size() != block.num_states()) initial_states_[b] = block.initial_state();
+    if (parameter_values_[b].size() != block.parameters().size()) {
+      parameter_values_[b].clear();
+      for (const auto& p : block.parameters()) parameter_values_[b].push_back(p.value);
+    }
+  }
+}
+
+void Diagram::set_initial_state(int block, const Eigen::VectorXd& x0) {
+  const Block& b = *blocks_.at(block);
+  if (x0.size() != b.num_states())
+    throw std::invalid_argument("initial state of '" + b.name() + "' needs " + std::to_string(b.num_states()) +
+                                " values, got " + std::to_string(x0.size()));
+  initial_states_[block] = x0;
+}
+
+int Diagram::find_block(int from, const std::string& wanted) const {
+  // "arm/inner/lqr" looks for "arm/inner/NAME", then "arm/NAME", then "NAME".
+  std::string scope = from >= 0 ? blocks_.at(from)->name() : std::string();
+  for (;;) {
+    const size_t slash = scope.rfind('/');
+    if (slash == std::string::npos) return block_index(wanted);
+    scope.resize(slash);
+    const int found = block_index(scope + "/" + wanted);
+    if (found >= 0) return found;
+  }
 }
 
 class DiagramBuilder {
@@ -196,18 +229,14 @@ class DiagramBuilder {
                                                 std::to_string(width) + " elements (give one unit, or one each)");
     }
     apply_initial_states();
-    for (int b = 0; b < diagram_.num_blocks(); ++b) {
-      try {
-        diagram_.blocks_[b]->prepare(diagram_);
-      } catch (const std::invalid_argument& e) {
-        throw UserError(diagram_.block_locations_[b], "block '" + diagram_.block(b).name() + "': " + e.what());
-      }
-    }
-    for (std::size_t i = 0; i < specs_.size(); ++i)  // after prepare(): designed values are known
-      for (auto& mark : read_tunables(*specs_[i], registry_.doc(specs_[i]->type), *diagram_.blocks_[i],
-                                      static_cast<int>(i)))
-        diagram_.tunables.push_back(std::move(mark));
     return std::move(diagram_);
+  }
+
+  // The `tunable:` lists, read once the design stage has set the values they range over.
+  void read_tunable_lists(Diagram& diagram) const {
+    for (std::size_t i = 0; i < specs_.size(); ++i)
+      for (auto& mark : read_tunables(*specs_[i], registry_.doc(specs_[i]->type), diagram, static_cast<int>(i)))
+        diagram.tunables.push_back(std::move(mark));
   }
 
  private:
@@ -257,13 +286,13 @@ class DiagramBuilder {
       const BlockSpec& b = *specs_[i];
       const YAML::Node initial = b.node["initial"];
       if (!initial.IsDefined()) continue;
-      Block& block = *diagram_.blocks_[i];
+      const Block& block = *diagram_.blocks_[i];
       Eigen::VectorXd x0 = read_vector(initial, *b.scope, b.file);
       if (x0.size() != block.num_states())
         throw UserError(location_of(initial, b.file), "block '" + b.name + "': 'initial' has " +
                                                           std::to_string(x0.size()) + " values but the block has " +
                                                           std::to_string(block.num_states()) + " states");
-      block.set_initial_state(x0);
+      diagram_.set_initial_state(static_cast<int>(i), x0);
     }
   }
 
@@ -374,8 +403,16 @@ class DiagramBuilder {
   std::map<std::string, const WireSpec*> feeds_;  // destination port path -> wire
 };
 
-Diagram build_diagram(const DiagramSpec& spec, const BlockRegistry& registry) {
-  return DiagramBuilder(spec, registry).build();
+Diagram build_diagram(const DiagramSpec& spec, const BlockRegistry& registry, DesignReuse* reuse) {
+  DiagramBuilder builder(spec, registry);
+  Diagram diagram = builder.build();
+  if (reuse) {
+    run_design_stage(diagram, &reuse->cache, reuse->fingerprints);
+  } else {
+    run_design_stage(diagram);
+  }
+  builder.read_tunable_lists(diagram);
+  return diagram;
 }
 
 }  // namespace rigflow

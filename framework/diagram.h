@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "framework/block.h"
+#include "framework/design.h"
 #include "framework/diagram_spec.h"
 #include "framework/registry.h"
 #include "framework/tunable.h"
@@ -45,6 +46,10 @@ class Diagram {
   const Block& block(int index) const { return *blocks_[index]; }
   Block& mutable_block(int index) { return *blocks_[index]; }
   int block_index(const std::string& name) const;  // -1 if none
+  // The one rule for a block name written in block `from`'s parameters (a plant, an LQR; see
+  // docs/yaml.md, "Names"): first inside `from`'s own subsystem, then in each enclosing one
+  // outwards, then at the top level. -1 if none.
+  int find_block(int from, const std::string& name) const;
   const std::vector<std::string>& block_types() const { return types_; }
   // Where the block was written (file:line:col), for messages about it.
   const SourceLocation& block_location(int index) const { return block_locations_[index]; }
@@ -52,6 +57,20 @@ class Diagram {
   const SignalSource& source(int block, int input) const { return sources_[block][input]; }
   const std::vector<LoggedSignal>& logged() const { return logged_; }
   std::vector<LoggedSignal>& mutable_logged() { return logged_; }
+
+  // Per-block values that belong to the diagram, not to the block objects (which never change):
+  // initial states (the block's own, or `initial:`), parameter values (declared defaults, or what
+  // the design stage set) and design results (null for a block without a design).
+  const Eigen::VectorXd& initial_state(int block) const { return initial_states_[block]; }
+  // Throws std::invalid_argument for the wrong number of values.
+  void set_initial_state(int block, const Eigen::VectorXd& x0);
+  const std::vector<Eigen::VectorXd>& parameter_values(int block) const { return parameter_values_[block]; }
+  std::vector<Eigen::VectorXd>& mutable_parameter_values(int block) { return parameter_values_[block]; }
+  const DesignResult* design(int block) const { return designs_[block].get(); }
+  const std::shared_ptr<const DesignResult>& shared_design(int block) const { return designs_[block]; }
+  void set_design(int block, std::shared_ptr<const DesignResult> result) { designs_[block] = std::move(result); }
+  bool designed() const { return designed_; }
+  void mark_designed() { designed_ = true; }
 
   SimulationSpec simulation;
   std::vector<TunableMark> tunables;  // parameters marked `tunable:` (framework/tunable.h)
@@ -71,9 +90,20 @@ class Diagram {
   std::vector<std::vector<SourceLocation>> input_locations_;  // the wire that feeds each input
   std::vector<LoggedSignal> logged_;
   std::map<std::string, int> index_;
+  std::vector<Eigen::VectorXd> initial_states_;
+  std::vector<std::vector<Eigen::VectorXd>> parameter_values_;
+  std::vector<std::shared_ptr<const DesignResult>> designs_;
+  bool designed_ = false;
 };
 
-// Builds the blocks of a spec through `registry` and resolves its wires. Throws UserError.
-Diagram build_diagram(const DiagramSpec& spec, const BlockRegistry& registry);
+// Builds the blocks of a spec through `registry`, resolves its wires, then runs the design
+// stage (framework/design.h) and reads the `tunable:` lists, which need the designed values.
+// Throws UserError. `reuse` (may be null) carries designs from an earlier build of the same
+// file: a design whose inputs' fingerprints (by block name) are unchanged is reused.
+struct DesignReuse {
+  DesignCache cache;
+  std::map<std::string, std::string> fingerprints;  // block name -> what changed in it
+};
+Diagram build_diagram(const DiagramSpec& spec, const BlockRegistry& registry, DesignReuse* reuse = nullptr);
 
 }  // namespace rigflow

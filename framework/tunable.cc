@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "framework/diagram.h"
 #include "framework/values.h"
 
 namespace rigflow {
@@ -18,7 +19,8 @@ bool numeric_type(const std::string& type) {
 
 }  // namespace
 
-std::vector<TunableMark> read_tunables(const BlockSpec& spec, const BlockDoc& doc, const Block& block, int index) {
+std::vector<TunableMark> read_tunables(const BlockSpec& spec, const BlockDoc& doc, const Diagram& diagram, int index) {
+  const Block& block = diagram.block(index);
   std::vector<TunableMark> marks;
   const YAML::Node list = spec.node["tunable"];
   if (!list.IsDefined() || list.IsNull()) return marks;
@@ -28,9 +30,13 @@ std::vector<TunableMark> read_tunables(const BlockSpec& spec, const BlockDoc& do
   if (!list.IsSequence()) fail(list, "'tunable' must be a list of parameter names, e.g. [k] or [{k: [0, 10]}]");
   std::vector<std::string> documented;
   for (const auto& p : doc.parameters) documented.push_back(p.name);
-  const std::vector<Block::Tunable> offered = block.tunable_parameters();
+  std::vector<int> offered;  // indices into block.parameters()
   std::vector<std::string> offered_names;
-  for (const auto& t : offered) offered_names.push_back(t.name);
+  for (size_t p = 0; p < block.parameters().size(); ++p)
+    if (block.parameters()[p].tunable) {
+      offered.push_back(static_cast<int>(p));
+      offered_names.push_back(block.parameters()[p].name);
+    }
   const std::string offered_text = offered_names.empty() ? std::string("none") : [&] {
     std::string text;
     for (const auto& name : offered_names) text += (text.empty() ? "" : ", ") + name;
@@ -64,9 +70,10 @@ std::vector<TunableMark> read_tunables(const BlockSpec& spec, const BlockDoc& do
       if (previous.label == spec.name + "." + name) fail(name_node, "'" + name + "' is listed twice in 'tunable'");
     TunableMark mark;
     mark.block = index;
-    mark.parameter = static_cast<int>(found - offered_names.begin());
+    mark.parameter = offered[found - offered_names.begin()];
     mark.label = spec.name + "." + name;
-    mark.size = offered[mark.parameter].size;
+    const Eigen::VectorXd& current = diagram.parameter_values(index)[mark.parameter];
+    mark.size = static_cast<int>(current.size());
     mark.where = location_of(name_node, spec.file);
     double low = 0, high = 0;
     const bool ranged = range.IsDefined() && !range.IsNull();
@@ -77,7 +84,7 @@ std::vector<TunableMark> read_tunables(const BlockSpec& spec, const BlockDoc& do
       if (!(low < high)) fail(range, "the range of '" + name + "' must have min < max");
     }
     for (int i = 0; i < mark.size; ++i) {
-      const double value = block.tunable_value(mark.parameter, i);
+      const double value = current[i];
       mark.initial.push_back(value);
       if (ranged) {
         if (value < low || value > high)

@@ -13,18 +13,19 @@ namespace rigflow {
 
 struct TunableMark {
   int block = -1;       // index in the diagram
-  int parameter = -1;   // index into the block's tunable_parameters()
+  int parameter = -1;   // index into the block's parameters() (a tunable one)
   std::string label;    // "block.parameter"
   int size = 1;         // elements
   std::vector<double> min, max, initial;  // per element
   SourceLocation where;  // the entry in `tunable:`
 };
 
-// Reads the `tunable:` entry of block `spec` (built as `block`, index `index`, already prepared).
+// Reads the `tunable:` entry of block `spec` (block `index` of `diagram`, already designed).
 // Entries: a parameter name, or `{name: [min, max]}` (SI units or expressions; the range applies
 // to every element). Without a range an element of value v may move within [min(0, 2v),
 // max(0, 2v)] ([-1, 1] for v = 0). Throws UserError at the entry for an unknown or non-numeric
 // parameter, one the block cannot change while running, or a bad range.
-std::vector<TunableMark> read_tunables(const BlockSpec& spec, const BlockDoc& doc, const Block& block, int index);
+class Diagram;
+std::vector<TunableMark> read_tunables(const BlockSpec& spec, const BlockDoc& doc, const Diagram& diagram, int index);
 
 }  // namespace rigflow

@@ -34,7 +34,7 @@ Lqr::Lqr(LqrSettings settings) : settings_(std::move(settings)) {
   if (!s.fix.empty() && s.plant.empty()) throw std::invalid_argument("'fix' needs 'plant'");
   if (s.K.size() == 0 && (s.Q.size() == 0 || s.R.size() == 0))
     throw std::invalid_argument("give 'Q' and 'R' (or a fixed gain 'K')");
-  // Widths: from the model if given, else from x0/u0/K, else inherited (checked in prepare()).
+  // Widths: from the model if given, else from x0/u0/K, else inherited (checked when designing).
   int n = kInheritedWidth, m = 1;
   if (given_model) {
     n = static_cast<int>(s.A.rows());
@@ -47,36 +47,44 @@ Lqr::Lqr(LqrSettings settings) : settings_(std::move(settings)) {
   }
   declare_input("x", n);
   declare_output("u", m, Feedthrough::kAll);
-  if (!given_model && s.plant.empty()) {
-    if (n == kInheritedWidth) n = static_cast<int>(s.K.cols());
-    x0_ = s.x0.size() ? s.x0 : Eigen::VectorXd::Zero(n);
-    u0_ = s.u0.size() ? s.u0 : Eigen::VectorXd::Zero(m);
-    if (x0_.size() != s.K.cols() || u0_.size() != s.K.rows())
-      throw std::invalid_argument("'K' must be " + std::to_string(u0_.size()) + "x" + std::to_string(x0_.size()) +
-                                  ", it is " + size_text(s.K));
-    K_ = s.K;
-  } else if (given_model) {
-    A_ = s.A;
-    B_ = s.B;
-    x0_ = s.x0.size() ? s.x0 : Eigen::VectorXd::Zero(n);
-    u0_ = s.u0.size() ? s.u0 : Eigen::VectorXd::Zero(m);
-    design();
+  if (s.plant.empty()) {
+    // No plant to wait for: designed now, so the block also computes on its own (BlockEvaluator).
+    if (!given_model && n == kInheritedWidth) n = static_cast<int>(s.K.cols());
+    given_ = design_on(s.A, s.B, s.x0.size() ? s.x0 : Eigen::VectorXd::Zero(n),
+                       s.u0.size() ? s.u0 : Eigen::VectorXd::Zero(m));
+    K_ = declare_parameter("K", row_major(given_->K), /*tunable=*/true);
+    x0_ = declare_parameter("x0", given_->x0, true);
+    u0_ = declare_parameter("u0", given_->u0, true);
+  } else {
+    K_ = declare_parameter("K", Eigen::VectorXd(), true);  // sizes known once designed
+    x0_ = declare_parameter("x0", Eigen::VectorXd(), true);
+    u0_ = declare_parameter("u0", Eigen::VectorXd(), true);
   }
 }
 
-void Lqr::design() {
+std::shared_ptr<StateFeedbackDesign> Lqr::design_on(Eigen::MatrixXd A, Eigen::MatrixXd B, Eigen::VectorXd x0,
+                                                    Eigen::VectorXd u0) const {
   const LqrSettings& s = settings_;
-  const Eigen::Index n = A_.rows(), m = B_.cols();
-  if (A_.cols() != n) throw std::invalid_argument("'A' must be square, it is " + size_text(A_));
-  if (B_.rows() != n) throw std::invalid_argument("'B' must have " + std::to_string(n) + " rows, it is " + size_text(B_));
-  if (x0_.size() != n) throw std::invalid_argument("'x0' must have " + std::to_string(n) + " values");
-  if (u0_.size() != m) throw std::invalid_argument("'u0' must have " + std::to_string(m) + " values");
+  auto result = std::make_shared<StateFeedbackDesign>();
+  const bool model = A.size() > 0;
+  const Eigen::Index n = model ? A.rows() : x0.size(), m = model ? B.cols() : u0.size();
+  if (model) {
+    if (A.cols() != n) throw std::invalid_argument("'A' must be square, it is " + size_text(A));
+    if (B.rows() != n)
+      throw std::invalid_argument("'B' must have " + std::to_string(n) + " rows, it is " + size_text(B));
+  }
+  if (x0.size() != n) throw std::invalid_argument("'x0' must have " + std::to_string(n) + " values");
+  if (u0.size() != m) throw std::invalid_argument("'u0' must have " + std::to_string(m) + " values");
+  result->A = std::move(A);
+  result->B = std::move(B);
+  result->x0 = std::move(x0);
+  result->u0 = std::move(u0);
   if (s.K.size() > 0) {
     if (s.K.rows() != m || s.K.cols() != n)
       throw std::invalid_argument("'K' must be " + std::to_string(m) + "x" + std::to_string(n) + ", it is " +
                                   size_text(s.K));
-    K_ = s.K;
-    return;
+    result->K = s.K;
+    return result;
   }
   if (s.Q.rows() != n || s.Q.cols() != n)
     throw std::invalid_argument("'Q' must be " + std::to_string(n) + "x" + std::to_string(n) + ", it is " +
@@ -84,19 +92,20 @@ void Lqr::design() {
   if (s.R.rows() != m || s.R.cols() != m)
     throw std::invalid_argument("'R' must be " + std::to_string(m) + "x" + std::to_string(m) + ", it is " +
                                 size_text(s.R));
-  K_ = control::lqr_gain(A_, B_, s.Q, s.R);  // throws std::invalid_argument with the reason
+  result->K = control::lqr_gain(result->A, result->B, s.Q, s.R);  // throws std::invalid_argument with the reason
+  result->designed = true;
+  return result;
 }
 
-void Lqr::prepare(const Diagram& diagram) {
+std::vector<DesignDependency> Lqr::design_dependencies() const {
+  if (settings_.plant.empty()) return {};
+  return {{"plant", settings_.plant}};
+}
+
+std::shared_ptr<const DesignResult> Lqr::design(DesignContext& context) const {
   const LqrSettings& s = settings_;
-  if (s.plant.empty() || prepared_) return;
-  // A name inside a subsystem is looked up beside this block first, then as written.
-  int index = -1;
-  const size_t slash = name().rfind('/');
-  if (slash != std::string::npos) index = diagram.block_index(name().substr(0, slash + 1) + s.plant);
-  if (index < 0) index = diagram.block_index(s.plant);
-  if (index < 0) throw std::invalid_argument("'plant': no block named '" + s.plant + "' in the diagram");
-  const Block& plant = diagram.block(index);
+  if (s.plant.empty()) return given_;
+  const Block& plant = context.dependency(0);
   int plant_inputs = 0;
   for (const auto& port : plant.inputs()) plant_inputs += port.width;
   const int n = plant.num_states();
@@ -121,40 +130,24 @@ void Lqr::prepare(const Diagram& diagram) {
     }
   }
   const control::LinearModel model = control::linearize_block(plant, x, u);
-  A_ = model.A;
-  B_ = model.B;
-  x0_ = x;
-  u0_ = u;
-  design();
-  prepared_ = true;
+  std::shared_ptr<StateFeedbackDesign> result = design_on(model.A, model.B, x, u);
+  context.set_parameter(K_, row_major(result->K));
+  context.set_parameter(x0_, result->x0);
+  context.set_parameter(u0_, result->u0);
+  return result;
 }
 
 void Lqr::calc_outputs(const Context& context) const {
   const double* x = context.input(0);
   double* u = context.output(0);
-  const Eigen::Index n = K_.cols(), m = K_.rows();
-  // Plain loops: an Eigen expression with a nested difference would allocate a temporary.
-  for (Eigen::Index i = 0; i < m; ++i) {
-    double sum = u0_[i];
-    for (Eigen::Index j = 0; j < n; ++j) sum -= K_(i, j) * (x[j] - x0_[j]);
+  const double* K = context.parameter(K_);  // row-major m x n
+  const double* x0 = context.parameter(x0_);
+  const double* u0 = context.parameter(u0_);
+  const int n = inputs()[0].width, m = outputs()[0].width;
+  for (int i = 0; i < m; ++i) {
+    double sum = u0[i];
+    for (int j = 0; j < n; ++j) sum -= K[i * n + j] * (x[j] - x0[j]);
     u[i] = sum;
-  }
-}
-
-std::vector<Block::Tunable> Lqr::tunable_parameters() const {
-  return {{"K", static_cast<int>(K_.size())}, {"x0", static_cast<int>(x0_.size())}, {"u0", static_cast<int>(u0_.size())}};
-}
-
-double Lqr::tunable_value(int parameter, int element) const {
-  if (parameter == 0) return K_(element / K_.cols(), element % K_.cols());
-  return parameter == 1 ? x0_[element] : u0_[element];
-}
-
-void Lqr::set_tunable(int parameter, int element, double value) {
-  if (parameter == 0) {
-    K_(element / K_.cols(), element % K_.cols()) = value;
-  } else {
-    (parameter == 1 ? x0_ : u0_)[element] = value;
   }
 }
 

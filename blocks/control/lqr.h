@@ -7,7 +7,7 @@
 //     either A (n x n) and B (n x m): the linear model, operating point x0 (default 0), u0 (0)
 //     or plant: NAME of a block in the diagram, and an operating point: `fix:` {state or input
 //        name: value} for a trim (control::trim_block, starting from x0/u0 or zeros), or
-//        explicit x0 and u0. The plant is trimmed and linearised in prepare(), before the
+//        explicit x0 and u0. The plant is trimmed and linearised in the design stage, before the
 //        diagram is compiled (control::linearize_block), and A, B are its Jacobians there.
 //     K (m x n, optional): a given gain; then Q and R are not used. K alone (no A, B, plant) is a
 //        plain state feedback about x0, u0, e.g. a servo holding one joint.
@@ -19,6 +19,7 @@
 #include <utility>
 #include <vector>
 
+#include "framework/design.h"
 #include "framework/registry.h"
 
 namespace rigflow {
@@ -37,31 +38,22 @@ class Lqr : public Block {
   explicit Lqr(LqrSettings settings);
   std::string type_name() const override { return "lqr"; }
   void calc_outputs(const Context& context) const override;
-  void prepare(const Diagram& diagram) override;
-  // K (row-major) and the operating point x0, u0 (set-points) can change while running.
-  std::vector<Tunable> tunable_parameters() const override;
-  double tunable_value(int parameter, int element) const override;
-  void set_tunable(int parameter, int element, double value) override;
-
-  // The design, for `rigflow analyze` and tests (complete after prepare()).
-  const Eigen::MatrixXd& K() const { return K_; }
-  const Eigen::MatrixXd& A() const { return A_; }
-  const Eigen::MatrixXd& B() const { return B_; }
-  const Eigen::VectorXd& x0() const { return x0_; }
-  const Eigen::VectorXd& u0() const { return u0_; }
-  const std::string& plant() const { return settings_.plant; }
-  // True when the block carries a linear model (A, B), i.e. it can be analysed.
-  bool has_model() const { return A_.size() > 0; }
-  // True when K was designed here (false when it was given).
-  bool designed() const { return settings_.K.size() == 0; }
+  // With a named plant: the trim and linearisation of that block (read as built).
+  std::vector<DesignDependency> design_dependencies() const override;
+  // Every lqr has a design: its StateFeedbackDesign is what `rigflow analyze` and a supervisor's
+  // coefficients_from read.
+  bool has_design() const override { return true; }
+  std::shared_ptr<const DesignResult> design(DesignContext& context) const override;
 
  private:
-  void design();  // K from A, B, Q, R (or the given K), with size checks
+  // K from A, B, Q, R (or the given K), with size checks; x0, u0 as given (or zeros).
+  std::shared_ptr<StateFeedbackDesign> design_on(Eigen::MatrixXd A, Eigen::MatrixXd B, Eigen::VectorXd x0,
+                                                 Eigen::VectorXd u0) const;
 
   LqrSettings settings_;
-  Eigen::MatrixXd A_, B_, K_;
-  Eigen::VectorXd x0_, u0_;
-  bool prepared_ = false;  // prepare() may be called early by a block that needs K
+  // Parameter indices; K (row-major), x0 and u0 are tunable set-points while running.
+  int K_ = -1, x0_ = -1, u0_ = -1;
+  std::shared_ptr<const StateFeedbackDesign> given_;  // designed when the block was built (no plant)
 };
 
 void register_lqr(BlockRegistry& registry);

@@ -1,72 +1,22 @@
 #include "blocks/control/switch_supervisor.h"
 
-#include <muParser.h>
-
 #include <algorithm>
-#include <cctype>
 #include <stdexcept>
-#include <tuple>
 
-#include "blocks/control/lqr.h"
 #include "framework/control/peak_response.h"
-#include "framework/diagram.h"
 
 namespace rigflow {
-namespace {
 
-bool identifier_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
-
-std::string trim(const std::string& s) {
-  const size_t begin = s.find_first_not_of(" \t\n");
-  if (begin == std::string::npos) return "";
-  return s.substr(begin, s.find_last_not_of(" \t\n") - begin + 1);
-}
-
-// Positions of a boolean operator (`word` or `symbol`) at parenthesis depth 0.
-std::vector<std::pair<size_t, size_t>> split_points(const std::string& text, const std::string& word,
-                                                    const std::string& symbol) {
-  std::vector<std::pair<size_t, size_t>> points;  // position, length
-  int depth = 0;
-  for (size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (c == '(') ++depth;
-    if (c == ')') --depth;
-    if (depth != 0) continue;
-    if (text.compare(i, symbol.size(), symbol) == 0) {
-      points.emplace_back(i, symbol.size());
-      i += symbol.size() - 1;
-    } else if (text.compare(i, word.size(), word) == 0 && (i == 0 || !identifier_char(text[i - 1])) &&
-               (i + word.size() >= text.size() || !identifier_char(text[i + word.size()]))) {
-      points.emplace_back(i, word.size());
-      i += word.size() - 1;
-    }
-  }
-  return points;
-}
-
-std::vector<std::string> split(const std::string& text, const std::vector<std::pair<size_t, size_t>>& points) {
-  std::vector<std::string> parts;
-  size_t start = 0;
-  for (const auto& [position, length] : points) {
-    parts.push_back(text.substr(start, position - start));
-    start = position + length;
-  }
-  parts.push_back(text.substr(start));
-  return parts;
-}
-
-// True if `text` is "( ... )" with the first parenthesis closing at the very end.
-bool wrapped_in_parentheses(const std::string& text) {
-  if (text.size() < 2 || text.front() != '(' || text.back() != ')') return false;
-  int depth = 0;
-  for (size_t i = 0; i < text.size(); ++i) {
-    if (text[i] == '(') ++depth;
-    if (text[i] == ')' && --depth == 0) return i == text.size() - 1;
-  }
-  return false;
-}
-
-}  // namespace
+// The per-run half: the guard program for this run's coefficient count, and its evaluator.
+class SwitchSupervisor::Scratch : public BlockScratch {
+ public:
+  GuardProgram program;
+  std::vector<int> input_slot;  // first slot of each measurement port
+  int time_slot = -1, first_expression_slot = -1;
+  std::vector<int> expressions;  // program expression index of each named expression
+  std::vector<int> guards;       // program condition index of each transition's guard
+  std::unique_ptr<GuardEvaluator> evaluator;  // made last: it binds to the finished program
+};
 
 SwitchSupervisor::SwitchSupervisor(SupervisorSettings settings) : settings_(std::move(settings)) {
   SupervisorSettings& s = settings_;
@@ -80,7 +30,6 @@ SwitchSupervisor::SwitchSupervisor(SupervisorSettings settings) : settings_(std:
   if (!s.coefficients_from.empty() && s.coefficients.size() > 0)
     throw std::invalid_argument("give 'coefficients' or 'coefficients_from', not both");
   if (s.coefficients_row < 0) throw std::invalid_argument("'coefficients_row' must not be negative");
-  coefficients_ = s.coefficients;
 
   // Ports: the measurements, then each distinct command port.
   std::vector<std::string> port_names;
@@ -114,6 +63,7 @@ SwitchSupervisor::SwitchSupervisor(SupervisorSettings settings) : settings_(std:
   for (int i = 0; i < first_command_port_; ++i) measurements.push_back(i);
   for (int i = first_command_port_; i < static_cast<int>(port_names.size()); ++i) commands.push_back(i);
   declare_output("mode", 1, Feedthrough::kNone);  // a mode changes only at events
+  label_output_values(0, s.modes);
   for (const auto& [name, text] : s.expressions) {
     if (name == "mode" || name == "out") throw std::invalid_argument("expression name '" + name + "' is reserved");
     declare_output(name, 1, measurements);
@@ -126,12 +76,14 @@ SwitchSupervisor::SwitchSupervisor(SupervisorSettings settings) : settings_(std:
   declare_modes(2);
 
   for (const auto& t : s.transitions) {
-    mode_index(t.from, "transitions");
-    mode_index(t.to, "transitions");
+    transitions_.push_back({mode_index(t.from, "transitions"), mode_index(t.to, "transitions")});
     if (!(t.hysteresis >= 0)) throw std::invalid_argument("'hysteresis' must not be negative");
   }
-  // With coefficients or an operating point from another block, wait for prepare().
-  if (s.coefficients_from.empty() && s.operating_point_from.empty()) compile();
+  coefficients_ = declare_parameter("coefficients", s.coefficients);
+  operating_point_ = declare_parameter("operating_point", Eigen::VectorXd());
+  // Bad expressions are reported now; with coefficients or an operating point from another
+  // block, once those are designed.
+  if (s.coefficients_from.empty() && s.operating_point_from.empty()) build(s.coefficients, Eigen::VectorXd());
 }
 
 SwitchSupervisor::~SwitchSupervisor() = default;
@@ -143,180 +95,100 @@ int SwitchSupervisor::mode_index(const std::string& name, const std::string& whe
   return static_cast<int>(it - modes.begin());
 }
 
-void SwitchSupervisor::prepare(const Diagram& diagram) {
+std::vector<DesignDependency> SwitchSupervisor::design_dependencies() const {
+  std::vector<DesignDependency> dependencies;
+  if (!settings_.coefficients_from.empty()) dependencies.push_back({"coefficients_from", settings_.coefficients_from});
+  if (!settings_.operating_point_from.empty())
+    dependencies.push_back({"operating_point_from", settings_.operating_point_from});
+  return dependencies;
+}
+
+std::shared_ptr<const DesignResult> SwitchSupervisor::design(DesignContext& context) const {
   const SupervisorSettings& s = settings_;
-  auto find_lqr = [&](const std::string& key, const std::string& name) -> Lqr& {
-    int index = -1;
-    const size_t slash = this->name().rfind('/');
-    if (slash != std::string::npos) index = diagram.block_index(this->name().substr(0, slash + 1) + name);
-    if (index < 0) index = diagram.block_index(name);
-    if (index < 0) throw std::invalid_argument("'" + key + "': no block named '" + name + "'");
-    const Lqr* lqr = dynamic_cast<const Lqr*>(&diagram.block(index));
-    if (!lqr) throw std::invalid_argument("'" + key + "': block '" + name + "' is not an lqr block");
-    // Blocks are prepared in order; the LQR may not have designed K yet. The block object is
-    // owned non-const by the diagram, and Lqr::prepare does its work only once.
-    Lqr& designed = const_cast<Lqr&>(*lqr);
-    designed.prepare(diagram);
-    return designed;
-  };
+  auto result = std::make_shared<SwitchingDesign>();
+  result->coefficients = s.coefficients;
+  result->has_threshold = s.has_threshold;
+  result->threshold = s.threshold;
+  int dependency = 0;
   if (!s.coefficients_from.empty()) {
-    const Lqr& lqr = find_lqr("coefficients_from", s.coefficients_from);
-    const Eigen::MatrixXd closed_loop = lqr.A() - lqr.B() * lqr.K();
+    const auto& lqr = context.dependency_design_as<StateFeedbackDesign>(dependency++, "an lqr block");
+    if (!lqr.has_model())
+      throw std::invalid_argument("'coefficients_from': block '" + s.coefficients_from +
+                                  "' has no linear model (a fixed gain): there is no closed loop to analyse");
+    const Eigen::MatrixXd closed_loop = lqr.A - lqr.B * lqr.K;
     if (s.coefficients_row >= closed_loop.rows())
       throw std::invalid_argument("'coefficients_row' must be below " + std::to_string(closed_loop.rows()));
     const control::PeakCoefficients peaks = control::peak_coefficients(closed_loop, s.coefficients_row);
-    coefficients_ = peaks.coefficients;
-    coefficient_times_ = peaks.times;
+    result->coefficients = peaks.coefficients;
+    result->times = peaks.times;
+    context.set_parameter(coefficients_, peaks.coefficients);
   }
-  if (!s.operating_point_from.empty()) operating_point_ = find_lqr("operating_point_from", s.operating_point_from).x0();
-  if (!compiled_) compile();
+  if (!s.operating_point_from.empty())
+    context.set_parameter(operating_point_,
+                          context.dependency_design_as<StateFeedbackDesign>(dependency, "an lqr block").x0);
+  build(context.parameter(coefficients_), context.parameter(operating_point_));  // expressions checked now
+  return result;
 }
 
-void SwitchSupervisor::compile() {
-  const SupervisorSettings& s = settings_;
-  // Every variable gets a slot first; values_ is never resized afterwards (parsers hold pointers).
-  auto add = [&](const std::string& name) {
-    for (const auto& [existing, slot] : variable_slots_)
-      if (existing == name) throw std::invalid_argument("the name '" + name + "' is defined twice");
-    variable_slots_.emplace_back(name, static_cast<int>(variable_slots_.size()));
-  };
-  for (const auto& [port, elements] : s.inputs) {
-    input_slot_.push_back(static_cast<int>(variable_slots_.size()));
-    for (const auto& element : elements) add(element);
-  }
-  time_slot_ = static_cast<int>(variable_slots_.size());
-  add("t");
-  for (const auto& [name, value] : s.parameters) add(name);
-  if (s.has_threshold) add("threshold");
-  for (Eigen::Index j = 0; j < coefficients_.size(); ++j) add(s.coefficients_name + std::to_string(j + 1));
-  for (Eigen::Index j = 0; j < operating_point_.size(); ++j) add("x0_" + std::to_string(j + 1));
-  first_expression_slot_ = static_cast<int>(variable_slots_.size());
-  for (const auto& [name, text] : s.expressions) add(name);
-  values_.assign(variable_slots_.size(), 0.0);
-  int slot = time_slot_ + 1;
-  for (const auto& [name, value] : s.parameters) values_[slot++] = value;
-  if (s.has_threshold) values_[slot++] = s.threshold;
-  for (Eigen::Index j = 0; j < coefficients_.size(); ++j) values_[slot++] = coefficients_[j];
-  for (Eigen::Index j = 0; j < operating_point_.size(); ++j) values_[slot++] = operating_point_[j];
+std::unique_ptr<BlockScratch> SwitchSupervisor::make_scratch(const std::vector<Eigen::VectorXd>& parameters) const {
+  return build(parameters[coefficients_], parameters[operating_point_]);
+}
 
-  for (const auto& [name, text] : s.expressions) {
-    try {
-      expression_parsers_.push_back(add_parser(text));
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument("expression '" + name + "': " + e.what());
-    }
+std::unique_ptr<SwitchSupervisor::Scratch> SwitchSupervisor::build(const Eigen::VectorXd& coefficients,
+                                                                   const Eigen::VectorXd& operating_point) const {
+  const SupervisorSettings& s = settings_;
+  auto scratch = std::make_unique<Scratch>();
+  GuardProgram& program = scratch->program;
+  // Slots: measurements, t, constants, then the named expressions (each may use earlier ones).
+  for (const auto& [port, elements] : s.inputs) {
+    scratch->input_slot.push_back(static_cast<int>(program.variables().size()));
+    for (const auto& element : elements) program.add_variable(element);
   }
+  scratch->time_slot = program.add_variable("t");
+  std::vector<std::pair<int, double>> constants;
+  for (const auto& [name, value] : s.parameters) constants.emplace_back(program.add_variable(name), value);
+  if (s.has_threshold) constants.emplace_back(program.add_variable("threshold"), s.threshold);
+  for (Eigen::Index j = 0; j < coefficients.size(); ++j)
+    constants.emplace_back(program.add_variable(s.coefficients_name + std::to_string(j + 1)), coefficients[j]);
+  for (Eigen::Index j = 0; j < operating_point.size(); ++j)
+    constants.emplace_back(program.add_variable("x0_" + std::to_string(j + 1)), operating_point[j]);
+  scratch->first_expression_slot = static_cast<int>(program.variables().size());
+  for (const auto& [name, text] : s.expressions) program.add_variable(name);
+  for (const auto& [name, text] : s.expressions)
+    scratch->expressions.push_back(program.add_expression(text, "expression '" + name + "'"));
   for (const auto& t : s.transitions) {
     try {
-      transitions_.push_back({mode_index(t.from, "transitions"), mode_index(t.to, "transitions"),
-                              parse_condition(t.guard, t.hysteresis)});
+      scratch->guards.push_back(program.add_condition(t.guard, t.hysteresis, "guard '" + t.guard + "'"));
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument("guard '" + t.guard + "': " + e.what());
     }
   }
-  compiled_ = true;
+  scratch->evaluator = std::make_unique<GuardEvaluator>(program);
+  for (const auto& [slot, value] : constants) scratch->evaluator->values()[slot] = value;
+  return scratch;
 }
 
-int SwitchSupervisor::add_parser(const std::string& expression) {
-  auto parser = std::make_unique<mu::Parser>();
-  try {
-    for (const auto& [name, slot] : variable_slots_) parser->DefineVar(name, &values_[slot]);
-    parser->SetExpr(expression);
-    parser->Eval();  // parses now (errors here, not while simulating) and builds the bytecode
-  } catch (const mu::Parser::exception_type& e) {
-    throw std::invalid_argument("cannot read '" + expression + "': " + e.GetMsg());
-  }
-  parsers_.push_back(std::move(parser));
-  return static_cast<int>(parsers_.size()) - 1;
-}
-
-int SwitchSupervisor::parse_condition(const std::string& raw, double margin) {
-  const std::string text = trim(raw);
-  if (text.empty()) throw std::invalid_argument("an empty condition");
-  for (const auto& [word, symbol, kind] : {std::make_tuple("or", "||", Condition::kOr),
-                                           std::make_tuple("and", "&&", Condition::kAnd)}) {
-    const auto points = split_points(text, word, symbol);
-    if (points.empty()) continue;
-    Condition node{kind, {}, -1, -1, 0.0};
-    for (const auto& part : split(text, points)) node.children.push_back(parse_condition(part, margin));
-    conditions_.push_back(node);
-    return static_cast<int>(conditions_.size()) - 1;
-  }
-  // A comparison at depth 0, else a parenthesised condition.
-  int depth = 0;
-  for (size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (c == '(') ++depth;
-    if (c == ')') --depth;
-    if (depth != 0 || (c != '<' && c != '>')) continue;
-    const bool or_equal = i + 1 < text.size() && text[i + 1] == '=';
-    Condition node{c == '<' ? (or_equal ? Condition::kLessEqual : Condition::kLess)
-                            : (or_equal ? Condition::kGreaterEqual : Condition::kGreater),
-                   {}, -1, -1, margin};
-    const std::string right = text.substr(i + (or_equal ? 2 : 1));
-    if (right.find_first_of("<>") != std::string::npos)
-      throw std::invalid_argument("chained comparisons are not supported; combine them with 'and'");
-    node.left = add_parser(text.substr(0, i));
-    node.right = add_parser(right);
-    conditions_.push_back(node);
-    return static_cast<int>(conditions_.size()) - 1;
-  }
-  if (wrapped_in_parentheses(text)) return parse_condition(text.substr(1, text.size() - 2), margin);
-  throw std::invalid_argument("'" + text + "' is not a comparison (use <, <=, > or >=)");
-}
-
-void SwitchSupervisor::load_variables(const Context& context) const {
-  for (size_t port = 0; port < input_slot_.size(); ++port) {
+void SwitchSupervisor::load_variables(const Context& context, Scratch& scratch) const {
+  double* values = scratch.evaluator->values();
+  for (size_t port = 0; port < scratch.input_slot.size(); ++port) {
     const double* in = context.input(static_cast<int>(port));
     const int width = inputs()[port].width;
-    for (int i = 0; i < width; ++i) values_[input_slot_[port] + i] = in[i];
+    for (int i = 0; i < width; ++i) values[scratch.input_slot[port] + i] = in[i];
   }
-  values_[time_slot_] = context.time();
-  for (size_t e = 0; e < expression_parsers_.size(); ++e)
-    values_[first_expression_slot_ + e] = parsers_[expression_parsers_[e]]->Eval();
-}
-
-double SwitchSupervisor::condition_value(int node) const {
-  const Condition& c = conditions_[node];
-  switch (c.kind) {
-    case Condition::kAnd:
-    case Condition::kOr: {
-      double value = condition_value(c.children[0]);
-      for (size_t i = 1; i < c.children.size(); ++i) {
-        const double v = condition_value(c.children[i]);
-        value = c.kind == Condition::kAnd ? std::min(value, v) : std::max(value, v);
-      }
-      return value;
-    }
-    case Condition::kLess:
-    case Condition::kLessEqual:
-      return parsers_[c.right]->Eval() - parsers_[c.left]->Eval() - c.margin;
-    default:
-      return parsers_[c.left]->Eval() - parsers_[c.right]->Eval() - c.margin;
-  }
-}
-
-bool SwitchSupervisor::condition_holds(int node) const {
-  const Condition& c = conditions_[node];
-  if (c.kind == Condition::kAnd || c.kind == Condition::kOr) {
-    for (int child : c.children) {
-      const bool holds = condition_holds(child);
-      if (c.kind == Condition::kAnd && !holds) return false;
-      if (c.kind == Condition::kOr && holds) return true;
-    }
-    return c.kind == Condition::kAnd;
-  }
-  const double value = condition_value(node);
-  return c.kind == Condition::kLess || c.kind == Condition::kGreater ? value > 0 : value >= 0;
+  values[scratch.time_slot] = context.time();
+  for (size_t e = 0; e < scratch.expressions.size(); ++e)
+    values[scratch.first_expression_slot + e] = scratch.evaluator->expression(scratch.expressions[e]);
 }
 
 void SwitchSupervisor::calc_outputs(const Context& context) const {
-  load_variables(context);
+  Scratch& scratch = context.scratch<Scratch>();
+  load_variables(context, scratch);
   const int stored = context.modes()[0];
   const int active = stored > 0 ? stored - 1 : initial_mode_;
   context.output(0)[0] = active;
-  const int expressions = static_cast<int>(expression_parsers_.size());
-  for (int e = 0; e < expressions; ++e) context.output(1 + e)[0] = values_[first_expression_slot_ + e];
+  const int expressions = static_cast<int>(scratch.expressions.size());
+  const double* values = scratch.evaluator->values();
+  for (int e = 0; e < expressions; ++e) context.output(1 + e)[0] = values[scratch.first_expression_slot + e];
   if (!settings_.commands.empty()) {
     const double* command = context.input(command_port_of_mode_[active]);
     double* out = context.output(1 + expressions);
@@ -329,17 +201,17 @@ void SwitchSupervisor::calc_derivatives(const Context& context) const {
 }
 
 void SwitchSupervisor::calc_zero_crossings(const Context& context) const {
-  load_variables(context);
+  Scratch& scratch = context.scratch<Scratch>();
+  load_variables(context, scratch);
   const int stored = context.modes()[0];
   const int active = stored > 0 ? stored - 1 : initial_mode_;
   double* z = context.zero_crossings();
   for (size_t i = 0; i < transitions_.size(); ++i) {
-    const Transition& t = transitions_[i];
-    if (t.from != active) {
+    if (transitions_[i].from != active) {
       z[i] = -1.0;  // not watched in this mode
       continue;
     }
-    double value = condition_value(t.condition);
+    double value = scratch.evaluator->condition_value(scratch.guards[i]);
     if (settings_.dwell > 0) value = std::min(value, context.state()[0] - settings_.dwell);
     z[i] = value;
   }
@@ -353,6 +225,7 @@ void SwitchSupervisor::on_zero_crossing(const Context& context, int index, int d
 }
 
 void SwitchSupervisor::update_modes(const Context& context) const {
+  Scratch& scratch = context.scratch<Scratch>();
   int* mode = context.modes();
   const int risen = mode[1] - 1;  // -1 for none
   mode[1] = 0;
@@ -361,7 +234,7 @@ void SwitchSupervisor::update_modes(const Context& context) const {
     mode[0] = initial_mode_ + 1;
     if (timed) context.reset_state()[0] = 0.0;
   }
-  load_variables(context);
+  load_variables(context, scratch);
   // The dwell time is reached by root finding, to solver tolerance.
   const double dwell_tolerance = 1e-9 * std::max(1.0, settings_.dwell);
   for (size_t step = 0; step < settings_.modes.size(); ++step) {
@@ -370,7 +243,7 @@ void SwitchSupervisor::update_modes(const Context& context) const {
     for (size_t i = 0; i < transitions_.size(); ++i) {
       const Transition& t = transitions_[i];
       const bool crossed = step == 0 && static_cast<int>(i) == risen;
-      if (t.from != mode[0] - 1 || !(crossed || condition_holds(t.condition))) continue;
+      if (t.from != mode[0] - 1 || !(crossed || scratch.evaluator->condition_holds(scratch.guards[i]))) continue;
       mode[0] = t.to + 1;
       if (timed) context.reset_state()[0] = 0.0;
       moved = true;

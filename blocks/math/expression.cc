@@ -29,9 +29,7 @@ std::string joined(const std::vector<std::string>& names) {
 
 Expression::Expression(const std::vector<std::string>& input_names, const std::string& formula,
                        const std::map<std::string, double>& constants)
-    : formula_(formula),
-      parser_(std::make_unique<mu::Parser>()),
-      input_values_(std::make_unique<double[]>(std::max<size_t>(1, input_names.size()))),
+    : formula_(formula), input_names_(input_names), constants_(constants),
       num_inputs_(static_cast<int>(input_names.size())) {
   for (const auto& name : input_names) {
     if (!is_identifier(name))
@@ -45,28 +43,26 @@ Expression::Expression(const std::vector<std::string>& input_names, const std::s
   std::string text = formula;
   std::replace_if(text.begin(), text.end(), [](char c) { return c == '\n' || c == '\r' || c == '\t'; }, ' ');
   if (text.find_first_not_of(' ') == std::string::npos) throw FormulaError("'formula' is empty");
+  text_ = text;
 
   std::vector<std::string> known_names;
+  for (const auto& [name, value] : constants) known_names.push_back(name);
+  for (const auto& name : input_names) known_names.push_back(name);
   std::vector<int> used_inputs;
+  std::vector<double> trial_values(std::max<size_t>(1, input_names.size()), 0.0);
   try {
-    parser_->DefineConst("pi", M_PI);
-    parser_->DefineConst("e", M_E);
-    for (const auto& [name, value] : constants) {
-      parser_->DefineConst(name, value);
-      known_names.push_back(name);
-    }
-    for (int i = 0; i < num_inputs_; ++i) {
-      input_values_[i] = 0.0;
-      parser_->DefineVar(input_names[i], &input_values_[i]);
-      known_names.push_back(input_names[i]);
-    }
-    parser_->SetExpr(text);
-    // GetUsedVar parses without compiling for evaluation, so ask it first; Eval then compiles the
-    // bytecode once, here, so that calc_outputs never parses (and never allocates).
-    const mu::varmap_type& used = parser_->GetUsedVar();
+    auto parser = std::make_unique<mu::Parser>();
+    parser->DefineConst("pi", M_PI);
+    parser->DefineConst("e", M_E);
+    for (const auto& [name, value] : constants) parser->DefineConst(name, value);
+    for (int i = 0; i < num_inputs_; ++i) parser->DefineVar(input_names[i], &trial_values[i]);
+    parser->SetExpr(text);
+    // GetUsedVar parses without compiling for evaluation (the feedthrough needs it), then Eval
+    // proves the formula compiles.
+    const mu::varmap_type& used = parser->GetUsedVar();
     for (int i = 0; i < num_inputs_; ++i)
       if (used.count(input_names[i])) used_inputs.push_back(i);
-    parser_->Eval();
+    parser->Eval();
   } catch (const mu::Parser::exception_type& error) {
     const std::string where = " at character " + std::to_string(error.GetPos() + 1) + " of '" + formula + "'";
     if (error.GetCode() == mu::ecUNASSIGNABLE_TOKEN) {
@@ -85,9 +81,34 @@ Expression::Expression(const std::vector<std::string>& input_names, const std::s
 
 Expression::~Expression() = default;
 
+class Expression::Scratch : public BlockScratch {
+ public:
+  std::vector<double> inputs;  // sized once: the parser holds pointers into it
+  std::unique_ptr<mu::Parser> parser;
+};
+
+std::unique_ptr<mu::Parser> Expression::make_parser(double* values) const {
+  auto parser = std::make_unique<mu::Parser>();
+  parser->DefineConst("pi", M_PI);
+  parser->DefineConst("e", M_E);
+  for (const auto& [name, value] : constants_) parser->DefineConst(name, value);
+  for (int i = 0; i < num_inputs_; ++i) parser->DefineVar(input_names_[i], &values[i]);
+  parser->SetExpr(text_);
+  parser->Eval();  // compiles the bytecode now, so calc_outputs never parses (nor allocates)
+  return parser;
+}
+
+std::unique_ptr<BlockScratch> Expression::make_scratch(const std::vector<Eigen::VectorXd>&) const {
+  auto scratch = std::make_unique<Scratch>();
+  scratch->inputs.assign(std::max(1, num_inputs_), 0.0);
+  scratch->parser = make_parser(scratch->inputs.data());
+  return scratch;
+}
+
 void Expression::calc_outputs(const Context& context) const {
-  for (int i = 0; i < num_inputs_; ++i) input_values_[i] = context.input(i)[0];
-  context.output(0)[0] = parser_->Eval();
+  Scratch& scratch = context.scratch<Scratch>();
+  for (int i = 0; i < num_inputs_; ++i) scratch.inputs[i] = context.input(i)[0];
+  context.output(0)[0] = scratch.parser->Eval();
 }
 
 void register_expression(BlockRegistry& registry) {

@@ -5,11 +5,10 @@
 //   parameters: inputs (list of names, default none), formula (muParser syntax, e.g.
 //               "-k*x - c*v"; names are the inputs, the diagram's scalar parameters, pi and e)
 //   equation: out = formula(inputs, parameters)
-// The formula is parsed and compiled to muParser bytecode once, in the constructor; evaluating
-// it then allocates nothing. muParser reads the inputs from variables bound to this block's own
-// mutable scratch, which calc_outputs fills before evaluating. So, unlike other blocks, this one
-// is not safe to evaluate from two threads at once: a CompiledDiagram holding an expression block
-// must not be shared between threads (give each thread its own compiled diagram).
+// The formula is checked in the constructor, and compiled to muParser bytecode once per
+// workspace (make_scratch): muParser reads the inputs from variables bound to that workspace's
+// scratch, which calc_outputs fills before evaluating. Evaluating allocates nothing, and one
+// compiled diagram can run on several threads (each with its own workspace).
 #pragma once
 
 #include <map>
@@ -41,12 +40,17 @@ class Expression : public Block {
   std::string type_name() const override { return "expression"; }
   void calc_outputs(const Context& context) const override;
   const std::string& formula() const { return formula_; }
+  std::unique_ptr<BlockScratch> make_scratch(const std::vector<Eigen::VectorXd>& parameters) const override;
 
  private:
+  class Scratch;
+  // A parser for the formula with the inputs bound to `values` (one per input).
+  std::unique_ptr<mu::Parser> make_parser(double* values) const;
+
   std::string formula_;
-  std::unique_ptr<mu::Parser> parser_;
-  // muParser's variables point into this array; written by calc_outputs (hence not thread safe).
-  std::unique_ptr<double[]> input_values_;
+  std::string text_;  // the formula with newlines and tabs as spaces
+  std::vector<std::string> input_names_;
+  std::map<std::string, double> constants_;
   int num_inputs_;
 };
 

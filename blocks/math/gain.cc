@@ -2,8 +2,9 @@
 
 namespace rigflow {
 
-Gain::Gain(const Eigen::MatrixXd& k) : k_(k), scalar_(k.rows() == 1 && k.cols() == 1) {
+Gain::Gain(const Eigen::MatrixXd& k) : rows_(k.rows()), cols_(k.cols()), scalar_(k.rows() == 1 && k.cols() == 1) {
   if (k.size() == 0) throw std::invalid_argument("'k' must not be empty");
+  k_ = declare_parameter("k", row_major(k), /*tunable=*/true);
   if (scalar_) {
     declare_input("in", kInheritedWidth);
     declare_output("out", kInheritedWidth, Feedthrough::kAll);
@@ -17,12 +18,14 @@ void Gain::calc_outputs(const Context& context) const {
   const double* in = context.input(0);
   double* out = context.output(0);
   if (scalar_) {
-    const double k = k_(0, 0);
+    const double k = context.parameter(k_)[0];
     const int n = outputs()[0].width;
     for (int i = 0; i < n; ++i) out[i] = k * in[i];
     return;
   }
-  Eigen::Map<Eigen::VectorXd>(out, k_.rows()).noalias() = k_ * Eigen::Map<const Eigen::VectorXd>(in, k_.cols());
+  using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  const Eigen::Map<const RowMajorMatrix> k(context.parameter(k_), rows_, cols_);
+  Eigen::Map<Eigen::VectorXd>(out, rows_).noalias() = k * Eigen::Map<const Eigen::VectorXd>(in, cols_);
 }
 
 void register_gain(BlockRegistry& registry) {

@@ -16,12 +16,10 @@ class Gain : public Block {
   explicit Gain(const Eigen::MatrixXd& k);  // 1x1 means scalar gain of any width
   std::string type_name() const override { return "gain"; }
   void calc_outputs(const Context& context) const override;
-  std::vector<Tunable> tunable_parameters() const override { return {{"k", static_cast<int>(k_.size())}}; }
-  double tunable_value(int, int element) const override { return k_(element / k_.cols(), element % k_.cols()); }
-  void set_tunable(int, int element, double value) override { k_(element / k_.cols(), element % k_.cols()) = value; }
 
  private:
-  Eigen::MatrixXd k_;
+  int k_;  // parameter index: k, row-major, tunable
+  Eigen::Index rows_, cols_;
   bool scalar_;
 };
 

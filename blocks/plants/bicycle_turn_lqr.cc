@@ -21,15 +21,18 @@ BicycleTurnLqr::BicycleTurnLqr(std::string plant, double speed, double radius, b
   declare_output("u", 2, Feedthrough::kAll);
   declare_output("lean_torque", 1, Feedthrough::kAll);
   declare_output("steer_torque", 1, Feedthrough::kAll);
+  gain_ = declare_parameter("K", Eigen::VectorXd::Zero(8));
+  x0_ = declare_parameter("x0", Eigen::VectorXd::Zero(4));
+  u0_ = declare_parameter("u0", Eigen::VectorXd::Zero(2));
 }
 
-void BicycleTurnLqr::prepare(const Diagram& diagram) {
-  const int index = diagram.block_index(plant_);
-  if (index < 0) throw std::invalid_argument("'plant': no block named '" + plant_ + "' in the diagram");
-  const Block& plant = diagram.block(index);
+std::shared_ptr<const DesignResult> BicycleTurnLqr::design(DesignContext& context) const {
+  const Block& plant = context.dependency(0);
   const control::SteadyTurnPlant& turn_plant = control::steady_turn_plant(plant);
   Eigen::Matrix4d a;
   Eigen::Matrix<double, 4, 2> b;
+  Eigen::Vector4d x0 = Eigen::Vector4d::Zero();
+  Eigen::Vector2d u0 = Eigen::Vector2d::Zero();
   if (at_turn_) {
     control::SteadyTurn turn;
     try {
@@ -37,22 +40,33 @@ void BicycleTurnLqr::prepare(const Diagram& diagram) {
     } catch (const std::runtime_error& e) {
       throw std::invalid_argument(std::string("no steady turn: ") + e.what());
     }
-    x0_ << turn.posture.lean, turn.posture.steer, 0, 0;
-    u0_ << turn.posture.lean_torque, turn.posture.steer_torque;
+    x0 << turn.posture.lean, turn.posture.steer, 0, 0;
+    u0 << turn.posture.lean_torque, turn.posture.steer_torque;
     a = turn.a;
     b = turn.b;
   } else {
     const Eigen::VectorXd inputs = Eigen::VectorXd::Zero(BlockEvaluator(plant).total_input_width());
     control::linearize_posture(plant, turn_plant.steady_state(0, 0, speed_), inputs, &a, &b);
-    x0_.setZero();
-    u0_.setZero();
   }
-  gain_ = control::lqr_gain(a, b, q_, r_);
+  auto result = std::make_shared<StateFeedbackDesign>();
+  result->A = a;
+  result->B = b;
+  result->K = control::lqr_gain(a, b, q_, r_);
+  result->x0 = x0;
+  result->u0 = u0;
+  result->designed = true;
+  context.set_parameter(gain_, row_major(result->K));
+  context.set_parameter(x0_, result->x0);
+  context.set_parameter(u0_, result->u0);
+  return result;
 }
 
 void BicycleTurnLqr::calc_outputs(const Context& context) const {
   const Eigen::Map<const Eigen::Vector4d> x(context.input(0));
-  const Eigen::Vector2d u = u0_ - gain_ * (x - x0_);
+  const Eigen::Map<const Eigen::Matrix<double, 2, 4, Eigen::RowMajor>> gain(context.parameter(gain_));
+  const Eigen::Map<const Eigen::Vector4d> x0(context.parameter(x0_));
+  const Eigen::Map<const Eigen::Vector2d> u0(context.parameter(u0_));
+  const Eigen::Vector2d u = u0 - gain * (x - x0);
   context.output(0)[0] = u[0];
   context.output(0)[1] = u[1];
   context.output(1)[0] = u[0];

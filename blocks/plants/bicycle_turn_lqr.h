@@ -1,5 +1,5 @@
-// bicycle_turn_lqr: LQ regulator for a bicycle block's lean and steer, designed when the diagram
-// is built, either at the optimal-posture steady turn (paper 002) or at upright straight running.
+// bicycle_turn_lqr: LQ regulator for a bicycle block's lean and steer, designed in the design
+// stage (framework/design.h), either at the optimal-posture steady turn (paper 002) or at upright straight running.
 //   inputs: x (4) = [lean, steer, lean rate, steer rate] (a bicycle_whipple's `state` output)
 //   outputs: u (2) = [lean torque, steer torque]; lean_torque (1), steer_torque (1)
 //   parameters: plant (name of a bicycle_whipple block), speed (m/s), radius (m, positive turns
@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 #include <string>
 
+#include "framework/design.h"
 #include "framework/registry.h"
 
 namespace rigflow {
@@ -25,11 +26,9 @@ class BicycleTurnLqr : public Block {
                  const Eigen::Matrix2d& r);
   std::string type_name() const override { return "bicycle_turn_lqr"; }
   void calc_outputs(const Context& context) const override;
-  void prepare(const class Diagram& diagram) override;
-
-  const Eigen::Matrix<double, 2, 4>& gain() const { return gain_; }
-  const Eigen::Vector4d& operating_state() const { return x0_; }
-  const Eigen::Vector2d& operating_input() const { return u0_; }
+  std::vector<DesignDependency> design_dependencies() const override { return {{"plant", plant_}}; }
+  // A StateFeedbackDesign: the linearisation (A, B), gain K and operating point (x0, u0).
+  std::shared_ptr<const DesignResult> design(DesignContext& context) const override;
 
  private:
   std::string plant_;
@@ -37,9 +36,7 @@ class BicycleTurnLqr : public Block {
   bool at_turn_;
   Eigen::Matrix4d q_;
   Eigen::Matrix2d r_;
-  Eigen::Matrix<double, 2, 4> gain_ = Eigen::Matrix<double, 2, 4>::Zero();
-  Eigen::Vector4d x0_ = Eigen::Vector4d::Zero();
-  Eigen::Vector2d u0_ = Eigen::Vector2d::Zero();
+  int gain_, x0_, u0_;  // parameter indices (K row-major 2x4), set by the design
 };
 
 void register_bicycle_turn_lqr(BlockRegistry& registry);

@@ -1,6 +1,5 @@
 #include "blocks/sinks/scope.h"
 
-#include <filesystem>
 #include <stdexcept>
 
 namespace rigflow {
@@ -8,20 +7,6 @@ namespace rigflow {
 ScopeBlock::ScopeBlock(int inputs, ScopeSettings settings) : settings_(std::move(settings)) {
   if (inputs < 1 || inputs > 64) throw std::invalid_argument("'inputs' must be between 1 and 64");
   for (int i = 0; i < inputs; ++i) declare_input("in" + std::to_string(i), kInheritedWidth);
-}
-
-std::string scope_path_problem(const std::string& path) {
-  if (path.empty()) return "'file' must name a picture";
-  const std::filesystem::path p(path);
-  // a diagram may only write inside the output folder the user chose
-  if (p.is_absolute() || path[0] == '/' || path[0] == '~') return "'file' must be a relative path (got '" + path + "')";
-  for (const auto& part : p)
-    if (part == "..") return "'file' must not leave the output folder with '..' (got '" + path + "')";
-  if (path.find('\\') != std::string::npos || path.find(':') != std::string::npos)
-    return "'file' may not contain '\\' or ':' (got '" + path + "')";
-  const std::string ext = p.extension().string();
-  if (ext != ".png" && ext != ".svg") return "'file' must end in .png or .svg (got '" + path + "')";
-  return "";
 }
 
 namespace {
@@ -60,7 +45,7 @@ void register_scope(BlockRegistry& registry) {
                [](const BlockParameters& p) {
                  ScopeSettings s;
                  s.file = p.text("file");
-                 if (const std::string problem = scope_path_problem(s.file); !problem.empty()) p.fail("file", problem);
+                 if (const std::string problem = picture_path_problem(s.file); !problem.empty()) p.fail("file", problem);
                  s.title = p.text("title", "");
                  s.subplots = p.boolean("subplots", false);
                  read_size(p, s);

@@ -13,12 +13,10 @@ class Constant : public Block {
   explicit Constant(const Eigen::VectorXd& value);
   std::string type_name() const override { return "constant"; }
   void calc_outputs(const Context& context) const override;
-  std::vector<Tunable> tunable_parameters() const override { return {{"value", static_cast<int>(value_.size())}}; }
-  double tunable_value(int, int element) const override { return value_[element]; }
-  void set_tunable(int, int element, double value) override { value_[element] = value; }
 
  private:
-  Eigen::VectorXd value_;
+  int value_;  // parameter index (tunable)
+  int width_;
 };
 
 void register_constant(BlockRegistry& registry);

@@ -2,14 +2,16 @@
 
 namespace rigflow {
 
-Step::Step(double time, double before, double after) : time_(time), before_(before), after_(after) {
+Step::Step(double time, double before, double after) : time_(time) {
+  before_ = declare_parameter("before", Eigen::VectorXd::Constant(1, before), /*tunable=*/true);
+  after_ = declare_parameter("after", Eigen::VectorXd::Constant(1, after), /*tunable=*/true);
   declare_output("out", 1, Feedthrough::kNone);
   declare_zero_crossings(1);
   declare_modes(1);  // 0 before the step, 1 after
 }
 
 void Step::calc_outputs(const Context& context) const {
-  context.output(0)[0] = context.modes()[0] ? after_ : before_;
+  context.output(0)[0] = context.parameter(context.modes()[0] ? after_ : before_)[0];
 }
 
 void Step::calc_zero_crossings(const Context& context) const {

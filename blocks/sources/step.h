@@ -16,13 +16,12 @@ class Step : public Block {
   void calc_outputs(const Context& context) const override;
   void calc_zero_crossings(const Context& context) const override;
   void update_modes(const Context& context) const override;
-  // The levels are set-points; the step time is not tunable (it is an event already scheduled).
-  std::vector<Tunable> tunable_parameters() const override { return {{"before", 1}, {"after", 1}}; }
-  double tunable_value(int parameter, int) const override { return parameter == 0 ? before_ : after_; }
-  void set_tunable(int parameter, int, double value) override { (parameter == 0 ? before_ : after_) = value; }
 
  private:
-  double time_, before_, after_;
+  double time_;
+  // The levels are tunable set-points (parameter indices); the step time is not tunable (it
+  // is an event already scheduled).
+  int before_, after_;
 };
 
 void register_step(BlockRegistry& registry);

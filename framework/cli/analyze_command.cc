@@ -1,10 +1,13 @@
 // rigflow analyze FILE [--json] [--nyquist-csv FILE]: the analysis of paper 000 for any diagram.
-//   - every lqr block with a linear model: K and the closed-loop eigenvalues of A - B K;
+// It reads the design stage's results (framework/design.h), never a block's own class:
+//   - every state-feedback design (lqr, bicycle_turn_lqr) with a linear model: K and the
+//     closed-loop eigenvalues of A - B K;
 //   - every saturation on the measurement path of such an lqr (fed into its input x directly or
 //     through a mux): the describing-function margin alpha_min of equations (8)-(10), the sine
 //     amplitude bound obtained by inverting alpha(A) = alpha_min, and the paper's convention
 //     level / alpha_min, each labelled; the Nyquist locus of equation (9) to a CSV file;
-//   - every switch_supervisor: its coefficients (typed or from the closed loop) and threshold.
+//   - every switching design (switch_supervisor): its coefficients (typed or from the closed
+//     loop) and threshold.
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <fstream>
@@ -12,13 +15,12 @@
 #include <limits>
 #include <sstream>
 
-#include "blocks/control/lqr.h"
-#include "blocks/control/switch_supervisor.h"
 #include "blocks/standard_blocks.h"
 #include "framework/block_evaluator.h"
 #include "framework/cli/commands.h"
 #include "framework/compiled_diagram.h"
 #include "framework/control/describing_function.h"
+#include "framework/design.h"
 #include "framework/error.h"
 #include "framework/loader.h"
 
@@ -99,17 +101,17 @@ Action add_analyze_command(CLI::App& app) {
       csv.precision(17);
     }
     for (int b = 0; b < d.num_blocks(); ++b) {
-      const auto* lqr = dynamic_cast<const Lqr*>(&d.block(b));
+      const auto* lqr = dynamic_cast<const StateFeedbackDesign*>(d.design(b));
       if (!lqr) continue;
       const std::string name = d.block(b).name();
-      text << "lqr " << name << ":\n  K = " << lqr->K().format(Eigen::IOFormat(6, 0, ", ", "; ", "", "", "[", "]"))
-           << (lqr->designed() ? "  (designed: LQR on the linear model)\n" : "  (given)\n");
-      keys.emplace_back("lqr." + name + ".K", json_matrix(lqr->K()));
+      text << "lqr " << name << ":\n  K = " << lqr->K.format(Eigen::IOFormat(6, 0, ", ", "; ", "", "", "[", "]"))
+           << (lqr->designed ? "  (designed: LQR on the linear model)\n" : "  (given)\n");
+      keys.emplace_back("lqr." + name + ".K", json_matrix(lqr->K));
       if (!lqr->has_model()) {
         text << "  no linear model (a fixed state feedback): nothing more to analyse\n";
         continue;
       }
-      const Eigen::MatrixXd closed_loop = lqr->A() - lqr->B() * lqr->K();
+      const Eigen::MatrixXd closed_loop = lqr->A - lqr->B * lqr->K;
       const Eigen::VectorXcd eigenvalues = closed_loop.eigenvalues();
       std::string eigen_json = "[";
       text << "  closed-loop eigenvalues of A - B K:";
@@ -122,7 +124,7 @@ Action add_analyze_command(CLI::App& app) {
       keys.emplace_back("lqr." + name + ".eigenvalues", eigen_json + "]");
 
       // Saturations on the measurement path.
-      const int n = static_cast<int>(lqr->K().cols());
+      const int n = static_cast<int>(lqr->K.cols());
       for (int j = 0; j < n; ++j) {
         const auto [source, element] = producer(d, b, 0, j);
         if (d.block_types()[source] != "saturation") continue;
@@ -130,12 +132,12 @@ Action add_analyze_command(CLI::App& app) {
         const double level = std::min(upper, -lower);
         const std::string sat = d.block(source).name();
         text << "saturation " << sat << " (element " << element << ") on " << name << ".x[" << j << "]:\n";
-        if (lqr->B().cols() != 1 || !(level > 0)) {
+        if (lqr->B.cols() != 1 || !(level > 0)) {
           text << "  not analysed: the describing-function analysis needs one actuator and limits around 0\n";
           continue;
         }
         if (upper != -lower) text << "  limits not symmetric; using the smaller, " << level << "\n";
-        const control::LoopGainMargin margin = control::saturation_gain_margin(lqr->A(), lqr->B(), lqr->K(), j);
+        const control::LoopGainMargin margin = control::saturation_gain_margin(lqr->A, lqr->B, lqr->K, j);
         const double alpha = margin.alpha_min_nyquist;
         text << "  alpha_min = " << alpha << " (Nyquist, equation (9)); " << margin.alpha_min_eigen
              << " (eigenvalues of A - B K_alpha); -1/alpha_min = " << (alpha > 0 ? -1 / alpha : -INFINITY) << "\n";
@@ -157,27 +159,27 @@ Action add_analyze_command(CLI::App& app) {
           keys.emplace_back("saturation." + sat + ".amplitude_bound_paper_convention", "null");
         }
         if (csv.is_open())
-          for (const auto& [w, value] : control::nyquist_locus(lqr->A(), lqr->B(), lqr->K(), j, 1e-2, 1e3, 2000))
+          for (const auto& [w, value] : control::nyquist_locus(lqr->A, lqr->B, lqr->K, j, 1e-2, 1e3, 2000))
             csv << name << "," << sat << "," << w << "," << value.real() << "," << value.imag() << "\n";
       }
     }
     for (int b = 0; b < d.num_blocks(); ++b) {
-      const auto* supervisor = dynamic_cast<const SwitchSupervisor*>(&d.block(b));
+      const auto* supervisor = dynamic_cast<const SwitchingDesign*>(d.design(b));
       if (!supervisor) continue;
       const std::string name = d.block(b).name();
       text << "switching " << name << ":\n  coefficients = "
-           << supervisor->coefficients().transpose().format(Eigen::IOFormat(6, 0, ", ", "", "", "", "[", "]"));
-      if (supervisor->coefficient_times().size())
+           << supervisor->coefficients.transpose().format(Eigen::IOFormat(6, 0, ", ", "", "", "", "[", "]"));
+      if (supervisor->times.size())
         text << " at t = "
-             << supervisor->coefficient_times().transpose().format(Eigen::IOFormat(4, 0, ", ", "", "", "", "[", "]"))
+             << supervisor->times.transpose().format(Eigen::IOFormat(4, 0, ", ", "", "", "", "[", "]"))
              << " s (max over t >= 0 of |exp((A - B K) t)| in the chosen row)";
       text << "\n";
-      keys.emplace_back("switching." + name + ".coefficients", json_vector(supervisor->coefficients()));
-      if (supervisor->coefficient_times().size())
-        keys.emplace_back("switching." + name + ".coefficient_times", json_vector(supervisor->coefficient_times()));
+      keys.emplace_back("switching." + name + ".coefficients", json_vector(supervisor->coefficients));
+      if (supervisor->times.size())
+        keys.emplace_back("switching." + name + ".coefficient_times", json_vector(supervisor->times));
       keys.emplace_back("switching." + name + ".threshold",
-                        supervisor->has_threshold() ? json_number(supervisor->threshold()) : "null");
-      if (supervisor->has_threshold()) text << "  threshold = " << supervisor->threshold() << "\n";
+                        supervisor->has_threshold ? json_number(supervisor->threshold) : "null");
+      if (supervisor->has_threshold) text << "  threshold = " << supervisor->threshold << "\n";
     }
     if (*json) {
       std::cout << "{";

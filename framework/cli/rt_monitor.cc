@@ -56,8 +56,8 @@ std::unique_ptr<RtMonitor> RtMonitor::create(const MonitorCliOptions& cli, Compi
   return monitor;
 }
 
-void RtMonitor::start(const realtime::RealtimeExecutor& executor) {
-  channel_.attach(executor.workspace());
+void RtMonitor::start(realtime::RealtimeExecutor& executor) {
+  channel_.attach(executor.observed_workspace());
   server_.start();
   std::cerr << "rt: monitor on " << server_.url() << " (token " << server_.token() << ", WebSocket on port "
             << server_.socket_port() << ")\n";

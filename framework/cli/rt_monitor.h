@@ -26,7 +26,7 @@ class RtMonitor {
   static std::unique_ptr<RtMonitor> create(const MonitorCliOptions& cli, CompiledDiagram& compiled,
                                            realtime::RealtimeOptions& options);
   // Binds to the executor's signals, starts the server and prints the page's address.
-  void start(const realtime::RealtimeExecutor& executor);
+  void start(realtime::RealtimeExecutor& executor);
 
  private:
   RtMonitor(const MonitorCliOptions& cli, CompiledDiagram& compiled, double period);

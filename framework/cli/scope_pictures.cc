@@ -2,8 +2,8 @@
 
 #include <filesystem>
 
-#include "blocks/sinks/scope.h"
 #include "framework/error.h"
+#include "framework/picture_request.h"
 #include "framework/plot/signal_plot.h"
 
 namespace rigflow::cli {
@@ -38,7 +38,7 @@ std::string name_of(const Diagram& diagram, const SignalSource& s) {
 bool log_scope_inputs(Diagram& diagram) {
   bool any = false;
   for (int b = 0; b < diagram.num_blocks(); ++b) {
-    if (diagram.block_types()[b] != "scope") continue;
+    if (!diagram.block(b).picture_request()) continue;
     any = true;
     for (int i = 0; i < static_cast<int>(diagram.block(b).inputs().size()); ++i) {
       const SignalSource& s = diagram.source(b, i);
@@ -72,11 +72,11 @@ std::vector<std::string> draw_run_pictures(const CompiledDiagram& compiled, cons
   data.units = plot::column_units(compiled);
   const std::filesystem::path folder = std::filesystem::path(results_path).parent_path();
   for (int b = 0; b < diagram.num_blocks(); ++b) {
-    const auto* scope = dynamic_cast<const ScopeBlock*>(&diagram.block(b));
-    if (!scope) continue;
-    const ScopeSettings& s = scope->settings();
+    const Block* scope = &diagram.block(b);
+    if (!scope->picture_request()) continue;
+    const PictureRequest& s = *scope->picture_request();
     // checked when built; checked again here because this is where the file is written
-    if (const std::string problem = scope_path_problem(s.file); !problem.empty())
+    if (const std::string problem = picture_path_problem(s.file); !problem.empty())
       throw UserError(diagram.block_location(b), problem);
     plot::SignalPlotOptions options;
     options.subplots = s.subplots;

@@ -1,6 +1,5 @@
 #include "framework/monitor/monitor_channel.h"
 
-#include "blocks/control/switch_supervisor.h"
 #include "framework/error.h"
 
 namespace rigflow::monitor {
@@ -29,9 +28,9 @@ void add_signal(const CompiledDiagram& compiled, const std::string& text, std::v
 
 }  // namespace
 
-MonitorChannel::MonitorChannel(CompiledDiagram& compiled, ChannelOptions options) : options_(std::move(options)) {
+MonitorChannel::MonitorChannel(const CompiledDiagram& compiled, ChannelOptions options) : options_(std::move(options)) {
   if (options_.sample_every < 1) options_.sample_every = 1;
-  Diagram& diagram = compiled.mutable_diagram();
+  const Diagram& diagram = compiled.diagram();
   if (options_.signals.empty()) {
     for (const auto& logged : diagram.logged()) {
       const SignalSource& s = logged.source;
@@ -45,11 +44,14 @@ MonitorChannel::MonitorChannel(CompiledDiagram& compiled, ChannelOptions options
     for (const auto& text : options_.signals) add_signal(compiled, text, labels_, offsets_);
   }
   for (int b = 0; b < diagram.num_blocks(); ++b) {
-    const auto* supervisor = dynamic_cast<const SwitchSupervisor*>(&diagram.block(b));
-    if (!supervisor) continue;
-    supervisors_.push_back({supervisor->name(), supervisor->mode_names(), static_cast<int>(labels_.size())});
-    labels_.push_back(supervisor->name() + ".mode");
-    offsets_.push_back(compiled.output_offset(b, supervisor->output_index("mode")));
+    const Block& block = diagram.block(b);
+    for (size_t port = 0; port < block.outputs().size(); ++port) {
+      const PortDeclaration& output = block.outputs()[port];
+      if (output.value_labels.empty()) continue;
+      supervisors_.push_back({block.name(), output.value_labels, static_cast<int>(labels_.size())});
+      labels_.push_back(block.name() + "." + output.name);
+      offsets_.push_back(compiled.output_offset(b, static_cast<int>(port)));
+    }
   }
   for (const TunableMark& mark : diagram.tunables) {
     for (int i = 0; i < mark.size; ++i) {
@@ -60,8 +62,7 @@ MonitorChannel::MonitorChannel(CompiledDiagram& compiled, ChannelOptions options
       slot.min = mark.min[i];
       slot.max = mark.max[i];
       slot.initial = mark.initial[i];
-      slot.block = &diagram.mutable_block(mark.block);
-      slot.block_parameter = mark.parameter;
+      slot.offset = compiled.parameter_offset(mark.block, mark.parameter) + i;
       slots_.push_back(std::move(slot));
     }
   }
@@ -98,8 +99,7 @@ void MonitorChannel::after_tick(std::int64_t tick, double time, std::int64_t lat
     const double value = change[1], serial = change[2];
     changes_->pop();
     if (slot_index >= slots_.size()) continue;  // checked by request_changes; never trusted blindly
-    const TunableSlot& slot = slots_[slot_index];
-    slot.block->set_tunable(slot.block_parameter, slot.element, value);
+    if (parameters_) parameters_[slots_[slot_index].offset] = value;
     // Effective from the next tick.
     const double done[4] = {static_cast<double>(slot_index), value, static_cast<double>(tick + 1), serial};
     if (!applied_->try_push(done)) acknowledgements_dropped_.fetch_add(1, std::memory_order_relaxed);

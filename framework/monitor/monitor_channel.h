@@ -27,11 +27,11 @@ struct TunableSlot {
   std::string parameter;  // "controller.K"
   int element = 0;
   double min = 0, max = 0, initial = 0;
-  Block* block = nullptr;
-  int block_parameter = 0;  // index into the block's tunable_parameters()
+  int offset = 0;  // into Workspace::parameters
 };
 
-// A supervisor (switch_supervisor) whose mode output is one of the monitored columns.
+// An output whose values are named (a supervisor's mode, Block::label_output_values); one of
+// the monitored columns.
 struct SupervisorView {
   std::string block;
   std::vector<std::string> modes;
@@ -51,10 +51,13 @@ struct ChannelOptions {
 class MonitorChannel : public realtime::TickObserver {
  public:
   // Throws UserError for an unknown signal. `compiled` must outlive the channel.
-  MonitorChannel(CompiledDiagram& compiled, ChannelOptions options);
+  MonitorChannel(const CompiledDiagram& compiled, ChannelOptions options);
 
-  // Where the loop's signals live (the executor's workspace); before the run starts.
-  void attach(const Workspace& workspace) { signals_ = workspace.signals.data(); }
+  // Where the loop's signals and parameters live (the executor's workspace); before the run starts.
+  void attach(Workspace& workspace) {
+    signals_ = workspace.signals.data();
+    parameters_ = workspace.parameters.data();
+  }
 
   void after_tick(std::int64_t tick, double time, std::int64_t lateness_nanoseconds,
                   std::int64_t compute_nanoseconds, bool overrun) override;
@@ -87,6 +90,7 @@ class MonitorChannel : public realtime::TickObserver {
   std::vector<TunableSlot> slots_;
   std::vector<SupervisorView> supervisors_;
   const double* signals_ = nullptr;
+  double* parameters_ = nullptr;
   std::int64_t next_sample_ = 0;  // loop thread only
   std::vector<double> sample_;  // scratch record, sized once
   std::unique_ptr<realtime::RecordRing> samples_, ticks_, changes_, applied_;

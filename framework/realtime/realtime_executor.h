@@ -57,7 +57,7 @@ class LogConsumer {
 
 // Sees every tick on the loop thread, after its outputs were written and its record logged (a
 // live monitor, framework/monitor/). Must not allocate, lock or block. A parameter it changes
-// there (Block::set_tunable) takes effect from the next tick.
+// there (in Workspace::parameters) takes effect from the next tick.
 class TickObserver {
  public:
   virtual ~TickObserver() = default;
@@ -127,6 +127,8 @@ class RealtimeExecutor {
   const std::vector<std::string>& warnings() const { return setup_warnings_; }
   std::vector<std::string> log_columns() const;
   const Workspace& workspace() const { return ws_; }
+  // For a TickObserver that changes tunable parameters between ticks (framework/monitor/).
+  Workspace& observed_workspace() { return ws_; }
   std::int64_t overruns_so_far() const { return overrun_counter_.load(std::memory_order_relaxed); }
 
  private:

@@ -52,9 +52,7 @@ TEST(BicycleLq, StraightRunningLqKeepsAnOffsetAtThreeMetresPerSecond) {
   EXPECT_GT(run("diagrams/bicycle_straight_lq_3ms.yaml", 3.0).final, 5.0);
 }
 
-const BicycleTurnLqr& controller(const CompiledDiagram& compiled) {
-  return dynamic_cast<const BicycleTurnLqr&>(compiled.diagram().block(compiled.diagram().block_index("lq")));
-}
+const StateFeedbackDesign& controller(const CompiledDiagram& compiled) { return state_feedback(compiled.diagram(), "lq"); }
 
 TEST(BicycleTurnLqr, StraightDesignEqualsTheDesignOnTheBenchmarkModel) {
   // The benchmark's closed-form linear model is an independent route to the same gain.
@@ -65,10 +63,10 @@ TEST(BicycleTurnLqr, StraightDesignEqualsTheDesignOnTheBenchmarkModel) {
   const Eigen::Vector4d q(100, 100, 1, 1);
   const Eigen::MatrixXd expected = control::lqr_gain(a, b, q.asDiagonal().toDenseMatrix(),
                                                      Eigen::Vector2d(0.001, 1).asDiagonal().toDenseMatrix());
-  const auto& gain = controller(*compiled).gain();
+  const auto& gain = controller(*compiled).K;
   for (int i = 0; i < 2; ++i)
     for (int j = 0; j < 4; ++j) EXPECT_NEAR(gain(i, j), expected(i, j), 1e-5 * expected.cwiseAbs().maxCoeff());
-  EXPECT_EQ(controller(*compiled).operating_state().norm(), 0.0);
+  EXPECT_EQ(controller(*compiled).x0.norm(), 0.0);
 }
 
 TEST(BicycleTurnLqr, TurnDesignIsAtTheOptimalPostureAndStabilisesIt) {
@@ -76,11 +74,11 @@ TEST(BicycleTurnLqr, TurnDesignIsAtTheOptimalPostureAndStabilisesIt) {
   const BicycleParameters parameters;
   BicycleWhipple bike(parameters, BicycleWhipple::state_for(parameters, 0, 0, 0, 0, 6.0));
   const control::SteadyTurn turn = control::optimal_posture_turn(bike, 5.0, 6.0);
-  const BicycleTurnLqr& lq = controller(*compiled);
-  EXPECT_NEAR(lq.operating_state()[0], turn.posture.lean, 1e-12);
-  EXPECT_NEAR(lq.operating_state()[1], turn.posture.steer, 1e-12);
-  EXPECT_NEAR(lq.operating_input()[1], turn.posture.steer_torque, 1e-9);
-  const Eigen::Matrix4d closed = turn.a - turn.b * lq.gain();
+  const StateFeedbackDesign& lq = controller(*compiled);
+  EXPECT_NEAR(lq.x0[0], turn.posture.lean, 1e-12);
+  EXPECT_NEAR(lq.x0[1], turn.posture.steer, 1e-12);
+  EXPECT_NEAR(lq.u0[1], turn.posture.steer_torque, 1e-9);
+  const Eigen::Matrix4d closed = turn.a - turn.b * lq.K;
   EXPECT_LT(Eigen::EigenSolver<Eigen::Matrix4d>(closed).eigenvalues().real().maxCoeff(), 0.0);
 }
 

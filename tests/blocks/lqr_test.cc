@@ -10,24 +10,23 @@
 namespace rigflow::testing {
 namespace {
 
-const Lqr& lqr_block(const CompiledDiagram& compiled, const std::string& name) {
-  const Diagram& d = compiled.diagram();
-  return dynamic_cast<const Lqr&>(d.block(d.block_index(name)));
+const StateFeedbackDesign& lqr_block(const CompiledDiagram& compiled, const std::string& name) {
+  return state_feedback(compiled.diagram(), name);
 }
 
 TEST(Lqr, GainFromTheExactLinearisationOfTheTrimmedPlant) {
   auto compiled = compile_file(source_path("diagrams/tlip_momentum.yaml"));
-  const Lqr& lqr = lqr_block(*compiled, "controller");
-  ASSERT_EQ(lqr.K().rows(), 1);
-  ASSERT_EQ(lqr.K().cols(), 4);
+  const StateFeedbackDesign& lqr = lqr_block(*compiled, "controller");
+  ASSERT_EQ(lqr.K.rows(), 1);
+  ASSERT_EQ(lqr.K.cols(), 4);
   // papers.md: exact linearisation gives [-555.5, -95.5, -217.0, -44.2] (printed to 0.1)
   const double expected[] = {-555.5, -95.5, -217.0, -44.2};
-  for (int j = 0; j < 4; ++j) EXPECT_NEAR(lqr.K()(0, j), expected[j], 0.05 + 1e-9) << "k" << j + 1;
-  EXPECT_NEAR(lqr.x0()[0], 0.135607, 5e-7);
-  EXPECT_NEAR(lqr.x0()[2], -20 * 3.14159265358979323846 / 180, 1e-12);
-  EXPECT_NEAR(lqr.u0()[0], 0.4015, 5e-5);
+  for (int j = 0; j < 4; ++j) EXPECT_NEAR(lqr.K(0, j), expected[j], 0.05 + 1e-9) << "k" << j + 1;
+  EXPECT_NEAR(lqr.x0[0], 0.135607, 5e-7);
+  EXPECT_NEAR(lqr.x0[2], -20 * 3.14159265358979323846 / 180, 1e-12);
+  EXPECT_NEAR(lqr.u0[0], 0.4015, 5e-5);
   // The closed loop of the design is stable.
-  const Eigen::MatrixXd closed = lqr.A() - lqr.B() * lqr.K();
+  const Eigen::MatrixXd closed = lqr.A - lqr.B * lqr.K;
   EXPECT_LT(closed.eigenvalues().real().maxCoeff(), 0);
 }
 
@@ -46,9 +45,9 @@ blocks:
 wires:
   - state.out -> controller.x
 )");
-  const Lqr& lqr = lqr_block(*compiled, "controller");
+  const StateFeedbackDesign& lqr = lqr_block(*compiled, "controller");
   const double expected[] = {-510.2, -87.7, -199.6, -40.5};  // papers.md (checked there)
-  for (int j = 0; j < 4; ++j) EXPECT_NEAR(lqr.K()(0, j), expected[j], 0.05 + 1e-9) << "k" << j + 1;
+  for (int j = 0; j < 4; ++j) EXPECT_NEAR(lqr.K(0, j), expected[j], 0.05 + 1e-9) << "k" << j + 1;
 }
 
 TEST(Lqr, OutputIsTheOperatingPointMinusGainTimesDeviation) {

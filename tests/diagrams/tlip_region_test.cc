@@ -161,8 +161,8 @@ TEST(TlipRegion, EquationNineteenIsSufficientForTheLinearisedLoop) {
   Workspace work;
   auto compiled = compile_file(source_path(kDiagram));
   const Diagram& d = compiled->diagram();
-  const Lqr& lqr = dynamic_cast<const Lqr&>(d.block(d.block_index("controller")));
-  const Eigen::MatrixXd A = lqr.A(), B = lqr.B(), K = lqr.K();
+  const StateFeedbackDesign& lqr = state_feedback(d, "controller");
+  const Eigen::MatrixXd A = lqr.A, B = lqr.B, K = lqr.K;
   const Eigen::VectorXd c = control::peak_coefficients(A - B * K, 1).coefficients;
   const Eigen::VectorXd second = peaks_by_eigenvectors(A - B * K);
   for (int j = 0; j < 4; ++j) EXPECT_NEAR(c[j], second[j], 1e-3 * c[j]) << "coefficient " << j;
@@ -192,7 +192,7 @@ TEST(TlipRegion, EquationNineteenIsSufficientForTheLinearisedLoop) {
   {
     auto linear = compile_file(work.dir + "/linear.yaml");
     const Diagram& l = linear->diagram();
-    const Eigen::MatrixXd K_linear = dynamic_cast<const Lqr&>(l.block(l.block_index("controller"))).K();
+    const Eigen::MatrixXd K_linear = state_feedback(l, "controller").K;
     EXPECT_LT((K_linear - K).norm(), 1e-6 * K.norm()) << "not the same LQR";
   }
   // The same grid as the nonlinear sweep.

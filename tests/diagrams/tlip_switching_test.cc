@@ -161,8 +161,8 @@ TEST(TlipSwitching, StatesSatisfyingEquationNineteenBalanceAndTheConditionIsCons
   {
     auto compiled = compile_file(source_path("diagrams/tlip_momentum.yaml"));
     const Diagram& d = compiled->diagram();
-    const Lqr& lqr = dynamic_cast<const Lqr&>(d.block(d.block_index("controller")));
-    const control::PeakCoefficients peaks = control::peak_coefficients(lqr.A() - lqr.B() * lqr.K(), 1);
+    const StateFeedbackDesign& lqr = state_feedback(d, "controller");
+    const control::PeakCoefficients peaks = control::peak_coefficients(lqr.A - lqr.B * lqr.K, 1);
     for (int j = 0; j < 4; ++j) setup.coefficients[j] = peaks.coefficients[j];
     setup.threshold = gyro_range;
     std::cout << "coefficients of the exact loop: " << peaks.coefficients.transpose() << "\n";

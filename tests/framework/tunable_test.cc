@@ -40,30 +40,38 @@ TEST(Tunable, MarksWithRangesGivenOrDefault) {
   EXPECT_EQ(marks[2].where.line, 6);
 }
 
-TEST(Tunable, SetTunableChangesWhatTheBlockComputes) {
+TEST(Tunable, AChangedWorkspaceSlotChangesWhatTheBlockComputesInThatWorkspaceOnly) {
   auto compiled = compile_text(servo("g: {type: gain, k: [[1, 2], [3, 4]], tunable: [k]}"));
-  Diagram& diagram = compiled->mutable_diagram();
-  Block& gain = diagram.mutable_block(diagram.block_index("g"));
-  Workspace ws = compiled->make_workspace();
+  const Diagram& diagram = compiled->diagram();
+  const int g = diagram.block_index("g");
+  Workspace ws = compiled->make_workspace(), other = compiled->make_workspace();
   compiled->calc_outputs(ws, 0.0);
-  const int out = compiled->output_offset(diagram.block_index("g"), 0);
+  const int out = compiled->output_offset(g, 0);
   EXPECT_EQ(ws.signals[out], 1 * 1 + 2 * -2);
-  gain.set_tunable(0, 1, 10.0);  // row-major: k(0, 1)
+  ws.parameters[compiled->parameter_offset(g, 0) + 1] = 10.0;  // row-major: k(0, 1)
   compiled->calc_outputs(ws, 0.0);
   EXPECT_EQ(ws.signals[out], 1 * 1 + 10 * -2);
   EXPECT_EQ(ws.signals[out + 1], 3 * 1 + 4 * -2);
+  // The block object and every other workspace keep the value written in the file.
+  compiled->calc_outputs(other, 0.0);
+  EXPECT_EQ(other.signals[out], 1 * 1 + 2 * -2);
+  EXPECT_EQ(diagram.block(g).parameters()[0].value[1], 2.0);
+  // A reset starts the next run from the diagram's value again.
+  compiled->reset(ws);
+  compiled->calc_outputs(ws, 0.0);
+  EXPECT_EQ(ws.signals[out], 1 * 1 + 2 * -2);
 }
 
 TEST(Tunable, LqrOffersItsDesignedGainAndOperatingPoint) {
   auto compiled = compile_file(source_path("diagrams/tlip_momentum.yaml"));
   const Diagram& diagram = compiled->diagram();
-  const auto& lqr = dynamic_cast<const Lqr&>(diagram.block(diagram.block_index("controller")));
+  const auto& lqr = state_feedback(diagram, "controller");
   bool found_k = false;
   for (const auto& mark : diagram.tunables) {
     if (mark.label != "controller.K") continue;
     found_k = true;
     ASSERT_EQ(mark.size, 4);
-    for (int i = 0; i < 4; ++i) EXPECT_EQ(mark.initial[i], lqr.K()(0, i));
+    for (int i = 0; i < 4; ++i) EXPECT_EQ(mark.initial[i], lqr.K(0, i));
   }
   EXPECT_TRUE(found_k);
 }

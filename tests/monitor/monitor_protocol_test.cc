@@ -109,7 +109,7 @@ class MonitorRun : public ::testing::Test {
     options.max_consecutive_overruns = 1000000;  // a loaded test machine must not end the run
     options.observer = channel_.get();
     executor_ = std::make_unique<realtime::RealtimeExecutor>(*compiled_, options, nullptr, &log_);
-    channel_->attach(executor_->workspace());
+    channel_->attach(executor_->observed_workspace());
     server_->start();
   }
   void TearDown() override {

@@ -75,4 +75,12 @@ CommandResult run_rigflow(const std::string& arguments) {
   return result;
 }
 
+const StateFeedbackDesign& state_feedback(const Diagram& diagram, const std::string& name) {
+  const int b = diagram.block_index(name);
+  if (b < 0) throw std::invalid_argument("no block '" + name + "'");
+  const auto* design = dynamic_cast<const StateFeedbackDesign*>(diagram.design(b));
+  if (!design) throw std::invalid_argument("block '" + name + "' has no state-feedback design");
+  return *design;
+}
+
 }  // namespace rigflow::testing

@@ -27,6 +27,9 @@ std::string file_text(const std::string& path);
 
 std::unique_ptr<CompiledDiagram> compile_text(const std::string& yaml, const std::string& file = "test.yaml");
 std::unique_ptr<CompiledDiagram> compile_file(const std::string& path, const LoadOptions& options = {});
+// The design stage's StateFeedbackDesign of block `name` (an lqr, bicycle_turn_lqr); fails the
+// test (throws) if it has none.
+const StateFeedbackDesign& state_feedback(const Diagram& diagram, const std::string& name);
 
 // Simulates with the diagram's own simulation settings.
 ResultTable simulate(const CompiledDiagram& compiled);
