@@ -21,3 +21,10 @@ add_executable(rt_latency_bench rt_latency_bench.cc)
 target_compile_options(rt_latency_bench PRIVATE ${RIGFLOW_WARNINGS})
 target_compile_definitions(rt_latency_bench PRIVATE RIGFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(rt_latency_bench PRIVATE rigflow_hwio rigflow_blocks)
+
+# sweep_reuse_bench: a sweep worker's run against simulating the compiled diagram alone, and
+# against rebuilding the diagram every run (plain program, prints figures)
+add_executable(sweep_reuse_bench sweep_reuse_bench.cc)
+target_compile_options(sweep_reuse_bench PRIVATE ${RIGFLOW_WARNINGS})
+target_compile_definitions(sweep_reuse_bench PRIVATE RIGFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(sweep_reuse_bench PRIVATE rigflow_blocks)

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "bench/tlip_handwritten.h"
-#include "blocks/control/lqr.h"
+#include "framework/design.h"
 #include "blocks/plants/tlip.h"
 #include "blocks/standard_blocks.h"
 #include "framework/compiled_diagram.h"
@@ -39,17 +39,18 @@ inline Setup load_setup(const std::string& path, const std::map<std::string, std
 
   Setup setup;
   const auto* plant = dynamic_cast<const rigflow::Tlip*>(&diagram.block(diagram.block_index("plant")));
-  const auto* lqr = dynamic_cast<const rigflow::Lqr*>(&diagram.block(diagram.block_index("controller")));
+  const int plant_index = diagram.block_index("plant");
+  const auto* lqr = dynamic_cast<const rigflow::StateFeedbackDesign*>(diagram.design(diagram.block_index("controller")));
   if (!plant || !lqr) throw std::runtime_error(path + ": expected blocks 'plant' (tlip) and 'controller' (lqr)");
   const rigflow::TlipParameters& t = plant->parameters();
   Problem& p = setup.problem;
   p.p = {t.m1, t.m2, t.m3, t.m4, t.l1, t.l2, t.J1, t.J2, t.J3, t.J4, t.Jm, t.B, t.Kt, t.Kb, t.R, t.g};
   p.gyro_range = spec.scope->scalars().at("gyro_range");
   for (int i = 0; i < 4; ++i) {
-    p.K[i] = lqr->K()(0, i);
-    p.x0[i] = plant->initial_state()[i];
+    p.K[i] = lqr->K(0, i);
+    p.x0[i] = diagram.initial_state(plant_index)[i];
   }
-  p.theta2_trim = lqr->x0()[2];
+  p.theta2_trim = lqr->x0[2];
   p.t_end = sim.t_end;
   p.dt_out = sim.dt_out;
   p.rtol = rtol;

@@ -158,7 +158,7 @@ class Block {
   const std::vector<std::string>& state_names() const { return state_names_; }
 
   // --- parameters in the workspace ---
-  const std::vector<ParameterDeclaration>& parameters() const { return parameters_; }
+  const std::vector<ParameterDeclaration>& declared_parameters() const { return parameters_; }
   int parameter_index(const std::string& name) const;  // -1 if none
 
   // --- the design stage (framework/design.h), between build and compile ---

@@ -27,7 +27,7 @@ BlockEvaluator::BlockEvaluator(const Block& block) : block_(block) {
   modes_ = Eigen::VectorXi::Zero(block.num_modes());
   std::vector<Eigen::VectorXd> values;
   int parameters_at = 0;
-  for (const auto& p : block.parameters()) {
+  for (const auto& p : block.declared_parameters()) {
     parameter_offsets_.push_back(parameters_at);
     parameters_at += static_cast<int>(p.value.size());
     values.push_back(p.value);

@@ -76,9 +76,15 @@ std::vector<int> design_order(const Diagram& d, const std::vector<std::vector<in
   return order;
 }
 
+// What changed in block `name`: the entry under "" (changes that reach every block, such as a
+// diagram parameter) and the block's own.
 std::string own_fingerprint(const std::map<std::string, std::string>& fingerprints, const std::string& name) {
-  auto it = fingerprints.find(name);
-  return it == fingerprints.end() ? std::string() : it->second;
+  std::string text;
+  for (const std::string& key : {std::string(), name}) {
+    auto it = fingerprints.find(key);
+    if (it != fingerprints.end()) text += it->second + ";";
+  }
+  return text;
 }
 
 }  // namespace

@@ -90,7 +90,8 @@ struct DesignCache {
 // The design stage: runs every design of `diagram` in dependency order and stores the results
 // and designed parameter values in the diagram. `fingerprints` (by block name: what changed in that block since
 // the cached build; absent means nothing)
-// and `cache` let a rebuild reuse designs whose inputs did not change. Throws UserError at the
+// and `cache` let a rebuild reuse designs whose inputs did not change; the entry under "" applies
+// to every block. Throws UserError at the
 // block for a failed design, an unknown dependency or a cycle (naming the blocks in it).
 void run_design_stage(Diagram& diagram, DesignCache* cache = nullptr,
                       const std::map<std::string, std::string>& fingerprints = {});

@@ -172,9 +172,9 @@ void Diagram::validate() {
   for (int b = 0; b < n; ++b) {
     const Block& block = *blocks_[b];
     if (initial_states_[b].size() != block.num_states()) initial_states_[b] = block.initial_state();
-    if (parameter_values_[b].size() != block.parameters().size()) {
+    if (parameter_values_[b].size() != block.declared_parameters().size()) {
       parameter_values_[b].clear();
-      for (const auto& p : block.parameters()) parameter_values_[b].push_back(p.value);
+      for (const auto& p : block.declared_parameters()) parameter_values_[b].push_back(p.value);
     }
   }
 }

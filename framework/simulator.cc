@@ -303,6 +303,14 @@ Simulator::Simulator(const CompiledDiagram& compiled, SimulationSpec settings)
 
 Simulator::~Simulator() = default;
 
+void Simulator::set_initial_state(int block, const Eigen::VectorXd& x0) {
+  const Block& b = compiled_.diagram().block(block);
+  if (x0.size() != b.num_states())
+    throw std::invalid_argument("initial state of '" + b.name() + "' needs " + std::to_string(b.num_states()) +
+                                " values, got " + std::to_string(x0.size()));
+  ws_.initial_states.segment(compiled_.state_offset(block), x0.size()) = x0;
+}
+
 void Simulator::run(ResultSink& sink) {
   const std::string& method = settings_.solver.method;
   if (method == "bdf" || method == "adams") {

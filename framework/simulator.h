@@ -62,6 +62,9 @@ class Simulator {
 
   // Runs from t_start to t_end, sending each output row to `sink`. Throws SimulationError.
   void run(ResultSink& sink);
+  // The initial continuous state of block `block` for the runs that follow (a sweep run's own;
+  // the compiled diagram is not touched). Throws std::invalid_argument for the wrong size.
+  void set_initial_state(int block, const Eigen::VectorXd& x0);
   // The state of the diagram at the end of the run.
   const Workspace& workspace() const { return ws_; }
   const SolverStatistics& statistics() const { return stats_; }

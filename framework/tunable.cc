@@ -30,12 +30,12 @@ std::vector<TunableMark> read_tunables(const BlockSpec& spec, const BlockDoc& do
   if (!list.IsSequence()) fail(list, "'tunable' must be a list of parameter names, e.g. [k] or [{k: [0, 10]}]");
   std::vector<std::string> documented;
   for (const auto& p : doc.parameters) documented.push_back(p.name);
-  std::vector<int> offered;  // indices into block.parameters()
+  std::vector<int> offered;  // indices into block.declared_parameters()
   std::vector<std::string> offered_names;
-  for (size_t p = 0; p < block.parameters().size(); ++p)
-    if (block.parameters()[p].tunable) {
+  for (size_t p = 0; p < block.declared_parameters().size(); ++p)
+    if (block.declared_parameters()[p].tunable) {
       offered.push_back(static_cast<int>(p));
-      offered_names.push_back(block.parameters()[p].name);
+      offered_names.push_back(block.declared_parameters()[p].name);
     }
   const std::string offered_text = offered_names.empty() ? std::string("none") : [&] {
     std::string text;

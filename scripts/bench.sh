@@ -38,6 +38,12 @@ sweep_status=0
 bash "$root/bench/sweep_scaling.sh" "$build" "${SWEEP_RUNS:-10000}" | tee "$out/sweep_scaling.txt" || sweep_status=$?
 
 echo
+echo "== sweep_reuse_bench (the region sweep on one thread)"
+reuse_status=0
+cmake --build "$build" -j "$jobs" --target sweep_reuse_bench
+"$build/bench/sweep_reuse_bench" | tee "$out/sweep_reuse.txt" || reuse_status=$?
+
+echo
 echo "== rt_latency_bench (${RT_SECONDS:-10} s per rate for each loop)"
 cmake --build "$build" -j "$jobs" --target rt_latency_bench
 "$build/bench/rt_latency_bench" --seconds "${RT_SECONDS:-10}" | tee "$out/rt_latency.txt"
@@ -74,9 +80,11 @@ PY
 grep -E "^(steps|ratio)" "$out/tlip.txt" | sed 's/^/tlip_momentum: /'
 grep -E "^ratio" "$out/tlip_scipy.txt" | sed 's/^/tlip_momentum: /'
 grep -E "efficiency|memory" "$out/sweep_scaling.txt" || true
+grep -E "worker / simulate only|rebuild / worker" "$out/sweep_reuse.txt" | sed 's/^ */sweep reuse: /'
+
 grep -E "^(== [0-9]+ Hz|p99 ratio|compute per tick|  per-block|highest rate)" "$out/rt_latency.txt" | sed 's/^/rt: /'
 echo "load average: $(cut -d' ' -f1-3 /proc/loadavg) on $(nproc) cores"
-for check in "tlip_bench:$tlip_status" "tlip_scipy.py:$scipy_status" "sweep_scaling.sh:$sweep_status"; do
+for check in "tlip_bench:$tlip_status" "tlip_scipy.py:$scipy_status" "sweep_scaling.sh:$sweep_status" "sweep_reuse_bench:$reuse_status"; do
   if [ "${check#*:}" -ne 0 ]; then
     echo "${check%%:*}: failed or results disagree (exit ${check#*:})" >&2
     plant_status=1

@@ -70,7 +70,7 @@ Action add_linearize_command(CLI::App& app) {
       const Block& block = compiled.diagram().block(index);
       const bool at_trim = o->at == "trim" || (o->at.empty() && !o->fixes.empty());
       if (!at_trim && !o->fixes.empty()) throw UserError("linearize: --fix needs --at trim");
-      Eigen::VectorXd x0 = block.initial_state(), u0 = initial_inputs(compiled, index);
+      Eigen::VectorXd x0 = compiled.diagram().initial_state(index), u0 = initial_inputs(compiled, index);
       if (at_trim) {
         const control::TrimResult trim = trim_in_diagram(compiled, index, parse_fixes(o->fixes, *loaded.scope));
         x0 = trim.x;

@@ -60,7 +60,7 @@ control::TrimResult trim_in_diagram(const CompiledDiagram& compiled, int block,
                                     const std::vector<std::pair<std::string, double>>& fixed) {
   const Block& b = compiled.diagram().block(block);
   try {
-    return control::trim_block(b, fixed, b.initial_state(), initial_inputs(compiled, block));
+    return control::trim_block(b, fixed, compiled.diagram().initial_state(block), initial_inputs(compiled, block));
   } catch (const std::exception& e) {  // invalid_argument (the fixes) or runtime_error (no convergence)
     throw UserError(compiled.diagram().block_location(block), e.what());
   }

@@ -10,6 +10,7 @@
 #include <limits>
 #include <mutex>
 #include <sstream>
+#include <stdexcept>
 #include <thread>
 
 #include "framework/compiled_diagram.h"
@@ -81,23 +82,77 @@ std::string exact_text(double v) {
 
 }  // namespace
 
-RunResult run_one(const SweepSpec& spec, const RunPoint& point, const BlockRegistry& registry) {
-  RunResult result;
-  result.index = point.index;
-  result.metrics.assign(spec.metrics.size(), kNaN);
+namespace {
+
+bool is_initial_state(const std::string& target) {
+  const std::string suffix = ".initial";
+  return target.size() > suffix.size() && target.compare(target.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+}  // namespace
+
+SweepWorker::SweepWorker(const SweepSpec& spec, const BlockRegistry& registry) : spec_(spec), registry_(registry) {}
+
+SweepWorker::~SweepWorker() = default;
+
+void SweepWorker::build(const std::map<std::string, std::string>& overrides) {
   LoadOptions options;
-  options.overrides = overrides_for(spec, point);
-  DiagramSpec diagram_spec = load_diagram_text(spec.diagram_text, spec.diagram_path, options);
+  options.overrides = overrides;
+  DiagramSpec diagram_spec = load_diagram_text(spec_.diagram_text, spec_.diagram_path, options);
   // Log exactly what the metrics read, nothing else.
   diagram_spec.log.clear();
-  for (const auto& m : spec.metrics)
+  for (const auto& m : spec_.metrics)
     if (m.kind != Metric::Kind::kEvents && m.kind != Metric::Kind::kValue) diagram_spec.log.push_back(m.signal);
-  Diagram diagram = build_diagram(diagram_spec, registry);
-  if (spec.t_end > 0) diagram.simulation.t_end = spec.t_end;
+  // Designs are reused when nothing they read changed: fingerprint each block by the values
+  // set in it (and every block by the diagram parameters set), initial states left out: no
+  // design reads them.
+  reuse_.fingerprints.clear();
+  for (const auto& [target, value] : overrides) {
+    if (is_initial_state(target)) continue;
+    const size_t dot = target.rfind('.');
+    reuse_.fingerprints[dot == std::string::npos ? std::string() : target.substr(0, dot)] += target + "=" + value + ";";
+  }
+  Diagram diagram = build_diagram(diagram_spec, registry_, &reuse_);
+  if (spec_.t_end > 0) diagram.simulation.t_end = spec_.t_end;
   const SimulationSpec settings = diagram.simulation;
-  CompiledDiagram compiled(std::move(diagram));
+  simulator_.reset();
+  compiled_ = std::make_unique<CompiledDiagram>(std::move(diagram));
+  simulator_ = std::make_unique<Simulator>(*compiled_, settings);
+  ++builds_;
+  // Where each initial-state setting goes, for the runs that change only those.
+  initial_blocks_.assign(spec_.settings.size(), -1);
+  reusable_ = true;
+  for (size_t k = 0; k < spec_.settings.size(); ++k) {
+    const std::string& target = spec_.settings[k].target;
+    if (!is_initial_state(target)) continue;
+    initial_blocks_[k] = compiled_->diagram().block_index(target.substr(0, target.size() - 8));
+    reusable_ = reusable_ && initial_blocks_[k] >= 0;  // an instance's port, say: rebuild every run
+  }
+}
+
+RunResult SweepWorker::run(const RunPoint& point) {
+  RunResult result;
+  result.index = point.index;
+  result.metrics.assign(spec_.metrics.size(), kNaN);
+  const std::map<std::string, std::string> overrides = overrides_for(spec_, point);
+  std::map<std::string, std::string> structural;
+  for (const auto& [target, value] : overrides)
+    if (!is_initial_state(target)) structural.emplace(target, value);
+  if (!compiled_ || !reusable_ || structural != built_structure_) {
+    build(overrides);
+    built_structure_ = structural;
+  } else {
+    // Only initial states differ from the build: the compiled diagram serves this run as it is.
+    const std::vector<std::vector<double>> values = setting_values(spec_, point);
+    for (size_t k = 0; k < values.size(); ++k)
+      if (initial_blocks_[k] >= 0)
+        simulator_->set_initial_state(initial_blocks_[k],
+                                      Eigen::Map<const Eigen::VectorXd>(values[k].data(), values[k].size()));
+  }
+  const CompiledDiagram& compiled = *compiled_;
+  const SweepSpec& spec = spec_;
+  Simulator& simulator = *simulator_;
   ResultTable table;
-  Simulator simulator(compiled, settings);
   try {
     simulator.run(table);
     result.ok = true;
@@ -128,6 +183,12 @@ RunResult run_one(const SweepSpec& spec, const RunPoint& point, const BlockRegis
     column += width;
   }
   return result;
+}
+
+long SweepWorker::designs_reused() const { return reuse_.cache.reused; }
+
+RunResult run_one(const SweepSpec& spec, const RunPoint& point, const BlockRegistry& registry) {
+  return SweepWorker(spec, registry).run(point);
 }
 
 std::string results_preamble(const SweepSpec& spec) {
@@ -217,6 +278,7 @@ SweepSummary run_sweep(const SweepSpec& spec, const BlockRegistry& registry, con
   std::atomic<size_t> next{0};
   std::exception_ptr error;
   auto worker = [&]() {
+    SweepWorker runner(spec, registry);  // one per thread: its compiled diagram serves many runs
     for (;;) {
       if (options.stop && options.stop->load()) return;
       const size_t i = next++;
@@ -224,7 +286,7 @@ SweepSummary run_sweep(const SweepSpec& spec, const BlockRegistry& registry, con
       if (done[i]) continue;
       RunResult result;
       try {
-        result = run_one(spec, runs[i], registry);
+        result = runner.run(runs[i]);
       } catch (...) {
         std::lock_guard<std::mutex> guard(lock);
         if (!error) error = std::current_exception();

@@ -1,15 +1,22 @@
-// Running a sweep: each run loads, builds and compiles its own diagram (no shared mutable state),
-// simulates it and reduces the logged signals to the sweep's metrics. Runs are spread over a
+// Running a sweep: a SweepWorker per thread builds and compiles the diagram once and reuses it
+// for every run that changes only initial states; a run that changes other numbers rebuilds it,
+// re-designing only the designs those numbers reach (framework/design.h). Each run is
+// simulated and its logged signals reduced to the sweep's metrics. Runs are spread over a
 // pool of threads; every finished run is journalled at once, so an interrupted sweep keeps its
 // results and can resume.
 #pragma once
 
 #include <atomic>
 #include <functional>
+#include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "framework/compiled_diagram.h"
+#include "framework/diagram.h"
 #include "framework/registry.h"
+#include "framework/simulator.h"
 #include "framework/sweep/sweep_spec.h"
 
 namespace rigflow::sweep {
@@ -21,8 +28,35 @@ struct RunResult {
   std::vector<double> metrics;   // one per metric (NaN where it could not be computed)
 };
 
-// Simulates one run. Never throws for a failing simulation: the failure becomes the result.
-// Throws UserError when the sweep's settings do not fit the diagram (that fails every run).
+// Runs the runs of one thread (or MPI rank), one after another.
+class SweepWorker {
+ public:
+  SweepWorker(const SweepSpec& spec, const BlockRegistry& registry);
+  ~SweepWorker();
+  SweepWorker(const SweepWorker&) = delete;
+  SweepWorker& operator=(const SweepWorker&) = delete;
+
+  // Simulates one run. Never throws for a failing simulation: the failure becomes the result.
+  // Throws UserError when the sweep's settings do not fit the diagram (that fails every run).
+  RunResult run(const RunPoint& point);
+  long builds() const { return builds_; }  // diagrams built so far
+  long designs_reused() const;             // designs taken over from an earlier build
+
+ private:
+  void build(const std::map<std::string, std::string>& overrides);
+
+  const SweepSpec& spec_;
+  const BlockRegistry& registry_;
+  DesignReuse reuse_;
+  std::unique_ptr<CompiledDiagram> compiled_;
+  std::unique_ptr<Simulator> simulator_;
+  std::map<std::string, std::string> built_structure_;  // the overrides other than initial states
+  std::vector<int> initial_blocks_;  // per setting: the block whose initial state it sets, or -1
+  bool reusable_ = false;
+  long builds_ = 0;
+};
+
+// One run on a worker of its own (nothing reused).
 RunResult run_one(const SweepSpec& spec, const RunPoint& point, const BlockRegistry& registry);
 
 // The results file's provenance lines ("# key: value") and column header.

@@ -270,14 +270,25 @@ Scope variable_scope(const SweepSpec& spec, const RunPoint& point) {
   return scope;
 }
 
-std::map<std::string, std::string> overrides_for(const SweepSpec& spec, const RunPoint& point) {
+std::vector<std::vector<double>> setting_values(const SweepSpec& spec, const RunPoint& point) {
   const Scope scope = variable_scope(spec, point);
+  std::vector<std::vector<double>> values;
+  for (const auto& s : spec.settings) {
+    values.emplace_back();
+    for (const auto& expression : s.expressions) values.back().push_back(evaluate_scalar(expression, scope, s.where));
+  }
+  return values;
+}
+
+std::map<std::string, std::string> overrides_for(const SweepSpec& spec, const RunPoint& point) {
+  const std::vector<std::vector<double>> values = setting_values(spec, point);
   std::map<std::string, std::string> overrides;
   char number[32];
-  for (const auto& s : spec.settings) {
+  for (size_t k = 0; k < spec.settings.size(); ++k) {
+    const Setting& s = spec.settings[k];
     std::string value = s.is_list ? "[" : "";
-    for (size_t i = 0; i < s.expressions.size(); ++i) {
-      std::snprintf(number, sizeof number, "%.17g", evaluate_scalar(s.expressions[i], scope, s.where));
+    for (size_t i = 0; i < values[k].size(); ++i) {
+      std::snprintf(number, sizeof number, "%.17g", values[k][i]);
       value += (i ? ", " : "") + std::string(number);
     }
     overrides[s.target] = s.is_list ? value + "]" : value;

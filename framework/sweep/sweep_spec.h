@@ -73,6 +73,9 @@ std::vector<RunPoint> expand_runs(const SweepSpec& spec);
 // The variables of one run as expression names.
 Scope variable_scope(const SweepSpec& spec, const RunPoint& point);
 
+// The value of every `set:` entry for one run, in the order of spec.settings.
+std::vector<std::vector<double>> setting_values(const SweepSpec& spec, const RunPoint& point);
+
 // The diagram overrides for one run ("plant.initial" -> "[0.1, 0, ...]").
 std::map<std::string, std::string> overrides_for(const SweepSpec& spec, const RunPoint& point);
 

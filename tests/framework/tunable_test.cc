@@ -55,7 +55,7 @@ TEST(Tunable, AChangedWorkspaceSlotChangesWhatTheBlockComputesInThatWorkspaceOnl
   // The block object and every other workspace keep the value written in the file.
   compiled->calc_outputs(other, 0.0);
   EXPECT_EQ(other.signals[out], 1 * 1 + 2 * -2);
-  EXPECT_EQ(diagram.block(g).parameters()[0].value[1], 2.0);
+  EXPECT_EQ(diagram.block(g).declared_parameters()[0].value[1], 2.0);
   // A reset starts the next run from the diagram's value again.
   compiled->reset(ws);
   compiled->calc_outputs(ws, 0.0);

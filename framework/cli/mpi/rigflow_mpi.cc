@@ -47,6 +47,7 @@ void serve(const rigflow::sweep::SweepSpec& spec, const std::vector<RunPoint>& r
   int open_requests = kRequestsInFlight;
   bool failed = false;
   std::vector<long> batch(kLargestBatch);
+  rigflow::sweep::SweepWorker worker(spec, rigflow::standard_registry());  // reused across batches
   while (open_requests > 0) {
     MPI_Status status;
     MPI_Recv(batch.data(), kLargestBatch, MPI_LONG, 0, kWork, MPI_COMM_WORLD, &status);
@@ -61,7 +62,7 @@ void serve(const rigflow::sweep::SweepSpec& spec, const std::vector<RunPoint>& r
         rows.clear();
         for (int i = 0; i < count; ++i) {
           const RunPoint& point = runs[static_cast<size_t>(batch[i])];
-          rows += rigflow::sweep::format_row(point, rigflow::sweep::run_one(spec, point, rigflow::standard_registry()));
+          rows += rigflow::sweep::format_row(point, worker.run(point));
           rows += '\n';
         }
         tag = kResult;
@@ -123,11 +124,12 @@ int coordinate(const rigflow::sweep::SweepSpec& spec, const std::vector<RunPoint
   };
   // Rank 0's own simulations, in a thread beside the coordinating loop (no MPI calls in it).
   auto simulate_here = [&]() {
+    rigflow::sweep::SweepWorker worker(spec, rigflow::standard_registry());
     for (std::vector<long> one = take(1); !one.empty(); one = take(1)) {
       const long index = one.front();
       std::string row, error;
       try {
-        row = rigflow::sweep::format_row(runs[index], rigflow::sweep::run_one(spec, runs[index], rigflow::standard_registry()));
+        row = rigflow::sweep::format_row(runs[index], worker.run(runs[index]));
       } catch (const std::exception& e) {
         error = e.what();
       }
