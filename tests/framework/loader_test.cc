@@ -1,7 +1,12 @@
-// Subsystems: inline, from a file, several instances with their own parameters, nested, and
-// element selection through their ports. Each diagram is compared with the same diagram
-// written flat (and, where there is one, with the analytic solution).
+// The loader (framework/loader.*): what it makes of a file (the DiagramSpec: leaf blocks under
+// their instance prefixes, each item with the place it was written), errors placed inside
+// nested subsystems, and subsystems end to end: inline, from a file, several instances with
+// their own parameters, nested, and element selection through their ports. Each diagram with
+// subsystems is compared with the same diagram written flat (and, where there is one, with the
+// analytic solution).
+#include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "tests/support/test_support.h"
 
@@ -32,6 +37,96 @@ void expect_same(const ResultTable& nested, const std::vector<std::string>& nest
 const char* kSettings = R"(
 simulation: {t_end: 3, dt_out: 0.05, solver: {rtol: 1e-10, atol: 1e-12}}
 )";
+
+// Where `needle` first occurs in `text`, as the 1-based line and column a placed error names.
+SourceLocation place_of(const std::string& text, const std::string& needle, const std::string& file) {
+  const std::size_t at = text.find(needle);
+  EXPECT_NE(at, std::string::npos) << needle;
+  const std::size_t line_start = text.rfind('\n', at);
+  const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(at), '\n'));
+  const int column = static_cast<int>(at - (line_start == std::string::npos ? 0 : line_start + 1)) + 1;
+  return {file, line, column};
+}
+
+const char* kNested = R"(rigflow: 1
+blocks:
+  u: {type: constant, value: 2}
+  outer:
+    type: subsystem
+    ports: {inputs: [a], outputs: [b]}
+    blocks:
+      inner:
+        type: subsystem
+        ports: {inputs: [x], outputs: [y]}
+        blocks:
+          twice: {type: gain, k: 2}
+        wires: [x -> twice.in, twice.out -> y]
+      plus: {type: gain, k: 1}
+    wires: [a -> inner.x, inner.y -> plus.in, plus.out -> b]
+wires: [u.out -> outer.a]
+log: [outer.b]
+)";
+
+TEST(Loader, SubsystemsExpandToLeafBlocksUnderTheirInstancePrefixes) {
+  const DiagramSpec spec = load_diagram_text(kNested, "nested.yaml");
+  std::vector<std::string> names;
+  for (const BlockSpec& b : spec.blocks) names.push_back(b.name);
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"outer/inner/twice", "outer/plus", "u"}));
+  // Each block is placed at its own name in the text, however deep it sits.
+  const std::map<std::string, std::string> written = {
+      {"u", "u: {type"}, {"outer/plus", "plus: {type"}, {"outer/inner/twice", "twice: {type"}};
+  for (const BlockSpec& b : spec.blocks) {
+    EXPECT_EQ(b.type, b.name == "u" ? "constant" : "gain") << b.name;
+    const SourceLocation expected = place_of(kNested, written.at(b.name), "nested.yaml");
+    EXPECT_EQ(b.where.line, expected.line) << b.name;
+    EXPECT_EQ(b.where.column, expected.column) << b.name;
+  }
+  // Both instances' ports remain as pass-throughs, one per port.
+  std::vector<std::string> ports;
+  for (const PassThroughSpec& p : spec.pass_throughs) ports.push_back(p.block + "." + p.port + (p.is_input ? " in" : " out"));
+  std::sort(ports.begin(), ports.end());
+  EXPECT_EQ(ports, (std::vector<std::string>{"outer.a in", "outer.b out", "outer/inner.x in", "outer/inner.y out"}));
+}
+
+TEST(Loader, NestedSubsystemsComputeWhatTheirBlocksSay) {
+  // u = 2 through k = 2 then k = 1: the logged subsystem output is 4 at every instant.
+  const ResultTable table = simulate_text(std::string(kNested) + "simulation: {t_end: 1, dt_out: 0.5}\n");
+  ASSERT_EQ(table.labels().size(), 1u);
+  for (double y : table.series(table.labels()[0])) EXPECT_EQ(y, 4.0);
+}
+
+TEST(Loader, WireEndsArePlacedWhereTheyAreWritten) {
+  const DiagramSpec spec = load_diagram_text(kNested, "nested.yaml");
+  int checked = 0;
+  for (const WireSpec& w : spec.wires) {
+    if (w.from.block != "u") continue;  // the top-level wire: "u.out -> outer.a"
+    const SourceLocation from = place_of(kNested, "u.out -> outer.a", "nested.yaml");
+    EXPECT_EQ(w.from.where.line, from.line);
+    EXPECT_EQ(w.from.where.column, from.column);
+    EXPECT_EQ(w.to.where.line, from.line);
+    EXPECT_EQ(w.to.where.column, from.column + static_cast<int>(std::string("u.out -> ").size()));
+    ++checked;
+  }
+  EXPECT_EQ(checked, 1);
+}
+
+TEST(Loader, AnErrorInsideANestedSubsystemIsPlacedAtItsKey) {
+  std::string text = kNested;
+  text.replace(text.find("twice: {type: gain, k: 2}"), 25, "twice: {type: gain, kk: 2}");
+  const SourceLocation key = place_of(text, "kk: 2", "nested.yaml");
+  const std::string message = load_error(text, "nested.yaml");
+  EXPECT_EQ(message.rfind(key.str() + ": error: unknown key 'kk'", 0), 0u) << message << "\nexpected at " << key.str();
+}
+
+TEST(Loader, AnUnknownKeyInASubsystemIsPlacedAndSuggestsTheRightOne) {
+  std::string text = kNested;
+  text.replace(text.find("    wires: [a -> inner.x"), 10, "    wries:");
+  const SourceLocation key = place_of(text, "wries:", "nested.yaml");
+  const std::string message = load_error(text, "nested.yaml");
+  EXPECT_EQ(message.rfind(key.str() + ": error: unknown key 'wries'", 0), 0u) << message << "\nexpected at " << key.str();
+  EXPECT_NE(message.find("did you mean 'wires'?"), std::string::npos) << message;
+}
 
 TEST(Subsystem, InlineEqualsFlatAndTheAnalyticLag) {
   auto nested = compile_here(std::string(R"(
