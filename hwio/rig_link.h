@@ -4,6 +4,8 @@
 // commands, clipped to the safety envelope. FirmwareLink is what the rig's firmware does,
 // used by the rig emulator: it applies commands to the simulated plant, runs the watchdog,
 // sends the plant's sensor values, and injects faults on request.
+// The ends live in rig_link_host.cc and rig_link_firmware.cc; what they share in rig_link.cc
+// and rig_link_common.h.
 #pragma once
 
 #include <atomic>
