@@ -1,8 +1,8 @@
 // The live monitor's server (docs/monitor.md): one Qt HTTP server on one port, in a thread of
 // its own with its own Qt event loop (never the real-time thread): a Qt HTTP server serves the
-// monitor page at "/", and a QWebSocketServer on the same address (a free port the page is told)
-// streams the channel's samples and statistics as JSON and accepts parameter changes carrying
-// the session token.
+// monitor page (monitor_page.html, a Qt resource) at "/", and a QWebSocketServer on the same
+// address (a free port the page is told) streams the channel's samples and statistics as JSON
+// and accepts parameter changes carrying the session token.
 #pragma once
 
 #include <functional>
@@ -56,8 +56,5 @@ class MonitorServer {
   int port_ = 0, socket_port_ = 0;
   std::unique_ptr<State> state_;
 };
-
-// The page, one self-contained HTML document (monitor_page.cc).
-const char* monitor_page_html();
 
 }  // namespace rigflow::monitor

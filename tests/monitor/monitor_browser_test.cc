@@ -3,9 +3,10 @@
 // self-test (docs/monitor.md): the page's own script watches the streamed signals move, tries a
 // change with a wrong token, moves the LQR's operating point from the trim at theta2 = -20 deg
 // to the trim at theta2 = -19 deg (x0 and u0 in one message, applied between the same two
-// ticks), lets the pendulum settle, scales the gain K by 1.2, and posts what it saw. The new
-// trim is computed here by `rigflow trim`, not by the page or the loop. The test checks the
-// page's observations, and checks them against rigflow rt's own CSV log of every tick.
+// ticks), lets the pendulum settle, scales the gain K by 1.2, draws the axes of a plot spanning
+// thousands, and posts what it saw. The new trim is computed here by `rigflow trim`, not by the
+// page or the loop. The test checks the page's observations, and checks them against rigflow
+// rt's own CSV log of every tick.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -18,6 +19,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "tests/hwio/loopback_support.h"
@@ -64,6 +66,31 @@ std::vector<double> json_array(const std::string& json, const std::string& name)
   std::stringstream items(match[1].str());
   for (std::string item; std::getline(items, item, ',');) out.push_back(std::strtod(item.c_str(), nullptr));
   return out;
+}
+
+// The page's "value=label value=label ..." list of the labels it drew on an axis.
+std::vector<std::pair<double, std::string>> axis_labels(const std::string& list) {
+  std::vector<std::pair<double, std::string>> labels;
+  std::stringstream items(list);
+  for (std::string item; items >> item;) {
+    const auto equals = item.find('=');
+    if (equals == std::string::npos) return {};
+    labels.push_back({std::strtod(item.substr(0, equals).c_str(), nullptr), item.substr(equals + 1)});
+  }
+  return labels;
+}
+
+// Every label reads back as the value at its tick, to the four significant digits shown.
+void expect_labels_read_as_their_values(const std::string& list, double smallest_largest) {
+  const auto labels = axis_labels(list);
+  ASSERT_GE(labels.size(), 2u) << "'" << list << "'";
+  EXPECT_GE(labels.back().first, smallest_largest) << list;
+  for (const auto& [value, label] : labels) {
+    char* end = nullptr;
+    const double shown = std::strtod(label.c_str(), &end);
+    EXPECT_TRUE(end != label.c_str() && *end == '\0') << "label '" << label << "' is not a number";
+    EXPECT_NEAR(shown, value, 5e-4 * std::abs(value)) << "the tick at " << value << " is labelled '" << label << "'";
+  }
 }
 
 // Mean of `column` over log rows with t in [from, to].
@@ -174,6 +201,9 @@ TEST_F(RigLoopback, BrowserMovesTheOperatingPointAndThePendulumSettlesThere) {
   EXPECT_GT(field(report, "time_span"), 1.0) << report;
   EXPECT_GT(field(report, "ink_pixels"), 100) << report;
   EXPECT_NE(text_field(report, "lateness_p99_shown"), "") << report;
+  // The axes of a plot spanning thousands: values 1000 to 4000, times 3590 to 3600 s.
+  expect_labels_read_as_their_values(text_field(report, "thousands_y_labels"), 1000);
+  expect_labels_read_as_their_values(text_field(report, "thousands_x_labels"), 3590);
   // A change with a wrong token is refused with a message.
   EXPECT_EQ(text_field(report, "wrong_token_reply"), "error") << report;
   EXPECT_NE(text_field(report, "wrong_token_message").find("token"), std::string::npos) << report;
