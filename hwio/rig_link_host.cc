@@ -1,9 +1,10 @@
 // The host end of a rig link (`rigflow rt`): see rig_link.h.
+#include "hwio/rig_link.h"
+
 #include <chrono>
 #include <sstream>
 #include <thread>
 
-#include "hwio/rig_link.h"
 #include "hwio/rig_link_common.h"
 
 namespace rigflow::hwio {
