@@ -77,7 +77,6 @@ class Simulator {
   const std::vector<FiredCrossing>& fired_crossings() const { return fired_; }
 
  private:
-  class Cvode;
   void run_cvode(ResultSink& sink);
   void run_fixed_step(ResultSink& sink);
   void start(ResultSink& sink);
