@@ -89,7 +89,7 @@ std::unique_ptr<rigflow::CompiledDiagram> rigflow_diagram(const Plant& p) {
   diagram.log("x", "out");
   diagram.simulation.t_end = kEndTime;
   diagram.simulation.dt_out = kOutputStep;
-  diagram.simulation.solver.method = "bdf";
+  diagram.simulation.solver.method = rigflow::SolverMethod::kBdf;
   diagram.simulation.solver.rtol = kRelativeTolerance;
   diagram.simulation.solver.atol = kAbsoluteTolerance;
   diagram.validate();

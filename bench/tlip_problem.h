@@ -33,7 +33,7 @@ inline Setup load_setup(const std::string& path, const std::map<std::string, std
   rigflow::SimulationSpec& sim = diagram.simulation;
   sim.t_end = t_end;
   if (dt_out > 0) sim.dt_out = dt_out;
-  sim.solver.method = "bdf";
+  sim.solver.method = rigflow::SolverMethod::kBdf;
   sim.solver.rtol = rtol;
   sim.solver.atol = atol;
 

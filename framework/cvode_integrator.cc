@@ -77,7 +77,7 @@ CvodeIntegrator::CvodeIntegrator(const CompiledDiagram& compiled, Workspace& ws,
     v.y = N_VNew_Serial(1, v.context);
     N_VConst(0.0, v.y);
   }
-  v.memory = CVodeCreate(s.method == "adams" ? CV_ADAMS : CV_BDF, v.context);
+  v.memory = CVodeCreate(s.method == SolverMethod::kAdams ? CV_ADAMS : CV_BDF, v.context);
   if (!v.memory) throw SimulationError("CVodeCreate failed");
   check_flag(CVodeInit(v.memory, &Solver::rhs, t0, v.y), "CVodeInit", t0);
   check_flag(CVodeSetUserData(v.memory, &v), "CVodeSetUserData", t0);
@@ -93,7 +93,7 @@ CvodeIntegrator::CvodeIntegrator(const CompiledDiagram& compiled, Workspace& ws,
   if (max_step <= 0 && compiled.num_zero_crossings() > 0) max_step = dt_out;
   if (max_step > 0) check_flag(CVodeSetMaxStep(v.memory, max_step), "CVodeSetMaxStep", t0);
   if (s.initial_step > 0) check_flag(CVodeSetInitStep(v.memory, s.initial_step), "CVodeSetInitStep", t0);
-  if (s.method == "adams") {
+  if (s.method == SolverMethod::kAdams) {
     v.nonlinear = SUNNonlinSol_FixedPoint(v.y, 0, v.context);
     check_flag(CVodeSetNonlinearSolver(v.memory, v.nonlinear), "CVodeSetNonlinearSolver", t0);
   } else {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "framework/error.h"
+#include "framework/solver_method.h"
 #include "framework/values.h"
 
 namespace rigflow {
@@ -51,7 +52,7 @@ struct PassThroughSpec {
 };
 
 struct SolverSpec {
-  std::string method = "bdf";  // bdf, adams, rk4, euler
+  SolverMethod method = SolverMethod::kBdf;
   double rtol = 1e-6;
   double atol = 1e-8;
   double max_step = 0.0;       // 0: unlimited

@@ -1,14 +1,14 @@
 #include "framework/loader.h"
-#include "framework/units.h"
 
 #include <algorithm>
 #include <cctype>
-#include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <regex>
 #include <set>
 #include <sstream>
+
+#include "framework/units.h"
+#include "framework/yaml_reader.h"
 
 namespace rigflow {
 
@@ -23,7 +23,6 @@ const std::vector<std::string> kSubsystemBlockKeys = {"type", "file", "parameter
 const std::vector<std::string> kSimulationKeys = {"t_start", "t_end", "dt_out", "solver"};
 const std::vector<std::string> kSolverKeys = {"method", "rtol", "atol", "max_step",
                                               "initial_step", "step", "max_steps"};
-const std::vector<std::string> kSolverMethods = {"bdf", "adams", "rk4", "euler"};
 
 bool valid_name(const std::string& name) {
   if (name.empty() || !(std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_')) return false;
@@ -31,149 +30,11 @@ bool valid_name(const std::string& name) {
                      [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; });
 }
 
-void check_keys(const YAML::Node& map, const std::vector<std::string>& allowed, const std::string& file,
-                const std::string& what) {
-  for (auto it = map.begin(); it != map.end(); ++it) {
-    const std::string key = it->first.Scalar();
-    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
-      // Without a close match, list the keys that are allowed here.
-      std::string hint = did_you_mean(key, allowed);
-      if (hint.empty()) {
-        hint = " (expected one of: ";
-        for (size_t i = 0; i < allowed.size(); ++i) hint += (i ? ", " : "") + allowed[i];
-        hint += ")";
-      }
-      throw UserError(location_of(it->first, file), "unknown key '" + key + "' in " + what + hint);
-    }
-  }
-}
-
-// Limits that keep a hostile file from taking unbounded time, memory or stack.
-constexpr size_t kMaxFileBytes = 16 << 20;  // 16 MiB
-constexpr size_t kMaxNesting = 200;         // levels of lists and mappings
-constexpr size_t kMaxEntries = 100000;      // entries of lists and mappings in one file (~50 MB)
+// Limits on expansion that keep a hostile file from taking unbounded time, memory or stack (the
+// file itself is held to the limits of the reader, yaml_reader.h).
 constexpr size_t kMaxBlocks = 100000;       // after expanding subsystems and aliases
 constexpr size_t kMaxWiresOrPorts = 1000000;
 constexpr int kMaxSubsystemDepth = 32;
-
-const std::string kTooLarge = " is larger than 16 MiB, the limit for a diagram file";
-
-std::string read_text_file(const std::string& path, const SourceLocation& referenced_from) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw UserError(referenced_from, "'" + path + "' is a directory, not a diagram file");
-  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
-    throw UserError(referenced_from, "'" + path + "' is not a regular file");
-  const auto size = std::filesystem::file_size(path, ec);
-  if (!ec && size > kMaxFileBytes) throw UserError(referenced_from, "'" + path + "'" + kTooLarge);
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw UserError(referenced_from, "cannot open '" + path + "'");
-  // Read in chunks and stop one chunk past the limit: the file may grow, or report no size
-  // (/proc), so the size above is only a first check.
-  std::string text;
-  char chunk[1 << 16];
-  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
-    text.append(chunk, static_cast<size_t>(in.gcount()));
-    if (text.size() > kMaxFileBytes) throw UserError(referenced_from, "'" + path + "'" + kTooLarge);
-  }
-  return text;
-}
-
-// The length of the UTF-8 sequence starting at s[i], or 0 when it is not valid UTF-8.
-size_t utf8_length(const std::string& s, size_t i) {
-  const auto byte = [&](size_t k) { return i + k < s.size() ? static_cast<unsigned char>(s[i + k]) : 0u; };
-  const unsigned c = byte(0);
-  if (c < 0x80) return 1;
-  size_t n;
-  unsigned low = 0x80, high = 0xbf;  // the range of the second byte
-  if (c >= 0xc2 && c <= 0xdf) n = 2;
-  else if (c >= 0xe0 && c <= 0xef) n = 3, low = c == 0xe0 ? 0xa0 : 0x80, high = c == 0xed ? 0x9f : 0xbf;
-  else if (c >= 0xf0 && c <= 0xf4) n = 4, low = c == 0xf0 ? 0x90 : 0x80, high = c == 0xf4 ? 0x8f : 0xbf;
-  else return 0;
-  if (byte(1) < low || byte(1) > high) return 0;
-  for (size_t k = 2; k < n; ++k)
-    if ((byte(k) & 0xc0) != 0x80) return 0;
-  return n;
-}
-
-// Refuses, before yaml-cpp sees the text, what it would crash, hang or exhaust memory on:
-// bytes that are not UTF-8, nesting too deep for its recursive parser, too many entries.
-// The nesting and entries are over-estimated (indentation levels + '-' and '?' indicators +
-// brackets; lines + commas) without a full YAML grammar, far above what a diagram needs.
-void prescan(const std::string& text, const std::string& file) {
-  if (text.size() > kMaxFileBytes) throw UserError({file, 0, 0}, "'" + file + "'" + kTooLarge);
-  int line = 1, column = 1;
-  std::vector<size_t> indents;  // indentation of the enclosing block levels
-  size_t indent = 0, flow = 0, indicators = 0, entries = 0;
-  bool line_start = true, comment = false;
-  char quote = 0;
-  const auto fail = [&](const std::string& message) { throw UserError({file, line, column}, message); };
-  for (size_t i = 0; i < text.size(); ++column) {
-    const char c = text[i];
-    const size_t length = utf8_length(text, i);
-    if (length == 0) {
-      char hex[8];
-      std::snprintf(hex, sizeof hex, "0x%02x", static_cast<unsigned char>(c));
-      fail(std::string("invalid UTF-8 (byte ") + hex + "): diagram files must be UTF-8 text");
-    }
-    const char prev = i ? text[i - 1] : '\n';
-    const char next = i + 1 < text.size() ? text[i + 1] : '\n';
-    const bool after_space = prev == ' ' || prev == '\t' || prev == '\n' || prev == '\r';
-    i += length;
-    if (c == '\n') {
-      ++line, column = 0, indent = 0, indicators = 0, line_start = true, comment = false;
-      continue;
-    }
-    if (comment) continue;
-    if (quote) {
-      if (c == '\\' && quote == '"' && next > ' ' && next < 0x7f) ++i, ++column;  // an escaped character
-      else if (c == quote) quote = 0;
-      continue;
-    }
-    if (line_start && c == ' ') {
-      ++indent;
-      continue;
-    }
-    if (c == '#' && after_space) {
-      comment = true;
-      continue;
-    }
-    if (line_start && flow == 0 && c != '\r') {  // the first thing on a line in block context
-      while (!indents.empty() && indents.back() > indent) indents.pop_back();
-      if (indents.empty() || indents.back() < indent) indents.push_back(indent);
-      if (++entries > kMaxEntries) fail("more than " + std::to_string(kMaxEntries) + " entries in lists and mappings");
-    }
-    line_start = false;
-    if ((c == '\'' || c == '"') && (after_space || prev == '[' || prev == '{' || prev == ',')) {
-      quote = c;
-    } else if (c == '[' || c == '{') {
-      ++flow;
-    } else if ((c == ']' || c == '}') && flow > 0) {
-      --flow;
-    } else if (c == ',' && flow > 0) {
-      if (++entries > kMaxEntries) fail("more than " + std::to_string(kMaxEntries) + " entries in lists and mappings");
-    } else if ((c == '-' || c == '?') && after_space && (next == ' ' || next == '\n') && flow == 0) {
-      ++indicators;  // "- - x" nests one level per dash
-    } else {
-      continue;
-    }
-    if (indents.size() + indicators + flow > kMaxNesting)
-      fail("nesting deeper than " + std::to_string(kMaxNesting) + " levels of lists and mappings");
-  }
-}
-
-YAML::Node parse_yaml(const std::string& text, const std::string& file) {
-  prescan(text, file);
-  try {
-    return YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    // yaml-cpp's wording for an unclosed bracket is cryptic; say what to look for.
-    std::string hint;
-    if (e.msg.find("end of map flow not found") != std::string::npos) hint = " (a '{' is not closed by '}')";
-    if (e.msg.find("end of sequence flow not found") != std::string::npos) hint = " (a '[' is not closed by ']')";
-    throw UserError({file, e.mark.line + 1, e.mark.column + 1}, "invalid YAML: " + e.msg + hint);
-  }
-}
 
 class Expander {
  public:
@@ -294,7 +155,8 @@ class Expander {
         throw UserError(where, "subsystem file '" + definition_file + "' includes itself");
       // reset() rebinds `definition`; plain assignment would overwrite the node it shares with
       // `body`, replacing this instance's own keys (its parameters) with the file's.
-      definition.reset(parse_yaml(read_text_file(definition_file, where), definition_file));
+      definition.reset(parse_yaml_text(read_yaml_file_text(definition_file, YamlFileKind::kDiagram, where),
+                                       definition_file, YamlFileKind::kDiagram));
       if (!definition.IsMap())
         throw UserError(location_of(definition, definition_file), "a subsystem file must be a mapping");
       check_keys(definition, kSubsystemFileKeys, definition_file, "subsystem file");
@@ -389,11 +251,13 @@ void read_solver(const YAML::Node& node, const std::string& file, const Scope& s
   if (!node.IsMap()) throw UserError(location_of(node, file), "'solver' must be a mapping");
   check_keys(node, kSolverKeys, file, "solver");
   if (node["method"].IsDefined()) {
-    solver.method = node["method"].Scalar();
-    if (std::find(kSolverMethods.begin(), kSolverMethods.end(), solver.method) == kSolverMethods.end())
-      throw UserError(location_of(node["method"], file), "unknown solver method '" + solver.method +
+    const std::string name = node["method"].Scalar();
+    const std::optional<SolverMethod> method = solver_method_from_name(name);
+    if (!method)
+      throw UserError(location_of(node["method"], file), "unknown solver method '" + name +
                                                              "' (bdf, adams, rk4 or euler)" +
-                                                             did_you_mean(solver.method, kSolverMethods));
+                                                             did_you_mean(name, solver_method_names()));
+    solver.method = *method;
   }
   auto positive = [&](const char* key, double& target) {
     if (!node[key].IsDefined()) return;
@@ -516,7 +380,7 @@ Endpoint parse_endpoint(const std::string& raw, const SourceLocation& where, boo
 }
 
 DiagramSpec load_diagram_text(const std::string& text, const std::string& file, const LoadOptions& options) {
-  const YAML::Node root = parse_yaml(text, file);
+  const YAML::Node root = parse_yaml_text(text, file, YamlFileKind::kDiagram);
   if (!root.IsMap()) throw UserError({file, 1, 1}, "a diagram file must be a YAML mapping");
   check_keys(root, kTopLevelKeys, file, "diagram");
   const YAML::Node version = root["rigflow"];
@@ -550,7 +414,7 @@ DiagramSpec load_diagram_text(const std::string& text, const std::string& file, 
 }
 
 DiagramSpec load_diagram_file(const std::string& path, const LoadOptions& options) {
-  return load_diagram_text(read_text_file(path, {path, 0, 0}), path, options);
+  return load_diagram_text(read_yaml_file_text(path, YamlFileKind::kDiagram, {path, 0, 0}), path, options);
 }
 
 }  // namespace rigflow

@@ -66,13 +66,10 @@ Simulator::Simulator(const CompiledDiagram& compiled, SimulationSpec settings)
 Simulator::~Simulator() = default;
 
 void Simulator::run(ResultSink& sink) {
-  const std::string& method = settings_.solver.method;
-  if (method == "bdf" || method == "adams") {
+  if (is_variable_step(settings_.solver.method)) {
     run_cvode(sink);
-  } else if (method == "rk4" || method == "euler") {
-    run_fixed_step(sink);
   } else {
-    throw SimulationError("unknown solver method '" + method + "'");
+    run_fixed_step(sink);
   }
 }
 
@@ -196,7 +193,7 @@ void Simulator::run_cvode(ResultSink& sink) {
 void Simulator::run_fixed_step(ResultSink& sink) {
   start(sink);
   const double t0 = settings_.t_start, t_end = settings_.t_end, dt_out = settings_.dt_out;
-  FixedStepIntegrator integrator(compiled_, settings_.solver.method == "rk4" ? FixedStepMethod::kRk4
+  FixedStepIntegrator integrator(compiled_, settings_.solver.method == SolverMethod::kRk4 ? FixedStepMethod::kRk4
                                                                              : FixedStepMethod::kEuler);
   const double h = settings_.solver.step;
   Eigen::VectorXd previous_zc = ws_.zero_crossings;
@@ -211,7 +208,7 @@ void Simulator::run_fixed_step(ResultSink& sink) {
       integrator.step(ws_, t, target - t);
       t = reached(target, t_out) ? t_out : target;
       ++stats_.steps;
-      stats_.rhs_evaluations += settings_.solver.method == "rk4" ? 4 : 1;
+      stats_.rhs_evaluations += settings_.solver.method == SolverMethod::kRk4 ? 4 : 1;
       compiled_.calc_outputs(ws_, t);
       // Zero crossings are detected at step ends, not located: the price of a fixed step.
       compiled_.calc_zero_crossings(ws_, t);

@@ -4,12 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <regex>
 #include <set>
-#include <sstream>
+#include <vector>
 
 #include "framework/values.h"
+#include "framework/yaml_reader.h"
 #include "hwio/protocol.h"
 
 namespace rigflow::hwio {
@@ -22,14 +22,8 @@ struct Reader {
   [[noreturn]] void fail(const YAML::Node& node, const std::string& message) const {
     throw UserError(location_of(node, file), message);
   }
-  void check_keys(const YAML::Node& node, const std::set<std::string>& allowed, const std::string& what) const {
-    if (!node.IsMap()) fail(node, what + " must be a mapping");
-    for (const auto& item : node) {
-      const std::string key = item.first.as<std::string>();
-      if (!allowed.count(key))
-        fail(item.first, "unknown key '" + key + "' in " + what +
-                             did_you_mean(key, std::vector<std::string>(allowed.begin(), allowed.end())));
-    }
+  void check_keys(const YAML::Node& node, const std::vector<std::string>& allowed, const std::string& what) const {
+    rigflow::check_keys(node, allowed, file, what);
   }
   double number(const YAML::Node& parent, const std::string& key, double fallback, bool required = false) const {
     const YAML::Node node = parent[key];
@@ -41,7 +35,9 @@ struct Reader {
   }
   int integer(const YAML::Node& parent, const std::string& key, int fallback, bool required = false) const {
     const double value = number(parent, key, fallback, required);
-    if (value != static_cast<int>(value)) fail(parent[key], "'" + key + "' must be an integer");
+    // (The range test first: converting a double beyond int's range is undefined.)
+    if (!(std::abs(value) < 2147483648.0) || value != std::floor(value))
+      fail(parent[key], "'" + key + "' must be an integer");
     return static_cast<int>(value);
   }
   std::string text(const YAML::Node& parent, const std::string& key, const std::string& fallback,
@@ -57,9 +53,9 @@ struct Reader {
 };
 
 RigChannelSpec read_channel(const Reader& reader, const YAML::Node& node, bool actuator) {
-  std::set<std::string> keys = {"channel", "port", "scale", "offset"};
-  if (actuator) keys.insert({"limits", "rate_limit", "safe"});
-  if (!actuator) keys.insert("stuck_timeout");
+  std::vector<std::string> keys = {"channel", "port", "scale", "offset"};
+  if (actuator) keys.insert(keys.end(), {"limits", "rate_limit", "safe"});
+  if (!actuator) keys.push_back("stuck_timeout");
   reader.check_keys(node, keys, actuator ? "an actuator" : "a sensor");
   RigChannelSpec channel;
   channel.where = location_of(node, reader.file);
@@ -73,6 +69,7 @@ RigChannelSpec read_channel(const Reader& reader, const YAML::Node& node, bool a
     reader.fail(node["port"], "'" + port + "' is not of the form block.port or block.port[i]");
   channel.block = match[1];
   channel.port = match[2];
+  if (match[3].length() > 9) reader.fail(node["port"], "element index " + std::string(match[3]) + " is out of range");
   channel.element = match[3].matched ? std::stoi(match[3]) : 0;
   channel.scale = reader.number(node, "scale", 1.0);
   if (channel.scale == 0) reader.fail(node["scale"], "'scale' must not be zero");
@@ -101,18 +98,13 @@ RigChannelSpec read_channel(const Reader& reader, const YAML::Node& node, bool a
 }  // namespace
 
 RigSpec load_rig_text(const std::string& text, const std::string& file) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw UserError(SourceLocation{file, e.mark.line + 1, e.mark.column + 1}, e.msg);
-  }
+  const YAML::Node root = parse_yaml_text(text, file, YamlFileKind::kRig);
   Reader reader{file, {}};
   reader.check_keys(root,
                     {"rigflow_rig", "name", "description", "transport", "period", "replaces", "sensors",
                      "actuators", "watchdog", "sensor_timeout", "heartbeat", "max_consecutive_overruns"},
                     "the rig file");
-  if (!root["rigflow_rig"] || root["rigflow_rig"].as<std::string>() != "1")
+  if (!root["rigflow_rig"] || !root["rigflow_rig"].IsScalar() || root["rigflow_rig"].Scalar() != "1")
     reader.fail(root, "a rig file starts with 'rigflow_rig: 1' (the schema version)");
   RigSpec rig;
   rig.file = file;
@@ -137,7 +129,10 @@ RigSpec load_rig_text(const std::string& text, const std::string& file) {
   if (!(rig.period > 0)) reader.fail(root["period"], "'period' must be positive");
   if (const YAML::Node replaces = root["replaces"]) {
     if (!replaces.IsSequence()) reader.fail(replaces, "'replaces' must be a list of block names");
-    for (const auto& name : replaces) rig.replaces.push_back(name.as<std::string>());
+    for (const auto& name : replaces) {
+      if (!name.IsScalar()) reader.fail(name, "'replaces' must be a list of block names");
+      rig.replaces.push_back(name.Scalar());
+    }
   }
   for (const char* section : {"sensors", "actuators"}) {
     const YAML::Node list = root[section];
@@ -173,11 +168,7 @@ double apply_envelope(const RigChannelSpec& channel, double value, double last, 
 }
 
 RigSpec load_rig_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw UserError(SourceLocation{path, 0, 0}, "cannot open the rig file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return load_rig_text(text.str(), path);
+  return load_rig_text(read_yaml_file_text(path, YamlFileKind::kRig, {path, 0, 0}), path);
 }
 
 }  // namespace rigflow::hwio

@@ -22,6 +22,12 @@ Action add_rig_emulator_command(CLI::App& app);  // rig_emulator_command.cc
 Action add_plot_command(CLI::App& app);  // result files drawn as PNG/SVG (plot_command.cc)
 Action add_replay_command(CLI::App& app);  // a rt log re-run offline (replay_command.cc)
 Action add_draw_command(CLI::App& app);  // diagram pictures (draw_command.cc)
+Action add_help_command(CLI::App& app);  // a command's help, docs/cli.md (help_command.cc)
+
+// docs/cli.md: every command of `app` and its options, as Markdown.
+std::string cli_markdown(const CLI::App& app);
+// "error: unknown command 'rnu' (did you mean 'run'?)" or, with no close match, the list of commands.
+std::string unknown_command_message(const CLI::App& app, const std::string& word);
 // Under mpirun, `rigflow sweep` becomes rigflow-mpi (beside this binary); elsewhere a no-op.
 void hand_sweep_to_mpi_if_under_mpirun(int argc, char** argv);
 

@@ -16,9 +16,19 @@ int main(int argc, char** argv) {
                      rigflow::cli::add_linearize_command, rigflow::cli::add_analyze_command,
                      rigflow::cli::add_sweep_command,
                      rigflow::cli::add_rt_command, rigflow::cli::add_rig_emulator_command, rigflow::cli::add_plot_command,
-                     rigflow::cli::add_draw_command, rigflow::cli::add_replay_command}) {
+                     rigflow::cli::add_draw_command, rigflow::cli::add_replay_command,
+                     rigflow::cli::add_help_command}) {
     rigflow::cli::Action action = adder(app);
     actions.emplace_back(app.get_subcommands([](CLI::App*) { return true; }).back(), action);
+  }
+  // CLI11 takes an unknown first word for an extra argument and says only that a command is
+  // required; name it instead (the main program has no options but --help).
+  const auto is_command = [&](const std::string& word) {
+    return !app.get_subcommands([&](const CLI::App* sub) { return sub->get_name() == word; }).empty();
+  };
+  if (argc > 1 && argv[1][0] != '-' && !is_command(argv[1])) {
+    std::cerr << rigflow::cli::unknown_command_message(app, argv[1]) << "\n";
+    return 2;
   }
   try {
     app.parse(argc, argv);

@@ -108,7 +108,7 @@ Action add_run_command(CLI::App& app) {
   cmd->add_option("FILE", o->file, "diagram file")->required();
   cmd->add_option("--t-end", o->t_end, "end time in seconds (overrides simulation.t_end)");
   cmd->add_option("--solver", o->solver, "bdf, adams, rk4 or euler")
-      ->check(CLI::IsMember({"bdf", "adams", "rk4", "euler"}));
+      ->check(CLI::IsMember(solver_method_names()));
   cmd->add_option("--rtol", o->rtol, "relative tolerance")->check(CLI::PositiveNumber);
   cmd->add_option("--atol", o->atol, "absolute tolerance")->check(CLI::PositiveNumber);
   cmd->add_option("--step", o->step, "fixed step for rk4/euler, in seconds")->check(CLI::PositiveNumber);
@@ -125,7 +125,7 @@ Action add_run_command(CLI::App& app) {
     SimulationSpec& sim = diagram.simulation;
     if (o->t_end > 0) sim.t_end = o->t_end;
     if (!(sim.t_end > sim.t_start)) throw UserError("--t-end must be later than t_start");
-    if (!o->solver.empty()) sim.solver.method = o->solver;
+    if (!o->solver.empty()) sim.solver.method = *solver_method_from_name(o->solver);  // checked by IsMember
     if (o->rtol > 0) sim.solver.rtol = o->rtol;
     if (o->atol > 0) sim.solver.atol = o->atol;
     if (o->step > 0) sim.solver.step = o->step;

@@ -144,7 +144,7 @@ std::string results_preamble(const SweepSpec& spec) {
   // The settings every run simulates with; numbers read back exactly, 0 means the default.
   out << "# simulation: t_start=" << exact_text(sim.t_start) << " t_end=" << exact_text(sim.t_end)
       << " dt_out=" << exact_text(sim.dt_out) << "\n"
-      << "# solver: method=" << solver.method << " rtol=" << exact_text(solver.rtol)
+      << "# solver: method=" << solver_method_name(solver.method) << " rtol=" << exact_text(solver.rtol)
       << " atol=" << exact_text(solver.atol) << " max_step=" << exact_text(solver.max_step)
       << " initial_step=" << exact_text(solver.initial_step) << " step=" << exact_text(solver.step)
       << " max_steps=" << solver.max_steps << "\n";

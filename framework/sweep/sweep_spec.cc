@@ -4,12 +4,11 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <numeric>
-#include <sstream>
 
 #include "framework/loader.h"
 #include "framework/values.h"
+#include "framework/yaml_reader.h"
 
 namespace rigflow::sweep {
 
@@ -18,24 +17,6 @@ namespace {
 const std::vector<std::string> kSweepKeys = {"rigflow_sweep", "diagram", "t_end", "variables", "design",
                                              "samples", "seed", "set", "metrics"};
 const std::vector<std::string> kMetricKinds = {"final", "max_abs", "settled", "changes", "events", "value"};
-
-void check_keys(const YAML::Node& map, const std::vector<std::string>& allowed, const std::string& file,
-                const std::string& what) {
-  for (auto it = map.begin(); it != map.end(); ++it) {
-    const std::string key = it->first.Scalar();
-    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
-      throw UserError(location_of(it->first, file), "unknown key '" + key + "' in " + what + did_you_mean(key, allowed));
-  }
-}
-
-std::string read_file(const std::string& path, const SourceLocation& from) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw UserError(from, "cannot read '" + path + "'");
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 Variable read_variable(const std::string& name, const YAML::Node& node, const std::string& file, const Scope& scope) {
   Variable v;
@@ -150,14 +131,9 @@ double sample(const Variable& v, double u, Random& random) {
 SweepSpec load_sweep_file(const std::string& path) {
   SweepSpec spec;
   spec.file = path;
-  const std::string text = read_file(path, {path, 0, 0});
+  const std::string text = read_yaml_file_text(path, YamlFileKind::kSweep, {path, 0, 0});
   spec.sweep_text = text;
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw UserError({path, e.mark.line + 1, e.mark.column + 1}, "invalid YAML: " + e.msg);
-  }
+  const YAML::Node root = parse_yaml_text(text, path, YamlFileKind::kSweep);
   if (!root.IsMap()) throw UserError({path, 1, 1}, "a sweep file must be a YAML mapping");
   check_keys(root, kSweepKeys, path, "sweep");
   if (!root["rigflow_sweep"].IsDefined() || root["rigflow_sweep"].Scalar() != "1")
@@ -166,7 +142,7 @@ SweepSpec load_sweep_file(const std::string& path) {
   if (!root["diagram"].IsDefined()) throw UserError({path, 1, 1}, "missing 'diagram: FILE'");
   spec.diagram_path =
       (std::filesystem::path(path).parent_path() / root["diagram"].Scalar()).lexically_normal().string();
-  spec.diagram_text = read_file(spec.diagram_path, location_of(root["diagram"], path));
+  spec.diagram_text = read_yaml_file_text(spec.diagram_path, YamlFileKind::kDiagram, location_of(root["diagram"], path));
   if (root["t_end"].IsDefined()) spec.t_end = read_scalar(root["t_end"], scope, path);
   spec.simulation = load_diagram_text(spec.diagram_text, spec.diagram_path).simulation;
   if (spec.t_end > 0) spec.simulation.t_end = spec.t_end;

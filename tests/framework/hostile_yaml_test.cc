@@ -1,9 +1,13 @@
-// Hostile diagram files: each gets a placed error (FILE:LINE:COL: error: ...) quickly,
-// never a crash, a hang or unbounded memory.
+// Hostile YAML files: each gets a placed error (FILE:LINE:COL: error: ...) quickly, never a
+// crash, a hang or unbounded memory. First diagram files, then the hazards every kind of file
+// rigflow reads (diagram, rig, sweep) shares, then the same through the command line.
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 
+#include "framework/sweep/sweep_spec.h"
+#include "hwio/rig_file.h"
 #include "tests/support/test_support.h"
 
 namespace rigflow::testing {
@@ -217,6 +221,173 @@ TEST(HostileYaml, CommandLineReportsAndExits) {
   const CommandResult result = run_rigflow("run /dev/zero");
   EXPECT_NE(result.exit_code, 0);
   EXPECT_NE(result.err.find("/dev/zero: error: '/dev/zero' is not a regular file"), std::string::npos) << result.err;
+}
+
+// ---------- every kind of file: diagram, rig and sweep ----------
+
+struct FileKind {
+  std::string name;    // for the test names
+  std::string header;  // the file's first line, its schema version
+  std::string what;    // how messages call such a file
+  std::function<void(const std::string& path)> load;
+};
+
+void print_kind(const FileKind& kind, std::ostream* out) { *out << kind.name; }
+void PrintTo(const FileKind& kind, std::ostream* out) { print_kind(kind, out); }
+
+const FileKind kDiagram{"diagram", "rigflow: 1\n", "diagram file", [](const std::string& path) { compile_file(path); }};
+const FileKind kRig{"rig", "rigflow_rig: 1\n", "rig file", [](const std::string& path) { hwio::load_rig_file(path); }};
+const FileKind kSweep{"sweep", "rigflow_sweep: 1\n", "sweep file",
+                      [](const std::string& path) { sweep::load_sweep_file(path); }};
+
+class HostileFile : public ::testing::TestWithParam<FileKind> {
+ protected:
+  // The UserError loading the file at `path` gives, asserting it took less than five seconds.
+  static std::string error_at(const std::string& path) {
+    const auto start = std::chrono::steady_clock::now();
+    std::string message;
+    try {
+      GetParam().load(path);
+    } catch (const UserError& e) {
+      message = e.what();
+    }
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5);
+    return message;
+  }
+  // The same for a file of this kind holding the header, then `body`.
+  std::string error_of(const std::string& body) {
+    write(file_, GetParam().header + body);
+    return error_at(file_.string());
+  }
+  // "FILE:LINE:COL: error: " for this test's file.
+  std::string at(int line, int column) const {
+    return file_.string() + ":" + std::to_string(line) + ":" + std::to_string(column) + ": error: ";
+  }
+
+  const fs::path dir_ = scratch(GetParam().name);
+  const fs::path file_ = dir_ / (GetParam().name + ".yaml");
+};
+
+TEST_P(HostileFile, NonUtf8Bytes) {
+  const std::string message = error_of("name: \xc3(\n");  // a two-byte sequence cut short
+  EXPECT_NE(message.find(at(2, 7) + "invalid UTF-8 (byte 0xc3): " + GetParam().what + "s must be UTF-8 text"),
+            std::string::npos)
+      << message;
+}
+
+// 200 brackets inside the top-level mapping are 201 levels: the 200th is refused.
+TEST_P(HostileFile, DeepFlowNesting) {
+  const std::string message = error_of("x: " + repeat("[", 100000) + "1" + repeat("]", 100000) + "\n");
+  EXPECT_NE(message.find(at(2, 3 + 200) + "nesting deeper than 200 levels"), std::string::npos) << message;
+}
+
+// The mapping, the indented line and 199 dashes make 201 levels; the 199th dash is at 2 + 2 * 198 + 1.
+TEST_P(HostileFile, DeepBlockNesting) {
+  const std::string message = error_of("x:\n  " + repeat("- ", 100000) + "1\n");
+  EXPECT_NE(message.find(at(3, 2 + 2 * 198 + 1) + "nesting deeper than 200 levels"), std::string::npos) << message;
+}
+
+// Two entries on the first two lines, then the 99999th comma is entry 100001.
+TEST_P(HostileFile, EnormousSequence) {
+  const std::string message = error_of("x: [" + repeat("0, ", 200000) + "0]\n");
+  EXPECT_NE(message.find(at(2, 4 + 3 * 99998 + 2) + "more than 100000 entries in lists and mappings"), std::string::npos)
+      << message;
+}
+
+TEST_P(HostileFile, UnclosedBracket) {
+  const std::string message = error_of("x: [1, 2\ny: 3\n");
+  EXPECT_NE(message.find(file_.string() + ":"), std::string::npos) << message;
+  EXPECT_NE(message.find(": error: invalid YAML: "), std::string::npos) << message;
+  EXPECT_NE(message.find("(a '[' is not closed by ']')"), std::string::npos) << message;
+}
+
+// A key that is a list is no name (yaml-cpp would read it as empty, or throw from as<string>).
+TEST_P(HostileFile, KeyThatIsAList) {
+  const std::string message = error_of("[a, b]: 1\n");
+  EXPECT_NE(message.find(at(2, 1) + "a key in "), std::string::npos) << message;
+  EXPECT_NE(message.find(" must be a name, not a list or mapping"), std::string::npos) << message;
+}
+
+TEST_P(HostileFile, DirectoryOrDevice) {
+  const std::string dir = dir_.string();
+  std::string message = error_at(dir);
+  EXPECT_NE(message.find(dir + ": error: '" + dir + "' is a directory, not a " + GetParam().what), std::string::npos)
+      << message;
+  for (const std::string device : {"/dev/zero", "/dev/null"}) {
+    message = error_at(device);
+    EXPECT_NE(message.find(device + ": error: '" + device + "' is not a regular file"), std::string::npos) << message;
+  }
+}
+
+TEST_P(HostileFile, FileTooLarge) {
+  {
+    std::ofstream out(file_, std::ios::binary);
+    out << GetParam().header;
+    const std::string line(1023, '#');
+    for (int i = 0; i < 17 * 1024; ++i) out << line << '\n';
+  }
+  const std::string message = error_at(file_.string());
+  fs::remove(file_);
+  EXPECT_NE(message.find(file_.string() + ": error: '" + file_.string() + "' is larger than 16 MiB, the limit for a " +
+                         GetParam().what),
+            std::string::npos)
+      << message;
+}
+
+INSTANTIATE_TEST_SUITE_P(EveryKind, HostileFile, ::testing::Values(kDiagram, kRig, kSweep),
+                         [](const auto& info) { return info.param.name; });
+
+// Aliases: a diagram bounds them where it expands them (the AliasBomb tests above); rig and
+// sweep files are walked whole, aliases expanded, when read.
+class HostileAliases : public HostileFile {};
+
+// The overflowing entry is the 9th of a copy of l0 (the walk goes 12347 entries through l0..l3
+// and the start of l4, then 7 whole copies of l3 in l4, 8 of l2, 8 of l1, 8 of l0 inside the
+// 8th and 9th): an alias's node is placed at its anchor, l0's at 3:7.
+TEST_P(HostileAliases, AliasBomb) {
+  const std::string message = error_of("bomb:\n" + list_bomb());
+  EXPECT_NE(message.find(at(3, 7) + "aliases expand the file to more than 100000 entries"), std::string::npos)
+      << message;
+}
+
+TEST_P(HostileAliases, AliasInsideItsOwnAnchor) {
+  const std::string message = error_of("x: &x {a: 1, b: *x}\n");
+  EXPECT_NE(message.find(at(2, 4) + "nesting deeper than 200 levels of lists and mappings (does an alias sit "
+                                    "inside its own anchor?)"),
+            std::string::npos)
+      << message;
+}
+
+INSTANTIATE_TEST_SUITE_P(RigAndSweep, HostileAliases, ::testing::Values(kRig, kSweep),
+                         [](const auto& info) { return info.param.name; });
+
+// ---------- the command line: exit status 1 and the file named, for every kind ----------
+
+TEST(HostileYaml, DeviceAsTheRigFile) {
+  const CommandResult result = run_rigflow("rt " + source_path("diagrams/tlip_momentum.yaml") + " --rig /dev/zero");
+  EXPECT_EQ(result.exit_code, 1) << result.err;
+  EXPECT_EQ(result.err, "/dev/zero: error: '/dev/zero' is not a regular file\n");
+}
+
+TEST(HostileYaml, DirectoryAsTheRigFile) {
+  const std::string dir = scratch("rig_dir").string();
+  for (const std::string command : {"rt " + source_path("diagrams/tlip_momentum.yaml") + " --rig " + dir,
+                                    "rig-emulator --rig " + dir + " --plant " + source_path("diagrams/rigs/tlip_plant.yaml")}) {
+    const CommandResult result = run_rigflow(command);
+    EXPECT_EQ(result.exit_code, 1) << command << ": " << result.err;
+    EXPECT_EQ(result.err, dir + ": error: '" + dir + "' is a directory, not a rig file\n") << command;
+  }
+}
+
+TEST(HostileYaml, DeviceAsTheSweepFileOrItsDiagram) {
+  CommandResult result = run_rigflow("sweep /dev/zero");
+  EXPECT_EQ(result.exit_code, 1) << result.err;
+  EXPECT_EQ(result.err, "/dev/zero: error: '/dev/zero' is not a regular file\n");
+  const fs::path sweep = scratch("sweep_device") / "sweep.yaml";
+  write(sweep, "rigflow_sweep: 1\ndiagram: /dev/zero\nvariables: {k: {list: [1]}}\nmetrics: {e: {events: {}}}\n");
+  result = run_rigflow("sweep " + sweep.string() + " --out " + (sweep.parent_path() / "out.csv").string());
+  EXPECT_EQ(result.exit_code, 1) << result.err;
+  EXPECT_EQ(result.err, sweep.string() + ":2:10: error: '/dev/zero' is not a regular file\n");
 }
 
 }  // namespace

@@ -26,7 +26,7 @@ TEST(Simulator, FixedStepRk4ConvergesAtFourthOrder) {
     options.overrides["t_step"] = "0";
     auto compiled = compile_file(source_path("diagrams/first_order_lag.yaml"), options);
     SimulationSpec spec = compiled->diagram().simulation;
-    spec.solver.method = "rk4";
+    spec.solver.method = SolverMethod::kRk4;
     spec.solver.step = h;
     spec.dt_out = 0.5;
     Simulator simulator(*compiled, spec);
@@ -58,10 +58,11 @@ wires: [v.out -> x.in, x.out -> k.in, k.out -> v.in]
 log: [x.out]
 simulation: {t_end: 10, dt_out: 0.1, solver: {method: adams, rtol: 1e-10, atol: 1e-12}}
 )";
-  for (const char* method : {"adams", "bdf"}) {
+  for (const SolverMethod solver : {SolverMethod::kAdams, SolverMethod::kBdf}) {
+    const std::string method = solver_method_name(solver);
     auto compiled = compile_text(diagram);
     SimulationSpec spec = compiled->diagram().simulation;
-    spec.solver.method = method;
+    spec.solver.method = solver;
     Simulator simulator(*compiled, spec);
     ResultTable table;
     simulator.run(table);
@@ -69,7 +70,7 @@ simulation: {t_end: 10, dt_out: 0.1, solver: {method: adams, rtol: 1e-10, atol: 
     for (int r = 0; r < table.rows(); ++r)
       EXPECT_NEAR(table.value(r, 0), std::cos(table.times()[r]), 1e-7) << method << " at t = " << table.times()[r];
     EXPECT_GT(simulator.statistics().steps, 0) << method;
-    EXPECT_EQ(simulator.statistics().jacobian_evaluations > 0, std::string(method) == "bdf") << method;
+    EXPECT_EQ(simulator.statistics().jacobian_evaluations > 0, solver == SolverMethod::kBdf) << method;
   }
 }
 

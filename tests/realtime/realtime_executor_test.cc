@@ -147,7 +147,7 @@ TEST(RealtimeExecutor, MatchesOfflineFixedStepRun) {
   SimulationSpec spec;
   spec.t_end = 0.4;
   spec.dt_out = period;
-  spec.solver.method = "rk4";
+  spec.solver.method = SolverMethod::kRk4;
   spec.solver.step = period;
   Simulator simulator(*compiled, spec);
   ResultTable offline;
