@@ -70,7 +70,7 @@ void command_markdown(const CLI::App& command, std::ostream& out) {
   if (has_named) usage += " [OPTIONS]";
   out << "\n## `rigflow " << name << "`\n\n" << command.get_description() << "\n\n```\n" << usage << "\n```\n";
   if (options.empty()) return;
-  out << "\n| argument | takes | | meaning |\n|---|---|---|---|\n";
+  out << "\n| argument | takes | when | meaning |\n|---|---|---|---|\n";
   for (const CLI::Option* o : options) {
     const std::string names = o->get_positional() ? o->get_name(true) : o->get_name(false, true);
     out << "| `" << cell(names) << "` | " << cell(takes(*o)) << " | " << cell(conditions(*o)) << " | "
@@ -87,9 +87,10 @@ std::string cli_markdown(const CLI::App& app) {
       << "adding or changing a command or an option, regenerate it with\n\n"
       << "```\nbuild/rigflow help --markdown > docs/cli.md\n```\n\n"
       << "(`tests/cli/docs_test.cc` fails while this file is stale.)\n\n"
-      << app.get_description() << ". Every command also takes `-h`/`--help`; `rigflow help COMMAND` prints\n"
-      << "the same. Exit status: 0 success, 1 a problem in the files or the run (`FILE:LINE:COL: error: ...`),\n"
-      << "2 a bad command line (an unknown command or option, a missing argument), 3 an internal error.\n\n"
+      << app.get_description() << ".\n\n"
+      << "Every command also takes `-h`/`--help`; `rigflow help COMMAND` prints the same.\n\n"
+      << "Exit status: 0 success; 1 a problem in the files or the run (`FILE:LINE:COL: error: ...`);\n"
+      << "2 a bad command line (an unknown command or option, a missing argument); 3 an internal error.\n\n"
       << "| command | what it does |\n|---|---|\n";
   for (const CLI::App* command : commands_of(app))
     out << "| [`" << command->get_name() << "`](#rigflow-" << command->get_name() << ") | "
@@ -121,8 +122,8 @@ Action add_help_command(CLI::App& app) {
       std::cout << cli_markdown(app);
       return 0;
     }
-    if (command->empty()) {
-      std::cout << app.help();
+    if (command->empty()) {  // (app.help() would explain the command parsed: help itself)
+      std::cout << app.get_formatter()->make_help(&app, app.get_name(), CLI::AppFormatMode::Normal);
       return 0;
     }
     for (const CLI::App* sub : commands_of(app))

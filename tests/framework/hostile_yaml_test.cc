@@ -232,8 +232,7 @@ struct FileKind {
   std::function<void(const std::string& path)> load;
 };
 
-void print_kind(const FileKind& kind, std::ostream* out) { *out << kind.name; }
-void PrintTo(const FileKind& kind, std::ostream* out) { print_kind(kind, out); }
+void PrintTo(const FileKind& kind, std::ostream* out) { *out << kind.name; }
 
 const FileKind kDiagram{"diagram", "rigflow: 1\n", "diagram file", [](const std::string& path) { compile_file(path); }};
 const FileKind kRig{"rig", "rigflow_rig: 1\n", "rig file", [](const std::string& path) { hwio::load_rig_file(path); }};
@@ -243,7 +242,7 @@ const FileKind kSweep{"sweep", "rigflow_sweep: 1\n", "sweep file",
 class HostileFile : public ::testing::TestWithParam<FileKind> {
  protected:
   // The UserError loading the file at `path` gives, asserting it took less than five seconds.
-  static std::string error_at(const std::string& path) {
+  std::string error_at(const std::string& path) const {
     const auto start = std::chrono::steady_clock::now();
     std::string message;
     try {
@@ -335,7 +334,7 @@ TEST_P(HostileFile, FileTooLarge) {
 }
 
 INSTANTIATE_TEST_SUITE_P(EveryKind, HostileFile, ::testing::Values(kDiagram, kRig, kSweep),
-                         [](const auto& info) { return info.param.name; });
+                         [](const auto& instance) { return instance.param.name; });
 
 // Aliases: a diagram bounds them where it expands them (the AliasBomb tests above); rig and
 // sweep files are walked whole, aliases expanded, when read.
@@ -359,7 +358,7 @@ TEST_P(HostileAliases, AliasInsideItsOwnAnchor) {
 }
 
 INSTANTIATE_TEST_SUITE_P(RigAndSweep, HostileAliases, ::testing::Values(kRig, kSweep),
-                         [](const auto& info) { return info.param.name; });
+                         [](const auto& instance) { return instance.param.name; });
 
 // ---------- the command line: exit status 1 and the file named, for every kind ----------
 
@@ -371,7 +370,7 @@ TEST(HostileYaml, DeviceAsTheRigFile) {
 
 TEST(HostileYaml, DirectoryAsTheRigFile) {
   const std::string dir = scratch("rig_dir").string();
-  for (const std::string command : {"rt " + source_path("diagrams/tlip_momentum.yaml") + " --rig " + dir,
+  for (const std::string& command : {"rt " + source_path("diagrams/tlip_momentum.yaml") + " --rig " + dir,
                                     "rig-emulator --rig " + dir + " --plant " + source_path("diagrams/rigs/tlip_plant.yaml")}) {
     const CommandResult result = run_rigflow(command);
     EXPECT_EQ(result.exit_code, 1) << command << ": " << result.err;
