@@ -18,11 +18,11 @@ std::string plant_lqr_supervisor(bool supervisor_first) {
       "coefficients_row: 0, threshold: 1, modes: [a, b], transitions: [{from: a, to: b, guard: "
       "'c1*abs(p) + c2*abs(v) > threshold'}]}\n";
   const std::string rest =
-      "  plant: {type: state_space, A: [[0, 1], [0, 0]], B: [[0], [1]], C: [[1, 0], [0, 1]], D: [[0], [0]], "
+      "  plant: {type: state_space, A: [[0, 1], [0, 0]], B: [[0], [1]], C: [[1, 0], [0, 1]], "
       "x0: [0.1, 0]}\n"
       "  controller: {type: lqr, plant: plant, Q: [1, 1], R: 1}\n";
   return "rigflow: 1\nblocks:\n" + (supervisor_first ? supervisor + rest : rest + supervisor) +
-         "wires: [plant.y -> controller.x, controller.u -> plant.u, plant.y -> watch.x]\n"
+         "wires: [plant.out -> controller.x, controller.u -> plant.in, plant.out -> watch.x]\n"
          "simulation: {t_end: 1}\n";
 }
 
@@ -74,9 +74,9 @@ wires: [x.out -> first.x, x.out -> second.x]
 TEST(DesignStage, AnUnknownDependencyIsPlacedAtTheBlockWithASuggestion) {
   const std::string error = load_error(R"(rigflow: 1
 blocks:
-  plant: {type: state_space, A: [[0, 1], [0, 0]], B: [[0], [1]], C: [[1, 0], [0, 1]], D: [[0], [0]]}
+  plant: {type: state_space, A: [[0, 1], [0, 0]], B: [[0], [1]], C: [[1, 0], [0, 1]]}
   controller: {type: lqr, plant: plnt, Q: [1, 1], R: 1}
-wires: [plant.y -> controller.x, controller.u -> plant.u]
+wires: [plant.out -> controller.x, controller.u -> plant.in]
 )");
   EXPECT_EQ(error.rfind("test.yaml:4:", 0), 0u) << error;
   EXPECT_NE(error.find("'plant': no block named 'plnt' in the diagram (did you mean 'plant'?)"), std::string::npos)
@@ -88,8 +88,8 @@ TEST(DesignStage, ANameIsLookedUpInsideTheSubsystemFirstThenOutwards) {
   // (x'' = 4 u, so the designed gain differs). `inner/controller` must design on `inner/plant`;
   // `inner/deep/controller` finds no `plant` in `deep`, so it takes the next one out: `inner/plant`.
   // `outer` at the top level takes the top-level plant.
-  const std::string plant_a1 = "{type: state_space, A: [[0, 1], [0, 0]], B: [[0], [1]], C: [[1, 0], [0, 1]], D: [[0], [0]]}";
-  const std::string plant_a4 = "{type: state_space, A: [[0, 1], [0, 0]], B: [[0], [4]], C: [[1, 0], [0, 1]], D: [[0], [0]]}";
+  const std::string plant_a1 = "{type: state_space, A: [[0, 1], [0, 0]], B: [[0], [1]], C: [[1, 0], [0, 1]]}";
+  const std::string plant_a4 = "{type: state_space, A: [[0, 1], [0, 0]], B: [[0], [4]], C: [[1, 0], [0, 1]]}";
   auto compiled = compile_text(
       "rigflow: 1\nblocks:\n"
       "  plant: " + plant_a1 + "\n"
@@ -106,10 +106,10 @@ TEST(DesignStage, ANameIsLookedUpInsideTheSubsystemFirstThenOutwards) {
       "        blocks:\n"
       "          controller: {type: lqr, plant: plant, Q: [1, 1], R: 1}\n"
       "        wires: [x -> controller.x, controller.u -> u]\n"
-      "    wires: [plant.y -> controller.x, controller.u -> plant.u, plant.y -> deep.x, controller.u -> u, deep.u -> w]\n"
+      "    wires: [plant.out -> controller.x, controller.u -> plant.in, plant.out -> deep.x, controller.u -> u, deep.u -> w]\n"
       "  sink: {type: gain, k: 1}\n"
       "  sink2: {type: gain, k: 1}\n"
-      "wires: [plant.y -> outer.x, outer.u -> plant.u, inner.u -> sink.in, inner.w -> sink2.in]\n"
+      "wires: [plant.out -> outer.x, outer.u -> plant.in, inner.u -> sink.in, inner.w -> sink2.in]\n"
       "simulation: {t_end: 0.1}\n");
   const Diagram& d = compiled->diagram();
   // x'' = b u, Q = I, R = 1: the Riccati equation gives P12 = 1/b, P22 = sqrt(2/b + 1)/b, so
