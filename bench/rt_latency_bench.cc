@@ -111,7 +111,6 @@ class TimingLog : public rigflow::realtime::LogConsumer {
 struct Setup {
   rigflow::hwio::RigSpec rig;
   std::unique_ptr<rigflow::CompiledDiagram> compiled;
-  std::vector<int> replaced;
   bool realtime = true;
 };
 
@@ -121,9 +120,11 @@ Setup load(const std::string& root, bool realtime) {
   // The pre-flight and the thread's start come between the first frame and the first tick; on a
   // loaded machine that can exceed the rig's 10 ms sensor time-out, which is not what is measured.
   setup.rig.sensor_timeout = 1.0;
-  setup.compiled = std::make_unique<rigflow::CompiledDiagram>(rigflow::build_diagram(
-      rigflow::load_diagram_file(root + "/diagrams/tlip_momentum.yaml"), rigflow::hwio::standard_and_hwio_registry()));
-  for (const std::string& name : setup.rig.replaces) setup.replaced.push_back(setup.compiled->diagram().block_index(name));
+  rigflow::Diagram diagram = rigflow::build_diagram(rigflow::load_diagram_file(root + "/diagrams/tlip_momentum.yaml"),
+                                                    rigflow::hwio::standard_and_hwio_registry());
+  rigflow::CompileOptions compile;
+  for (const std::string& name : setup.rig.replaces) compile.replaced_blocks.push_back(diagram.block_index(name));
+  setup.compiled = std::make_unique<rigflow::CompiledDiagram>(std::move(diagram), compile);
   setup.realtime = realtime;
   return setup;
 }
@@ -147,7 +148,6 @@ RunResult run_executor(const Setup& setup, double period, double seconds, rigflo
   options.realtime_priority = setup.realtime;
   options.priority = kPriority;
   options.max_consecutive_overruns = 1 << 30;  // measure overruns, do not stop on them
-  options.replaced_blocks = setup.replaced;
   options.warn = [](const std::string&) {};  // the policy in effect is printed instead
   rigflow::hwio::InMemoryRig transport(setup.rig);
   rigflow::hwio::HostLink link(setup.rig, *setup.compiled, transport);

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <queue>
+#include <stdexcept>
 
 #include "framework/error.h"
 
@@ -50,8 +51,13 @@ std::vector<int> block_evaluation_order(const Diagram& d) {
 
 }  // namespace
 
-CompiledDiagram::CompiledDiagram(Diagram diagram) : diagram_(std::move(diagram)) {
+CompiledDiagram::CompiledDiagram(Diagram diagram, const CompileOptions& options) : diagram_(std::move(diagram)) {
   const int n = diagram_.num_blocks();
+  replaced_.assign(n, 0);
+  for (int b : options.replaced_blocks) {
+    if (b < 0 || b >= n) throw std::invalid_argument("replaced block index out of range");
+    replaced_[b] = 1;
+  }
   order_ = block_evaluation_order(diagram_);
   // Signal buffer: every output port gets a contiguous range, in evaluation order.
   std::vector<std::vector<int>> output_offsets(n);
@@ -102,6 +108,9 @@ CompiledDiagram::CompiledDiagram(Diagram diagram) : diagram_(std::move(diagram))
     num_modes_ += block.num_modes();
     for (int z = 0; z < block.num_zero_crossings(); ++z) zero_crossing_owner_.push_back({b, z});
     num_zero_crossings_ += block.num_zero_crossings();
+    // A replaced block keeps its layout (the IO writes its outputs there) but joins no schedule:
+    // its zero crossings stay 0 and never fire, its derivatives 0 (frozen states).
+    if (replaced_[b]) continue;
     if (block.num_states() > 0) blocks_with_states_.push_back(b);
     if (block.num_zero_crossings() > 0) blocks_with_zero_crossings_.push_back(b);
     if (block.num_modes() > 0 || block.num_zero_crossings() > 0) blocks_with_modes_.push_back(b);
@@ -118,8 +127,12 @@ CompiledDiagram::CompiledDiagram(Diagram diagram) : diagram_(std::move(diagram))
       discrete_blocks_.push_back(b);
     }
   }
-  for (int b : order_)
+  for (size_t position = 0; position < order_.size(); ++position) {
+    const int b = order_[position];
+    if (replaced_[b]) continue;
     if (rate_of_block_[b] < 0) continuous_order_.push_back(b);
+    hit_schedule_.push_back({&diagram_.block(b), &layouts_[b], rate_of_block_[b], static_cast<int>(position)});
+  }
   // layouts_ no longer changes size, so pointers into it stay valid.
   for (int b : continuous_order_) continuous_schedule_.push_back({&diagram_.block(b), &layouts_[b]});
   for (int b : blocks_with_states_) state_schedule_.push_back({&diagram_.block(b), &layouts_[b]});
@@ -174,6 +187,7 @@ Workspace CompiledDiagram::make_workspace() const {
 void CompiledDiagram::reset(Workspace& ws) const {
   ws.signals.setZero();
   ws.modes.setZero();
+  ws.derivatives.setZero();  // a replaced block's stay 0: nothing computes them
   for (int b = 0; b < diagram_.num_blocks(); ++b) {
     const Block& block = diagram_.block(b);
     ws.states.segment(layouts_[b].state_offset, block.num_states()) = block.initial_state();
@@ -185,14 +199,6 @@ void CompiledDiagram::reset(Workspace& ws) const {
 void CompiledDiagram::calc_outputs(Workspace& ws, double t) const {
   ws.frame.time = t;
   for (const Scheduled& s : continuous_schedule_) s.block->calc_outputs(Context(&ws.frame, s.layout));
-}
-
-void CompiledDiagram::calc_outputs_at_hits(Workspace& ws, double t, const unsigned char* hits) const {
-  ws.frame.time = t;
-  for (int b : order_) {
-    const int rate = rate_of_block_[b];
-    if (rate < 0 || hits[rate]) diagram_.block(b).calc_outputs(context(ws, b));
-  }
 }
 
 void CompiledDiagram::calc_derivatives(Workspace& ws, double t) const {

@@ -29,10 +29,20 @@ struct Workspace {
   Frame frame;  // points into the vectors above
 };
 
+// How to compile. The real-time executor on a rig (`rigflow rt`, `rigflow replay`, the rig
+// emulator) names the blocks the hardware stands in for: their outputs are written from
+// outside (the IO, before each tick's outputs are computed) and never evaluated, their states
+// stay frozen at their initial values and their modes never change. Every schedule below
+// leaves them out, so the offline fixed-step run and the real-time loop share one evaluation.
+struct CompileOptions {
+  std::vector<int> replaced_blocks;  // block indices
+};
+
 class CompiledDiagram {
  public:
-  // Takes the diagram over (its blocks live as long as the compiled form).
-  explicit CompiledDiagram(Diagram diagram);
+  // Takes the diagram over (its blocks live as long as the compiled form). Throws
+  // std::invalid_argument for a replaced block index out of range.
+  explicit CompiledDiagram(Diagram diagram, const CompileOptions& options = {});
   CompiledDiagram(const CompiledDiagram&) = delete;
   CompiledDiagram& operator=(const CompiledDiagram&) = delete;
 
@@ -51,6 +61,8 @@ class CompiledDiagram {
   int output_offset(int block, int port) const { return layouts_[block].output_offsets[port]; }
   // Sample-time index of a block, or -1 for a continuous block.
   int rate_of(int block) const { return rate_of_block_[block]; }
+  // Whether the compile options named the block as replaced (never evaluated here).
+  bool replaced(int block) const { return replaced_[block] != 0; }
   // Which block owns global zero crossing `index`, and its local index there.
   std::pair<int, int> zero_crossing_owner(int index) const { return zero_crossing_owner_[index]; }
   // "block.state_name" for every continuous state.
@@ -64,7 +76,18 @@ class CompiledDiagram {
   // Outputs of every continuous block, in order. Discrete outputs hold.
   void calc_outputs(Workspace& ws, double t) const;
   // Outputs of continuous blocks and of discrete blocks whose rate has a hit (hits[rate] != 0).
-  void calc_outputs_at_hits(Workspace& ws, double t, const unsigned char* hits) const;
+  void calc_outputs_at_hits(Workspace& ws, double t, const unsigned char* hits) const {
+    calc_outputs_at_hits(ws, t, hits, [](int, const auto& evaluate) { evaluate(); });
+  }
+  // The same, handing each block's evaluation to `around(position, evaluate)`, position being
+  // the block's place in evaluation_order(); `around` must call evaluate() once. The real-time
+  // executor times every block this way without a schedule of its own.
+  template <typename Around>
+  void calc_outputs_at_hits(Workspace& ws, double t, const unsigned char* hits, Around&& around) const {
+    ws.frame.time = t;
+    for (const Ranked& s : hit_schedule_)
+      if (s.rate < 0 || hits[s.rate]) around(s.position, [&] { s.block->calc_outputs(Context(&ws.frame, s.layout)); });
+  }
   // calc_outputs, then every continuous block's derivatives.
   void calc_derivatives(Workspace& ws, double t) const;
   void calc_zero_crossings(Workspace& ws, double t) const;  // outputs must be current
@@ -95,6 +118,14 @@ class CompiledDiagram {
   std::vector<Scheduled> continuous_schedule_;  // continuous_order_
   std::vector<Scheduled> state_schedule_;       // blocks_with_states_
   std::vector<Scheduled> zero_crossing_schedule_;  // continuous blocks feeding zero crossings
+  struct Ranked {
+    const Block* block;
+    const BlockLayout* layout;
+    int rate;      // rate_of_block_
+    int position;  // index into order_
+  };
+  std::vector<Ranked> hit_schedule_;  // order_ without replaced blocks
+  std::vector<char> replaced_;        // per block
   std::vector<BlockLayout> layouts_;
   std::vector<int> offsets_;  // storage behind layouts_' pointers
   std::vector<char> output_wired_;  // storage behind BlockLayout::output_wired

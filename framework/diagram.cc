@@ -168,7 +168,8 @@ void Diagram::validate() {
 
 class DiagramBuilder {
  public:
-  DiagramBuilder(const DiagramSpec& spec, const BlockRegistry& registry) : spec_(spec), registry_(registry) {}
+  DiagramBuilder(const DiagramSpec& spec, const BlockRegistry& registry, const BuildOptions& options)
+      : spec_(spec), registry_(registry), options_(options) {}
 
   Diagram build() {
     diagram_.file = spec_.file;
@@ -234,7 +235,7 @@ class DiagramBuilder {
                                                             "' of type '" + b.type + "'" + did_you_mean(key, allowed));
       }
     }
-    BlockParameters params(b.node, b.file, *b.scope, doc, b.name);
+    BlockParameters params(b.node, b.file, *b.scope, doc, b.name, options_);
     std::unique_ptr<Block> block;
     try {
       block = registry_.factory(b.type)(params);
@@ -368,14 +369,15 @@ class DiagramBuilder {
 
   const DiagramSpec& spec_;
   const BlockRegistry& registry_;
+  BuildOptions options_;
   Diagram diagram_;
   std::vector<const BlockSpec*> specs_;
   std::map<std::string, const PassThroughSpec*> pass_throughs_;
   std::map<std::string, const WireSpec*> feeds_;  // destination port path -> wire
 };
 
-Diagram build_diagram(const DiagramSpec& spec, const BlockRegistry& registry) {
-  return DiagramBuilder(spec, registry).build();
+Diagram build_diagram(const DiagramSpec& spec, const BlockRegistry& registry, const BuildOptions& options) {
+  return DiagramBuilder(spec, registry, options).build();
 }
 
 }  // namespace rigflow

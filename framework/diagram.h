@@ -74,6 +74,7 @@ class Diagram {
 };
 
 // Builds the blocks of a spec through `registry` and resolves its wires. Throws UserError.
-Diagram build_diagram(const DiagramSpec& spec, const BlockRegistry& registry);
+// Every block factory sees `options` (BlockParameters::build_options).
+Diagram build_diagram(const DiagramSpec& spec, const BlockRegistry& registry, const BuildOptions& options = {});
 
 }  // namespace rigflow

@@ -6,8 +6,9 @@
 namespace rigflow {
 
 BlockParameters::BlockParameters(const YAML::Node& node, std::string file, const Scope& scope,
-                                 const BlockDoc& doc, std::string block_name)
-    : node_(node), file_(std::move(file)), scope_(scope), doc_(doc), block_name_(std::move(block_name)) {}
+                                 const BlockDoc& doc, std::string block_name, BuildOptions build_options)
+    : node_(node), file_(std::move(file)), scope_(scope), doc_(doc), block_name_(std::move(block_name)),
+      build_options_(build_options) {}
 
 YAML::Node BlockParameters::value(const std::string& key) const {
   bool documented = false;

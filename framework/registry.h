@@ -40,13 +40,21 @@ struct BlockDoc {
   std::string equations;  // plain text
 };
 
+// Choices made when a diagram is built that blocks declare themselves by (build_diagram).
+struct BuildOptions {
+  // The diagram runs against a rig (`rigflow rt`, `rigflow replay`): the hardware does what an
+  // hwio block models offline, so the block passes its input straight through, and says so in
+  // its feedthrough (hwio/hardware_block.h).
+  bool on_rig = false;
+};
+
 // The parameters of one block instance, read from its YAML mapping. Every getter converts to SI
 // and reports errors at the key's position. Only keys listed in the block's documentation may be
 // read, so the documentation cannot drift from the code.
 class BlockParameters {
  public:
   BlockParameters(const YAML::Node& node, std::string file, const Scope& scope, const BlockDoc& doc,
-                  std::string block_name);
+                  std::string block_name, BuildOptions build_options = {});
 
   bool has(const std::string& key) const;
   double number(const std::string& key) const;
@@ -71,6 +79,7 @@ class BlockParameters {
   const std::string& block_name() const { return block_name_; }
   const std::string& file() const { return file_; }
   const Scope& scope() const { return scope_; }
+  const BuildOptions& build_options() const { return build_options_; }
 
  private:
   YAML::Node value(const std::string& key) const;  // checks that `key` is documented
@@ -80,6 +89,7 @@ class BlockParameters {
   const Scope& scope_;
   const BlockDoc& doc_;
   std::string block_name_;
+  BuildOptions build_options_;
 };
 
 using BlockFactory = std::function<std::unique_ptr<Block>(const BlockParameters&)>;

@@ -436,40 +436,36 @@ void Simulator::run_fixed_step(ResultSink& sink) {
   const double t0 = settings_.t_start, t_end = settings_.t_end, dt_out = settings_.dt_out;
   FixedStepIntegrator integrator(compiled_, settings_.solver.method == "rk4" ? FixedStepMethod::kRk4
                                                                              : FixedStepMethod::kEuler);
+  StepEndCrossings crossings(compiled_);
   const double h = settings_.solver.step;
-  Eigen::VectorXd previous_zc = ws_.zero_crossings;
-  compiled_.calc_zero_crossings(ws_, t0);
-  previous_zc = ws_.zero_crossings;
-  long out_index = 1;
+  crossings.remember(ws_, t0);
+  long out_index = 1, grid_index = 1;
   double t = t0;
   try {
     while (!reached(t, t_end)) {
       const double t_out = std::min(t0 + static_cast<double>(out_index) * dt_out, t_end);
-      const double target = std::min({t_out, next_hit_after(t), t + h});
+      // Steps end on the grid t0 + k h, computed from k as the real-time loop computes its tick
+      // times (so `rigflow rt` with period h gives the same bits), and at output times and
+      // sample hits between grid points. A time within rounding of a grid point is that point.
+      const double t_grid = t0 + static_cast<double>(grid_index) * h;
+      double target = std::min({t_out, next_hit_after(t), t_grid});
+      if (reached(target, t_grid)) target = t_grid;
+      else if (reached(target, t_out)) target = t_out;
       integrator.step(ws_, t, target - t);
-      t = reached(target, t_out) ? t_out : target;
+      t = target;
+      if (reached(t, t_grid)) ++grid_index;
       ++stats_.steps;
       stats_.rhs_evaluations += settings_.solver.method == "rk4" ? 4 : 1;
       compiled_.calc_outputs(ws_, t);
       // Zero crossings are detected at step ends, not located: the price of a fixed step.
-      compiled_.calc_zero_crossings(ws_, t);
-      bool fired = false;
-      for (int i = 0; i < compiled_.num_zero_crossings(); ++i) {
-        const double before = previous_zc[i], now = ws_.zero_crossings[i];
-        const int direction = (before < 0 && now >= 0) ? 1 : (before > 0 && now <= 0) ? -1 : 0;
-        if (direction == 0) continue;
-        compiled_.on_zero_crossing(ws_, i, direction);
-        record_crossing(t, i, direction);
-        fired = true;
-      }
-      if (fired) {
-        compiled_.settle_modes(ws_, t);
+      if (crossings.fire(ws_, t) > 0) {
+        for (int i = 0; i < compiled_.num_zero_crossings(); ++i)
+          if (crossings.direction(i) != 0) record_crossing(t, i, crossings.direction(i));
         event_times_.push_back(t);
         ++stats_.events;
       }
       process_hits(t);
-      compiled_.calc_zero_crossings(ws_, t);
-      previous_zc = ws_.zero_crossings;
+      crossings.remember(ws_, t);
       if (reached(t, t_out)) {
         write_row(sink, t);
         ++out_index;

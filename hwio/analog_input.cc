@@ -5,8 +5,8 @@
 
 namespace rigflow::hwio {
 
-AnalogInput::AnalogInput(double scale, double offset, int bits, double period, double noise, std::uint64_t seed)
-    : scale_(scale), offset_(offset), noise_(noise), seed_(seed) {
+AnalogInput::AnalogInput(double scale, double offset, int bits, double period, double noise, std::uint64_t seed, Placement placement)
+    : HardwareBlock(placement), scale_(scale), offset_(offset), noise_(noise), seed_(seed) {
   if (!(scale > 0)) throw std::invalid_argument("'scale' must be positive");
   if (bits < 1 || bits > 24) throw std::invalid_argument("'bits' must lie in 1..24");
   if (noise < 0) throw std::invalid_argument("'noise' must not be negative");
@@ -38,7 +38,7 @@ void register_analog_input(BlockRegistry& registry) {
                [](const BlockParameters& p) {
                  return std::make_unique<AnalogInput>(p.number("scale"), p.number("offset", 0.0), p.integer("bits", 12),
                                                       p.number("period"), p.number("noise", 0.0),
-                                                      static_cast<std::uint64_t>(p.integer("seed", 1)));
+                                                      static_cast<std::uint64_t>(p.integer("seed", 1)), placement_of(p));
                });
 }
 

@@ -15,7 +15,7 @@ namespace rigflow::hwio {
 
 class AnalogInput : public HardwareBlock {
  public:
-  AnalogInput(double scale, double offset, int bits, double period, double noise = 0.0, std::uint64_t seed = 1);
+  AnalogInput(double scale, double offset, int bits, double period, double noise = 0.0, std::uint64_t seed = 1, Placement placement = Placement::kModel);
   std::string type_name() const override { return "analog_input"; }
   void calc_outputs(const Context& context) const override;
   void update_discrete_state(const Context& context) const override;

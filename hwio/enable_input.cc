@@ -2,7 +2,8 @@
 
 namespace rigflow::hwio {
 
-EnableInput::EnableInput(bool stop_when_low, double period) : stop_when_low_(stop_when_low) {
+EnableInput::EnableInput(bool stop_when_low, double period, Placement placement)
+    : HardwareBlock(placement), stop_when_low_(stop_when_low) {
   declare_channel("in", "enabled", period);
 }
 
@@ -23,7 +24,8 @@ void register_enable_input(BlockRegistry& registry) {
                  {"period", "number", "", "sample period (s)"}},
                 "enabled = ((level_prev > 0.5) == stop_when_low)"},
                [](const BlockParameters& p) {
-                 return std::make_unique<EnableInput>(p.boolean("stop_when_low", true), p.number("period"));
+                 return std::make_unique<EnableInput>(p.boolean("stop_when_low", true), p.number("period"),
+                                                      placement_of(p));
                });
 }
 

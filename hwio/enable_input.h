@@ -13,7 +13,7 @@ namespace rigflow::hwio {
 
 class EnableInput : public HardwareBlock {
  public:
-  EnableInput(bool stop_when_low, double period);
+  EnableInput(bool stop_when_low, double period, Placement placement = Placement::kModel);
   std::string type_name() const override { return "enable_input"; }
   void calc_outputs(const Context& context) const override;
   void update_discrete_state(const Context& context) const override;

@@ -6,8 +6,8 @@
 namespace rigflow::hwio {
 
 EncoderInput::EncoderInput(double counts_per_revolution, double gear_ratio, int sign, double offset, double period,
-                           double noise, std::uint64_t seed)
-    : sign_(sign), offset_(offset), noise_(noise), seed_(seed) {
+                           double noise, std::uint64_t seed, Placement placement)
+    : HardwareBlock(placement), sign_(sign), offset_(offset), noise_(noise), seed_(seed) {
   if (!(counts_per_revolution > 0)) throw std::invalid_argument("'counts_per_revolution' must be positive");
   if (!(gear_ratio > 0)) throw std::invalid_argument("'gear_ratio' must be positive");
   if (sign != 1 && sign != -1) throw std::invalid_argument("'sign' must be +1 or -1");
@@ -43,7 +43,7 @@ void register_encoder_input(BlockRegistry& registry) {
                  return std::make_unique<EncoderInput>(p.number("counts_per_revolution"), p.number("gear_ratio", 1.0),
                                                        p.integer("sign", 1), p.number("offset", 0.0),
                                                        p.number("period"), p.number("noise", 0.0),
-                                                       static_cast<std::uint64_t>(p.integer("seed", 1)));
+                                                       static_cast<std::uint64_t>(p.integer("seed", 1)), placement_of(p));
                });
 }
 

@@ -17,7 +17,7 @@ namespace rigflow::hwio {
 class EncoderInput : public HardwareBlock {
  public:
   EncoderInput(double counts_per_revolution, double gear_ratio, int sign, double offset, double period,
-               double noise = 0.0, std::uint64_t seed = 1);
+               double noise = 0.0, std::uint64_t seed = 1, Placement placement = Placement::kModel);
   std::string type_name() const override { return "encoder_input"; }
   void calc_outputs(const Context& context) const override;
   void update_discrete_state(const Context& context) const override;

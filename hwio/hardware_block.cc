@@ -8,7 +8,7 @@ namespace rigflow::hwio {
 void HardwareBlock::declare_channel(const std::string& input_name, const std::string& output_name, double period) {
   if (!(period > 0) || !std::isfinite(period)) throw std::invalid_argument("'period' must be positive");
   declare_input(input_name, 1);
-  declare_output(output_name, 1, Feedthrough::kNone);
+  declare_output(output_name, 1, on_rig_ ? Feedthrough::kAll : Feedthrough::kNone);
   declare_discrete_state(Eigen::VectorXd::Zero(2));
   declare_sample_period(period);
 }

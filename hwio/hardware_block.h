@@ -2,9 +2,11 @@
 // at each sample hit it converts the physical value to the raw integer the device would
 // produce (range saturation, quantisation, optional seeded noise) and outputs the value
 // converted back from the raw one sampled at the previous hit (a delay of one sample).
-// On the rig (set_on_rig) the hardware already has those effects, so the block passes its
-// input straight through; the rig file binds the hardware's channels to the ports of the
-// blocks it replaces (docs/rig.md).
+// On the rig (a diagram built with BuildOptions::on_rig, as `rigflow rt` and `rigflow replay`
+// build theirs) the hardware already has those effects, so the block passes its input straight
+// through, and declares that direct feedthrough: the schedule computes it after its source, in
+// the same tick, whatever the order of the blocks in the file. The rig file binds the
+// hardware's channels to the ports of the blocks it replaces (docs/rig.md).
 #pragma once
 
 #include <cmath>
@@ -14,14 +16,21 @@
 
 namespace rigflow::hwio {
 
+// Whether an hwio block models its device (offline) or stands for the real one (on the rig).
+enum class Placement { kModel, kOnRig };
+// The placement a diagram is being built for.
+inline Placement placement_of(const BlockParameters& parameters) {
+  return parameters.build_options().on_rig ? Placement::kOnRig : Placement::kModel;
+}
+
 class HardwareBlock : public Block {
  public:
-  void set_on_rig(bool on_rig) { on_rig_ = on_rig; }
   bool on_rig() const { return on_rig_; }
 
  protected:
-  // Declares input `input_name`, output `output_name` (width 1, no direct feedthrough offline),
-  // the sample period, and the discrete state [last raw sample, noise draw counter].
+  explicit HardwareBlock(Placement placement) : on_rig_(placement == Placement::kOnRig) {}
+  // Declares input `input_name`, output `output_name` (width 1; direct feedthrough on the rig
+  // only), the sample period, and the discrete state [last raw sample, noise draw counter].
   void declare_channel(const std::string& input_name, const std::string& output_name, double period);
   // Standard normal draw number `counter` of the stream `seed` (counter-based: replayable).
   static double gaussian(std::uint64_t seed, std::uint64_t counter);
@@ -42,7 +51,7 @@ class HardwareBlock : public Block {
   }
 
  private:
-  bool on_rig_ = false;
+  const bool on_rig_;
 };
 
 }  // namespace rigflow::hwio

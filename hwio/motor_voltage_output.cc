@@ -5,8 +5,8 @@
 
 namespace rigflow::hwio {
 
-MotorVoltageOutput::MotorVoltageOutput(double limit, double pwm_steps, double period)
-    : limit_(limit), pwm_steps_(pwm_steps) {
+MotorVoltageOutput::MotorVoltageOutput(double limit, double pwm_steps, double period, Placement placement)
+    : HardwareBlock(placement), limit_(limit), pwm_steps_(pwm_steps) {
   if (!(limit > 0)) throw std::invalid_argument("'limit' must be positive");
   if (!(pwm_steps >= 1)) throw std::invalid_argument("'pwm_steps' must be at least 1");
   declare_channel("command", "applied", period);
@@ -32,7 +32,7 @@ void register_motor_voltage_output(BlockRegistry& registry) {
                 "raw = round(clamp(command, -limit, limit) / limit * pwm_steps), applied = raw_prev limit / pwm_steps"},
                [](const BlockParameters& p) {
                  return std::make_unique<MotorVoltageOutput>(p.number("limit"), p.number("pwm_steps", 1000.0),
-                                                             p.number("period"));
+                                                             p.number("period"), placement_of(p));
                });
 }
 

@@ -14,7 +14,7 @@ namespace rigflow::hwio {
 
 class MotorVoltageOutput : public HardwareBlock {
  public:
-  MotorVoltageOutput(double limit, double pwm_steps, double period);
+  MotorVoltageOutput(double limit, double pwm_steps, double period, Placement placement = Placement::kModel);
   std::string type_name() const override { return "motor_voltage_output"; }
   void calc_outputs(const Context& context) const override;
   void update_discrete_state(const Context& context) const override;

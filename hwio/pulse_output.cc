@@ -7,8 +7,8 @@
 namespace rigflow::hwio {
 
 PulseOutput::PulseOutput(std::string type, const std::string& input, double lower, double upper, double base,
-                         double gain, double resolution, double period)
-    : type_(std::move(type)), lower_(lower), upper_(upper), base_(base), gain_(gain), resolution_(resolution) {
+                         double gain, double resolution, double period, Placement placement)
+    : HardwareBlock(placement), type_(std::move(type)), lower_(lower), upper_(upper), base_(base), gain_(gain), resolution_(resolution) {
   if (!(resolution > 0)) throw std::invalid_argument("'resolution' must be positive");
   declare_channel(input, "applied", period);
 }
@@ -23,21 +23,21 @@ void PulseOutput::update_discrete_state(const Context& context) const {
   });
 }
 
-std::unique_ptr<PulseOutput> make_esc_output(double min_pulse, double max_pulse, double resolution, double period) {
+std::unique_ptr<PulseOutput> make_esc_output(double min_pulse, double max_pulse, double resolution, double period, Placement placement) {
   if (!(min_pulse > 0) || !(max_pulse > min_pulse))
     throw std::invalid_argument("pulses must satisfy 0 < min_pulse < max_pulse");
   return std::make_unique<PulseOutput>("esc_output", "throttle", 0.0, 1.0, min_pulse, max_pulse - min_pulse,
-                                       resolution, period);
+                                       resolution, period, placement);
 }
 
 std::unique_ptr<PulseOutput> make_steering_output(double limit, double center_pulse, double pulse_per_radian,
-                                                  double resolution, double period) {
+                                                  double resolution, double period, Placement placement) {
   if (!(limit > 0)) throw std::invalid_argument("'limit' must be positive");
   if (!(pulse_per_radian != 0)) throw std::invalid_argument("'pulse_per_radian' must not be zero");
   if (!(center_pulse > std::abs(pulse_per_radian) * limit))
     throw std::invalid_argument("the pulse would become negative at the travel limit");
   return std::make_unique<PulseOutput>("steering_output", "angle", -limit, limit, center_pulse, pulse_per_radian,
-                                       resolution, period);
+                                       resolution, period, placement);
 }
 
 void register_esc_output(BlockRegistry& registry) {
@@ -51,7 +51,7 @@ void register_esc_output(BlockRegistry& registry) {
                 "raw = round((min_pulse + clamp(throttle, 0, 1) (max_pulse - min_pulse)) / resolution)"},
                [](const BlockParameters& p) {
                  return make_esc_output(p.number("min_pulse", 1e-3), p.number("max_pulse", 2e-3),
-                                        p.number("resolution", 1e-6), p.number("period"));
+                                        p.number("resolution", 1e-6), p.number("period"), placement_of(p));
                });
 }
 
@@ -68,7 +68,7 @@ void register_steering_output(BlockRegistry& registry) {
                [](const BlockParameters& p) {
                  return make_steering_output(p.number("limit"), p.number("center_pulse", 1.5e-3),
                                              p.number("pulse_per_radian", 0.5e-3 / (std::numbers::pi / 4)),
-                                             p.number("resolution", 1e-6), p.number("period"));
+                                             p.number("resolution", 1e-6), p.number("period"), placement_of(p));
                });
 }
 

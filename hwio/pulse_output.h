@@ -24,7 +24,7 @@ namespace rigflow::hwio {
 class PulseOutput : public HardwareBlock {
  public:
   PulseOutput(std::string type, const std::string& input, double lower, double upper, double base, double gain,
-              double resolution, double period);
+              double resolution, double period, Placement placement);
   std::string type_name() const override { return type_; }
   void calc_outputs(const Context& context) const override;
   void update_discrete_state(const Context& context) const override;
@@ -34,9 +34,9 @@ class PulseOutput : public HardwareBlock {
   double lower_, upper_, base_, gain_, resolution_;
 };
 
-std::unique_ptr<PulseOutput> make_esc_output(double min_pulse, double max_pulse, double resolution, double period);
+std::unique_ptr<PulseOutput> make_esc_output(double min_pulse, double max_pulse, double resolution, double period, Placement placement = Placement::kModel);
 std::unique_ptr<PulseOutput> make_steering_output(double limit, double center_pulse, double pulse_per_radian,
-                                                  double resolution, double period);
+                                                  double resolution, double period, Placement placement = Placement::kModel);
 
 void register_esc_output(BlockRegistry& registry);
 void register_steering_output(BlockRegistry& registry);

@@ -5,8 +5,8 @@
 
 namespace rigflow::hwio {
 
-RateGyroInput::RateGyroInput(double scale, double bias, double range, double period, double noise, std::uint64_t seed)
-    : scale_(scale), bias_(bias), range_(range), noise_(noise), seed_(seed) {
+RateGyroInput::RateGyroInput(double scale, double bias, double range, double period, double noise, std::uint64_t seed, Placement placement)
+    : HardwareBlock(placement), scale_(scale), bias_(bias), range_(range), noise_(noise), seed_(seed) {
   if (!(scale > 0)) throw std::invalid_argument("'scale' must be positive");
   if (!(range > 0)) throw std::invalid_argument("'range' must be positive");
   if (noise < 0) throw std::invalid_argument("'noise' must not be negative");
@@ -37,7 +37,7 @@ void register_rate_gyro_input(BlockRegistry& registry) {
                [](const BlockParameters& p) {
                  return std::make_unique<RateGyroInput>(p.number("scale"), p.number("bias", 0.0), p.number("range"),
                                                         p.number("period"), p.number("noise", 0.0),
-                                                        static_cast<std::uint64_t>(p.integer("seed", 1)));
+                                                        static_cast<std::uint64_t>(p.integer("seed", 1)), placement_of(p));
                });
 }
 

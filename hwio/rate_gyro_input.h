@@ -15,7 +15,7 @@ namespace rigflow::hwio {
 
 class RateGyroInput : public HardwareBlock {
  public:
-  RateGyroInput(double scale, double bias, double range, double period, double noise = 0.0, std::uint64_t seed = 1);
+  RateGyroInput(double scale, double bias, double range, double period, double noise = 0.0, std::uint64_t seed = 1, Placement placement = Placement::kModel);
   std::string type_name() const override { return "rate_gyro_input"; }
   void calc_outputs(const Context& context) const override;
   void update_discrete_state(const Context& context) const override;

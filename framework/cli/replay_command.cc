@@ -103,10 +103,8 @@ int run_replay(const ReplayOptions& o) {
   const double period = std::strtod(meta(log, "period").c_str(), nullptr);
   if (!(period > 0)) throw UserError(SourceLocation{log.path, 1, 1}, "the log's period is not positive");
   const hwio::RigSpec rig = hwio::load_rig_file(o.rig.empty() ? meta(log, "rig") : o.rig);
-  auto compiled = compile_for_rig(o.diagram, /*on_rig=*/true);
+  auto compiled = compile_for_rig(o.diagram, rig);
   realtime::RealtimeOptions options = realtime_options(rig, period, 0, -1, /*no_realtime=*/true);
-  options.replaced_blocks = replaced_block_indices(rig, *compiled, o.diagram);
-  check_rig_bindings(rig, *compiled, options.replaced_blocks);
   options.time_blocks = false;
   ReplayIo io(rig, *compiled, period, log);
   realtime::RealtimeExecutor executor(*compiled, options, &io, nullptr);

@@ -22,11 +22,9 @@ int run_emulator(const EmulatorOptions& o) {
   block_stop_signals();  // first: every thread started from here on (links, log writer) inherits the mask
   const hwio::RigSpec rig = hwio::load_rig_file(o.rig);
   const hwio::FaultSpec faults = hwio::parse_faults(o.faults);
-  auto compiled = compile_for_rig(o.plant, /*on_rig=*/false);
+  auto compiled = compile_for_emulator(o.plant, rig);
   realtime::RealtimeOptions options = realtime_options(rig, 0, o.duration, -1, o.no_realtime);
   options.max_consecutive_overruns = 1 << 30;  // the plant keeps running, late or not
-  // The blocks that feed the actuator ports stand for the commands arriving from the host.
-  for (const auto& channel : rig.actuators) options.replaced_blocks.push_back(hwio::input_source_block(*compiled, channel));
   std::unique_ptr<hwio::Transport> transport;
   if (rig.transport.type == "serial" && !o.pseudo_terminal.empty()) {
     transport = hwio::SerialTransport::open_pseudo_terminal(o.pseudo_terminal);

@@ -27,11 +27,9 @@ struct RtOptions {
 int run_rt(const RtOptions& o) {
   block_stop_signals();  // first: every thread started from here on (monitor, links, log writer) inherits the mask
   const hwio::RigSpec rig = hwio::load_rig_file(o.rig);
-  auto compiled = compile_for_rig(o.diagram, /*on_rig=*/true);
+  auto compiled = compile_for_rig(o.diagram, rig);
   realtime::RealtimeOptions options = realtime_options(rig, o.period, o.duration, o.cpu, o.no_realtime);
-  options.replaced_blocks = replaced_block_indices(rig, *compiled, o.diagram);
   options.time_blocks = !o.no_block_timing;
-  check_rig_bindings(rig, *compiled, options.replaced_blocks);
   auto monitor = RtMonitor::create(o.monitor, *compiled, options);  // null without --monitor
   auto transport = hwio::open_transport(rig.transport, /*firmware_side=*/false);
   hwio::HostLink link(rig, *compiled, *transport, options.period);

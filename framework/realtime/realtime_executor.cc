@@ -62,27 +62,14 @@ const char* to_string(StopReason reason) {
 RealtimeExecutor::RealtimeExecutor(const CompiledDiagram& compiled, RealtimeOptions options, RealtimeIo* io,
                                    LogConsumer* log)
     : compiled_(compiled), options_(std::move(options)), io_(io), log_(log), ws_(compiled.make_workspace()),
-      integrator_(compiled, options_.method) {
+      integrator_(compiled, options_.method), crossings_(compiled) {
   const double period = options_.period;
   if (!(period > 0) || !std::isfinite(period)) throw std::invalid_argument("the period must be positive");
   if (options_.duration < 0) throw std::invalid_argument("the duration must not be negative");
   if (options_.max_consecutive_overruns < 1) throw std::invalid_argument("max_consecutive_overruns must be >= 1");
   const Diagram& diagram = compiled.diagram();
-  replaced_by_index_.assign(diagram.num_blocks(), 0);
-  for (int b : options_.replaced_blocks) {
-    if (b < 0 || b >= diagram.num_blocks()) throw std::invalid_argument("replaced block index out of range");
-    replaced_by_index_[b] = 1;
-    masked_ = true;
-  }
-  for (int b : compiled.evaluation_order()) {
-    active_.push_back(replaced_by_index_[b] ? 0 : 1);
-    order_.push_back(b);
-    rate_.push_back(compiled.rate_of(b));
-    block_.push_back(&diagram.block(b));
-    timing_slot_.push_back(static_cast<int>(statistics_.blocks.size()));
-    statistics_.blocks.push_back({diagram.block(b).name()});
-    if (!replaced_by_index_[b] && diagram.block(b).num_modes() > 0) moded_.push_back(static_cast<int>(order_.size()) - 1);
-  }
+  // One timing slot per block, in evaluation order (a replaced block's stays empty).
+  for (int b : compiled.evaluation_order()) statistics_.blocks.push_back({diagram.block(b).name()});
   statistics_.blocks.push_back({"(continuous states, fixed step)"});
   const double t0 = diagram.simulation.t_start;
   for (const SampleTime& rate : compiled.sample_times()) {
@@ -106,8 +93,6 @@ RealtimeExecutor::RealtimeExecutor(const CompiledDiagram& compiled, RealtimeOpti
   const int io_columns = io_ ? static_cast<int>(io_->log_columns().size()) : 0;
   record_.assign(kFixedColumns + log_offsets_.size() + io_columns, 0.0);
   if (log_) ring_ = std::make_unique<RecordRing>(options_.log_capacity, record_.size());
-  previous_zero_crossings_.resize(compiled.num_zero_crossings());
-  for (Eigen::VectorXd* v : {&x0_, &stage_, &k1_, &k2_, &k3_, &k4_}) v->setZero(compiled.num_states());
   if (io_) io_->bind(ws_);
 }
 
@@ -136,114 +121,39 @@ void RealtimeExecutor::warn(const std::string& message) const {
 
 void RealtimeExecutor::reset_run() {
   compiled_.reset(ws_);
-  ws_.derivatives.setZero();  // replaced blocks' derivatives stay zero: their states are frozen
   rate_next_ = rate_first_;
-  settle_modes(compiled_.diagram().simulation.t_start);
-}
-
-void RealtimeExecutor::settle_modes(double t) {
-  if (!masked_) {
-    compiled_.settle_modes(ws_, t);
-    return;
-  }
-  // The same fixed-point iteration, over the blocks the executor evaluates.
-  const int modes = compiled_.num_modes();
-  for (int pass = 0; pass <= modes + 1; ++pass) {
-    masked_continuous_outputs(t);
-    ws_.previous_modes = ws_.modes;  // same size: a copy, no allocation
-    for (int i : moded_) block_[i]->update_modes(Context(&ws_.frame, &compiled_.layout(order_[i])));
-    if (ws_.previous_modes == ws_.modes) {
-      masked_continuous_outputs(t);
-      return;
-    }
-  }
-  throw SimulationError("modes do not settle at t = " + std::to_string(t) +
-                        ": blocks keep switching each other (chattering)");
+  compiled_.settle_modes(ws_, compiled_.diagram().simulation.t_start);
 }
 
 void RealtimeExecutor::compute_outputs(double t, bool timed) {
-  ws_.frame.time = t;
-  const int count = static_cast<int>(order_.size());
-  for (int i = 0; i < count; ++i) {
-    const int rate = rate_[i];
-    if (!active_[i] || (rate >= 0 && !hits_[rate])) continue;  // a discrete block holds its outputs between hits
-    const Context context(&ws_.frame, &compiled_.layout(order_[i]));
-    if (!timed) {
-      block_[i]->calc_outputs(context);
-      continue;
-    }
+  if (!timed) {
+    compiled_.calc_outputs_at_hits(ws_, t, hits_.data());
+    return;
+  }
+  compiled_.calc_outputs_at_hits(ws_, t, hits_.data(), [this](int position, const auto& evaluate) {
     const std::int64_t begin = now_nanoseconds();
-    block_[i]->calc_outputs(context);
+    evaluate();
     const std::int64_t spent = now_nanoseconds() - begin;
-    BlockTiming& timing = statistics_.blocks[timing_slot_[i]];
+    BlockTiming& timing = statistics_.blocks[position];
     timing.total_nanoseconds += spent;
     timing.max_nanoseconds = std::max(timing.max_nanoseconds, spent);
     ++timing.calls;
-  }
+  });
 }
 
-void RealtimeExecutor::masked_continuous_outputs(double t) {
-  ws_.frame.time = t;
-  const int count = static_cast<int>(order_.size());
-  for (int i = 0; i < count; ++i)
-    if (active_[i] && rate_[i] < 0) block_[i]->calc_outputs(Context(&ws_.frame, &compiled_.layout(order_[i])));
+// The offline fixed-step run's step (framework/simulator.cc, run_fixed_step), from the same parts.
+void RealtimeExecutor::advance(double t, double t_next) {
+  integrator_.step(ws_, t, t_next - t);
+  compiled_.calc_outputs(ws_, t_next);
+  crossings_.fire(ws_, t_next);
 }
 
-void RealtimeExecutor::masked_derivative(double t, const Eigen::VectorXd& x, Eigen::VectorXd& dx) {
-  ws_.states = x;  // same size: a copy, no allocation
-  masked_continuous_outputs(t);
-  const int count = static_cast<int>(order_.size());
-  for (int i = 0; i < count; ++i)
-    if (active_[i] && block_[i]->num_states() > 0)
-      block_[i]->calc_derivatives(Context(&ws_.frame, &compiled_.layout(order_[i])));
-  dx = ws_.derivatives;
-}
-
-void RealtimeExecutor::masked_step(double t, double h) {
-  if (compiled_.num_states() == 0) return;
-  x0_ = ws_.states;
-  masked_derivative(t, x0_, k1_);
-  if (options_.method == FixedStepMethod::kEuler) {
-    ws_.states = x0_ + h * k1_;
-    return;
-  }
-  stage_ = x0_ + (0.5 * h) * k1_;
-  masked_derivative(t + 0.5 * h, stage_, k2_);
-  stage_ = x0_ + (0.5 * h) * k2_;
-  masked_derivative(t + 0.5 * h, stage_, k3_);
-  stage_ = x0_ + h * k3_;
-  masked_derivative(t + h, stage_, k4_);
-  ws_.states = x0_ + (h / 6.0) * (k1_ + 2.0 * k2_ + 2.0 * k3_ + k4_);
-}
-
-void RealtimeExecutor::advance(double t, double h) {
-  if (masked_) {
-    masked_step(t, h);
-    masked_continuous_outputs(t + h);
-  } else {
-    integrator_.step(ws_, t, h);
-    compiled_.calc_outputs(ws_, t + h);
-  }
-  if (compiled_.num_zero_crossings() == 0) return;
-  // As the offline fixed-step run does: sign changes are detected at step ends.
-  compiled_.calc_zero_crossings(ws_, t + h);
-  bool fired = false;
-  for (int i = 0; i < compiled_.num_zero_crossings(); ++i) {
-    const double before = previous_zero_crossings_[i], now = ws_.zero_crossings[i];
-    const int direction = (before < 0 && now >= 0) ? 1 : (before > 0 && now <= 0) ? -1 : 0;
-    if (direction == 0 || replaced_by_index_[compiled_.zero_crossing_owner(i).first]) continue;
-    compiled_.on_zero_crossing(ws_, i, direction);
-    fired = true;
-  }
-  if (fired) settle_modes(t + h);
-}
-
-// One tick at time t = t0 + tick * period; `h` is the time since the previous computed tick
-// (0 for the first). Returns 0, or 1 if the IO failed.
-std::int64_t RealtimeExecutor::tick_once(std::int64_t tick, double t, double h, bool timed) {
-  if (h > 0) {
+// One tick at time t = t0 + tick * period; `t_previous` is the time of the previous computed
+// tick (t itself for the first). Returns 0, or 1 if the IO failed.
+std::int64_t RealtimeExecutor::tick_once(std::int64_t tick, double t, double t_previous, bool timed) {
+  if (t > t_previous) {
     const std::int64_t begin = timed ? now_nanoseconds() : 0;
-    advance(t - h, h);
+    advance(t_previous, t);
     if (timed) {
       BlockTiming& timing = statistics_.blocks.back();
       const std::int64_t spent = now_nanoseconds() - begin;
@@ -271,12 +181,9 @@ std::int64_t RealtimeExecutor::tick_once(std::int64_t tick, double t, double h, 
   compute_outputs(t, timed);
   if (any_hit) {
     compiled_.update_discrete_states(ws_, hits_.data());
-    settle_modes(t);
+    compiled_.settle_modes(ws_, t);
   }
-  if (compiled_.num_zero_crossings() > 0) {
-    compiled_.calc_zero_crossings(ws_, t);
-    previous_zero_crossings_ = ws_.zero_crossings;  // same size: no allocation
-  }
+  crossings_.remember(ws_, t);
   if (io_) {
     const std::int64_t begin = now_nanoseconds();
     const bool written = io_->write_outputs(tick, t);
@@ -299,7 +206,6 @@ double RealtimeExecutor::preflight() {
   // and not between rt's arming and its first tick, where mlockall took tens of milliseconds.
   lock_memory();
   reset_run();
-  const double t0 = compiled_.diagram().simulation.t_start;
   RealtimeIo* io = io_;
   io_ = nullptr;  // no hardware during the pre-flight
   // The pre-flight runs on an ordinary thread that other processes (and, in a virtual machine,
@@ -310,7 +216,7 @@ double RealtimeExecutor::preflight() {
     reset_run();
     for (int k = 0; k < options_.preflight_ticks; ++k) {
       const std::int64_t begin = thread_cpu_nanoseconds();
-      tick_once(k, t0 + k * options_.period, k == 0 ? 0.0 : options_.period, options_.time_blocks);
+      tick_once(k, tick_time(k), tick_time(k == 0 ? 0 : k - 1), options_.time_blocks);
       cost[k] = std::min(cost[k], thread_cpu_nanoseconds() - begin);
     }
   }
@@ -343,11 +249,10 @@ void RealtimeExecutor::begin_offline() {
 bool RealtimeExecutor::offline_tick(std::int64_t tick) {
   if (offline_previous_tick_ < 0 ? tick != 0 : tick <= offline_previous_tick_)
     throw std::invalid_argument("offline ticks must start at 0 and increase");
-  // Exactly the loop's arithmetic: t from the tick number, h from the previous computed tick.
-  const double t = compiled_.diagram().simulation.t_start + static_cast<double>(tick) * options_.period;
-  const double h = static_cast<double>(tick - std::max<std::int64_t>(offline_previous_tick_, 0)) * options_.period;
+  // Exactly the loop's arithmetic: both times from tick numbers.
+  const double t_previous = tick_time(std::max<std::int64_t>(offline_previous_tick_, 0));
   offline_previous_tick_ = tick;
-  return tick_once(tick, t, h, /*timed=*/false) == 0;
+  return tick_once(tick, tick_time(tick), t_previous, /*timed=*/false) == 0;
 }
 
 void RealtimeExecutor::start(LoopHooks hooks) {
@@ -393,7 +298,6 @@ void RealtimeExecutor::loop(LoopHooks hooks) {
   started_.store(true, std::memory_order_release);
   if (hooks.loop_begin) hooks.loop_begin();
   const std::int64_t period = std::llround(options_.period * 1e9);
-  const double t0 = compiled_.diagram().simulation.t_start;
   const std::int64_t last_tick =
       options_.duration > 0 ? std::llround(options_.duration / options_.period) : INT64_MAX;
   // The first deadline one period from now, so the thread has settled before it.
@@ -408,9 +312,8 @@ void RealtimeExecutor::loop(LoopHooks hooks) {
       reason = StopReason::kRequested;
       break;
     }
-    const double t = t0 + static_cast<double>(tick) * options_.period;
-    const double h = static_cast<double>(tick - previous_tick) * options_.period;
-    const bool failed = tick_once(tick, t, h, options_.time_blocks) != 0;
+    const double t = tick_time(tick);
+    const bool failed = tick_once(tick, t, tick_time(previous_tick), options_.time_blocks) != 0;
     const std::int64_t end = now_nanoseconds();
     statistics_.lateness.add(wake - deadline);
     statistics_.compute.add(end - wake);

@@ -1,13 +1,17 @@
 // Runs a compiled diagram in real time: a thread of its own wakes at absolute deadlines
 // (clock_nanosleep on CLOCK_MONOTONIC) and each tick does read inputs -> compute -> write
-// outputs, then advances the continuous states by one fixed step (framework/fixed_step.h).
+// outputs, then advances the continuous states by one fixed step. It runs the compiled
+// schedule with the offline fixed-step run's parts (framework/fixed_step.h: the integrator and
+// the step-end zero crossings; CompiledDiagram::settle_modes), so a tick computes what an
+// offline step to the same time does. The blocks the hardware replaces were named when the
+// diagram was compiled (CompileOptions): the IO writes their outputs and nothing evaluates them.
 // Discrete blocks are computed at their own sample hits. Overruns are counted and whole
 // periods skipped (never a catch-up burst); after N consecutive overruns the outputs go to
 // their safe state and the run stops. Every tick is logged through a lock-free ring buffer to
 // a writer thread; a full ring is counted and reported.
 //
 // The loop itself allocates nothing, takes no lock and looks nothing up by name: everything
-// (block order, offsets, hit tables, histograms, the log ring) is prepared before it starts.
+// (the compiled schedule, hit tables, histograms, the log ring) is prepared before it starts.
 #pragma once
 
 #include <atomic>
@@ -85,10 +89,6 @@ struct RealtimeOptions {
   bool time_blocks = true;            // time every block's output calculation
   double warning_interval = 1.0;      // seconds between overrun warnings (rate limit)
   std::function<void(const std::string&)> warn;  // receives warnings; default: stderr
-  // Blocks the hardware replaces: never evaluated (the IO writes their outputs), their
-  // continuous states frozen. With any, the executor's own masked fixed step advances the
-  // other blocks' states; without, framework/fixed_step.h does.
-  std::vector<int> replaced_blocks;
   TickObserver* observer = nullptr;  // not owned; may be null
 };
 
@@ -131,17 +131,15 @@ class RealtimeExecutor {
 
  private:
   void reset_run();
-  void compute_outputs(double t, bool timed);  // discrete blocks only at their hits
-  void advance(double t, double h);             // states t -> t + h, then zero crossings
-  void masked_step(double t, double h);         // as FixedStepIntegrator, skipping replaced blocks
-  void masked_derivative(double t, const Eigen::VectorXd& x, Eigen::VectorXd& dx);
-  void masked_continuous_outputs(double t);
-  // CompiledDiagram::settle_modes with the masked output pass: a replaced block's outputs
-  // (written by the IO) are never recomputed and its modes never change.
-  void settle_modes(double t);
+  // t_start + tick * period: the offline fixed-step run's grid formula, so the times agree.
+  double tick_time(std::int64_t tick) const {
+    return compiled_.diagram().simulation.t_start + static_cast<double>(tick) * options_.period;
+  }
+  void compute_outputs(double t, bool timed);    // discrete blocks only at their hits
+  void advance(double t, double t_next);         // states t -> t_next, then zero crossings
   void lock_memory();  // mlockall once, if realtime_priority
   // Returns 0, or 1 if the IO failed; the time spent in the IO goes to last_io_nanoseconds_.
-  std::int64_t tick_once(std::int64_t tick, double t, double h, bool timed);
+  std::int64_t tick_once(std::int64_t tick, double t, double t_previous, bool timed);
   void loop(LoopHooks hooks);
   void writer();
   void warn(const std::string& message) const;
@@ -152,22 +150,13 @@ class RealtimeExecutor {
   LogConsumer* log_;
   Workspace ws_;
   FixedStepIntegrator integrator_;
+  StepEndCrossings crossings_;
 
   // Prepared before the loop: indices, never names.
-  std::vector<int> order_;             // evaluation order
-  std::vector<int> rate_;              // per block in order_: sample-time index or -1
-  std::vector<const Block*> block_;    // per block in order_
-  std::vector<int> timing_slot_;       // per block in order_: index into statistics_.blocks
-  std::vector<unsigned char> active_;  // per block in order_: 0 if the hardware replaces it
-  std::vector<unsigned char> replaced_by_index_;  // per block index
-  std::vector<int> moded_;             // indices into order_ of active blocks with modes
-  bool masked_ = false;
-  Eigen::VectorXd x0_, stage_, k1_, k2_, k3_, k4_;  // the masked step's stages
   std::vector<std::int64_t> rate_ticks_;  // per rate: period in ticks (>= 1)
   std::vector<std::int64_t> rate_first_;  // per rate: first tick with a hit
   std::vector<std::int64_t> rate_next_;   // per rate: next tick with a hit
   std::vector<unsigned char> hits_;
-  Eigen::VectorXd previous_zero_crossings_;
   std::vector<int> log_offsets_;
   std::vector<double> record_;
   std::unique_ptr<RecordRing> ring_;

@@ -91,8 +91,7 @@ TEST(MotorVoltageOutput, LimitsQuantisesAndLags) {
 }
 
 TEST(HardwareBlock, PassesThroughOnTheRig) {
-  RateGyroInput gyro(0.01, 0, 1.0, 1e-3);
-  gyro.set_on_rig(true);
+  RateGyroInput gyro(0.01, 0, 1.0, 1e-3, 0.0, 1, Placement::kOnRig);
   BlockEvaluator evaluator(gyro);
   EXPECT_DOUBLE_EQ(hit(evaluator, 5.0), 5.0);  // the hardware saturates, not the model
 }

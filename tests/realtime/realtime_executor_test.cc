@@ -201,11 +201,13 @@ TEST(RealtimeExecutor, LoopAllocatesNothingAndLocksNoMutex) {
 TEST(RealtimeExecutor, RigLoopWithReplacedBlocksAllocatesNothingAndLocksNoMutex) {
   hwio::RigSpec rig = hwio::load_rig_file(source_path("diagrams/rigs/tlip_udp.yaml"));
   rig.sensor_timeout = 1.0;  // a loaded test machine may be slow to start the loop
-  const CompiledDiagram compiled(
-      build_diagram(load_diagram_file(source_path("diagrams/tlip_momentum.yaml")), hwio::standard_and_hwio_registry()));
+  Diagram diagram =
+      build_diagram(load_diagram_file(source_path("diagrams/tlip_momentum.yaml")), hwio::standard_and_hwio_registry());
+  CompileOptions compile;
+  for (const std::string& name : rig.replaces) compile.replaced_blocks.push_back(diagram.block_index(name));
+  ASSERT_FALSE(compile.replaced_blocks.empty());
+  const CompiledDiagram compiled(std::move(diagram), compile);
   RealtimeOptions options = quiet_options(0.001, 0.3);
-  for (const std::string& name : rig.replaces) options.replaced_blocks.push_back(compiled.diagram().block_index(name));
-  ASSERT_FALSE(options.replaced_blocks.empty());
   hwio::InMemoryRig transport(rig);
   hwio::HostLink link(rig, compiled, transport);
   CollectingLog log;

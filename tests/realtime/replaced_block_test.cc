@@ -73,19 +73,27 @@ class FakeRigLink : public RealtimeIo {
   int command_ = 0, hold_ = 0, twice_ = 0, clip_ = 0;
 };
 
-RealtimeOptions replaced_options(const CompiledDiagram& compiled) {
+RealtimeOptions replaced_options() {
   RealtimeOptions options;
   options.period = kPeriod;
   options.warn = [](const std::string&) {};
-  options.replaced_blocks = {block_index(compiled, "command")};
   return options;
 }
 
+// kDiagram compiled with `command` replaced (the rig link writes it).
+std::unique_ptr<CompiledDiagram> compile_replaced() {
+  static const BlockRegistry registry = realtime_test_registry();
+  Diagram diagram = build_diagram(load_diagram_text(kDiagram, "test.yaml"), registry);
+  CompileOptions options;
+  options.replaced_blocks = {diagram.block_index("command")};
+  return std::make_unique<CompiledDiagram>(std::move(diagram), options);
+}
+
 TEST(RealtimeReplacedBlock, KeepsTheLinksValueThroughSampleHits) {
-  auto compiled = compile(kDiagram);
+  auto compiled = compile_replaced();
   ASSERT_EQ(compiled->sample_times().size(), 1u);  // the hold's rate: there are sample hits
   FakeRigLink link(*compiled);
-  RealtimeExecutor executor(*compiled, replaced_options(*compiled), &link);
+  RealtimeExecutor executor(*compiled, replaced_options(), &link);
   executor.begin_offline();  // the loop's tick code, run now, without waiting
   for (std::int64_t tick = 0; tick < 40; ++tick) ASSERT_TRUE(executor.offline_tick(tick));
   ASSERT_EQ(link.seen.size(), 40u);

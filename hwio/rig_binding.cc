@@ -1,0 +1,73 @@
+#include "hwio/rig_binding.h"
+
+namespace rigflow::hwio {
+namespace {
+
+bool bound(const std::vector<RigChannelSpec>& channels, const std::string& block, const std::string& port,
+           int element) {
+  for (const auto& c : channels)
+    if (c.block == block && c.port == port && c.element == element) return true;
+  return false;
+}
+
+}  // namespace
+
+std::vector<int> bind_rig(const RigSpec& rig, const Diagram& diagram, const std::string& diagram_path) {
+  std::vector<int> replaced = replaced_block_indices(rig, diagram, diagram_path);
+  check_rig_bindings(rig, diagram, replaced);
+  return replaced;
+}
+
+std::vector<int> replaced_block_indices(const RigSpec& rig, const Diagram& diagram, const std::string& diagram_path) {
+  std::vector<int> blocks;
+  for (const std::string& name : rig.replaces) {
+    const int block = diagram.block_index(name);
+    if (block < 0)
+      throw UserError(SourceLocation{rig.file, 0, 0},
+                      "'replaces' names '" + name + "', which " + diagram_path + " does not have");
+    blocks.push_back(block);
+  }
+  return blocks;
+}
+
+void check_rig_bindings(const RigSpec& rig, const Diagram& diagram, const std::vector<int>& replaced) {
+  std::vector<char> is_replaced(diagram.num_blocks(), 0);
+  for (int b : replaced) is_replaced[b] = 1;
+  const SourceLocation where{rig.file, 0, 0};
+  for (int b = 0; b < diagram.num_blocks(); ++b) {
+    const Block& block = diagram.block(b);
+    for (int p = 0; p < static_cast<int>(block.inputs().size()); ++p) {
+      const SignalSource& source = diagram.source(b, p);
+      if (source.block < 0 || is_replaced[b] == is_replaced[source.block]) continue;
+      const Block& from = diagram.block(source.block);
+      const std::string& output = from.outputs()[source.port].name;
+      if (is_replaced[source.block]) {
+        for (int i = source.offset; i < source.offset + source.width; ++i)
+          if (!bound(rig.sensors, from.name(), output, i))
+            throw UserError(where, block.name() + "." + block.inputs()[p].name + " reads " + from.name() + "." + output +
+                                       "[" + std::to_string(i) + "], which the hardware replaces, but no sensor "
+                                       "channel measures it");
+      } else {
+        for (int i = 0; i < source.width; ++i)
+          if (!bound(rig.actuators, block.name(), block.inputs()[p].name, i))
+            throw UserError(where, from.name() + "." + output + " drives " + block.name() + "." +
+                                       block.inputs()[p].name + "[" + std::to_string(i) +
+                                       "], which the hardware replaces, but no actuator channel sends it");
+      }
+    }
+  }
+}
+
+std::vector<int> command_source_blocks(const RigSpec& rig, const Diagram& plant) {
+  std::vector<int> blocks;
+  for (const auto& channel : rig.actuators) {
+    const int block = plant.block_index(channel.block);
+    if (block < 0) throw UserError(channel.where, "the diagram has no block '" + channel.block + "'");
+    const int port = plant.block(block).input_index(channel.port);
+    if (port < 0) throw UserError(channel.where, "block '" + channel.block + "' has no input '" + channel.port + "'");
+    blocks.push_back(plant.source(block, port).block);
+  }
+  return blocks;
+}
+
+}  // namespace rigflow::hwio

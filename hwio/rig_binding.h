@@ -1,0 +1,34 @@
+// How a diagram meets a rig file, checked before the diagram is compiled: which of its blocks the
+// hardware replaces (host side), which blocks stand for the host's commands (the emulator's
+// plant), and whether every signal that crosses the boundary goes through a channel. The CLI
+// calls these and compiles with the indices they return (CompileOptions::replaced_blocks).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "framework/diagram.h"
+#include "hwio/rig_file.h"
+
+namespace rigflow::hwio {
+
+// The blocks the rig file's `replaces` names, checked by check_rig_bindings. Throws UserError
+// for a name `diagram_path` does not have, or for a signal the channels do not carry.
+std::vector<int> bind_rig(const RigSpec& rig, const Diagram& diagram, const std::string& diagram_path);
+
+// Indices of the blocks `replaces` names. Throws UserError for an unknown one.
+std::vector<int> replaced_block_indices(const RigSpec& rig, const Diagram& diagram, const std::string& diagram_path);
+
+// What the hardware stands in for must be wired to it: every element of a replaced block's
+// output that another block reads must come from a sensor channel, and every input of a
+// replaced block that another block computes must go out on an actuator channel. Otherwise
+// the controller would read a silent 0 or its command would be dropped: a UserError naming
+// the signal.
+void check_rig_bindings(const RigSpec& rig, const Diagram& diagram, const std::vector<int>& replaced);
+
+// The emulator's side: the blocks of the plant diagram that feed the actuator channels' ports.
+// They stand for the commands that arrive from the host, so the emulator replaces them.
+// Throws UserError at a channel whose block or input the diagram does not have.
+std::vector<int> command_source_blocks(const RigSpec& rig, const Diagram& plant);
+
+}  // namespace rigflow::hwio
