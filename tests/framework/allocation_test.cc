@@ -254,11 +254,13 @@ std::string diagram_text(const Fixture& f, const BlockRegistry& registry) {
 std::map<std::string, long> count_allocations(const CompiledDiagram& compiled) {
   Workspace ws = compiled.make_workspace();
   FixedStepIntegrator integrator(compiled, FixedStepMethod::kRk4);
+  StepEndCrossings crossings(compiled);
   std::vector<unsigned char> all_hits(compiled.sample_times().size(), 1);
   compiled.settle_modes(ws, 0.0);
   std::map<std::string, long> counts = {{"calc_outputs", 0},   {"calc_derivatives", 0},
                                         {"calc_zero_crossings", 0}, {"update_discrete_states", 0},
-                                        {"settle_modes", 0},    {"FixedStepIntegrator::step", 0}};
+                                        {"settle_modes", 0},    {"FixedStepIntegrator::step", 0},
+                                        {"calc_outputs_at_hits", 0}, {"StepEndCrossings", 0}};
   auto measure = [&counts](const char* name, auto&& call) {
     AllocationCount count;
     call();
@@ -273,6 +275,15 @@ std::map<std::string, long> count_allocations(const CompiledDiagram& compiled) {
     measure("update_discrete_states", [&] { compiled.update_discrete_states(ws, all_hits.data()); });
     measure("FixedStepIntegrator::step", [&] { integrator.step(ws, t, h); });
     measure("settle_modes", [&] { compiled.settle_modes(ws, t + h); });
+    // The real-time executor's per-block timed pass and the step-end crossings it shares with
+    // the offline fixed-step run.
+    measure("calc_outputs_at_hits", [&] {
+      compiled.calc_outputs_at_hits(ws, t + h, all_hits.data(), [](int, const auto& evaluate) { evaluate(); });
+    });
+    measure("StepEndCrossings", [&] {
+      crossings.fire(ws, t + h);
+      crossings.remember(ws, t + h);
+    });
   }
   return counts;
 }

@@ -157,9 +157,10 @@ TEST(RealtimeExecutor, MatchesOfflineFixedStepRun) {
   ASSERT_GE(y, 0);
   for (int k = 0; k < comparable; ++k) {
     EXPECT_EQ(log.rows[k][0], k);
-    EXPECT_NEAR(log.rows[k][1], offline.times()[k], 1e-12);
-    EXPECT_NEAR(log.rows[k][y], offline.value(k, offline.column("y.out[0]")), 1e-12) << "tick " << k;
-    EXPECT_NEAR(log.rows[k][hold], offline.value(k, offline.column("hold.out[0]")), 1e-12) << "tick " << k;
+    // One fixed-step core serves both (framework/fixed_step.h): the same bits, not close ones.
+    EXPECT_EQ(log.rows[k][1], offline.times()[k]);
+    EXPECT_EQ(log.rows[k][y], offline.value(k, offline.column("y.out[0]"))) << "tick " << k;
+    EXPECT_EQ(log.rows[k][hold], offline.value(k, offline.column("hold.out[0]"))) << "tick " << k;
   }
   // And the closed loop settles at the step height, as the analysis of the loop says.
   EXPECT_NEAR(log.rows.back()[y], 1.0, 1e-3);
@@ -195,8 +196,42 @@ TEST(RealtimeExecutor, LoopAllocatesNothingAndLocksNoMutex) {
   EXPECT_EQ(mutex_locks_on_watched.load(), 0);
 }
 
+// The same while zero crossings fire and modes switch on the loop thread (the step-end crossings
+// and CompiledDiagram::settle_modes): a held sine, clipped, drives a limited integrator that
+// reaches both of its limits and leaves them within the run.
+TEST(RealtimeExecutor, ModedLoopAllocatesNothingAndLocksNoMutex) {
+  auto compiled = compile(
+      "rigflow: 1\nname: moded\nblocks:\n"
+      "  drive: {type: sine, amplitude: 3, frequency: 5}\n"
+      "  hold: {type: sample_hold, period: 0.004}\n"
+      "  clip: {type: saturation, lower: -1, upper: 1}\n"
+      "  y: {type: integrator, x0: 0, lower: -0.02, upper: 0.02}\n"
+      "wires: [drive.out -> hold.in, hold.out -> clip.in, clip.out -> y.in]\n"
+      "log: [clip.out, y.out]\n");
+  ASSERT_GT(compiled->num_zero_crossings(), 0);
+  CollectingLog log;
+  FakeIo io;
+  RealtimeExecutor executor(*compiled, quiet_options(0.001, 0.25), &io, &log);
+  executor.start({[] { watched = true; }, [] { watched = false; }});
+  executor.wait();
+  EXPECT_GT(executor.statistics().ticks, 20);
+  EXPECT_EQ(allocations_on_watched.load(), 0);
+  EXPECT_EQ(mutex_locks_on_watched.load(), 0);
+  const int clip = log.column("clip.out[0]"), y = log.column("y.out[0]");
+  ASSERT_GE(y, 0);
+  int clipped = 0, high = 0, low = 0;
+  for (const auto& row : log.rows) {
+    clipped += std::abs(row[clip]) == 1.0;
+    high += row[y] == 0.02;
+    low += row[y] == -0.02;
+  }
+  EXPECT_GT(clipped, 0);
+  EXPECT_GT(high, 0);
+  EXPECT_GT(low, 0);
+}
+
 // The same on the rig path as `rigflow rt` runs it: the pendulum's controller with the plant
-// replaced by the rig (the masked evaluation), the real HostLink decoding sensor frames,
+// replaced by the rig (replaced blocks left out of the compiled schedule), the real HostLink decoding sensor frames,
 // checking the safety envelope and encoding commands, over an in-memory rig.
 TEST(RealtimeExecutor, RigLoopWithReplacedBlocksAllocatesNothingAndLocksNoMutex) {
   hwio::RigSpec rig = hwio::load_rig_file(source_path("diagrams/rigs/tlip_udp.yaml"));
