@@ -177,6 +177,7 @@ void Diagram::validate() {
       for (const auto& p : block.declared_parameters()) parameter_values_[b].push_back(p.value);
     }
   }
+  validated_ = true;
 }
 
 void Diagram::set_initial_state(int block, const Eigen::VectorXd& x0) {
@@ -201,7 +202,8 @@ int Diagram::find_block(int from, const std::string& wanted) const {
 
 class DiagramBuilder {
  public:
-  DiagramBuilder(const DiagramSpec& spec, const BlockRegistry& registry) : spec_(spec), registry_(registry) {}
+  DiagramBuilder(const DiagramSpec& spec, const BlockRegistry& registry, const BuildOptions& options)
+      : spec_(spec), registry_(registry), options_(options) {}
 
   Diagram build() {
     diagram_.file = spec_.file;
@@ -263,7 +265,7 @@ class DiagramBuilder {
                                                             "' of type '" + b.type + "'" + did_you_mean(key, allowed));
       }
     }
-    BlockParameters params(b.node, b.file, *b.scope, doc, b.name);
+    BlockParameters params(b.node, b.file, *b.scope, doc, b.name, options_);
     std::unique_ptr<Block> block;
     try {
       block = registry_.factory(b.type)(params);
@@ -397,14 +399,16 @@ class DiagramBuilder {
 
   const DiagramSpec& spec_;
   const BlockRegistry& registry_;
+  BuildOptions options_;
   Diagram diagram_;
   std::vector<const BlockSpec*> specs_;
   std::map<std::string, const PassThroughSpec*> pass_throughs_;
   std::map<std::string, const WireSpec*> feeds_;  // destination port path -> wire
 };
 
-Diagram build_diagram(const DiagramSpec& spec, const BlockRegistry& registry, DesignReuse* reuse) {
-  DiagramBuilder builder(spec, registry);
+Diagram build_diagram(const DiagramSpec& spec, const BlockRegistry& registry, const BuildOptions& options,
+                      DesignReuse* reuse) {
+  DiagramBuilder builder(spec, registry, options);
   Diagram diagram = builder.build();
   if (reuse) {
     run_design_stage(diagram, &reuse->cache, reuse->fingerprints);

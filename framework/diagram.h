@@ -44,7 +44,6 @@ class Diagram {
 
   int num_blocks() const { return static_cast<int>(blocks_.size()); }
   const Block& block(int index) const { return *blocks_[index]; }
-  Block& mutable_block(int index) { return *blocks_[index]; }
   int block_index(const std::string& name) const;  // -1 if none
   // The one rule for a block name written in block `from`'s parameters (a plant, an LQR; see
   // docs/yaml.md, "Names"): first inside `from`'s own subsystem, then in each enclosing one
@@ -69,6 +68,7 @@ class Diagram {
   const DesignResult* design(int block) const { return designs_[block].get(); }
   const std::shared_ptr<const DesignResult>& shared_design(int block) const { return designs_[block]; }
   void set_design(int block, std::shared_ptr<const DesignResult> result) { designs_[block] = std::move(result); }
+  bool validated() const { return validated_; }
   bool designed() const { return designed_; }
   void mark_designed() { designed_ = true; }
 
@@ -93,17 +93,20 @@ class Diagram {
   std::vector<Eigen::VectorXd> initial_states_;
   std::vector<std::vector<Eigen::VectorXd>> parameter_values_;
   std::vector<std::shared_ptr<const DesignResult>> designs_;
+  bool validated_ = false;
   bool designed_ = false;
 };
 
 // Builds the blocks of a spec through `registry`, resolves its wires, then runs the design
 // stage (framework/design.h) and reads the `tunable:` lists, which need the designed values.
-// Throws UserError. `reuse` (may be null) carries designs from an earlier build of the same
-// file: a design whose inputs' fingerprints (by block name) are unchanged is reused.
+// Throws UserError. Every block factory sees `options` (BlockParameters::build_options).
+// `reuse` (may be null) carries designs from an earlier build of the same file: a design whose
+// inputs' fingerprints (by block name) are unchanged is reused.
 struct DesignReuse {
   DesignCache cache;
   std::map<std::string, std::string> fingerprints;  // block name -> what changed in it
 };
-Diagram build_diagram(const DiagramSpec& spec, const BlockRegistry& registry, DesignReuse* reuse = nullptr);
+Diagram build_diagram(const DiagramSpec& spec, const BlockRegistry& registry, const BuildOptions& options = {},
+                      DesignReuse* reuse = nullptr);
 
 }  // namespace rigflow

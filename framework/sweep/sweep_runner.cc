@@ -112,7 +112,7 @@ void SweepWorker::build(const std::map<std::string, std::string>& overrides) {
     const size_t dot = target.rfind('.');
     reuse_.fingerprints[dot == std::string::npos ? std::string() : target.substr(0, dot)] += target + "=" + value + ";";
   }
-  Diagram diagram = build_diagram(diagram_spec, registry_, &reuse_);
+  Diagram diagram = build_diagram(diagram_spec, registry_, {}, &reuse_);
   if (spec_.t_end > 0) diagram.simulation.t_end = spec_.t_end;
   const SimulationSpec settings = diagram.simulation;
   simulator_.reset();
