@@ -360,6 +360,29 @@ TEST_P(HostileAliases, AliasInsideItsOwnAnchor) {
 INSTANTIATE_TEST_SUITE_P(RigAndSweep, HostileAliases, ::testing::Values(kRig, kSweep),
                          [](const auto& instance) { return instance.param.name; });
 
+// Rig values of the wrong shape or size: placed errors (yaml-cpp's conversions threw before,
+// and a double beyond int's range was converted regardless).
+TEST(HostileYaml, RigValuesOfTheWrongShape) {
+  const auto rig_error = [](const std::string& text) {
+    try {
+      hwio::load_rig_text(text, "rig.yaml");
+    } catch (const UserError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string transport = "transport: {type: udp, port: 47000}\n";
+  std::string message = rig_error("rigflow_rig: [1]\n" + transport);
+  EXPECT_NE(message.find("rig.yaml:1:1: error: a rig file starts with 'rigflow_rig: 1'"), std::string::npos) << message;
+  message = rig_error("rigflow_rig: 1\n" + transport + "replaces: [[plant]]\n");
+  EXPECT_NE(message.find("rig.yaml:3:12: error: 'replaces' must be a list of block names"), std::string::npos) << message;
+  message = rig_error("rigflow_rig: 1\ntransport: {type: udp, port: 1e12}\n");
+  EXPECT_NE(message.find("rig.yaml:2:30: error: 'port' must be an integer"), std::string::npos) << message;
+  message = rig_error("rigflow_rig: 1\n" + transport + "sensors:\n  - {channel: 0, port: \"plant.x[99999999999]\"}\n");
+  EXPECT_NE(message.find("rig.yaml:4:24: error: element index 99999999999 is out of range"), std::string::npos)
+      << message;
+}
+
 // ---------- the command line: exit status 1 and the file named, for every kind ----------
 
 TEST(HostileYaml, DeviceAsTheRigFile) {
