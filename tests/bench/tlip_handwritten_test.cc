@@ -55,9 +55,10 @@ TEST(TlipHandwritten, TrimAgreesWithTheLqrBlocksNumericalTrim) {
       std::string(RIGFLOW_SOURCE_DIR) + "/diagrams/tlip_momentum.yaml", {}, 1.0, 0.0, 1e-8, 1e-11);
   const tlip_handwritten::Loop loop(s.problem);
   const rigflow::Diagram& d = s.compiled->diagram();
-  const auto& lqr = rigflow::state_feedback(d, "controller");
-  for (int i = 0; i < 4; ++i) EXPECT_NEAR(loop.equilibrium()[i], lqr.x0[i], 1e-9) << i;
-  EXPECT_NEAR(loop.trim_voltage(), lqr.u0[0], 1e-9);
+  const auto* lqr = dynamic_cast<const rigflow::StateFeedbackDesign*>(d.design(d.block_index("controller")));
+  ASSERT_NE(lqr, nullptr);
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(loop.equilibrium()[i], lqr->x0[i], 1e-9) << i;
+  EXPECT_NEAR(loop.trim_voltage(), lqr->u0[0], 1e-9);
 }
 
 // Table 2's first initial state, balanced for 10 s; the gyro never saturates.

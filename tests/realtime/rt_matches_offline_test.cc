@@ -50,7 +50,7 @@ ResultTable offline_run(const CompiledDiagram& compiled) {
   settings.t_start = 0.0;
   settings.t_end = kTicks * kPeriod;
   settings.dt_out = kPeriod;
-  settings.solver.method = "rk4";
+  settings.solver.method = SolverMethod::kRk4;
   settings.solver.step = kPeriod;
   Simulator simulator(compiled, settings);
   ResultTable table;
