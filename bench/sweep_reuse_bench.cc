@@ -8,9 +8,10 @@
 //             included): target at most 1.2 x the baseline per run;
 //   rebuild   sweep::run_one, a fresh load, build, design and compile per run (how every run
 //             was done before this worker).
-// Each is timed over all the points, three times interleaved; the best of the three is kept.
+// Each is timed over the same points, interleaved; the best of the trials is kept.
 //
-// sweep_reuse_bench [RUNS (default: every point of the sweep)]
+// sweep_reuse_bench [SWEEP_FILE (default: diagrams/sweeps/tlip_region.yaml)] [EVERY (default 21:
+//                   every 21st point, 21 of the region's 441)] [TRIALS (default 2)]
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -18,6 +19,7 @@
 
 #include "bench/timing.h"
 #include "blocks/standard_blocks.h"
+#include "framework/error.h"
 #include "framework/loader.h"
 #include "framework/simulator.h"
 #include "framework/sweep/sweep_runner.h"
@@ -45,7 +47,11 @@ double simulate_only(const rigflow::sweep::SweepSpec& spec, const std::vector<Ru
              for (size_t k = 0; k < values.size(); ++k)
                simulator.set_initial_state(blocks[k], Eigen::Map<const Eigen::VectorXd>(values[k].data(), values[k].size()));
              rigflow::ResultTable table;
-             simulator.run(table);
+             try {
+               simulator.run(table);
+             } catch (const rigflow::SimulationError&) {
+               // a state the controller cannot catch: a failed run of the sweep, timed all the same
+             }
            }
          })
       .wall;
@@ -69,22 +75,27 @@ double rebuilding(const rigflow::sweep::SweepSpec& spec, const std::vector<RunPo
 }  // namespace
 
 int main(int argc, char** argv) {
-  const auto spec = rigflow::sweep::load_sweep_file(std::string(RIGFLOW_SOURCE_DIR) + "/diagrams/sweeps/tlip_region.yaml");
-  std::vector<RunPoint> points = rigflow::sweep::expand_runs(spec);
-  if (argc > 1) points.resize(std::min(points.size(), static_cast<size_t>(std::atol(argv[1]))));
+  const std::string file =
+      argc > 1 ? std::string(argv[1]) : std::string(RIGFLOW_SOURCE_DIR) + "/diagrams/sweeps/tlip_region.yaml";
+  const long every = argc > 2 ? std::max(1L, std::atol(argv[2])) : 21;
+  const int trials = argc > 3 ? std::max(1, std::atoi(argv[3])) : 2;
+  const auto spec = rigflow::sweep::load_sweep_file(file);
+  std::vector<RunPoint> points;
+  const std::vector<RunPoint> all = rigflow::sweep::expand_runs(spec);
+  for (size_t i = 0; i < all.size(); i += static_cast<size_t>(every)) points.push_back(all[i]);
   for (const auto& s : spec.settings)
     if (s.target.size() < 8 || s.target.compare(s.target.size() - 8, 8, ".initial") != 0) {
       std::fprintf(stderr, "sweep_reuse_bench: '%s' is not an initial state\n", s.target.c_str());
       return 1;
     }
   double baseline = 1e300, worker = 1e300, rebuild = 1e300;
-  for (int trial = 0; trial < 3; ++trial) {
+  for (int trial = 0; trial < trials; ++trial) {
     baseline = std::min(baseline, simulate_only(spec, points));
     worker = std::min(worker, through_worker(spec, points));
     rebuild = std::min(rebuild, rebuilding(spec, points));
   }
   const double n = static_cast<double>(points.size());
-  std::printf("sweep_reuse_bench: %zu runs of %s, one thread, best of 3\n", points.size(), spec.file.c_str());
+  std::printf("sweep_reuse_bench: %zu runs of %s, one thread, best of %d\n", points.size(), spec.file.c_str(), trials);
   std::printf("  simulate only (compiled once): %8.1f us/run  %7.1f runs/s\n", 1e6 * baseline / n, n / baseline);
   std::printf("  sweep worker (reused build):   %8.1f us/run  %7.1f runs/s\n", 1e6 * worker / n, n / worker);
   std::printf("  rebuild every run (run_one):   %8.1f us/run  %7.1f runs/s\n", 1e6 * rebuild / n, n / rebuild);

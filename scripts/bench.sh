@@ -38,10 +38,14 @@ sweep_status=0
 bash "$root/bench/sweep_scaling.sh" "$build" "${SWEEP_RUNS:-10000}" | tee "$out/sweep_scaling.txt" || sweep_status=$?
 
 echo
-echo "== sweep_reuse_bench (the region sweep on one thread)"
+echo "== sweep_reuse_bench (the region and throughput sweeps on one thread)"
 reuse_status=0
 cmake --build "$build" -j "$jobs" --target sweep_reuse_bench
 "$build/bench/sweep_reuse_bench" | tee "$out/sweep_reuse.txt" || reuse_status=$?
+# The throughput sweep's 2-s runs, where building weighs more: every 10th of its 10,000 points.
+sed "s|^diagram: .*|diagram: $root/diagrams/tlip_momentum.yaml|" "$root/bench/sweeps/tlip_throughput.yaml" \
+  >"$out/tlip_throughput.yaml"
+"$build/bench/sweep_reuse_bench" "$out/tlip_throughput.yaml" 10 3 | tee -a "$out/sweep_reuse.txt" || reuse_status=$?
 
 echo
 echo "== rt_latency_bench (${RT_SECONDS:-10} s per rate for each loop)"
