@@ -33,13 +33,6 @@ int output_signal_offset(const CompiledDiagram& compiled, const RigChannelSpec& 
   return compiled.output_offset(block, port) + channel.element;
 }
 
-int input_source_block(const CompiledDiagram& compiled, const RigChannelSpec& channel) {
-  const int block = block_of(compiled, channel);
-  const int port = compiled.diagram().block(block).input_index(channel.port);
-  if (port < 0) throw UserError(channel.where, "block '" + channel.block + "' has no input '" + channel.port + "'");
-  return compiled.diagram().source(block, port).block;
-}
-
 int input_source_offset(const CompiledDiagram& compiled, const RigChannelSpec& channel) {
   const int block = block_of(compiled, channel);
   const Block& b = compiled.diagram().block(block);

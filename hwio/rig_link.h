@@ -28,8 +28,6 @@ namespace rigflow::hwio {
 // actuator channel's port (an input element). Throws UserError at the channel.
 int output_signal_offset(const CompiledDiagram& compiled, const RigChannelSpec& channel);
 int input_source_offset(const CompiledDiagram& compiled, const RigChannelSpec& channel);
-// Index of the block that feeds an actuator channel's port (replaced on the firmware side).
-int input_source_block(const CompiledDiagram& compiled, const RigChannelSpec& channel);
 
 // "block.port[element]": how logs name a channel (rig.sensor.NAME, rig.command.NAME).
 std::string channel_name(const RigChannelSpec& channel);
