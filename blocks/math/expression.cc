@@ -51,12 +51,7 @@ Expression::Expression(const std::vector<std::string>& input_names, const std::s
   std::vector<int> used_inputs;
   std::vector<double> trial_values(std::max<size_t>(1, input_names.size()), 0.0);
   try {
-    auto parser = std::make_unique<mu::Parser>();
-    parser->DefineConst("pi", M_PI);
-    parser->DefineConst("e", M_E);
-    for (const auto& [name, value] : constants) parser->DefineConst(name, value);
-    for (int i = 0; i < num_inputs_; ++i) parser->DefineVar(input_names[i], &trial_values[i]);
-    parser->SetExpr(text);
+    const std::unique_ptr<mu::Parser> parser = unevaluated_parser(trial_values.data());
     // GetUsedVar parses without compiling for evaluation (the feedthrough needs it), then Eval
     // proves the formula compiles.
     const mu::varmap_type& used = parser->GetUsedVar();
@@ -87,21 +82,21 @@ class Expression::Scratch : public BlockScratch {
   std::unique_ptr<mu::Parser> parser;
 };
 
-std::unique_ptr<mu::Parser> Expression::make_parser(double* values) const {
+std::unique_ptr<mu::Parser> Expression::unevaluated_parser(double* values) const {
   auto parser = std::make_unique<mu::Parser>();
   parser->DefineConst("pi", M_PI);
   parser->DefineConst("e", M_E);
   for (const auto& [name, value] : constants_) parser->DefineConst(name, value);
   for (int i = 0; i < num_inputs_; ++i) parser->DefineVar(input_names_[i], &values[i]);
   parser->SetExpr(text_);
-  parser->Eval();  // compiles the bytecode now, so calc_outputs never parses (nor allocates)
   return parser;
 }
 
 std::unique_ptr<BlockScratch> Expression::make_scratch(const std::vector<Eigen::VectorXd>&) const {
   auto scratch = std::make_unique<Scratch>();
   scratch->inputs.assign(std::max(1, num_inputs_), 0.0);
-  scratch->parser = make_parser(scratch->inputs.data());
+  scratch->parser = unevaluated_parser(scratch->inputs.data());
+  scratch->parser->Eval();  // compiles the bytecode now, so calc_outputs never parses (nor allocates)
   return scratch;
 }
 

@@ -44,8 +44,9 @@ class Expression : public Block {
 
  private:
   class Scratch;
-  // A parser for the formula with the inputs bound to `values` (one per input).
-  std::unique_ptr<mu::Parser> make_parser(double* values) const;
+  // A parser set to the formula, with the inputs bound to `values` (one per input); not yet
+  // evaluated, so not yet compiled to bytecode.
+  std::unique_ptr<mu::Parser> unevaluated_parser(double* values) const;
 
   std::string formula_;
   std::string text_;  // the formula with newlines and tabs as spaces
