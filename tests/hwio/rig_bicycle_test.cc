@@ -10,12 +10,22 @@
 namespace rigflow::testing {
 namespace {
 
+// The period the rig runs at in this build. Under AddressSanitizer at -O1 the emulator's
+// bicycle step costs about 0.9-1.1 ms (measured by its pre-flight), so the rig's 1 ms period
+// is refused there; 2 ms keeps the pre-flight's 80 % budget with room (issue 21).
+#if defined(__SANITIZE_ADDRESS__)
+constexpr int kPeriodMilliseconds = 2;
+#else
+constexpr int kPeriodMilliseconds = 1;
+#endif
+
 TEST_F(RigLoopback, BicycleStaysUpInTheTurn) {
   const std::string rig = private_rig("diagrams/rigs/bicycle_udp.yaml");
   // The shared test machine stalls for longer than the real rig's 10 ms time-out.
   std::string text = file_text(rig);
   text.replace(text.find("sensor_timeout: 10 ms"), 21, "sensor_timeout: 100 ms");
   text.replace(text.find("watchdog: 50 ms"), 15, "watchdog: 150 ms");
+  text.replace(text.find("period: 1 ms"), 12, "period: " + std::to_string(kPeriodMilliseconds) + " ms");
   std::ofstream(rig) << text;
   const pid_t emulator = spawn_rigflow({"rig-emulator", "--rig", rig, "--plant", source_path("diagrams/rigs/bicycle_plant.yaml"),
                                         "--duration", "5", "--log", path("plant.csv")},
@@ -25,7 +35,7 @@ TEST_F(RigLoopback, BicycleStaysUpInTheTurn) {
   EXPECT_EQ(wait_exit(emulator), 0) << file_text(path("emulator.out.err"));
   ASSERT_EQ(rt.exit_code, 0) << rt.err << rt.out;
   const Csv log = read_csv(path("rt.csv"));
-  ASSERT_GT(log.rows.size(), 3000u);
+  ASSERT_GT(log.rows.size(), 3000u / kPeriodMilliseconds);  // 3.5 s of ticks, less the arming
   expect_complete_log(rt.out, log);
   const Csv plant = read_csv(path("plant.csv"));
   const int lean = plant.column("bike.lean[0]"), steer = plant.column("bike.steer[0]"),
@@ -41,7 +51,7 @@ TEST_F(RigLoopback, BicycleStaysUpInTheTurn) {
     last_steer = row[steer];
     last_speed = row[speed];
   }
-  ASSERT_GT(armed_rows, 3000);
+  ASSERT_GT(armed_rows, 3000 / kPeriodMilliseconds);
   EXPECT_LT(worst, 0.9) << "the bicycle fell";  // it starts at 0.671 rad
   EXPECT_NEAR(last_lean, 0.5839217482, 0.02);
   EXPECT_NEAR(last_steer, 0.1772256135, 0.02);
