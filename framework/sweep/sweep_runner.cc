@@ -134,7 +134,8 @@ RunResult SweepWorker::run(const RunPoint& point) {
   RunResult result;
   result.index = point.index;
   result.metrics.assign(spec_.metrics.size(), kNaN);
-  const std::map<std::string, std::string> overrides = overrides_for(spec_, point);
+  const std::vector<std::vector<double>> values = setting_values(spec_, point);  // evaluated once
+  const std::map<std::string, std::string> overrides = overrides_from(spec_, values);
   std::map<std::string, std::string> structural;
   for (const auto& [target, value] : overrides)
     if (!is_initial_state(target)) structural.emplace(target, value);
@@ -143,7 +144,6 @@ RunResult SweepWorker::run(const RunPoint& point) {
     built_structure_ = structural;
   } else {
     // Only initial states differ from the build: the compiled diagram serves this run as it is.
-    const std::vector<std::vector<double>> values = setting_values(spec_, point);
     for (size_t k = 0; k < values.size(); ++k)
       if (initial_blocks_[k] >= 0)
         simulator_->set_initial_state(initial_blocks_[k],

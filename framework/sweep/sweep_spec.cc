@@ -257,7 +257,10 @@ std::vector<std::vector<double>> setting_values(const SweepSpec& spec, const Run
 }
 
 std::map<std::string, std::string> overrides_for(const SweepSpec& spec, const RunPoint& point) {
-  const std::vector<std::vector<double>> values = setting_values(spec, point);
+  return overrides_from(spec, setting_values(spec, point));
+}
+
+std::map<std::string, std::string> overrides_from(const SweepSpec& spec, const std::vector<std::vector<double>>& values) {
   std::map<std::string, std::string> overrides;
   char number[32];
   for (size_t k = 0; k < spec.settings.size(); ++k) {

@@ -78,6 +78,8 @@ std::vector<std::vector<double>> setting_values(const SweepSpec& spec, const Run
 
 // The diagram overrides for one run ("plant.initial" -> "[0.1, 0, ...]").
 std::map<std::string, std::string> overrides_for(const SweepSpec& spec, const RunPoint& point);
+// The same from values setting_values already computed.
+std::map<std::string, std::string> overrides_from(const SweepSpec& spec, const std::vector<std::vector<double>>& values);
 
 // 64-bit FNV-1a of a text, as 16 hex digits (provenance, not security).
 std::string content_hash(const std::string& text);
