@@ -126,7 +126,9 @@ std::shared_ptr<const DesignResult> SwitchSupervisor::design(DesignContext& cont
   if (!s.operating_point_from.empty())
     context.set_parameter(operating_point_,
                           context.dependency_design_as<StateFeedbackDesign>(dependency, "an lqr block").x0);
-  build(context.parameter(coefficients_), context.parameter(operating_point_));  // expressions checked now
+  // Expressions that use designed values are checked now (the others were, when built).
+  if (!s.coefficients_from.empty() || !s.operating_point_from.empty())
+    build(context.parameter(coefficients_), context.parameter(operating_point_));
   return result;
 }
 
