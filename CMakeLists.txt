@@ -28,7 +28,9 @@ endif()
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
-  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+  # ccache caches compiles that use the tests' precompiled header only with this sloppiness.
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_SLOPPINESS=pch_defines,time_macros
+                                  ${CCACHE_PROGRAM})
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -47,6 +49,13 @@ set(RIGFLOW_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 add_subdirectory(framework)
 add_subdirectory(blocks)
 add_subdirectory(hwio)
+# Shared libraries: linked statically, framework, blocks and hwio were copied into each of the
+# ~80 test binaries, and linking them was MEASURED_LINK of the build. Without
+# -fno-semantic-interposition, -fPIC would keep calls between a library's own functions from
+# being inlined (the real-time path).
+foreach(library rigflow_framework rigflow_blocks rigflow_hwio)
+  target_compile_options(${library} PRIVATE -fno-semantic-interposition)
+endforeach()
 add_subdirectory(examples)
 add_subdirectory(bench)
 

@@ -13,7 +13,10 @@ configure: deps
 build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
-demo: build
+# The demo runs only the rigflow command (scripts/demo.sh), so only it and its libraries are
+# built: building everything first, the test binaries included, took most of `make demo`.
+demo: configure
+	cmake --build $(BUILD) -j $(JOBS) --target rigflow
 	bash scripts/demo.sh $(BUILD)
 
 # The suite, then a 60-second smoke of the loader fuzzer (issue 8): a finding fails the target.

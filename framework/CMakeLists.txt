@@ -4,7 +4,7 @@ file(GLOB FRAMEWORK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc
      ${CMAKE_CURRENT_SOURCE_DIR}/realtime/*.cc   # fixed-rate executor core
      ${CMAKE_CURRENT_SOURCE_DIR}/sweep/*.cc)     # parameter and initial-condition sweeps
 list(FILTER FRAMEWORK_SOURCES EXCLUDE REGEX ".*/cli_main\\.cc$")
-add_library(rigflow_framework STATIC ${FRAMEWORK_SOURCES})
+add_library(rigflow_framework SHARED ${FRAMEWORK_SOURCES})
 target_include_directories(rigflow_framework PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(rigflow_framework PRIVATE ${RIGFLOW_WARNINGS})
 target_link_libraries(rigflow_framework PUBLIC

@@ -15,11 +15,28 @@ if(RIGFLOW_SANITIZE)
   # malloc itself) cannot share; the ordinary build runs it.
   list(FILTER TEST_SOURCES EXCLUDE REGEX "/framework/allocation_test\\.cc$")
 endif()
+
+# One precompiled header of GoogleTest, Eigen and yaml-cpp for all test files: parsing them was
+# MEASURED_PCH. It is built once, in an object library with the tests' own flags, and
+# reused by every test whose flags match; the tests below that link Qt get Qt's definitions,
+# which a shared header must not differ in (clang refuses it), so they parse the headers.
+set(TEST_PCH_OWNER_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/test_pch_owner.cc)
+file(CONFIGURE OUTPUT ${TEST_PCH_OWNER_SOURCE} CONTENT "// Owns the tests' precompiled header.\n")
+add_library(rigflow_test_pch OBJECT ${TEST_PCH_OWNER_SOURCE})
+target_compile_options(rigflow_test_pch PRIVATE ${RIGFLOW_WARNINGS})
+target_link_libraries(rigflow_test_pch PRIVATE rigflow_test_support GTest::gtest_main)
+target_precompile_headers(rigflow_test_pch PRIVATE <gtest/gtest.h> <Eigen/Core> <yaml-cpp/yaml.h>
+                          <functional> <map> <memory> <string> <vector>)
+set(TESTS_LINKING_QT "/tests/(plot|monitor)/|/(draw|figures)_test\\.cc$")
+
 foreach(source ${TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
   target_compile_options(${name} PRIVATE ${RIGFLOW_WARNINGS})
   target_link_libraries(${name} PRIVATE rigflow_test_support GTest::gtest_main)
+  if(NOT source MATCHES "${TESTS_LINKING_QT}")
+    target_precompile_headers(${name} REUSE_FROM rigflow_test_pch)
+  endif()
   if(source MATCHES "/tests/plot/")
     target_link_libraries(${name} PRIVATE rigflow_plot Qt6::Gui)  # only these tests need Qt
     target_compile_definitions(${name} PRIVATE QT_NO_KEYWORDS)  # Qt's `signals` macro clashes with ours
