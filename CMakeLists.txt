@@ -46,13 +46,15 @@ find_package(Qt6 REQUIRED COMPONENTS Gui Svg)  # rigflow_plot (framework/plot) o
 
 set(RIGFLOW_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 
+# framework, blocks and hwio are shared libraries (their CMakeLists): linked statically they
+# were copied into each of the ~80 test binaries, and those links were MEASURED_LINK.
+# -fno-semantic-interposition lets a library still inline calls between its own functions,
+# which -fPIC alone would forbid (the real-time path). An edit inside a library relinks only
+# that library, not every program that loads it (a changed header still rebuilds its users).
+set(CMAKE_LINK_DEPENDS_NO_SHARED ON)
 add_subdirectory(framework)
 add_subdirectory(blocks)
 add_subdirectory(hwio)
-# Shared libraries: linked statically, framework, blocks and hwio were copied into each of the
-# ~80 test binaries, and linking them was MEASURED_LINK of the build. Without
-# -fno-semantic-interposition, -fPIC would keep calls between a library's own functions from
-# being inlined (the real-time path).
 foreach(library rigflow_framework rigflow_blocks rigflow_hwio)
   target_compile_options(${library} PRIVATE -fno-semantic-interposition)
 endforeach()

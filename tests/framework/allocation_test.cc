@@ -17,6 +17,7 @@
 #include <sstream>
 
 #include "framework/fixed_step.h"
+#include "framework/values.h"
 #include "tests/support/test_support.h"
 
 // --- counting allocation functions ---
@@ -122,7 +123,7 @@ class AllocationCount {
 void* volatile escaped = nullptr;
 
 TEST(AllocationCounter, CountsOperatorNewMallocAndEigenTemporaries) {
-  long counted_new = 0, counted_malloc = 0, counted_eigen = 0, outside = 0;
+  long counted_new = 0, counted_malloc = 0, counted_eigen = 0, counted_in_library = 0, outside = 0;
   {
     AllocationCount count;
     int* value = new int(42);
@@ -144,6 +145,16 @@ TEST(AllocationCounter, CountsOperatorNewMallocAndEigenTemporaries) {
     counted_eigen = count.so_far();
   }
   {
+    // The framework is a shared library: its own allocations (here the vector read_vector builds
+    // in values.cc) must reach these functions too, which the dynamic linker binds in its place.
+    const YAML::Node node = YAML::Load("[1, 2, 3]");
+    const Scope scope;
+    AllocationCount count;
+    const Eigen::VectorXd read = read_vector(node, scope, "test.yaml");
+    escaped = const_cast<double*>(read.data());
+    counted_in_library = count.so_far();
+  }
+  {
     const long before = allocations.load();
     escaped = new double(1.0);  // counting is off: must not be counted
     outside = allocations.load() - before;
@@ -152,6 +163,7 @@ TEST(AllocationCounter, CountsOperatorNewMallocAndEigenTemporaries) {
   EXPECT_EQ(counted_new, 1);
   EXPECT_EQ(counted_malloc, 1);
   EXPECT_GE(counted_eigen, 1);
+  EXPECT_GE(counted_in_library, 1);
   EXPECT_EQ(outside, 0);
 }
 
