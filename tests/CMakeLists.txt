@@ -17,9 +17,10 @@ if(RIGFLOW_SANITIZE)
 endif()
 
 # One precompiled header of GoogleTest, Eigen and yaml-cpp for all test files: parsing them was
-# MEASURED_PCH. It is built once, in an object library with the tests' own flags, and
-# reused by every test whose flags match; the tests below that link Qt get Qt's definitions,
-# which a shared header must not differ in (clang refuses it), so they parse the headers.
+# 27 % of compiling a test file (docs/build.md). It is built once, in an object library with
+# the tests' own flags, and reused by every test whose flags match. The tests below that link
+# Qt get Qt's definitions, which a shared header must not differ in (clang refuses it), so they
+# parse the headers themselves.
 set(TEST_PCH_OWNER_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/test_pch_owner.cc)
 file(CONFIGURE OUTPUT ${TEST_PCH_OWNER_SOURCE} CONTENT "// Owns the tests' precompiled header.\n")
 add_library(rigflow_test_pch OBJECT ${TEST_PCH_OWNER_SOURCE})
