@@ -28,7 +28,9 @@ endif()
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
-  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+  # ccache caches compiles that use the tests' precompiled header only with this sloppiness.
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_SLOPPINESS=pch_defines,time_macros
+                                  ${CCACHE_PROGRAM})
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -44,11 +46,31 @@ find_package(Qt6 REQUIRED COMPONENTS Gui Svg)  # rigflow_plot (framework/plot) o
 
 set(RIGFLOW_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 
+# framework, blocks and hwio are shared libraries (their CMakeLists): linked statically they
+# were copied into each of the 82 test binaries, 14.8 MB and 0.9 s of linking each instead of
+# 1.3 MB and 0.4 s (allocation_test, docs/build.md).
+# -fno-semantic-interposition lets a library still inline calls between its own functions,
+# which -fPIC alone would forbid (the real-time path). An edit inside a library relinks only
+# that library, not every program that loads it (a changed header still rebuilds its users).
+set(CMAKE_LINK_DEPENDS_NO_SHARED ON)
 add_subdirectory(framework)
 add_subdirectory(blocks)
 add_subdirectory(hwio)
+foreach(library rigflow_framework rigflow_blocks rigflow_hwio)
+  target_compile_options(${library} PRIVATE -fno-semantic-interposition)
+endforeach()
+# Eigen, yaml-cpp and the standard headers nearly every file includes, parsed once per target
+# instead of once per file (docs/build.md). The tests have a header of their own
+# (tests/CMakeLists.txt); the Qt libraries parse their headers themselves.
+foreach(target rigflow_framework rigflow_blocks rigflow_hwio rigflow)
+  target_precompile_headers(${target} PRIVATE <Eigen/Core> <yaml-cpp/yaml.h> <algorithm> <cmath>
+                            <functional> <map> <memory> <stdexcept> <string> <vector>)
+endforeach()
 add_subdirectory(examples)
-add_subdirectory(bench)
+# The benchmarks are timed, not tested: a sanitized build leaves them out (make test-asan).
+if(NOT RIGFLOW_SANITIZE)
+  add_subdirectory(bench)
+endif()
 
 enable_testing()
 add_subdirectory(tests)

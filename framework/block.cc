@@ -54,7 +54,7 @@ bool Block::widths_resolved() const {
 
 int Block::declare_input(const std::string& name, int width) {
   if (input_index(name) >= 0) throw std::logic_error("input '" + name + "' declared twice");
-  inputs_.push_back({name, width});
+  inputs_.push_back({name, width, {}});
   for (auto& row : feedthrough_) row.push_back(true);
   return static_cast<int>(inputs_.size()) - 1;
 }
@@ -69,7 +69,7 @@ int Block::declare_output(const std::string& name, int width, Feedthrough feedth
 int Block::declare_output(const std::string& name, int width,
                           const std::vector<int>& feedthrough_inputs) {
   if (output_index(name) >= 0) throw std::logic_error("output '" + name + "' declared twice");
-  outputs_.push_back({name, width});
+  outputs_.push_back({name, width, {}});
   std::vector<bool> row(inputs_.size(), false);
   for (int i : feedthrough_inputs) row.at(i) = true;
   feedthrough_.push_back(row);

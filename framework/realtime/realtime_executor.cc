@@ -234,7 +234,7 @@ double RealtimeExecutor::preflight() {
             << worst_seconds * 1e6 << " us, more than " << options_.preflight_budget * 100 << " % of the period "
             << options_.period * 1e6 << " us; choose a period of at least "
             << worst_seconds / options_.preflight_budget * 1e6 << " us";
-    throw std::runtime_error(message.str());
+    throw PreflightRefusal(message.str());
   }
   preflight_done_ = true;
   return worst_seconds;

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "framework/compiled_diagram.h"
+#include "framework/error.h"
 #include "framework/fixed_step.h"
 #include "framework/realtime/ring_buffer.h"
 #include "framework/realtime/statistics.h"
@@ -92,6 +93,14 @@ struct RealtimeOptions {
   TickObserver* observer = nullptr;  // not owned; may be null
 };
 
+// The pre-flight found the period too short for the diagram's measured compute time. A choice
+// of the user's (the rig file's period, or --period), so rigflow reports it as a plain error
+// with exit status 1, not as an internal one.
+class PreflightRefusal : public SimulationError {
+ public:
+  using SimulationError::SimulationError;
+};
+
 enum class StopReason { kNone, kDuration, kRequested, kOverruns, kIoFailure };
 const char* to_string(StopReason reason);
 
@@ -105,7 +114,7 @@ class RealtimeExecutor {
   RealtimeExecutor& operator=(const RealtimeExecutor&) = delete;
 
   // Runs the diagram's ticks without waiting and without the IO; returns the worst compute
-  // time in seconds. Throws std::runtime_error if it exceeds preflight_budget * period.
+  // time in seconds. Throws PreflightRefusal if it exceeds preflight_budget * period.
   double preflight();
   // Pre-flight (unless preflight() already ran and nothing ticked since), then starts the loop
   // thread (and the writer thread). Throws on refusal.

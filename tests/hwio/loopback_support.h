@@ -97,6 +97,45 @@ class RigLoopback : public ::testing::Test {
     return spawn_rigflow(arguments, path("rt.out"));
   }
 
+  // Starts `rigflow rt DIAGRAM --rig RIG` in the background for `seconds` (log rt.csv, output
+  // rt.out here), willing to wait a minute for the rig, and returns once it waits for the rig's
+  // first frame. An emulator started after this begins its clock within milliseconds of rt
+  // arming, so faults timed on the emulator's clock (`--fault gap=1:0.4`) fall where the test
+  // means them, and a short emulator run is not over before rt is ready, however long rt took
+  // to start (ASan, a loaded machine).
+  pid_t start_rt_first(const std::string& diagram, const std::string& rig, double seconds,
+                       const std::vector<std::string>& extra = {}) {
+    std::vector<std::string> arguments = {"rt", diagram, "--rig", rig, "--duration", std::to_string(seconds),
+                                          "--log", path("rt.csv"), "--connect-timeout", "60"};
+    arguments.insert(arguments.end(), extra.begin(), extra.end());
+    std::filesystem::remove(path("rt.out.err"));  // an earlier run's, which would already match
+    const pid_t rt = spawn_rigflow(arguments, path("rt.out"));
+    EXPECT_TRUE(wait_for_text(path("rt.out.err"), "waiting for the rig", 60)) << file_text(path("rt.out.err"));
+    return rt;
+  }
+  pid_t start_pendulum_rt_first(const std::string& rig, double seconds, const std::vector<std::string>& extra = {}) {
+    return start_rt_first(source_path("diagrams/tlip_momentum.yaml"), rig, seconds, extra);
+  }
+  // Waits for an rt started in the background; its exit status and what it printed.
+  CommandResult finished_rt(pid_t rt) {
+    const int exit_code = wait_exit(rt);
+    return {exit_code, file_text(path("rt.out")), file_text(path("rt.out.err"))};
+  }
+  // Polls `condition` every 10 ms until it holds; false after `seconds`.
+  template <class Condition>
+  static bool poll_until(Condition condition, double seconds) {
+    for (int polls = static_cast<int>(seconds * 100); polls > 0; --polls) {
+      if (condition()) return true;
+      usleep(10000);
+    }
+    return false;
+  }
+  // Waits until `file` contains `text`; false after `seconds`.
+  static bool wait_for_text(const std::string& file, const std::string& text, double seconds) {
+    return poll_until(
+        [&] { return std::filesystem::exists(file) && file_text(file).find(text) != std::string::npos; }, seconds);
+  }
+
   // rt's summary (`rt_output`) reports every row of `log` written and none dropped, and the
   // ticks are consecutive except after an overrun, whose skipped periods show as a gap.
   static void expect_complete_log(const std::string& rt_output, const Csv& log) {
@@ -112,6 +151,16 @@ class RigLoopback : public ::testing::Test {
         ASSERT_EQ(log.rows[r][tick], log.rows[r - 1][tick] + 1) << "row " << r;
       }
     }
+  }
+  // The run went to its end: the last logged tick is `last`, or an overrun in the last rows
+  // skipped past it (an overrun skips whole periods, and the loop stops at its duration).
+  static void expect_ran_to_tick(const Csv& log, double last) {
+    ASSERT_GE(log.rows.size(), 2u);
+    const int tick = log.column("tick"), overrun = log.column("overrun");
+    const double logged = log.rows.back()[tick];
+    const bool overran_at_the_end = log.rows.back()[overrun] != 0 || log.rows.end()[-2][overrun] != 0;
+    EXPECT_TRUE(logged == last || (overran_at_the_end && logged < last))
+        << "the last tick is " << logged << ", not " << last;
   }
   // The emulated pendulum (its log `plant`) never came near falling while the firmware was
   // armed; returns theta1 at the last armed row (NaN if it never was armed).

@@ -2,7 +2,10 @@
 // (diagrams/rigs/bicycle_plant.yaml) against `rigflow rt diagrams/bicycle_turn_lq.yaml`.
 // Started 5 degrees off the R = 5 m turn's posture, it must stay up and settle on the posture
 // that `rigflow turn` computes (lean 0.5839 rad, steer 0.1772 rad, see the diagram), at 6 m/s.
+#include <algorithm>
 #include <cmath>
+#include <iostream>
+#include <regex>
 #include <string>
 
 #include "tests/hwio/loopback_support.h"
@@ -10,33 +13,46 @@
 namespace rigflow::testing {
 namespace {
 
-// The period the rig runs at in this build. Under AddressSanitizer at -O1 the emulator's
-// bicycle step costs about 0.9-1.1 ms (measured by its pre-flight), so the rig's 1 ms period
-// is refused there; 2 ms keeps the pre-flight's 80 % budget with room (issue 21).
-#if defined(__SANITIZE_ADDRESS__)
-constexpr int kPeriodMilliseconds = 2;
-#else
-constexpr int kPeriodMilliseconds = 1;
-#endif
+// The rig's period in this build and on this machine, from the emulator's own pre-flight
+// (issue 21): three times its worst bicycle step, and the rig file's 1 ms where that fits.
+// Under AddressSanitizer at -O1 the step costs about 0.9-1.1 ms, so the period becomes 3-4 ms
+// there; the checks below count rows per period, so they hold at any period.
+int period_for_this_build(const std::string& rig, const std::string& plant) {
+  const CommandResult probe = run_rigflow("rig-emulator --rig " + rig + " --plant " + plant + " --duration 0.05");
+  // Accepted: the summary's "(pre-flight worst 412.3 us)"; refused: "... ticks is 1055.68 us".
+  std::smatch match;
+  const std::string said = probe.out + probe.err;
+  if (!std::regex_search(said, match, std::regex("(pre-flight worst|ticks is) ([0-9.]+) us"))) {
+    ADD_FAILURE() << "the emulator's pre-flight reported no compute time:\n" << said;
+    return 1;
+  }
+  const double worst_milliseconds = std::stod(match[2].str()) / 1000;
+  return std::max(1, static_cast<int>(std::ceil(3 * worst_milliseconds)));
+}
 
 TEST_F(RigLoopback, BicycleStaysUpInTheTurn) {
   const std::string rig = private_rig("diagrams/rigs/bicycle_udp.yaml");
+  const std::string plant = source_path("diagrams/rigs/bicycle_plant.yaml");
   // The shared test machine stalls for longer than the real rig's 10 ms time-out.
   std::string text = file_text(rig);
   text.replace(text.find("sensor_timeout: 10 ms"), 21, "sensor_timeout: 100 ms");
   text.replace(text.find("watchdog: 50 ms"), 15, "watchdog: 150 ms");
-  text.replace(text.find("period: 1 ms"), 12, "period: " + std::to_string(kPeriodMilliseconds) + " ms");
   std::ofstream(rig) << text;
-  const pid_t emulator = spawn_rigflow({"rig-emulator", "--rig", rig, "--plant", source_path("diagrams/rigs/bicycle_plant.yaml"),
+  const int period_ms = period_for_this_build(rig, plant);
+  std::cout << "rig period " << period_ms << " ms" << std::endl;
+  text.replace(text.find("period: 1 ms"), 12, "period: " + std::to_string(period_ms) + " ms");
+  std::ofstream(rig) << text;
+  const pid_t rt = start_rt_first(source_path("diagrams/bicycle_turn_lq.yaml"), rig, 3.5);
+  const pid_t emulator = spawn_rigflow({"rig-emulator", "--rig", rig, "--plant", plant,
                                         "--duration", "5", "--log", path("plant.csv")},
                                        path("emulator.out"));
-  CommandResult rt = run_rigflow("rt " + source_path("diagrams/bicycle_turn_lq.yaml") + " --rig " + rig +
-                                 " --duration 3.5 --log " + path("rt.csv"));
+  const int rt_exit = wait_exit(rt);
   EXPECT_EQ(wait_exit(emulator), 0) << file_text(path("emulator.out.err"));
-  ASSERT_EQ(rt.exit_code, 0) << rt.err << rt.out;
+  const CommandResult run{rt_exit, file_text(path("rt.out")), file_text(path("rt.out.err"))};
+  ASSERT_EQ(run.exit_code, 0) << run.err << run.out;
   const Csv log = read_csv(path("rt.csv"));
-  ASSERT_GT(log.rows.size(), 3000u / kPeriodMilliseconds);  // 3.5 s of ticks, less the arming
-  expect_complete_log(rt.out, log);
+  ASSERT_GT(log.rows.size(), 3000u / period_ms);  // 3.5 s of ticks, less the arming
+  expect_complete_log(run.out, log);
   const Csv plant = read_csv(path("plant.csv"));
   const int lean = plant.column("bike.lean[0]"), steer = plant.column("bike.steer[0]"),
             speed = plant.column("bike.forward_speed[0]"), armed = plant.column("firmware.armed");
@@ -51,7 +67,7 @@ TEST_F(RigLoopback, BicycleStaysUpInTheTurn) {
     last_steer = row[steer];
     last_speed = row[speed];
   }
-  ASSERT_GT(armed_rows, 3000 / kPeriodMilliseconds);
+  ASSERT_GT(armed_rows, 3000 / period_ms);
   EXPECT_LT(worst, 0.9) << "the bicycle fell";  // it starts at 0.671 rad
   EXPECT_NEAR(last_lean, 0.5839217482, 0.02);
   EXPECT_NEAR(last_steer, 0.1772256135, 0.02);

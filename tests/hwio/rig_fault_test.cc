@@ -14,7 +14,7 @@
 namespace rigflow::testing {
 namespace {
 
-constexpr double kPeriod = 1e-3, kWatchdog = 0.150, kSensorTimeout = 0.100;  // tlip_udp_test.yaml
+constexpr double kPeriod = 1e-3, kWatchdog = 0.250, kSensorTimeout = 0.200;  // tlip_udp_test.yaml
 
 // The number before `label` in `text` ("... 12 duplicated ..."), or -1.
 long count_before(const std::string& text, const std::string& label) {
@@ -25,12 +25,14 @@ long count_before(const std::string& text, const std::string& label) {
 
 class RigFaults : public RigLoopback {
  protected:
-  // Runs the emulator with `faults` and rt for `seconds`; returns rt's result.
+  // Runs the emulator with `faults` and rt for `seconds`; returns rt's result. rt starts first,
+  // so the faults' times on the emulator's clock are times after rt armed.
   CommandResult run(const std::string& faults, double seconds, double emulator_seconds) {
     rig_ = private_rig("tests/hwio/rigs/tlip_udp_test.yaml");
+    const pid_t rt_pid = start_pendulum_rt_first(rig_, seconds);
     const pid_t emulator =
         start_pendulum_emulator(rig_, emulator_seconds, {"--log", path("plant.csv"), "--fault", faults});
-    CommandResult rt = run_pendulum_rt(rig_, seconds);
+    CommandResult rt = finished_rt(rt_pid);
     emulator_exit_ = wait_exit(emulator);
     return rt;
   }
@@ -99,8 +101,8 @@ TEST_F(RigFaults, ACutLinkIsASensorTimeOutAndTheFirmwareWatchdogSetsTheMotorSafe
 
 TEST_F(RigFaults, AHostKilledMidRunLeavesTheFirmwareWatchdogToSetTheMotorSafe) {
   rig_ = private_rig("tests/hwio/rigs/tlip_udp_test.yaml");
+  const pid_t rt = start_pendulum_rt_first(rig_, 10);
   const pid_t emulator = start_pendulum_emulator(rig_, 6, {"--log", path("plant.csv")});
-  const pid_t rt = start_pendulum_rt(rig_, 10);
   // Killed once its loop has run for a while (its log has grown past ~1000 rows), at most
   // after 4 s: a loaded machine may take long to start it.
   for (int i = 0; i < 400; ++i) {

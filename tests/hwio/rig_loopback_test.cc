@@ -19,8 +19,9 @@ namespace {
 
 TEST_F(RigLoopback, UdpPendulumStaysBalancedAndEveryTickIsLogged) {
   const std::string rig = private_rig("tests/hwio/rigs/tlip_udp_test.yaml");
+  const pid_t rt_pid = start_pendulum_rt_first(rig, 5);
   const pid_t emulator = start_pendulum_emulator(rig, 6.5, {"--log", path("plant.csv")});
-  CommandResult rt = run_pendulum_rt(rig, 5);
+  const CommandResult rt = finished_rt(rt_pid);
   const int emulator_exit = wait_exit(emulator);
   ASSERT_EQ(rt.exit_code, 0) << rt.err << rt.out;
   EXPECT_EQ(emulator_exit, 0) << file_text(path("emulator.out.err"));
@@ -30,7 +31,7 @@ TEST_F(RigLoopback, UdpPendulumStaysBalancedAndEveryTickIsLogged) {
   const Csv log = read_csv(path("rt.csv"));
   ASSERT_GT(log.rows.size(), 4000u);
   expect_complete_log(rt.out, log);
-  EXPECT_EQ(log.rows.back()[log.column("tick")], 5000);
+  expect_ran_to_tick(log, 5000);
   // The emulated pendulum stays balanced while the controller runs: theta1 heads back to the
   // trim 0.135607 rad of the paper and never comes near falling over.
   EXPECT_NEAR(expect_pendulum_upright(read_csv(path("plant.csv"))), 0.135607, 0.05);
@@ -40,7 +41,9 @@ TEST_F(RigLoopback, SerialPendulumStaysBalancedAndEveryTickIsLogged) {
   const std::string rig = private_rig("tests/hwio/rigs/tlip_serial_test.yaml");
   const pid_t emulator =
       start_pendulum_emulator(rig, 6.5, {"--log", path("plant.csv"), "--pty", pseudo_terminal()});
-  usleep(300000);  // the emulator creates the device the host opens
+  // The emulator creates the device the host opens (so rt cannot start first here).
+  ASSERT_TRUE(poll_until([&] { return std::filesystem::exists(pseudo_terminal()); }, 30))
+      << file_text(path("emulator.out.err"));
   CommandResult rt = run_pendulum_rt(rig, 5);
   const int emulator_exit = wait_exit(emulator);
   ASSERT_EQ(rt.exit_code, 0) << rt.err << rt.out;
@@ -48,7 +51,7 @@ TEST_F(RigLoopback, SerialPendulumStaysBalancedAndEveryTickIsLogged) {
   const Csv log = read_csv(path("rt.csv"));
   ASSERT_GT(log.rows.size(), 4000u);
   expect_complete_log(rt.out, log);
-  EXPECT_EQ(log.rows.back()[log.column("tick")], 5000);
+  expect_ran_to_tick(log, 5000);
   EXPECT_EQ(log.rows.back()[log.column("rig.crc_errors")], 0);
   EXPECT_NEAR(expect_pendulum_upright(read_csv(path("plant.csv"))), 0.135607, 0.05);
 }
@@ -75,17 +78,18 @@ TEST_F(RigLoopback, KilledEmulatorIsASensorTimeOutWithACompleteLog) {
   EXPECT_NE(rt.err.find("sensor time-out"), std::string::npos) << rt.err;
   const Csv log = read_csv(path("rt.csv"));
   expect_complete_log(rt.out, log);
-  // The last logged tick is the one that detected the time-out: about 100 ms after the kill.
+  // The last logged tick is the one that detected the time-out: about 200 ms after the kill.
   const double last = log.rows.back()[log.column("t")];
   EXPECT_GT(last, 0.5);
   EXPECT_LT(last, 4.0);
-  EXPECT_GT(log.rows.back()[log.column("rig.sensor_age")], 0.1);
+  EXPECT_GT(log.rows.back()[log.column("rig.sensor_age")], 0.2);  // the rig's sensor_timeout
 }
 
 TEST_F(RigLoopback, CorruptedFramesAreCountedAndRejected) {
   const std::string rig = private_rig("tests/hwio/rigs/tlip_udp_test.yaml");
+  const pid_t rt_pid = start_pendulum_rt_first(rig, 2);
   const pid_t emulator = start_pendulum_emulator(rig, 3.5, {"--fault", "corrupt=0.05,seed=3"});
-  CommandResult rt = run_pendulum_rt(rig, 2);
+  const CommandResult rt = finished_rt(rt_pid);
   wait_exit(emulator);
   ASSERT_EQ(rt.exit_code, 0) << rt.err;
   const Csv log = read_csv(path("rt.csv"));
@@ -101,9 +105,11 @@ TEST_F(RigLoopback, CorruptedFramesAreCountedAndRejected) {
 
 TEST_F(RigLoopback, SigtermDisarmsFlushesTheLogAndExitsZero) {
   const std::string rig = private_rig("tests/hwio/rigs/tlip_udp_test.yaml");
+  const pid_t rt = start_pendulum_rt_first(rig, 20);
   const pid_t emulator = start_pendulum_emulator(rig, 4, {"--log", path("plant.csv")});
-  const pid_t rt = start_pendulum_rt(rig, 20);
-  usleep(2000000);
+  // The signal comes a second after rt armed, into a running loop with rows in its log.
+  EXPECT_TRUE(wait_for_text(path("rt.out.err"), "rt: armed", 30)) << file_text(path("rt.out.err"));
+  usleep(1000000);
   kill(rt, SIGTERM);
   EXPECT_EQ(wait_exit(rt), 0) << file_text(path("rt.out.err"));
   EXPECT_EQ(wait_exit(emulator), 0);
@@ -121,8 +127,9 @@ TEST_F(RigLoopback, SigtermDisarmsFlushesTheLogAndExitsZero) {
 
 TEST_F(RigLoopback, StuckGyroIsDetected) {
   const std::string rig = private_rig("tests/hwio/rigs/tlip_udp_test.yaml");
+  const pid_t rt_pid = start_pendulum_rt_first(rig, 3);
   const pid_t emulator = start_pendulum_emulator(rig, 4, {"--fault", "stuck=1:0.01@1.5"});
-  CommandResult rt = run_pendulum_rt(rig, 3);
+  const CommandResult rt = finished_rt(rt_pid);
   wait_exit(emulator);
   EXPECT_EQ(rt.exit_code, 1) << rt.err;
   EXPECT_NE(rt.err.find("sensor plant.x[1] is stuck"), std::string::npos) << rt.err;
@@ -133,13 +140,16 @@ TEST_F(RigLoopback, StuckGyroIsDetected) {
 
 TEST_F(RigLoopback, GapLongerThanTheTimeOutStopsAShorterOneDoesNot) {
   const std::string rig = private_rig("tests/hwio/rigs/tlip_udp_test.yaml");
-  for (const char* gap : {"gap=1:0.03", "gap=1:0.4"}) {
-    const bool long_gap = std::string(gap) == "gap=1:0.4";
+  for (const char* gap : {"gap=1:0.03", "gap=1:0.6"}) {  // either side of the 200 ms time-out
+    const bool long_gap = std::string(gap) == "gap=1:0.6";
+    // rt first: the gap at the emulator's 1 s then comes 1 s after rt armed, not during rt's
+    // start-up (which under ASan or load can take longer than 1 s).
+    const pid_t rt = start_pendulum_rt_first(rig, 2);
     const pid_t emulator = start_pendulum_emulator(rig, 3.5, {"--fault", gap});
-    CommandResult rt = run_pendulum_rt(rig, 2);
+    const CommandResult finished = finished_rt(rt);
     wait_exit(emulator);
-    EXPECT_EQ(rt.exit_code, long_gap ? 1 : 0) << gap << ": " << rt.err;
-    EXPECT_EQ(rt.err.find("sensor time-out") != std::string::npos, long_gap) << gap << ": " << rt.err;
+    EXPECT_EQ(finished.exit_code, long_gap ? 1 : 0) << gap << ": " << finished.err;
+    EXPECT_EQ(finished.err.find("sensor time-out") != std::string::npos, long_gap) << gap << ": " << finished.err;
   }
 }
 
@@ -150,6 +160,27 @@ TEST_F(RigLoopback, RigFileWithoutSafetyEnvelopeIsRefused) {
   EXPECT_EQ(rt.exit_code, 1);
   EXPECT_NE(rt.err.find("bad.yaml:5:5: error:"), std::string::npos) << rt.err;
   EXPECT_NE(rt.err.find("safety envelope is mandatory"), std::string::npos) << rt.err;
+}
+
+// A period no tick can meet (10 ns): both sides' pre-flights refuse it with a plain error that
+// names the period and the measured compute time, and exit status 1, which rigflow keeps for
+// the user's errors (3 is for its own bugs: issue 21).
+TEST_F(RigLoopback, PreflightRefusalIsAPlainErrorOnBothSides) {
+  std::string text = file_text(private_rig("tests/hwio/rigs/tlip_udp_test.yaml"));
+  const std::string period = "period: 1 ms";
+  ASSERT_NE(text.find(period), std::string::npos);
+  text.replace(text.find(period), period.size(), "period: 1e-8");
+  std::ofstream(path("too_fast.yaml")) << text;
+  const CommandResult emulator =
+      run_rigflow("rig-emulator --rig " + path("too_fast.yaml") + " --plant " +
+                  source_path("diagrams/rigs/tlip_plant.yaml") + " --duration 1");
+  const CommandResult rt = run_pendulum_rt(path("too_fast.yaml"), 1);
+  for (const CommandResult* side : {&emulator, &rt}) {
+    EXPECT_EQ(side->exit_code, 1) << side->err;
+    EXPECT_NE(side->err.find("error: pre-flight: the worst compute time"), std::string::npos) << side->err;
+    EXPECT_NE(side->err.find("of the period 0.01 us; choose a period of at least"), std::string::npos) << side->err;
+    EXPECT_EQ(side->err.find("internal"), std::string::npos) << side->err;
+  }
 }
 
 }  // namespace

@@ -18,8 +18,9 @@ bool bitwise_equal(double a, double b) { return std::memcmp(&a, &b, sizeof(doubl
 TEST_F(RigLoopback, ReplayReproducesEveryCommandAndReportsTheFirstDifference) {
   const std::string rig = private_rig("tests/hwio/rigs/tlip_udp_test.yaml");
   const std::string diagram = source_path("diagrams/tlip_momentum.yaml");
+  const pid_t rt_pid = start_pendulum_rt_first(rig, 2);
   const pid_t emulator = start_pendulum_emulator(rig, 3.5);
-  CommandResult rt = run_pendulum_rt(rig, 2);
+  const CommandResult rt = finished_rt(rt_pid);
   wait_exit(emulator);
   ASSERT_EQ(rt.exit_code, 0) << rt.err;
   const Csv log = read_csv(path("rt.csv"));

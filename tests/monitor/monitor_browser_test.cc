@@ -126,8 +126,11 @@ TEST_F(RigLoopback, BrowserMovesTheOperatingPointAndThePendulumSettlesThere) {
   std::cout << "trim at theta2 = -19 deg: theta1 = " << to.theta1 << " rad, V0 = " << to.voltage
             << " V (at -20 deg: " << from.theta1 << " rad, " << from.voltage << " V)" << std::endl;  // flushed: forks follow
   const std::string rig = private_rig("tests/hwio/rigs/tlip_udp_test.yaml");
-  const pid_t emulator = start_pendulum_emulator(rig, 21);
-  const pid_t rt = start_pendulum_rt(rig, 19, {"--monitor", "127.0.0.1:0"});
+  // rt first, then the emulator (so rt's start-up does not eat into the run), both long enough
+  // for Chromium's start and the page's script on a loaded machine; rt is stopped with SIGTERM
+  // once the page has reported, and the emulator after it.
+  const pid_t rt = start_pendulum_rt_first(rig, 120, {"--monitor", "127.0.0.1:0"});
+  const pid_t emulator = start_pendulum_emulator(rig, 130);
   std::string url;
   const bool armed = eventually(
       [&] {
@@ -137,7 +140,7 @@ TEST_F(RigLoopback, BrowserMovesTheOperatingPointAndThePendulumSettlesThere) {
           url = match[1].str();
         return !url.empty() && err.find("rt: armed") != std::string::npos;
       },
-      10);
+      30);
   if (!armed) {
     kill(rt, SIGTERM);
     kill(emulator, SIGTERM);
@@ -181,12 +184,14 @@ TEST_F(RigLoopback, BrowserMovesTheOperatingPointAndThePendulumSettlesThere) {
         if (!browser_ended && waitpid(browser, &browser_status, WNOHANG) == browser) browser_ended = true;
         return !report.empty() || browser_ended;
       },
-      25);
+      90);
   if (!browser_ended) {
     kill(-browser, SIGTERM);
     waitpid(browser, &browser_status, 0);
   }
+  kill(rt, SIGTERM);  // rt disarms, flushes its log and exits 0
   const int rt_exit = wait_exit(rt);
+  kill(emulator, SIGTERM);
   wait_exit(emulator);
   if (report.empty() && browser_ended)
     GTEST_SKIP() << "Chromium could not start (it exited before the page reported):\n" << file_text(path("chromium.err"));
