@@ -402,7 +402,7 @@ DiagramSpec load_diagram_text(const std::string& text, const std::string& file, 
       throw UserError("--set " + key + ": the diagram has no parameter '" + key + "'" +
                       did_you_mean(key, [&] {
                         std::vector<std::string> names;
-                        for (const auto& [name, value] : spec.scope->scalars()) names.push_back(name);
+                        for (const auto& [name, known_value] : spec.scope->scalars()) names.push_back(name);
                         return names;
                       }()));
   std::vector<std::string> file_stack = {std::filesystem::path(file).lexically_normal().string()};

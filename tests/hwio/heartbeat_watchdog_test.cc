@@ -185,7 +185,9 @@ TEST_F(FirmwareSide, WatchdogSetsTheActuatorsSafeOnceCommandsStopDespiteHeartbea
   // (100 ms) may trip only after that time has passed, and must at the first tick after it.
   const auto watchdog = std::chrono::milliseconds(100);
   EXPECT_GT(after[trip] - last_command_before, watchdog);
-  if (trip > 0) EXPECT_LE(before[trip - 1] - last_command_after, watchdog);
+  if (trip > 0) {
+    EXPECT_LE(before[trip - 1] - last_command_after, watchdog);
+  }
   // The rig reports it: its frames after the trip are not armed and say "watchdog tripped".
   const std::vector<Frame> frames = drain(host_);
   ASSERT_FALSE(frames.empty());

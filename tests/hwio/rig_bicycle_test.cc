@@ -32,18 +32,18 @@ int period_for_this_build(const std::string& rig, const std::string& plant) {
 
 TEST_F(RigLoopback, BicycleStaysUpInTheTurn) {
   const std::string rig = private_rig("diagrams/rigs/bicycle_udp.yaml");
-  const std::string plant = source_path("diagrams/rigs/bicycle_plant.yaml");
+  const std::string plant_diagram = source_path("diagrams/rigs/bicycle_plant.yaml");
   // The shared test machine stalls for longer than the real rig's 10 ms time-out.
   std::string text = file_text(rig);
   text.replace(text.find("sensor_timeout: 10 ms"), 21, "sensor_timeout: 100 ms");
   text.replace(text.find("watchdog: 50 ms"), 15, "watchdog: 150 ms");
   std::ofstream(rig) << text;
-  const int period_ms = period_for_this_build(rig, plant);
+  const int period_ms = period_for_this_build(rig, plant_diagram);
   std::cout << "rig period " << period_ms << " ms" << std::endl;
   text.replace(text.find("period: 1 ms"), 12, "period: " + std::to_string(period_ms) + " ms");
   std::ofstream(rig) << text;
   const pid_t rt = start_rt_first(source_path("diagrams/bicycle_turn_lq.yaml"), rig, 3.5);
-  const pid_t emulator = spawn_rigflow({"rig-emulator", "--rig", rig, "--plant", plant,
+  const pid_t emulator = spawn_rigflow({"rig-emulator", "--rig", rig, "--plant", plant_diagram,
                                         "--duration", "5", "--log", path("plant.csv")},
                                        path("emulator.out"));
   const int rt_exit = wait_exit(rt);
