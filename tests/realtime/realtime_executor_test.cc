@@ -361,7 +361,7 @@ TEST(RealtimeExecutor, PreflightRefusesAPeriodItCannotMeet) {
   try {
     executor.start();
     FAIL() << "a 200 us block was accepted at a 100 us period";
-  } catch (const PreflightRefusal& e) {  // a SimulationError: rigflow exits 1 with a plain error
+  } catch (const realtime::PreflightRefusal& e) {  // a SimulationError: rigflow exits 1 with a plain error
     EXPECT_NE(std::string(e.what()).find("pre-flight"), std::string::npos) << e.what();
   }
   RealtimeExecutor relaxed(*compiled, quiet_options(1e-3, 0.01));
