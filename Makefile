@@ -33,15 +33,18 @@ clean:
 # Hardening (issue 8): the whole suite under ASan+UBSan, and the loader fuzzer.
 # -O1 keeps the sanitized suite within a few times the normal run time (-O0 is ~10x slower).
 SECONDS ?= 60
-# The sanitized tests one at a time: the real-time and browser tests keep their timing margins
-# (measured times in docs/hardening.md).
-ASAN_TEST_JOBS ?= 1
+# The sanitized tests labelled `timing` (real time, the rig, the monitor and the browser:
+# docs/hardening.md) run one at a time so they keep their margins; the others ASAN_TEST_JOBS
+# at a time.
+ASAN_TEST_JOBS ?= 2
+ASAN_ENV = ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0 \
+	UBSAN_OPTIONS=print_stacktrace=1
 .PHONY: test-asan fuzz
 test-asan: deps
 	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g1 -O1" -DRIGFLOW_SANITIZE=ON
 	cmake --build build-asan -j $(JOBS)
-	cd build-asan && ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0 \
-	  UBSAN_OPTIONS=print_stacktrace=1 ctest --output-on-failure -j $(ASAN_TEST_JOBS)
+	cd build-asan && $(ASAN_ENV) ctest --output-on-failure -LE timing -j $(ASAN_TEST_JOBS)
+	cd build-asan && $(ASAN_ENV) ctest --output-on-failure -L timing -j 1
 
 fuzz: deps
 	CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRIGFLOW_FUZZ=ON

@@ -28,6 +28,7 @@ target_compile_options(rigflow_test_pch PRIVATE ${RIGFLOW_WARNINGS})
 target_link_libraries(rigflow_test_pch PRIVATE rigflow_test_support GTest::gtest_main)
 target_precompile_headers(rigflow_test_pch PRIVATE <gtest/gtest.h> <Eigen/Core> <yaml-cpp/yaml.h>
                           <functional> <map> <memory> <string> <vector>)
+set(TESTS_ON_WALL_CLOCK_TIME "/tests/(realtime|hwio|monitor)/|/framework/hostile_yaml_test\\.cc$")
 set(TESTS_LINKING_QT "/tests/(plot|monitor)/|/(draw|figures)_test\\.cc$")
 
 foreach(source ${TEST_SOURCES})
@@ -42,7 +43,15 @@ foreach(source ${TEST_SOURCES})
     target_link_libraries(${name} PRIVATE rigflow_plot Qt6::Gui)  # only these tests need Qt
     target_compile_definitions(${name} PRIVATE QT_NO_KEYWORDS)  # Qt's `signals` macro clashes with ours
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  # The tests that race real time (docs/hardening.md, "Tests that depend on wall-clock time")
+  # carry the label `timing`: the sanitized suite runs them one at a time, the others two at
+  # a time (make test-asan).
+  if(source MATCHES "${TESTS_ON_WALL_CLOCK_TIME}")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                         PROPERTIES LABELS timing)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  endif()
 endforeach()
 
 # Diagram pictures: the picture model is tested on rigflow_draw itself; the command's SVG is read
@@ -55,7 +64,7 @@ target_compile_definitions(draw_test PRIVATE QT_NO_KEYWORDS)  # Qt's `signals` m
 # The fault-injected soak of the rig path, 30 s (scripts/soak.py; `make soak` runs it longer).
 add_test(NAME rig_soak_30s COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/soak.py --seconds 30
                                    --build ${CMAKE_BINARY_DIR} --out ${CMAKE_BINARY_DIR}/soak-ctest)
-set_tests_properties(rig_soak_30s PROPERTIES LABELS "rig;soak" TIMEOUT 120)  # ~35 s unloaded
+set_tests_properties(rig_soak_30s PROPERTIES LABELS "rig;soak;timing" TIMEOUT 120)  # ~35 s unloaded
 
 # The live monitor's protocol test drives the server with a Qt WebSocket client of its own.
 if(TARGET monitor_protocol_test)

@@ -8,7 +8,7 @@ period: 1 ms
 replaces: [plant]
 sensors:
   - {channel: 0, port: "plant.x[0]", scale: 1e-6}
-  - {channel: 1, port: "plant.x[1]", scale: 1e-6, stuck_timeout: 200 ms}
+  - {channel: 1, port: "plant.x[1]", scale: 1e-6, stuck_timeout: 400 ms}
   - {channel: 2, port: "plant.x[2]", scale: 1e-6}
   - {channel: 3, port: "plant.x[3]", scale: 1e-6}
 actuators:
