@@ -47,7 +47,7 @@ find_package(Qt6 REQUIRED COMPONENTS Gui Svg)  # rigflow_plot (framework/plot) o
 set(RIGFLOW_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 
 # framework, blocks and hwio are shared libraries (their CMakeLists): linked statically they
-# were copied into each of the 82 test binaries, 14.8 MB and 0.9 s of linking each instead of
+# were copied into each of the 100 test binaries, 14.8 MB and 0.9 s of linking each instead of
 # 1.3 MB and 0.4 s (allocation_test, docs/build.md).
 # -fno-semantic-interposition lets a library still inline calls between its own functions,
 # which -fPIC alone would forbid (the real-time path). An edit inside a library relinks only

@@ -16,8 +16,8 @@ if(RIGFLOW_SANITIZE)
   list(FILTER TEST_SOURCES EXCLUDE REGEX "/framework/allocation_test\\.cc$")
 endif()
 
-# One precompiled header of GoogleTest, Eigen and yaml-cpp for all test files: parsing them was
-# 27 % of compiling a test file (docs/build.md). It is built once, in an object library with
+# One precompiled header of GoogleTest, Eigen and yaml-cpp for all test files: it halves the
+# time of compiling a small test file (docs/build.md). It is built once, in an object library with
 # the tests' own flags, and reused by every test whose flags match. The tests below that link
 # Qt get Qt's definitions, which a shared header must not differ in (clang refuses it), so they
 # parse the headers themselves.
