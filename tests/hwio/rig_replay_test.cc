@@ -71,12 +71,28 @@ TEST_F(RigLoopback, ReplayReproducesEveryCommandAndReportsTheFirstDifference) {
   // 3. A log missing a record (not an overrun gap) cannot be replayed past it: a placed error.
   std::ifstream in(path("rt.csv"));
   std::ofstream holed(path("holed.csv"));
+  // The row removed is the first from tick 500 on that is one period after the row before it
+  // and not an overrun itself (an overrun there would make the hole a legitimate gap).
+  const int overrun = log.column("overrun");
+  ASSERT_GE(overrun, 0);
   int line_number = 0, removed_line = 0;
-  for (std::string line; std::getline(in, line);) {
+  long removed_tick = -1;
+  for (std::string line, previous; std::getline(in, line); previous = line) {
     ++line_number;
-    if (line.rfind("500,", 0) == 0) {  // the row of tick 500
-      removed_line = line_number;
-      continue;
+    const auto field = [](const std::string& row, int index) {
+      std::stringstream cells(row);
+      std::string cell;
+      for (int i = 0; i <= index; ++i) std::getline(cells, cell, ',');
+      return cell;
+    };
+    if (removed_tick < 0 && line_number > 2) {
+      const long tick_here = std::atol(field(line, 0).c_str()), tick_before = std::atol(field(previous, 0).c_str());
+      if (tick_here >= 500 && tick_here == tick_before + 1 && field(previous, overrun) == "0" &&
+          field(line, overrun) == "0") {
+        removed_line = line_number;
+        removed_tick = tick_here;
+        continue;
+      }
     }
     holed << line << "\n";
   }
@@ -84,7 +100,8 @@ TEST_F(RigLoopback, ReplayReproducesEveryCommandAndReportsTheFirstDifference) {
   ASSERT_GT(removed_line, 0);
   CommandResult hole = run_rigflow("replay " + diagram + " --log " + path("holed.csv"));
   EXPECT_EQ(hole.exit_code, 1);
-  EXPECT_NE(hole.err.find("holed.csv:" + std::to_string(removed_line) + ":1: error: ticks 500 .. 500 are missing"),
+  EXPECT_NE(hole.err.find("holed.csv:" + std::to_string(removed_line) + ":1: error: ticks " + std::to_string(removed_tick) + " .. " +
+                             std::to_string(removed_tick) + " are missing"),
             std::string::npos)
       << hole.err;
 
