@@ -61,10 +61,14 @@ foreach(library rigflow_framework rigflow_blocks rigflow_hwio)
 endforeach()
 # Eigen, yaml-cpp and the standard headers nearly every file includes, parsed once per target
 # instead of once per file (docs/build.md). The tests have a header of their own
-# (tests/CMakeLists.txt); the Qt libraries parse their headers themselves.
+# (tests/CMakeLists.txt); the Qt libraries parse their headers themselves. eigen_instances.h
+# declares Eigen's decompositions compiled once, in rigflow_framework, instead of in every file
+# that calls them.
+set(RIGFLOW_EIGEN_INSTANCES_HEADER ${PROJECT_SOURCE_DIR}/framework/eigen_instances.h)
 foreach(target rigflow_framework rigflow_blocks rigflow_hwio rigflow)
-  target_precompile_headers(${target} PRIVATE <Eigen/Core> <yaml-cpp/yaml.h> <algorithm> <cmath>
-                            <functional> <map> <memory> <stdexcept> <string> <vector>)
+  target_precompile_headers(${target} PRIVATE <Eigen/Core> ${RIGFLOW_EIGEN_INSTANCES_HEADER}
+                            <yaml-cpp/yaml.h> <algorithm> <cmath> <functional> <map> <memory>
+                            <stdexcept> <string> <vector>)
 endforeach()
 add_subdirectory(examples)
 # The benchmarks are timed, not tested: a sanitized build leaves them out (make test-asan).

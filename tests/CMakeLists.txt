@@ -26,8 +26,9 @@ file(CONFIGURE OUTPUT ${TEST_PCH_OWNER_SOURCE} CONTENT "// Owns the tests' preco
 add_library(rigflow_test_pch OBJECT ${TEST_PCH_OWNER_SOURCE})
 target_compile_options(rigflow_test_pch PRIVATE ${RIGFLOW_WARNINGS})
 target_link_libraries(rigflow_test_pch PRIVATE rigflow_test_support GTest::gtest_main)
-target_precompile_headers(rigflow_test_pch PRIVATE <gtest/gtest.h> <Eigen/Core> <yaml-cpp/yaml.h>
-                          <functional> <map> <memory> <string> <vector>)
+target_precompile_headers(rigflow_test_pch PRIVATE <gtest/gtest.h> <Eigen/Core>
+                          ${RIGFLOW_EIGEN_INSTANCES_HEADER} <yaml-cpp/yaml.h> <functional> <map>
+                          <memory> <string> <vector>)
 set(TESTS_ON_WALL_CLOCK_TIME "/tests/(realtime|hwio|monitor)/|/framework/hostile_yaml_test\\.cc$")
 set(TESTS_LINKING_QT "/tests/(plot|monitor)/|/(draw|figures)_test\\.cc$")
 
