@@ -299,7 +299,9 @@ TEST_F(MonitorRun, StreamsAtLeastFiftySamplesASecondEqualToTheLog) {
   ASSERT_GT(streamed.size(), 10u);
   for (std::size_t k = 0; k < streamed.size(); ++k) {
     const long at = std::lround(streamed[k].first / kPeriod);
-    if (k > 0) EXPECT_GT(at / 10, std::lround(streamed[k - 1].first / kPeriod) / 10) << at;
+    if (k > 0) {
+      EXPECT_GT(at / 10, std::lround(streamed[k - 1].first / kPeriod) / 10) << at;
+    }
     ASSERT_TRUE(logged.count(at)) << at;
     EXPECT_EQ(streamed[k].second, logged[at]);
   }
