@@ -46,9 +46,8 @@ TEST_F(RigLoopback, BicycleStaysUpInTheTurn) {
   const pid_t emulator = spawn_rigflow({"rig-emulator", "--rig", rig, "--plant", plant_diagram,
                                         "--duration", "5", "--log", path("plant.csv")},
                                        path("emulator.out"));
-  const int rt_exit = wait_exit(rt);
+  const CommandResult run = finished_rt(rt);
   EXPECT_EQ(wait_exit(emulator), 0) << file_text(path("emulator.out.err"));
-  const CommandResult run{rt_exit, file_text(path("rt.out")), file_text(path("rt.out.err"))};
   ASSERT_EQ(run.exit_code, 0) << run.err << run.out;
   const Csv log = read_csv(path("rt.csv"));
   ASSERT_GT(log.rows.size(), 3000u / period_ms);  // 3.5 s of ticks, less the arming

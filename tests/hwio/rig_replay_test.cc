@@ -7,6 +7,7 @@
 #include <regex>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "tests/hwio/loopback_support.h"
 
@@ -69,35 +70,29 @@ TEST_F(RigLoopback, ReplayReproducesEveryCommandAndReportsTheFirstDifference) {
   EXPECT_NE(changed.err.find("rig.command.plant.V[0]"), std::string::npos) << changed.err;
 
   // 3. A log missing a record (not an overrun gap) cannot be replayed past it: a placed error.
-  std::ifstream in(path("rt.csv"));
-  std::ofstream holed(path("holed.csv"));
   // The row removed is the first from tick 500 on that is one period after the row before it
-  // and not an overrun itself (an overrun there would make the hole a legitimate gap).
+  // and not an overrun itself (an overrun there would make the hole a legitimate gap). It is
+  // chosen from the rows read above; the file's lines are copied as they are, less that one.
   const int overrun = log.column("overrun");
   ASSERT_GE(overrun, 0);
-  int line_number = 0, removed_line = 0;
-  long removed_tick = -1;
-  for (std::string line, previous; std::getline(in, line); previous = line) {
-    ++line_number;
-    const auto field = [](const std::string& row, int index) {
-      std::stringstream cells(row);
-      std::string cell;
-      for (int i = 0; i <= index; ++i) std::getline(cells, cell, ',');
-      return cell;
-    };
-    if (removed_tick < 0 && line_number > 2) {
-      const long tick_here = std::atol(field(line, 0).c_str()), tick_before = std::atol(field(previous, 0).c_str());
-      if (tick_here >= 500 && tick_here == tick_before + 1 && field(previous, overrun) == "0" &&
-          field(line, overrun) == "0") {
-        removed_line = line_number;
-        removed_tick = tick_here;
-        continue;
-      }
-    }
-    holed << line << "\n";
+  std::size_t removed_row = 0;
+  for (std::size_t r = 1; r < log.rows.size() && removed_row == 0; ++r) {
+    const std::vector<double>& here = log.rows[r];
+    const std::vector<double>& before = log.rows[r - 1];
+    if (here[tick] >= 500 && here[tick] == before[tick] + 1 && here[overrun] == 0 && before[overrun] == 0) removed_row = r;
   }
+  ASSERT_GT(removed_row, 0u);
+  const long removed_tick = std::lround(log.rows[removed_row][tick]);
+  std::vector<std::string> lines;
+  std::ifstream in(path("rt.csv"));
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  ASSERT_GT(lines.size(), log.rows.size());
+  // 1-based line number: the lines before the first row (header, comments), then the row.
+  const int removed_line = static_cast<int>(lines.size() - log.rows.size() + removed_row + 1);
+  std::ofstream holed(path("holed.csv"));
+  for (std::size_t i = 0; i < lines.size(); ++i)
+    if (static_cast<int>(i + 1) != removed_line) holed << lines[i] << "\n";
   holed.close();
-  ASSERT_GT(removed_line, 0);
   CommandResult hole = run_rigflow("replay " + diagram + " --log " + path("holed.csv"));
   EXPECT_EQ(hole.exit_code, 1);
   EXPECT_NE(hole.err.find("holed.csv:" + std::to_string(removed_line) + ":1: error: ticks " + std::to_string(removed_tick) + " .. " +
