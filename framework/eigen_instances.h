@@ -4,10 +4,10 @@
 // Eigen is header-only, so every file that calls `M.eigenvalues()` compiled the whole real Schur
 // and Hessenberg machinery again: about 11 s of the compiler's time per file at -O2, 60 s for
 // care_test.cc (docs/build.md). These explicit instantiation declarations tell the compiler that
-// the members are compiled elsewhere (framework/eigen_spectral_instances.cc and eigen_factorization_instances.cc, in
-// rigflow_framework), so
-// callers only emit calls. Every precompiled header of the build includes this file; a file
-// compiled without it still works, it only instantiates the templates itself.
+// the members are compiled elsewhere (eigen_spectral_instances.cc and
+// eigen_factorization_instances.cc, in rigflow_framework), so callers only emit calls. Every
+// precompiled header of the build includes this file; a file compiled without it still works,
+// it only instantiates the templates itself.
 //
 // Only functions that are not inline can be declared so: the constructors and the `compute`
 // member templates defined inside Eigen's class bodies are still compiled by each caller, but
