@@ -5,6 +5,7 @@
 // firmware watchdog sets the motor safe; a host killed mid-run leaves the firmware watchdog
 // to set the motor safe, after which the rig only sends heartbeats.
 // (Killed emulator, corrupted frames, gaps and a stuck gyro: rig_loopback_test.cc.)
+#include <algorithm>
 #include <cmath>
 #include <regex>
 #include <string>
@@ -21,6 +22,39 @@ long count_before(const std::string& text, const std::string& label) {
   std::smatch match;
   if (!std::regex_search(text, match, std::regex("(\\d+) " + label))) return -1;
   return std::stol(match[1]);
+}
+
+// Checks that the firmware set the motor safe by its watchdog, one watchdog time after the
+// last command it received and not earlier, and returns that tick's time. The last command
+// arrived in the last tick whose command count grew; the watchdog runs on the wall clock, and
+// a tick's work lies between its wake-up (t + lateness) and t + lateness + compute, so the
+// bound holds however late either tick was (under ASan the host's last command before a cut
+// came 3 ms early on the emulator's tick clock).
+double expect_set_safe_by_watchdog(const Csv& plant, double after, double* last_command_at) {
+  const int t = plant.column("t"), applied = plant.column("firmware.applied.plant.V[0]"),
+            trips = plant.column("firmware.watchdog_trips"), commands = plant.column("firmware.commands"),
+            lateness = plant.column("lateness"), compute = plant.column("compute");
+  if (std::min({t, applied, trips, commands, lateness, compute}) < 0) {
+    ADD_FAILURE() << "a column is missing from plant.csv";
+    return -1;
+  }
+  const std::vector<double>* last_command = nullptr;
+  const std::vector<double>* set_safe = nullptr;
+  for (std::size_t i = 1; i < plant.rows.size(); ++i)
+    if (plant.rows[i][commands] > plant.rows[i - 1][commands]) last_command = &plant.rows[i];
+  for (const auto& row : plant.rows)
+    if (last_command && !set_safe && row[t] > std::max(after, (*last_command)[t]) && row[applied] == 0) set_safe = &row;
+  if (!last_command || !set_safe) {
+    ADD_FAILURE() << (last_command ? "the motor was never set safe" : "no command was ever received");
+    return -1;
+  }
+  *last_command_at = (*last_command)[t];
+  const double latest_trip = (*set_safe)[t] + (*set_safe)[lateness] + (*set_safe)[compute],
+               earliest_command = (*last_command)[t] + (*last_command)[lateness];
+  EXPECT_GE(latest_trip - earliest_command, kWatchdog - 1e-6);  // 1e-6: the log's rounding
+  EXPECT_EQ(plant.rows.back()[trips], 1);
+  EXPECT_EQ(plant.rows.back()[applied], 0);
+  return (*set_safe)[t];
 }
 
 class RigFaults : public RigLoopback {
@@ -84,19 +118,14 @@ TEST_F(RigFaults, ACutLinkIsASensorTimeOutAndTheFirmwareWatchdogSetsTheMotorSafe
   EXPECT_GT(log.rows.back()[age], kSensorTimeout);
   EXPECT_EQ(log.rows[log.rows.size() - 2][ok], 1);
   EXPECT_LT(log.rows[log.rows.size() - 2][age], kSensorTimeout + 2 * kPeriod);
-  // The rig heard nothing after the cut (not even the host's safe commands): its watchdog
-  // set the motor to the safe value one watchdog time after the last command.
+  // The rig heard nothing after the cut (not even the host's safe commands): its watchdog set
+  // the motor safe one watchdog time after the last command, which came before the cut.
   const Csv plant = read_csv(path("plant.csv"));
-  const int t = plant.column("t"), applied = plant.column("firmware.applied.plant.V[0]"),
-            trips = plant.column("firmware.watchdog_trips");
-  double off_at = -1;
-  for (const auto& row : plant.rows)
-    if (row[t] > cut && row[applied] == 0 && off_at < 0) off_at = row[t];
-  ASSERT_GT(off_at, 0) << "the motor was never set safe";
-  EXPECT_GE(off_at - cut, kWatchdog - 2 * kPeriod);
+  double last_command = -1;
+  const double off_at = expect_set_safe_by_watchdog(plant, cut, &last_command);
+  ASSERT_GT(off_at, 0);
+  EXPECT_LE(last_command, cut + kPeriod) << "a command got through the cut";
   EXPECT_LT(off_at - cut, kWatchdog + 0.03);  // two periods, and slack for a loaded test machine
-  EXPECT_EQ(plant.rows.back()[trips], 1);
-  EXPECT_EQ(plant.rows.back()[applied], 0);
 }
 
 TEST_F(RigFaults, AHostKilledMidRunLeavesTheFirmwareWatchdogToSetTheMotorSafe) {
@@ -115,21 +144,12 @@ TEST_F(RigFaults, AHostKilledMidRunLeavesTheFirmwareWatchdogToSetTheMotorSafe) {
   EXPECT_EQ(wait_exit(emulator), 0) << file_text(path("emulator.out.err"));
   const Csv plant = read_csv(path("plant.csv"));
   ASSERT_FALSE(plant.rows.empty());
-  const int t = plant.column("t"), applied = plant.column("firmware.applied.plant.V[0]"),
-            commands = plant.column("firmware.commands"), armed = plant.column("firmware.armed");
-  // The last command's tick, and the first tick after it with the motor off.
-  double last_command = -1, off_at = -1;
-  for (std::size_t r = 1; r < plant.rows.size(); ++r) {
-    if (plant.rows[r][commands] != plant.rows[r - 1][commands]) last_command = plant.rows[r][t];
-  }
-  for (const auto& row : plant.rows)
-    if (row[t] > last_command && row[applied] == 0 && off_at < 0) off_at = row[t];
-  ASSERT_GT(last_command, 0.5);
-  ASSERT_GT(off_at, 0) << "the motor was never set safe";
-  EXPECT_GE(off_at - last_command, kWatchdog - kPeriod);
+  double last_command = -1;
+  const double off_at = expect_set_safe_by_watchdog(plant, 0, &last_command);
+  ASSERT_GT(off_at, 0);
+  EXPECT_GT(last_command, 0.5);
   EXPECT_LT(off_at - last_command, kWatchdog + 0.03);
-  EXPECT_EQ(plant.rows.back()[plant.column("firmware.watchdog_trips")], 1);
-  EXPECT_EQ(plant.rows.back()[armed], 0);
+  EXPECT_EQ(plant.rows.back()[plant.column("firmware.armed")], 0);
   // Without a host, the rig sends heartbeats only.
   EXPECT_GT(count_before(file_text(path("emulator.out")), "heartbeats sent"), 10) << file_text(path("emulator.out"));
 }
