@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "framework/units.h"
+
 namespace rigflow {
 
 BlockParameters::BlockParameters(const YAML::Node& node, std::string file, const Scope& scope,
@@ -35,9 +37,15 @@ void BlockParameters::fail(const std::string& key, const std::string& message) c
   throw UserError(where(key), "block '" + block_name_ + "': " + message);
 }
 
+Expected BlockParameters::expected(const std::string& key) const {
+  for (const auto& p : doc_.parameters)
+    if (p.name == key) return {key, documented_dimension(p), "block '" + block_name_ + "': "};
+  return {key, std::nullopt, ""};
+}
+
 double BlockParameters::number(const std::string& key) const {
   if (!has(key)) fail("", "missing required parameter '" + key + "'");
-  return read_scalar(value(key), scope_, file_);
+  return read_scalar(value(key), scope_, file_, expected(key));
 }
 double BlockParameters::number(const std::string& key, double fallback) const {
   return has(key) ? number(key) : fallback;
@@ -74,7 +82,7 @@ std::string BlockParameters::text(const std::string& key, const std::string& fal
 
 Eigen::VectorXd BlockParameters::vector(const std::string& key) const {
   if (!has(key)) fail("", "missing required parameter '" + key + "'");
-  return read_vector(value(key), scope_, file_);
+  return read_vector(value(key), scope_, file_, expected(key));
 }
 Eigen::VectorXd BlockParameters::vector(const std::string& key, const Eigen::VectorXd& fallback) const {
   return has(key) ? vector(key) : fallback;
@@ -82,10 +90,38 @@ Eigen::VectorXd BlockParameters::vector(const std::string& key, const Eigen::Vec
 
 Eigen::MatrixXd BlockParameters::matrix(const std::string& key) const {
   if (!has(key)) fail("", "missing required parameter '" + key + "'");
-  return read_matrix(value(key), scope_, file_);
+  return read_matrix(value(key), scope_, file_, expected(key));
 }
 Eigen::MatrixXd BlockParameters::matrix(const std::string& key, const Eigen::MatrixXd& fallback) const {
   return has(key) ? matrix(key) : fallback;
+}
+
+void BlockParameters::require_alike(const std::vector<std::string>& keys) const {
+  std::string first_key;
+  Dimension first;
+  for (const std::string& key : keys) {
+    if (!has(key)) continue;
+    YAML::Node node = value(key);
+    std::string node_file = file_;
+    if (node.IsScalar())
+      if (const YAML::Node* named = scope_.node(node.Scalar(), &node_file)) node = *named;
+    std::vector<YAML::Node> items;  // a number, or the numbers of a list
+    if (node.IsScalar()) items.push_back(node);
+    if (node.IsSequence())
+      for (const auto& item : node) items.push_back(item);
+    for (const YAML::Node& item : items) {
+      if (!item.IsScalar()) continue;  // a matrix, or an error the reader reports
+      const Quantity q = read_quantity(item, scope_, node_file);
+      if (!q.dimension.known) continue;
+      if (first_key.empty()) {
+        first_key = key, first = q.dimension.dimension;
+      } else if (!dimension_accepts(first, q.dimension.dimension) && !dimension_accepts(q.dimension.dimension, first)) {
+        throw UserError(location_of(item, node_file), "block '" + block_name_ + "': '" + key + "' must be in the unit of '" +
+                                                          first_key + "' (" + dimension_name(first) + "), but '" +
+                                                          item.Scalar() + "' is " + dimension_name(q.dimension.dimension));
+      }
+    }
+  }
 }
 
 YAML::Node BlockParameters::raw(const std::string& key) const {
@@ -94,8 +130,33 @@ YAML::Node BlockParameters::raw(const std::string& key) const {
   return v.IsDefined() ? v : YAML::Node();
 }
 
+std::optional<Dimension> documented_dimension(const ParameterDoc& doc) {
+  const std::string& d = doc.dimension;
+  if (d.empty() || d == kInheritedDimension || d == kAnyDimension || d == kNotAQuantity) return std::nullopt;
+  if (d == "1") return Dimension{};
+  const std::optional<Unit> unit = parse_unit(d);
+  // Documented in SI, so that a bare number in the parameter's unit is the same number in SI.
+  if (!unit || unit->scale != 1.0)
+    throw std::logic_error("parameter '" + doc.name + "' is documented with dimension '" + d +
+                           "', which is not an SI unit, 'inherited', 'any' or 'none'");
+  return unit->dimension;
+}
+
+std::string dimension_description(const ParameterDoc& doc) {
+  if (doc.dimension == kInheritedDimension) return "inherited from a port";
+  if (doc.dimension == kAnyDimension || doc.dimension == kNotAQuantity || doc.dimension.empty()) return doc.dimension;
+  const Dimension d = *documented_dimension(doc);
+  if (d.is_dimensionless()) return "dimensionless";
+  std::string name = dimension_name(d);
+  if (name.rfind("a quantity in ", 0) == 0) return doc.dimension;
+  name = name.substr(name.find(' ') + 1);  // "a time" -> "time"
+  name = name.substr(0, name.find(" or "));  // "torque or an energy" -> "torque"
+  return name + " (" + doc.dimension + ")";
+}
+
 void BlockRegistry::add(BlockDoc doc, BlockFactory factory) {
   const std::string type = doc.type;
+  for (const auto& p : doc.parameters) documented_dimension(p);  // refuses a malformed dimension
   if (entries_.count(type)) throw std::logic_error("block type '" + type + "' registered twice");
   entries_.emplace(type, Entry{std::move(doc), std::move(factory)});
 }
@@ -114,9 +175,10 @@ std::vector<std::string> BlockRegistry::types() const {
 
 const std::vector<ParameterDoc>& common_block_keys() {
   static const std::vector<ParameterDoc> keys = {
-      {"type", "string", "", "the block type"},
-      {"initial", "vector", "declared", "overrides the block's initial continuous state"},
-      {"tunable", "list", "none", "parameters a live monitor may change while running (docs/monitor.md)"},
+      {"type", "string", "", "the block type", kNotAQuantity},
+      {"initial", "vector", "declared", "overrides the block's initial continuous state", kInheritedDimension},
+      {"tunable", "list", "none", "parameters a live monitor may change while running (docs/monitor.md)",
+       kNotAQuantity},
   };
   return keys;
 }

@@ -8,6 +8,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -17,12 +18,26 @@
 
 namespace rigflow {
 
+// What a parameter's value measures (ParameterDoc::dimension): an SI unit expression ("s", "Hz",
+// "rad", "rad/s", "V", "N*m", "kg*m^2", "1" for dimensionless) or one of these words.
+inline constexpr const char* kInheritedDimension = "inherited";  // the unit of the signal on a port
+inline constexpr const char* kAnyDimension = "any";              // a mix, e.g. a gain matrix
+inline constexpr const char* kNotAQuantity = "none";             // text, flags, block names
+
 struct ParameterDoc {
   std::string name;
   std::string type;           // number, integer, boolean, vector, matrix, string, ...
   std::string default_value;  // "" means required
   std::string description;
+  std::string dimension;      // see above; "" (not stated) is not checked
 };
+
+// The dimension a value given for `doc` must have; nullopt where none is checked (inherited, any,
+// none, not stated). Throws std::logic_error if `doc.dimension` is not one of the forms above.
+std::optional<Dimension> documented_dimension(const ParameterDoc& doc);
+// "time (s)", "angular rate (rad/s)", "dimensionless", "inherited from a port", "any", "" for the
+// block reference.
+std::string dimension_description(const ParameterDoc& doc);
 
 struct PortDoc {
   std::string name;
@@ -68,6 +83,11 @@ class BlockParameters {
   Eigen::VectorXd vector(const std::string& key, const Eigen::VectorXd& fallback) const;
   Eigen::MatrixXd matrix(const std::string& key) const;
   Eigen::MatrixXd matrix(const std::string& key, const Eigen::MatrixXd& fallback) const;
+  // Parameters in the unit of a port (a saturation's `lower` and `upper`) cannot be checked
+  // against it here, but must agree with one another: throws at the first value of `keys` with a
+  // unit other than the first one given ("'upper' must be in the unit of 'lower' (a time), but
+  // '5 m/s' is a speed").
+  void require_alike(const std::vector<std::string>& keys) const;
   // The raw node, for blocks with structured parameters (e.g. a supervisor's transitions).
   YAML::Node raw(const std::string& key) const;
 
@@ -83,6 +103,7 @@ class BlockParameters {
 
  private:
   YAML::Node value(const std::string& key) const;  // checks that `key` is documented
+  Expected expected(const std::string& key) const;  // the dimension `key` is documented in
 
   YAML::Node node_;
   std::string file_;
@@ -96,7 +117,8 @@ using BlockFactory = std::function<std::unique_ptr<Block>(const BlockParameters&
 
 class BlockRegistry {
  public:
-  // Registers a block type. Throws std::logic_error if the type name is taken.
+  // Registers a block type. Throws std::logic_error if the type name is taken or a parameter's
+  // dimension is not a unit or one of the words above.
   void add(BlockDoc doc, BlockFactory factory);
   bool contains(const std::string& type) const { return entries_.count(type) > 0; }
   const BlockDoc& doc(const std::string& type) const;

@@ -79,8 +79,10 @@ std::vector<TunableMark> read_tunables(const BlockSpec& spec, const BlockDoc& do
     const bool ranged = range.IsDefined() && !range.IsNull();
     if (ranged) {
       if (!range.IsSequence() || range.size() != 2) fail(range, "the range of '" + name + "' must be [min, max]");
-      low = read_scalar(range[0], *spec.scope, spec.file);
-      high = read_scalar(range[1], *spec.scope, spec.file);
+      // The range is in the parameter's own dimension.
+      const Expected expected{name, documented_dimension(*described), "block '" + spec.name + "': "};
+      low = read_scalar(range[0], *spec.scope, spec.file, expected);
+      high = read_scalar(range[1], *spec.scope, spec.file, expected);
       if (!(low < high)) fail(range, "the range of '" + name + "' must have min < max");
     }
     for (int i = 0; i < mark.size; ++i) {

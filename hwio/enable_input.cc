@@ -20,8 +20,8 @@ void register_enable_input(BlockRegistry& registry) {
   registry.add({"enable_input", "hwio", "Digital enable / e-stop input, one sample late.",
                 {{"in", "1", "switch level, offline (> 0.5 is high)"}},
                 {{"enabled", "1", "1 when the drive may run"}},
-                {{"stop_when_low", "boolean", "true", "true: a low level (or a broken wire) means stop"},
-                 {"period", "number", "", "sample period (s)"}},
+                {{"stop_when_low", "boolean", "true", "true: a low level (or a broken wire) means stop", "none"},
+                 {"period", "number", "", "sample period (s)", "s"}},
                 "enabled = ((level_prev > 0.5) == stop_when_low)"},
                [](const BlockParameters& p) {
                  return std::make_unique<EnableInput>(p.boolean("stop_when_low", true), p.number("period"),

@@ -26,9 +26,9 @@ void register_motor_voltage_output(BlockRegistry& registry) {
   registry.add({"motor_voltage_output", "hwio", "PWM motor drive: saturated, quantised, one sample late.",
                 {{"command", "1", "commanded voltage (V)"}},
                 {{"applied", "1", "voltage at the motor (V), offline"}},
-                {{"limit", "number", "", "supply voltage: the command saturates at +-limit"},
-                 {"pwm_steps", "number", "1000", "PWM counts at full duty"},
-                 {"period", "number", "", "update period (s)"}},
+                {{"limit", "number", "", "supply voltage: the command saturates at +-limit", "V"},
+                 {"pwm_steps", "number", "1000", "PWM counts at full duty", "1"},
+                 {"period", "number", "", "update period (s)", "s"}},
                 "raw = round(clamp(command, -limit, limit) / limit * pwm_steps), applied = raw_prev limit / pwm_steps"},
                [](const BlockParameters& p) {
                  return std::make_unique<MotorVoltageOutput>(p.number("limit"), p.number("pwm_steps", 1000.0),

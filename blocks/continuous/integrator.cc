@@ -86,11 +86,12 @@ void register_integrator(BlockRegistry& registry) {
   const double inf = std::numeric_limits<double>::infinity();
   registry.add({"integrator", "continuous", "Integrates its input; optionally held between limits.",
                 {{"in", "n", "the rate"}}, {{"out", "n", "the integral"}},
-                {{"x0", "vector", "0", "initial value; its length sets the width n"},
-                 {"lower", "number", "-inf", "lower limit (optional)"},
-                 {"upper", "number", "+inf", "upper limit (optional)"}},
+                {{"x0", "vector", "0", "initial value; its length sets the width n", "inherited"},
+                 {"lower", "number", "-inf", "lower limit (optional)", "inherited"},
+                 {"upper", "number", "+inf", "upper limit (optional)", "inherited"}},
                 "dx/dt = in, held at a limit while in pushes outward"},
                [inf](const BlockParameters& p) {
+                 p.require_alike({"x0", "lower", "upper"});
                  return std::make_unique<Integrator>(p.vector("x0", Eigen::VectorXd::Zero(1)), p.number("lower", -inf),
                                                      p.number("upper", inf));
                });

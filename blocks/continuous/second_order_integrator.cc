@@ -87,14 +87,15 @@ void register_second_order_integrator(BlockRegistry& registry) {
                 "A mass driven by an acceleration: position and velocity, optionally bouncing on a floor.",
                 {{"a", "1", "the acceleration"}},
                 {{"x", "1", "the position"}, {"v", "1", "the velocity"}},
-                {{"x0", "number", "0", "initial position"},
-                 {"v0", "number", "0", "initial velocity"},
-                 {"lower", "number", "-inf", "floor: lower limit on x (optional)"},
-                 {"restitution", "number", "1", "e in [0, 1]: rebound speed / impact speed"},
-                 {"rest_speed", "number", "1e-3", "a rebound slower than this leaves the mass resting"}},
+                {{"x0", "number", "0", "initial position", "inherited"},
+                 {"v0", "number", "0", "initial velocity", "inherited"},
+                 {"lower", "number", "-inf", "floor: lower limit on x (optional)", "inherited"},
+                 {"restitution", "number", "1", "e in [0, 1]: rebound speed / impact speed", "1"},
+                 {"rest_speed", "number", "1e-3", "a rebound slower than this leaves the mass resting", "inherited"}},
                 "dx/dt = v, dv/dt = a; at x = lower moving down: v <- -e v; "
                 "rests on the floor once the rebound is slower than rest_speed, until a > 0"},
                [inf](const BlockParameters& p) {
+                 p.require_alike({"x0", "lower"});
                  return std::make_unique<SecondOrderIntegrator>(p.number("x0", 0.0), p.number("v0", 0.0),
                                                                 p.number("lower", -inf),
                                                                 p.number("restitution", 1.0),

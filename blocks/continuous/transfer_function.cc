@@ -42,8 +42,8 @@ void register_transfer_function(BlockRegistry& registry) {
                 "A SISO transfer function num(s)/den(s), proper, in controllable canonical form.",
                 {{"in", "1", "the input u"}},
                 {{"out", "1", "the output y; direct feedthrough only if deg num = deg den"}},
-                {{"num", "vector", "", "numerator coefficients, highest power of s first"},
-                 {"den", "vector", "", "denominator coefficients, highest power of s first; leading one nonzero"}},
+                {{"num", "vector", "", "numerator coefficients, highest power of s first", "any"},
+                 {"den", "vector", "", "denominator coefficients, highest power of s first; leading one nonzero", "any"}},
                 "Y(s) = num(s)/den(s) U(s); dx/dt = A x + B u, y = C x + D u (controllable canonical form)"},
                [](const BlockParameters& p) {
                  return std::make_unique<TransferFunction>(p.vector("num"), p.vector("den"));

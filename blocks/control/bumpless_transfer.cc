@@ -73,9 +73,9 @@ void register_bumpless_transfer(BlockRegistry& registry) {
                 {{"mode", "1", "0-based index of the command to pass on (e.g. a switch_supervisor's mode)"},
                  {"in0 .. in{n-1}", "width", "the candidate commands"}},
                 {{"out", "width", "in_active + d"}},
-                {{"inputs", "integer", "2", "number of candidate commands n"},
-                 {"width", "integer", "1", "width of each command"},
-                 {"time_constant", "number", "", "decay time of the carried-over difference, s (0: plain switch)"}},
+                {{"inputs", "integer", "2", "number of candidate commands n", "1"},
+                 {"width", "integer", "1", "width of each command", "1"},
+                 {"time_constant", "number", "", "decay time of the carried-over difference, s (0: plain switch)", "s"}},
                 "dd/dt = -d / time_constant; at a mode change d = out(before) - in_new, so out is continuous"},
                [](const BlockParameters& p) {
                  return std::make_unique<BumplessTransfer>(p.integer("inputs", 2), p.integer("width", 1),

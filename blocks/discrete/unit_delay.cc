@@ -28,9 +28,9 @@ void register_unit_delay(BlockRegistry& registry) {
   registry.add({"unit_delay", "discrete", "Delays its input by one sample period (z^-1).",
                 {{"in", "n", "the signal to delay"}},
                 {{"out", "n", "the input of the previous hit (x0 at the first)"}},
-                {{"x0", "vector", "0", "output at the first hit; its length sets the width n"},
-                 {"period", "number (s)", "", "sample period, > 0"},
-                 {"offset", "number (s)", "0", "time of the first hit, in [0, period)"}},
+                {{"x0", "vector", "0", "output at the first hit; its length sets the width n", "inherited"},
+                 {"period", "number (s)", "", "sample period, > 0", "s"},
+                 {"offset", "number (s)", "0", "time of the first hit, in [0, period)", "s"}},
                 "out[k] = x[k], x[k+1] = in[k], x[0] = x0; held between hits"},
                [](const BlockParameters& p) {
                  return std::make_unique<UnitDelay>(p.vector("x0", Eigen::VectorXd::Zero(1)), p.number("period"),

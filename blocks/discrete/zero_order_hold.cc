@@ -19,8 +19,8 @@ void register_zero_order_hold(BlockRegistry& registry) {
   registry.add({"zero_order_hold", "discrete", "Samples its input every `period` and holds it in between.",
                 {{"in", "inherited", "the signal to sample"}},
                 {{"out", "width of in", "the held sample"}},
-                {{"period", "number (s)", "", "sample period, > 0"},
-                 {"offset", "number (s)", "0", "time of the first hit, in [0, period)"}},
+                {{"period", "number (s)", "", "sample period, > 0", "s"},
+                 {"offset", "number (s)", "0", "time of the first hit, in [0, period)", "s"}},
                 "out(t) = in(offset + k*period) for offset + k*period <= t < offset + (k+1)*period"},
                [](const BlockParameters& p) {
                  return std::make_unique<ZeroOrderHold>(p.number("period"), p.number("offset", 0.0));

@@ -59,10 +59,13 @@ void register_dead_zone(BlockRegistry& registry) {
   registry.add({"dead_zone", "math", "Zero inside [start, end], shifted input outside; band edges located exactly.",
                 {{"in", "length of a vector band edge, else inherited", "input"}},
                 {{"out", "width of in", "the input with the band removed"}},
-                {{"start", "number or vector", "", "lower edge of the dead band"},
-                 {"end", "number or vector", "", "upper edge of the dead band"}},
+                {{"start", "number or vector", "", "lower edge of the dead band", "inherited"},
+                 {"end", "number or vector", "", "upper edge of the dead band", "inherited"}},
                 "out = in - start (in < start), 0 (start <= in <= end), in - end (in > end), per element"},
-               [](const BlockParameters& p) { return std::make_unique<DeadZone>(p.vector("start"), p.vector("end")); });
+               [](const BlockParameters& p) {
+                 p.require_alike({"start", "end"});
+                 return std::make_unique<DeadZone>(p.vector("start"), p.vector("end"));
+               });
 }
 
 }  // namespace rigflow

@@ -30,8 +30,8 @@ void register_demux(BlockRegistry& registry) {
   registry.add({"demux", "math", "Splits one vector into consecutive parts.",
                 {{"in", "sum of the output widths", "the vector"}},
                 {{"out0, out1, ...", "from widths (1 each with outputs: N)", "the parts"}},
-                {{"widths", "vector of integers", "", "width of each output (instead of outputs)"},
-                 {"outputs", "integer", "2", "number of scalar outputs (instead of widths)"}},
+                {{"widths", "vector of integers", "", "width of each output (instead of outputs)", "1"},
+                 {"outputs", "integer", "2", "number of scalar outputs (instead of widths)", "1"}},
                 "[out0; out1; ...] = in"},
                [](const BlockParameters& p) { return std::make_unique<Demux>(read_port_widths(p, "outputs")); });
 }

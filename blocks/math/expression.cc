@@ -110,8 +110,8 @@ void register_expression(BlockRegistry& registry) {
   registry.add({"expression", "math", "A muParser formula over named scalar inputs and the diagram's parameters.",
                 {{"one per name in inputs", "1", "the formula's variables"}},
                 {{"out", "1", "the formula's value"}},
-                {{"inputs", "list of names", "[]", "names of the scalar inputs, e.g. [x, v]"},
-                 {"formula", "string", "", "muParser formula, e.g. \"-k*x - c*v\""}},
+                {{"inputs", "list of names", "[]", "names of the scalar inputs, e.g. [x, v]", "none"},
+                 {"formula", "string", "", "muParser formula, e.g. \"-k*x - c*v\"", "none"}},
                 "out = formula(inputs, parameters)"},
                [](const BlockParameters& p) -> std::unique_ptr<Block> {
                  std::vector<std::string> names;

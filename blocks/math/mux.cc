@@ -47,8 +47,8 @@ void register_mux(BlockRegistry& registry) {
   registry.add({"mux", "math", "Stacks several inputs into one vector.",
                 {{"in0, in1, ...", "from widths (1 each with inputs: N)", "the parts"}},
                 {{"out", "sum of the input widths", "the stacked vector"}},
-                {{"widths", "vector of integers", "", "width of each input (instead of inputs)"},
-                 {"inputs", "integer", "2", "number of scalar inputs (instead of widths)"}},
+                {{"widths", "vector of integers", "", "width of each input (instead of inputs)", "1"},
+                 {"inputs", "integer", "2", "number of scalar inputs (instead of widths)", "1"}},
                 "out = [in0; in1; ...]"},
                [](const BlockParameters& p) { return std::make_unique<Mux>(read_port_widths(p, "inputs")); });
 }

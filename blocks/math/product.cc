@@ -47,7 +47,7 @@ void register_product(BlockRegistry& registry) {
   registry.add({"product", "math", "Multiplies and divides inputs element by element.",
                 {{"in0, in1, ...", "inherited (equal, or 1 to apply to every element)", "one input per op"}},
                 {{"out", "largest input width", "the product"}},
-                {{"ops", "string", "**", "one * or / per input"}},
+                {{"ops", "string", "**", "one * or / per input", "none"}},
                 "out = in0^e0 * in1^e1 * ..., e = +1 for *, -1 for /"},
                [](const BlockParameters& p) { return std::make_unique<Product>(p.text("ops", "**")); });
 }

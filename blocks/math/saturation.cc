@@ -60,10 +60,11 @@ void register_saturation(BlockRegistry& registry) {
   registry.add({"saturation", "math", "Clips each element to [lower, upper]; the corners are located exactly.",
                 {{"in", "length of a vector limit, else inherited", "input"}},
                 {{"out", "width of in", "the clipped input"}},
-                {{"lower", "number or vector", "", "lower limit (one for all elements, or one per element)"},
-                 {"upper", "number or vector", "", "upper limit (one for all elements, or one per element)"}},
+                {{"lower", "number or vector", "", "lower limit (one for all elements, or one per element)", "inherited"},
+                 {"upper", "number or vector", "", "upper limit (one for all elements, or one per element)", "inherited"}},
                 "out = min(max(in, lower), upper), per element"},
                [](const BlockParameters& p) {
+                 p.require_alike({"lower", "upper"});
                  return std::make_unique<Saturation>(p.vector("lower"), p.vector("upper"));
                });
 }

@@ -33,7 +33,7 @@ void register_selector(BlockRegistry& registry) {
   registry.add({"selector", "math", "Picks elements of the input by 0-based index.",
                 {{"in", "inherited", "the vector to pick from"}},
                 {{"out", "number of indices", "the picked elements"}},
-                {{"indices", "vector of integers", "", "0-based indices into in, in output order"}},
+                {{"indices", "vector of integers", "", "0-based indices into in, in output order", "1"}},
                 "out[k] = in[indices[k]]"},
                [](const BlockParameters& p) {
                  const Eigen::VectorXd given = p.vector("indices");

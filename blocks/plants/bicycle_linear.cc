@@ -17,7 +17,7 @@ BicycleLinear::BicycleLinear(const BicycleParameters& parameters, double speed,
   declare_output("steer", 1, Feedthrough::kNone);
   declare_output("lean_rate", 1, Feedthrough::kNone);
   declare_output("steer_rate", 1, Feedthrough::kNone);
-  declare_continuous_state(initial_state, {"lean", "steer", "lean_rate", "steer_rate"});
+  declare_continuous_state(initial_state, {"lean", "steer", "lean_rate", "steer_rate", "rad"});
 }
 
 void BicycleLinear::calc_outputs(const Context& context) const {
@@ -37,11 +37,11 @@ void BicycleLinear::calc_derivatives(const Context& context) const {
 
 void register_bicycle_linear(BlockRegistry& registry) {
   std::vector<ParameterDoc> parameters = {
-      {"speed", "number", "5", "forward speed v, m/s"},
-      {"lean", "number", "0", "initial lean angle, rad (positive to the right)"},
-      {"steer", "number", "0", "initial steer angle, rad (positive to the right)"},
-      {"lean_rate", "number", "0", "initial lean rate, rad/s"},
-      {"steer_rate", "number", "0", "initial steer rate, rad/s"}};
+      {"speed", "number", "5", "forward speed v, m/s", "m/s"},
+      {"lean", "number", "0", "initial lean angle, rad (positive to the right)", "rad"},
+      {"steer", "number", "0", "initial steer angle, rad (positive to the right)", "rad"},
+      {"lean_rate", "number", "0", "initial lean rate, rad/s", "rad/s"},
+      {"steer_rate", "number", "0", "initial steer rate, rad/s", "rad/s"}};
   for (ParameterDoc& doc : bicycle_parameter_docs()) parameters.push_back(std::move(doc));
   registry.add({"bicycle_linear", "plants",
                 "Linearised benchmark bicycle (Meijaard et al. 2007) at a fixed forward speed.",

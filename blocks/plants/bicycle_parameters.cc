@@ -14,36 +14,37 @@ struct ParameterField {
   const char* key;
   double BicycleParameters::*member;
   const char* description;
+  const char* dimension;  // ParameterDoc::dimension
 };
 
 const std::vector<ParameterField>& parameter_fields() {
   static const std::vector<ParameterField> fields = {
-      {"wheelbase", &BicycleParameters::wheelbase, "w: distance between the wheel contact points, m"},
-      {"trail", &BicycleParameters::trail, "c: trail, m"},
-      {"steer_axis_tilt", &BicycleParameters::steer_axis_tilt, "lambda: steer axis tilt from the vertical, rad"},
-      {"gravity", &BicycleParameters::gravity, "g: gravitational acceleration, m/s^2"},
-      {"rear_wheel_radius", &BicycleParameters::rear_wheel_radius, "r_R, m"},
-      {"rear_wheel_mass", &BicycleParameters::rear_wheel_mass, "m_R, kg"},
-      {"rear_wheel_inertia_xx", &BicycleParameters::rear_wheel_inertia_xx, "I_Rxx = I_Rzz, kg m^2"},
-      {"rear_wheel_inertia_yy", &BicycleParameters::rear_wheel_inertia_yy, "I_Ryy (axle), kg m^2"},
-      {"rear_body_x", &BicycleParameters::rear_body_x, "x_B: rear body centre of mass, m"},
-      {"rear_body_z", &BicycleParameters::rear_body_z, "z_B: rear body centre of mass (z down), m"},
-      {"rear_body_mass", &BicycleParameters::rear_body_mass, "m_B, kg"},
-      {"rear_body_inertia_xx", &BicycleParameters::rear_body_inertia_xx, "I_Bxx, kg m^2"},
-      {"rear_body_inertia_yy", &BicycleParameters::rear_body_inertia_yy, "I_Byy, kg m^2"},
-      {"rear_body_inertia_zz", &BicycleParameters::rear_body_inertia_zz, "I_Bzz, kg m^2"},
-      {"rear_body_inertia_xz", &BicycleParameters::rear_body_inertia_xz, "I_Bxz, kg m^2"},
-      {"front_frame_x", &BicycleParameters::front_frame_x, "x_H: handlebar and fork centre of mass, m"},
-      {"front_frame_z", &BicycleParameters::front_frame_z, "z_H, m"},
-      {"front_frame_mass", &BicycleParameters::front_frame_mass, "m_H, kg"},
-      {"front_frame_inertia_xx", &BicycleParameters::front_frame_inertia_xx, "I_Hxx, kg m^2"},
-      {"front_frame_inertia_yy", &BicycleParameters::front_frame_inertia_yy, "I_Hyy, kg m^2"},
-      {"front_frame_inertia_zz", &BicycleParameters::front_frame_inertia_zz, "I_Hzz, kg m^2"},
-      {"front_frame_inertia_xz", &BicycleParameters::front_frame_inertia_xz, "I_Hxz, kg m^2"},
-      {"front_wheel_radius", &BicycleParameters::front_wheel_radius, "r_F, m"},
-      {"front_wheel_mass", &BicycleParameters::front_wheel_mass, "m_F, kg"},
-      {"front_wheel_inertia_xx", &BicycleParameters::front_wheel_inertia_xx, "I_Fxx = I_Fzz, kg m^2"},
-      {"front_wheel_inertia_yy", &BicycleParameters::front_wheel_inertia_yy, "I_Fyy (axle), kg m^2"},
+      {"wheelbase", &BicycleParameters::wheelbase, "w: distance between the wheel contact points, m", "m"},
+      {"trail", &BicycleParameters::trail, "c: trail, m", "m"},
+      {"steer_axis_tilt", &BicycleParameters::steer_axis_tilt, "lambda: steer axis tilt from the vertical, rad", "rad"},
+      {"gravity", &BicycleParameters::gravity, "g: gravitational acceleration, m/s^2", "m/s^2"},
+      {"rear_wheel_radius", &BicycleParameters::rear_wheel_radius, "r_R, m", "m"},
+      {"rear_wheel_mass", &BicycleParameters::rear_wheel_mass, "m_R, kg", "kg"},
+      {"rear_wheel_inertia_xx", &BicycleParameters::rear_wheel_inertia_xx, "I_Rxx = I_Rzz, kg m^2", "kg*m^2"},
+      {"rear_wheel_inertia_yy", &BicycleParameters::rear_wheel_inertia_yy, "I_Ryy (axle), kg m^2", "kg*m^2"},
+      {"rear_body_x", &BicycleParameters::rear_body_x, "x_B: rear body centre of mass, m", "m"},
+      {"rear_body_z", &BicycleParameters::rear_body_z, "z_B: rear body centre of mass (z down), m", "m"},
+      {"rear_body_mass", &BicycleParameters::rear_body_mass, "m_B, kg", "kg"},
+      {"rear_body_inertia_xx", &BicycleParameters::rear_body_inertia_xx, "I_Bxx, kg m^2", "kg*m^2"},
+      {"rear_body_inertia_yy", &BicycleParameters::rear_body_inertia_yy, "I_Byy, kg m^2", "kg*m^2"},
+      {"rear_body_inertia_zz", &BicycleParameters::rear_body_inertia_zz, "I_Bzz, kg m^2", "kg*m^2"},
+      {"rear_body_inertia_xz", &BicycleParameters::rear_body_inertia_xz, "I_Bxz, kg m^2", "kg*m^2"},
+      {"front_frame_x", &BicycleParameters::front_frame_x, "x_H: handlebar and fork centre of mass, m", "m"},
+      {"front_frame_z", &BicycleParameters::front_frame_z, "z_H, m", "m"},
+      {"front_frame_mass", &BicycleParameters::front_frame_mass, "m_H, kg", "kg"},
+      {"front_frame_inertia_xx", &BicycleParameters::front_frame_inertia_xx, "I_Hxx, kg m^2", "kg*m^2"},
+      {"front_frame_inertia_yy", &BicycleParameters::front_frame_inertia_yy, "I_Hyy, kg m^2", "kg*m^2"},
+      {"front_frame_inertia_zz", &BicycleParameters::front_frame_inertia_zz, "I_Hzz, kg m^2", "kg*m^2"},
+      {"front_frame_inertia_xz", &BicycleParameters::front_frame_inertia_xz, "I_Hxz, kg m^2", "kg*m^2"},
+      {"front_wheel_radius", &BicycleParameters::front_wheel_radius, "r_F, m", "m"},
+      {"front_wheel_mass", &BicycleParameters::front_wheel_mass, "m_F, kg", "kg"},
+      {"front_wheel_inertia_xx", &BicycleParameters::front_wheel_inertia_xx, "I_Fxx = I_Fzz, kg m^2", "kg*m^2"},
+      {"front_wheel_inertia_yy", &BicycleParameters::front_wheel_inertia_yy, "I_Fyy (axle), kg m^2", "kg*m^2"},
   };
   return fields;
 }
@@ -86,7 +87,7 @@ std::vector<ParameterDoc> bicycle_parameter_docs() {
   std::vector<ParameterDoc> docs;
   for (const ParameterField& field : parameter_fields())
     docs.push_back({field.key, "number", format_default(defaults.*field.member),
-                    std::string(field.description) + " (benchmark default)"});
+                    std::string(field.description) + " (benchmark default)", field.dimension});
   return docs;
 }
 

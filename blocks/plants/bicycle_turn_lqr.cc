@@ -92,12 +92,12 @@ void register_bicycle_turn_lqr(BlockRegistry& registry) {
                 "steady turn or at straight running.",
                 {{"x", "4", "[lean, steer, lean rate, steer rate] of the plant"}},
                 {{"u", "2", "[lean torque, steer torque]"}, {"lean_torque", "1", "N m"}, {"steer_torque", "1", "N m"}},
-                {{"plant", "string", "", "name of the bicycle_whipple block"},
-                 {"speed", "number", "", "forward speed of the design, m/s"},
-                 {"radius", "number", "5", "turn radius, m (positive turns right); design: turn only"},
-                 {"design", "string", "turn", "turn (optimal posture) or straight (upright straight running)"},
-                 {"Q", "vector or matrix", "[1, 1, 1, 1]", "state weight (diagonal or 4x4)"},
-                 {"R", "vector or matrix", "[1, 1]", "input weight (diagonal or 2x2)"}},
+                {{"plant", "string", "", "name of the bicycle_whipple block", "none"},
+                 {"speed", "number", "", "forward speed of the design, m/s", "m/s"},
+                 {"radius", "number", "5", "turn radius, m (positive turns right); design: turn only", "m"},
+                 {"design", "string", "turn", "turn (optimal posture) or straight (upright straight running)", "none"},
+                 {"Q", "vector or matrix", "[1, 1, 1, 1]", "state weight (diagonal or 4x4)", "any"},
+                 {"R", "vector or matrix", "[1, 1]", "input weight (diagonal or 2x2)", "any"}},
                 "K = R^-1 B^T P at the design point (x0, u0); u = u0 - K (x - x0)"},
                [](const BlockParameters& p) {
                  const std::string design = p.text("design", "turn");

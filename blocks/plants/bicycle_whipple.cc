@@ -118,14 +118,14 @@ double BicycleWhipple::forward_speed_of_wheel_rate(double wheel_rate) const {
 
 void register_bicycle_whipple(BlockRegistry& registry) {
   std::vector<ParameterDoc> parameters = {
-      {"speed", "number", "5", "initial forward speed, m/s (rear wheel rate -speed/r_R)"},
-      {"lean", "number", "0", "initial lean angle, rad (positive to the right)"},
-      {"steer", "number", "0", "initial steer angle, rad (positive to the right)"},
-      {"lean_rate", "number", "0", "initial lean rate, rad/s"},
-      {"steer_rate", "number", "0", "initial steer rate, rad/s"},
-      {"x", "number", "0", "initial rear contact x, m"},
-      {"y", "number", "0", "initial rear contact y, m (positive to the right)"},
-      {"yaw", "number", "0", "initial heading, rad (positive turning right)"}};
+      {"speed", "number", "5", "initial forward speed, m/s (rear wheel rate -speed/r_R)", "m/s"},
+      {"lean", "number", "0", "initial lean angle, rad (positive to the right)", "rad"},
+      {"steer", "number", "0", "initial steer angle, rad (positive to the right)", "rad"},
+      {"lean_rate", "number", "0", "initial lean rate, rad/s", "rad/s"},
+      {"steer_rate", "number", "0", "initial steer rate, rad/s", "rad/s"},
+      {"x", "number", "0", "initial rear contact x, m", "m"},
+      {"y", "number", "0", "initial rear contact y, m (positive to the right)", "m"},
+      {"yaw", "number", "0", "initial heading, rad (positive turning right)", "rad"}};
   for (ParameterDoc& doc : bicycle_parameter_docs()) parameters.push_back(std::move(doc));
   registry.add(
       {"bicycle_whipple", "plants",

@@ -36,11 +36,11 @@ void register_scope(BlockRegistry& registry) {
                 {{"in0..in{n-1}", "inherited", "signals to draw; each input is one signal (one subplot with subplots)"}},
                 {},
                 {{"file", "string", "", "picture to write (.png or .svg), relative to the folder of the results file; "
-                                        "absolute paths and '..' are refused"},
-                 {"inputs", "integer", "1", "number of inputs"},
-                 {"title", "string", "\"\"", "title above the plot"},
-                 {"subplots", "boolean", "false", "one subplot per input, sharing the time axis"},
-                 {"size", "string", "1000x600", "picture size WIDTHxHEIGHT in pixels (taller by default with subplots)"}},
+                                        "absolute paths and '..' are refused", "none"},
+                 {"inputs", "integer", "1", "number of inputs", "1"},
+                 {"title", "string", "\"\"", "title above the plot", "none"},
+                 {"subplots", "boolean", "false", "one subplot per input, sharing the time axis", "none"},
+                 {"size", "string", "1000x600", "picture size WIDTHxHEIGHT in pixels (taller by default with subplots)", "none"}},
                 "none: the inputs are logged at the output times and drawn after the run"},
                [](const BlockParameters& p) {
                  ScopeSettings s;

@@ -28,9 +28,9 @@ void register_ramp(BlockRegistry& registry) {
   registry.add({"ramp", "sources", "A value that starts changing at a constant rate at `start_time`, located exactly.",
                 {},
                 {{"out", "1", "the ramp"}},
-                {{"slope", "number (1/s)", "1", "rate of change from start_time on"},
-                 {"start_time", "number (s)", "0", "when the ramp starts"},
-                 {"initial_value", "number", "0", "value before the start"}},
+                {{"slope", "number (1/s)", "1", "rate of change from start_time on", "any"},
+                 {"start_time", "number (s)", "0", "when the ramp starts", "s"},
+                 {"initial_value", "number", "0", "value before the start", "inherited"}},
                 "out = initial_value (t < start_time), initial_value + slope*(t - start_time) (t >= start_time)"},
                [](const BlockParameters& p) {
                  return std::make_unique<Ramp>(p.number("slope", 1.0), p.number("start_time", 0.0),

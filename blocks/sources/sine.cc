@@ -19,12 +19,13 @@ void register_sine(BlockRegistry& registry) {
   registry.add({"sine", "sources", "A sine wave; frequency in Hz.",
                 {},
                 {{"out", "1", "the wave"}},
-                {{"amplitude", "number", "1", "peak deviation from bias"},
-                 {"frequency", "number (Hz)", "1", "cycles per second (not rad/s)"},
-                 {"phase", "number (rad)", "0", "phase at t = 0"},
-                 {"bias", "number", "0", "offset added to the wave"}},
+                {{"amplitude", "number", "1", "peak deviation from bias", "inherited"},
+                 {"frequency", "number (Hz)", "1", "cycles per second (not rad/s)", "Hz"},
+                 {"phase", "number (rad)", "0", "phase at t = 0", "rad"},
+                 {"bias", "number", "0", "offset added to the wave", "inherited"}},
                 "out = bias + amplitude * sin(2*pi*frequency*t + phase)"},
                [](const BlockParameters& p) {
+                 p.require_alike({"amplitude", "bias"});
                  return std::make_unique<Sine>(p.number("amplitude", 1.0), p.number("frequency", 1.0),
                                                p.number("phase", 0.0), p.number("bias", 0.0));
                });

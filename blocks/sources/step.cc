@@ -23,11 +23,12 @@ void Step::update_modes(const Context& context) const { context.modes()[0] = con
 void register_step(BlockRegistry& registry) {
   registry.add({"step", "sources", "A step from `before` to `after` at `time`, located exactly.",
                 {}, {{"out", "1", "the step"}},
-                {{"time", "number (s)", "1", "when the step happens"},
-                 {"before", "number", "0", "value before the step"},
-                 {"after", "number", "1", "value from the step on"}},
+                {{"time", "number (s)", "1", "when the step happens", "s"},
+                 {"before", "number", "0", "value before the step", "inherited"},
+                 {"after", "number", "1", "value from the step on", "inherited"}},
                 "out = before (t < time), after (t >= time)"},
                [](const BlockParameters& p) {
+                 p.require_alike({"before", "after"});
                  return std::make_unique<Step>(p.number("time", 1.0), p.number("before", 0.0),
                                                p.number("after", 1.0));
                });

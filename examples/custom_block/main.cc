@@ -49,7 +49,8 @@ void register_leaky_integrator(rigflow::BlockRegistry& registry) {
   registry.add({"leaky_integrator", "continuous", "An integrator that forgets with time constant tau.",
                 {{"in", "1", "the rate"}},
                 {{"out", "1", "the state x"}},
-                {{"tau", "number (s)", "", "time constant, > 0"}, {"x0", "number", "0", "initial state"}},
+                {{"tau", "number (s)", "", "time constant, > 0", "s"},
+                 {"x0", "number", "0", "initial state", rigflow::kInheritedDimension}},
                 "dx/dt = in - x / tau"},
                [](const rigflow::BlockParameters& p) {
                  return std::make_unique<LeakyIntegrator>(p.number("tau"), p.number("x0", 0.0));

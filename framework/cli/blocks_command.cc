@@ -22,10 +22,10 @@ void print_markdown(const BlockRegistry& registry) {
     ports("Inputs", doc.inputs);
     ports("Outputs", doc.outputs);
     if (!doc.parameters.empty()) {
-      std::cout << "\nParameters:\n\n| name | type | default | meaning |\n|---|---|---|---|\n";
+      std::cout << "\nParameters:\n\n| name | type | dimension | default | meaning |\n|---|---|---|---|---|\n";
       for (const auto& p : doc.parameters)
-        std::cout << "| `" << p.name << "` | " << p.type << " | " << (p.default_value.empty() ? "required" : p.default_value)
-                  << " | " << p.description << " |\n";
+        std::cout << "| `" << p.name << "` | " << p.type << " | " << dimension_description(p) << " | "
+                  << (p.default_value.empty() ? "required" : p.default_value) << " | " << p.description << " |\n";
     }
     if (!doc.equations.empty()) std::cout << "\nEquations: `" << doc.equations << "`\n";
   }
@@ -39,7 +39,7 @@ void print_text(const BlockRegistry& registry) {
     for (const auto& p : doc.outputs) std::cout << "    out " << p.name << " [" << p.width << "]\n";
     for (const auto& p : doc.parameters)
       std::cout << "    " << p.name << ": " << p.type << " = " << (p.default_value.empty() ? "required" : p.default_value)
-                << "\n";
+                << (p.dimension.empty() ? "" : " [" + dimension_description(p) + "]") << "\n";
   }
 }
 

@@ -238,7 +238,8 @@ TEST(Cli, BlocksMarkdownListsEveryRegisteredType) {
   const BlockRegistry& registry = standard_registry();
   for (const auto& type : registry.types())
     EXPECT_NE(result.out.find("## `" + type + "` (" + registry.doc(type).category + ")"), std::string::npos) << type;
-  EXPECT_NE(result.out.find("| `restitution` | number | 1 |"), std::string::npos);
+  EXPECT_NE(result.out.find("| `restitution` | number | dimensionless | 1 |"), std::string::npos);
+  EXPECT_NE(result.out.find("| `time` | number (s) | time (s) | 1 |"), std::string::npos);  // step's
   const CommandResult text = run_rigflow("blocks");
   EXPECT_EQ(text.exit_code, 0);
   EXPECT_NE(text.out.find("second_order_integrator (continuous)"), std::string::npos);
