@@ -36,13 +36,37 @@ constexpr size_t kMaxBlocks = 100000;       // after expanding subsystems and al
 constexpr size_t kMaxWiresOrPorts = 1000000;
 constexpr int kMaxSubsystemDepth = 32;
 
+// The dimension the file writes a parameter in, or nullopt when it is bare, not a scalar, or
+// cannot be evaluated (a --set override replaces it, so it need not be).
+std::optional<Dimension> dimension_in_file(const YAML::Node& node, const std::string& file, const Scope& scope) {
+  if (!node.IsScalar()) return std::nullopt;
+  try {
+    const Quantity quantity = read_quantity(node, scope, file);
+    if (quantity.dimension.known) return quantity.dimension.dimension;
+  } catch (const UserError&) {
+  }
+  return std::nullopt;
+}
+
+// The dimension a value replacing a declared one ends up with: the declared one, after checking
+// that the value fits it.
+ValueDimension fitted(const Quantity& given, const std::optional<Dimension>& declared, const Expected& expected,
+                      const std::string& text, const SourceLocation& where) {
+  if (!declared) return given.dimension;
+  check_dimension(given, expected, text, where);
+  return {*declared, true};
+}
+
 class Expander {
  public:
   explicit Expander(DiagramSpec& spec) : spec_(spec) {}
 
-  // Reads the parameters section into `scope` (each entry may use the ones before it).
+  // Reads the parameters section into `scope` (each entry may use the ones before it). A value
+  // given for a name `declared` with a unit (a --set override, a subsystem instance's value for
+  // its file's default) must fit that dimension, and a bare one takes it on.
   void read_parameters(const YAML::Node& params, const std::string& file, Scope& scope,
-                       const std::map<std::string, std::string>& overrides) {
+                       const std::map<std::string, std::string>& overrides, const Scope* declared = nullptr,
+                       const std::string& context = "") {
     if (!params.IsDefined() || params.IsNull()) return;
     if (!params.IsMap()) throw UserError(location_of(params, file), "'parameters' must be a mapping of name: value");
     for (auto it = params.begin(); it != params.end(); ++it) {
@@ -52,12 +76,19 @@ class Expander {
       auto over = overrides.find(name);
       if (over != overrides.end()) {
         try {
-          scope.set_scalar(name, evaluate_scalar(over->second, scope, {}));
+          Quantity given = evaluate_quantity(over->second, scope, {});
+          const std::optional<Dimension> in_file = dimension_in_file(it->second, file, scope);
+          given.dimension = fitted(given, in_file, {name, in_file, ""}, over->second, {});
+          scope.set_scalar(name, given.value, given.dimension);
         } catch (const UserError& e) {
           throw UserError("--set " + name + ": " + e.message());
         }
       } else if (it->second.IsScalar()) {
-        scope.set_scalar(name, read_scalar(it->second, scope, file));
+        Quantity given = read_quantity(it->second, scope, file);
+        const std::optional<Dimension> before = declared ? declared->dimension(name) : std::nullopt;
+        given.dimension = fitted(given, before, {name, before, context}, it->second.Scalar(),
+                                 location_of(it->second, file));
+        scope.set_scalar(name, given.value, given.dimension);
       } else {
         scope.set_node(name, it->second, file);
       }
@@ -180,7 +211,8 @@ class Expander {
                                                               did_you_mean(it->first.Scalar(), names));
       }
     }
-    read_parameters(body["parameters"], file, *scope, {});
+    const Scope defaults = *scope;
+    read_parameters(body["parameters"], file, *scope, {}, &defaults, "subsystem '" + full + "': ");
 
     const YAML::Node ports = definition["ports"];
     if (!ports.IsDefined() || !ports.IsMap())
@@ -259,18 +291,18 @@ void read_solver(const YAML::Node& node, const std::string& file, const Scope& s
                                                              did_you_mean(name, solver_method_names()));
     solver.method = *method;
   }
-  auto positive = [&](const char* key, double& target) {
+  auto positive = [&](const char* key, double& target, std::optional<Dimension> dimension) {
     if (!node[key].IsDefined()) return;
-    target = read_scalar(node[key], scope, file);
+    target = read_scalar(node[key], scope, file, {key, dimension, ""});
     if (!(target > 0)) throw UserError(location_of(node[key], file), std::string(key) + " must be positive");
   };
-  positive("rtol", solver.rtol);
-  positive("atol", solver.atol);
-  positive("max_step", solver.max_step);
-  positive("initial_step", solver.initial_step);
-  positive("step", solver.step);
+  positive("rtol", solver.rtol, dimension::kNone);
+  positive("atol", solver.atol, std::nullopt);  // in the units of the states, which differ
+  positive("max_step", solver.max_step, dimension::kTime);
+  positive("initial_step", solver.initial_step, dimension::kTime);
+  positive("step", solver.step, dimension::kTime);
   if (node["max_steps"].IsDefined()) {
-    double steps = read_scalar(node["max_steps"], scope, file);
+    double steps = read_scalar(node["max_steps"], scope, file, {"max_steps", dimension::kNone, ""});
     if (!(steps >= 1)) throw UserError(location_of(node["max_steps"], file), "max_steps must be at least 1");
     solver.max_steps = static_cast<long>(steps);
   }
@@ -280,9 +312,12 @@ void read_simulation(const YAML::Node& node, const std::string& file, const Scop
   if (!node.IsDefined() || node.IsNull()) return;
   if (!node.IsMap()) throw UserError(location_of(node, file), "'simulation' must be a mapping");
   check_keys(node, kSimulationKeys, file, "simulation");
-  if (node["t_start"].IsDefined()) sim.t_start = read_scalar(node["t_start"], scope, file);
-  if (node["t_end"].IsDefined()) sim.t_end = read_scalar(node["t_end"], scope, file);
-  if (node["dt_out"].IsDefined()) sim.dt_out = read_scalar(node["dt_out"], scope, file);
+  const auto time = [&](const char* key, double& target) {
+    if (node[key].IsDefined()) target = read_scalar(node[key], scope, file, {key, dimension::kTime, ""});
+  };
+  time("t_start", sim.t_start);
+  time("t_end", sim.t_end);
+  time("dt_out", sim.dt_out);
   if (!(sim.t_end > sim.t_start)) {
     // Point at whichever of the two the file sets (t_end first), not at the whole section.
     const YAML::Node culprit = node["t_end"].IsDefined() ? node["t_end"] : node["t_start"];

@@ -25,16 +25,18 @@ struct Reader {
   void check_keys(const YAML::Node& node, const std::vector<std::string>& allowed, const std::string& what) const {
     rigflow::check_keys(node, allowed, file, what);
   }
-  double number(const YAML::Node& parent, const std::string& key, double fallback, bool required = false) const {
+  // The value of `key` in SI, checked against `dimension` (nullopt: the unit of a port, not known here).
+  double number(const YAML::Node& parent, const std::string& key, double fallback, std::optional<Dimension> dimension,
+                bool required = false) const {
     const YAML::Node node = parent[key];
     if (!node) {
       if (required) fail(parent, "missing '" + key + "'");
       return fallback;
     }
-    return read_scalar(node, scope, file);
+    return read_scalar(node, scope, file, {key, dimension, ""});
   }
   int integer(const YAML::Node& parent, const std::string& key, int fallback, bool required = false) const {
-    const double value = number(parent, key, fallback, required);
+    const double value = number(parent, key, fallback, dimension::kNone, required);
     // (The range test first: converting a double beyond int's range is undefined.)
     if (!(std::abs(value) < 2147483648.0) || value != std::floor(value))
       fail(parent[key], "'" + key + "' must be an integer");
@@ -71,11 +73,11 @@ RigChannelSpec read_channel(const Reader& reader, const YAML::Node& node, bool a
   channel.port = match[2];
   if (match[3].length() > 9) reader.fail(node["port"], "element index " + std::string(match[3]) + " is out of range");
   channel.element = match[3].matched ? std::stoi(match[3]) : 0;
-  channel.scale = reader.number(node, "scale", 1.0);
+  channel.scale = reader.number(node, "scale", 1.0, std::nullopt);
   if (channel.scale == 0) reader.fail(node["scale"], "'scale' must not be zero");
-  channel.offset = reader.number(node, "offset", 0.0);
+  channel.offset = reader.number(node, "offset", 0.0, std::nullopt);
   if (!actuator) {
-    channel.stuck_timeout = reader.number(node, "stuck_timeout", 0.0);
+    channel.stuck_timeout = reader.number(node, "stuck_timeout", 0.0, dimension::kTime);
     if (channel.stuck_timeout < 0) reader.fail(node["stuck_timeout"], "'stuck_timeout' must not be negative");
     return channel;
   }
@@ -84,13 +86,22 @@ RigChannelSpec read_channel(const Reader& reader, const YAML::Node& node, bool a
   if (!limits) reader.fail(node, "actuator '" + port + "' has no 'limits': the safety envelope is mandatory");
   if (!node["safe"]) reader.fail(node, "actuator '" + port + "' has no 'safe' value: the safety envelope is mandatory");
   if (!limits.IsSequence() || limits.size() != 2) reader.fail(limits, "'limits' must be [lower, upper]");
-  channel.lower = read_scalar(limits[0], reader.scope, reader.file);
-  channel.upper = read_scalar(limits[1], reader.scope, reader.file);
+  // The limits and the safe value are in the port's unit, and the rate limit in that unit per
+  // second. The port's unit is not known here, but the values given with units must agree.
+  const Quantity lower = read_quantity(limits[0], reader.scope, reader.file);
+  const Quantity upper = read_quantity(limits[1], reader.scope, reader.file);
+  std::optional<Dimension> unit;
+  if (lower.dimension.known) unit = lower.dimension.dimension;
+  check_dimension(upper, {"limits", unit, ""}, limits[1].Scalar(), location_of(limits[1], reader.file));
+  if (!unit && upper.dimension.known) unit = upper.dimension.dimension;
+  channel.lower = lower.value;
+  channel.upper = upper.value;
   if (!(channel.lower < channel.upper)) reader.fail(limits, "'limits' must have lower < upper");
-  channel.safe = reader.number(node, "safe", 0.0, true);
+  channel.safe = reader.number(node, "safe", 0.0, unit, true);
   if (channel.safe < channel.lower || channel.safe > channel.upper)
     reader.fail(node["safe"], "the safe value lies outside the limits");
-  channel.rate_limit = reader.number(node, "rate_limit", channel.rate_limit);
+  const std::optional<Dimension> rate_unit = unit ? std::optional<Dimension>(*unit / dimension::kTime) : std::nullopt;
+  channel.rate_limit = reader.number(node, "rate_limit", channel.rate_limit, rate_unit);
   if (!(channel.rate_limit > 0)) reader.fail(node["rate_limit"], "'rate_limit' must be positive");
   return channel;
 }
@@ -125,7 +136,7 @@ RigSpec load_rig_text(const std::string& text, const std::string& file) {
   } else {
     reader.fail(transport["type"], "transport type '" + rig.transport.type + "' is not 'udp' or 'serial'");
   }
-  rig.period = reader.number(root, "period", rig.period);
+  rig.period = reader.number(root, "period", rig.period, dimension::kTime);
   if (!(rig.period > 0)) reader.fail(root["period"], "'period' must be positive");
   if (const YAML::Node replaces = root["replaces"]) {
     if (!replaces.IsSequence()) reader.fail(replaces, "'replaces' must be a list of block names");
@@ -146,11 +157,11 @@ RigSpec load_rig_text(const std::string& text, const std::string& file) {
       (section[0] == 'a' ? rig.actuators : rig.sensors).push_back(channel);
     }
   }
-  rig.watchdog = reader.number(root, "watchdog", rig.watchdog);
-  rig.sensor_timeout = reader.number(root, "sensor_timeout", rig.sensor_timeout);
+  rig.watchdog = reader.number(root, "watchdog", rig.watchdog, dimension::kTime);
+  rig.sensor_timeout = reader.number(root, "sensor_timeout", rig.sensor_timeout, dimension::kTime);
   if (!(rig.watchdog > 0)) reader.fail(root["watchdog"], "'watchdog' must be positive");
   if (!(rig.sensor_timeout > 0)) reader.fail(root["sensor_timeout"], "'sensor_timeout' must be positive");
-  rig.heartbeat = reader.number(root, "heartbeat", std::min(rig.heartbeat, rig.watchdog / 2));
+  rig.heartbeat = reader.number(root, "heartbeat", std::min(rig.heartbeat, rig.watchdog / 2), dimension::kTime);
   if (!(rig.heartbeat > 0) || rig.heartbeat >= rig.watchdog)
     reader.fail(root["heartbeat"] ? root["heartbeat"] : root,
                 "'heartbeat' must be positive and shorter than the watchdog (the firmware stops streaming to a "

@@ -26,22 +26,42 @@ Variable read_variable(const std::string& name, const YAML::Node& node, const st
     throw UserError(where, "variable '" + name + "' needs exactly one of grid, list, uniform, normal");
   const std::string kind = node.begin()->first.Scalar();
   const YAML::Node body = node.begin()->second;
+  // The values of one variable are all of one dimension: the first given with a unit sets it.
   auto number = [&](const char* key) {
     if (!body[key].IsDefined()) throw UserError(location_of(body, file), "'" + kind + "' needs '" + key + "'");
-    return read_scalar(body[key], scope, file);
+    const Quantity q = read_quantity(body[key], scope, file);
+    const std::optional<Dimension> so_far =
+        v.dimension.known ? std::optional<Dimension>(v.dimension.dimension) : std::nullopt;
+    check_dimension(q, {key, so_far, "variable '" + name + "': "}, body[key].Scalar(), location_of(body[key], file));
+    if (!v.dimension.known) v.dimension = q.dimension;
+    return q.value;
   };
   if (kind == "grid") {
     check_keys(body, {"from", "to", "count"}, file, "grid");
     const double from = number("from"), to = number("to");
-    const double count = number("count");
+    if (!body["count"].IsDefined()) throw UserError(location_of(body, file), "'grid' needs 'count'");
+    const double count = read_scalar(body["count"], scope, file, {"count", dimension::kNone, ""});
     if (count < 1 || count != std::floor(count)) throw UserError(location_of(body, file), "'count' must be a positive integer");
     v.kind = Variable::Kind::kGrid;
     for (long i = 0; i < static_cast<long>(count); ++i)
       v.values.push_back(count == 1 ? from : from + (to - from) * static_cast<double>(i) / (count - 1));
   } else if (kind == "list") {
     v.kind = Variable::Kind::kList;
-    const Eigen::VectorXd values = read_vector(body, scope, file);
-    v.values.assign(values.data(), values.data() + values.size());
+    std::vector<YAML::Node> items;  // a single number is a list of one
+    if (body.IsScalar()) items.push_back(body);
+    if (body.IsSequence())
+      for (const auto& item : body) items.push_back(item);
+    if (items.empty() && !body.IsSequence())
+      throw UserError(location_of(body, file), "expected a number or a list of numbers");
+    for (const YAML::Node& item : items) {
+      if (!item.IsScalar()) throw UserError(location_of(item, file), "expected a number in this list");
+      const Quantity q = read_quantity(item, scope, file);
+      const std::optional<Dimension> so_far =
+          v.dimension.known ? std::optional<Dimension>(v.dimension.dimension) : std::nullopt;
+      check_dimension(q, {"list", so_far, "variable '" + name + "': "}, item.Scalar(), location_of(item, file));
+      if (!v.dimension.known) v.dimension = q.dimension;
+      v.values.push_back(q.value);
+    }
   } else if (kind == "uniform") {
     check_keys(body, {"low", "high"}, file, "uniform");
     v.kind = Variable::Kind::kUniform;
@@ -97,10 +117,23 @@ Metric read_metric(const std::string& name, const YAML::Node& node, const std::s
     } else {
       m.target.push_back(node["target"].Scalar());
     }
-    m.band = read_scalar(node["band"], scope, file);
-    m.by = read_scalar(node["by"], scope, file);
+    m.band = read_scalar(node["band"], scope, file);  // in the signal's unit
+    m.by = read_scalar(node["by"], scope, file, {"by", dimension::kTime, "metric '" + name + "': "});
   }
   return m;
+}
+
+// A `set:` entry for a diagram parameter written with a unit must fit it: `tau: 2*T` with T a
+// time, not an angle. (A block parameter's dimension is in the block registry, which the sweep
+// file is read without.)
+void check_setting_dimension(const Setting& setting, const std::vector<Variable>& variables, const Scope& diagram) {
+  const std::optional<Dimension> declared = diagram.dimension(setting.target);
+  Scope scope;
+  for (const Variable& v : variables) scope.set_scalar(v.name, 0.0, v.dimension);
+  for (const std::string& expression : setting.expressions) {
+    const Quantity probe{0.0, value_dimension(expression, scope, setting.where)};
+    check_dimension(probe, {setting.target, declared, ""}, expression, setting.where);
+  }
 }
 
 // SplitMix64-seeded xorshift: the same sequence on every platform and library.
@@ -143,8 +176,9 @@ SweepSpec load_sweep_file(const std::string& path) {
   spec.diagram_path =
       (std::filesystem::path(path).parent_path() / root["diagram"].Scalar()).lexically_normal().string();
   spec.diagram_text = read_yaml_file_text(spec.diagram_path, YamlFileKind::kDiagram, location_of(root["diagram"], path));
-  if (root["t_end"].IsDefined()) spec.t_end = read_scalar(root["t_end"], scope, path);
-  spec.simulation = load_diagram_text(spec.diagram_text, spec.diagram_path).simulation;
+  if (root["t_end"].IsDefined()) spec.t_end = read_scalar(root["t_end"], scope, path, {"t_end", dimension::kTime, ""});
+  const DiagramSpec diagram = load_diagram_text(spec.diagram_text, spec.diagram_path);
+  spec.simulation = diagram.simulation;
   if (spec.t_end > 0) spec.simulation.t_end = spec.t_end;
   const YAML::Node variables = root["variables"];
   if (!variables.IsMap() || variables.size() == 0)
@@ -172,10 +206,11 @@ SweepSpec load_sweep_file(const std::string& path) {
   }
   if (spec.design != Design::kGrid) {
     if (!root["samples"].IsDefined()) throw UserError({path, 1, 1}, "a " + design + " design needs 'samples'");
-    spec.samples = static_cast<long>(read_scalar(root["samples"], scope, path));
+    spec.samples = static_cast<long>(read_scalar(root["samples"], scope, path, {"samples", dimension::kNone, ""}));
     if (spec.samples < 1) throw UserError(location_of(root["samples"], path), "'samples' must be at least 1");
   }
-  if (root["seed"].IsDefined()) spec.seed = static_cast<uint64_t>(read_scalar(root["seed"], scope, path));
+  if (root["seed"].IsDefined())
+    spec.seed = static_cast<uint64_t>(read_scalar(root["seed"], scope, path, {"seed", dimension::kNone, ""}));
   const YAML::Node settings = root["set"];
   if (settings.IsDefined()) {
     if (!settings.IsMap()) throw UserError(location_of(settings, path), "'set' must map targets to expressions");
@@ -190,6 +225,7 @@ SweepSpec load_sweep_file(const std::string& path) {
       } else {
         s.expressions.push_back(it->second.Scalar());
       }
+      check_setting_dimension(s, spec.variables, *diagram.scope);
       spec.settings.push_back(s);
     }
   }

@@ -18,6 +18,7 @@ struct Variable {
   std::vector<double> values;  // grid and list
   double low = 0, high = 0;    // uniform
   double mean = 0, deviation = 0;  // normal
+  ValueDimension dimension;        // what the values measure, when they were given with a unit
 };
 
 enum class Design { kGrid, kRandom, kLatinHypercube };
