@@ -162,6 +162,10 @@ TEST(TrimCommand, PendulumOperatingPointOfPaper000) {
   ASSERT_EQ(u.size(), 1u);
   EXPECT_NEAR(u[0], voltage, 1e-10);
   EXPECT_NEAR(u[0], 0.4015, 5e-5);
+  // The unit may follow the number without a space (issue 14: it was "unknown name 'deg'").
+  const CommandResult no_space = run_rigflow("trim " + diagram + " --block plant --fix theta2=-20deg --json");
+  ASSERT_EQ(no_space.exit_code, 0) << no_space.err;
+  EXPECT_EQ(no_space.out, r.out);
 
   // Linearised there: papers.md's exact linearisation A[1][0] = 37.758, A[3][3] = -63.694,
   // B = [0, -10.012, 0, 21.331] (rounded to 3 decimals).

@@ -1,0 +1,8 @@
+rigflow: 1
+blocks:
+  u: {type: step}
+  y: {type: integrator}
+wires: [u.out -> y.in]
+simulation:
+  t_end: 5 s
+  solver: {method: rk4, step: 1deg}
