@@ -154,11 +154,14 @@ TEST(UnitsInTheRepository, EveryDiagramRigAndSweepFileStillLoads) {
     SCOPED_TRACE(path);
     const std::string text = file_text(path);
     if (text.find("rigflow_rig: 1") != std::string::npos) {
-      EXPECT_NO_THROW(hwio::load_rig_file(path)), ++rigs;
+      EXPECT_NO_THROW(hwio::load_rig_file(path));
+      ++rigs;
     } else if (text.find("rigflow_sweep: 1") != std::string::npos) {
-      EXPECT_NO_THROW(sweep::load_sweep_file(path)), ++sweeps;
+      EXPECT_NO_THROW(sweep::load_sweep_file(path));
+      ++sweeps;
     } else {
-      EXPECT_NO_THROW(build_diagram(load_diagram_file(path), hwio::standard_and_hwio_registry())), ++diagrams;
+      EXPECT_NO_THROW(build_diagram(load_diagram_file(path), hwio::standard_and_hwio_registry()));
+      ++diagrams;
     }
   }
   EXPECT_GE(diagrams, 14);
