@@ -97,7 +97,9 @@ void Diagram::validate() {
           cycle += start;
           throw UserError(block_locations_[to], "algebraic loop: " + cycle +
                                                     "; every block on it passes its input straight to its output. "
-                                                    "Break it with a unit_delay or memory block");
+                                                    "Break it with a unit_delay, or with a block whose output does not "
+                                                    "depend on its input at the same instant: an integrator, a strictly "
+                                                    "proper transfer_function, a state_space with D = 0");
         }
         if (colour[to][o] == kWhite) visit(to, static_cast<int>(o));
       }

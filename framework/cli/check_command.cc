@@ -25,6 +25,10 @@ Action add_check_command(CLI::App& app) {
                 << ", \"zero_crossings\": " << compiled.num_zero_crossings() << ", \"rates\": [";
       for (size_t r = 0; r < compiled.sample_times().size(); ++r)
         std::cout << (r ? ", " : "") << json_number(compiled.sample_times()[r].period);
+      // Parallel to "rates" (a list of periods, as before), so that existing readers keep working.
+      std::cout << "], \"rate_offsets\": [";
+      for (size_t r = 0; r < compiled.sample_times().size(); ++r)
+        std::cout << (r ? ", " : "") << json_number(compiled.sample_times()[r].offset);
       std::cout << "], \"signals\": " << compiled.num_signals() << "}\n";
       return 0;
     }
@@ -36,7 +40,10 @@ Action add_check_command(CLI::App& app) {
               << " discrete\n"
               << "  zero crossings: " << compiled.num_zero_crossings() << "\n"
               << "  rates:          continuous";
-    for (const auto& rate : compiled.sample_times()) std::cout << ", " << rate.period << " s";
+    for (const auto& rate : compiled.sample_times()) {
+      std::cout << ", " << rate.period << " s";
+      if (rate.offset != 0) std::cout << " (offset " << rate.offset << " s)";
+    }
     std::cout << "\n  order:         ";
     for (int b : compiled.evaluation_order()) std::cout << " " << d.block(b).name();
     std::cout << "\n";

@@ -88,6 +88,20 @@ TEST(Cli, CheckJson) {
   EXPECT_NE(result.out.find("\"zero_crossings\": 1"), std::string::npos) << result.out;
 }
 
+// diagrams/two_rate_controller.yaml samples every 0.01 s from t = 0 and controls every 0.05 s
+// from t = 0.025 s (its sensor_period, control_period and control_offset): check shows the
+// offset of the second rate, in the summary and in the JSON.
+TEST(Cli, CheckListsRatesWithTheirOffsets) {
+  const std::string two_rate = source_path("diagrams/two_rate_controller.yaml");
+  const CommandResult text = run_rigflow("check " + two_rate);
+  EXPECT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_NE(text.out.find("rates:          continuous, 0.01 s, 0.05 s (offset 0.025 s)\n"), std::string::npos)
+      << text.out;
+  const CommandResult json = run_rigflow("check --json " + two_rate);
+  EXPECT_EQ(json.exit_code, 0) << json.err;
+  EXPECT_NE(json.out.find("\"rate_offsets\": [0, 0.025"), std::string::npos) << json.out;  // %.17g: 0.025000000000000001
+}
+
 TEST(Cli, RunWritesCsvWithHeaderAndAnalyticValues) {
   const Csv csv = run_lag("", "plain");
   EXPECT_EQ(csv.header, (std::vector<std::string>{"t", "u.out[0]", "y.out[0]"}));

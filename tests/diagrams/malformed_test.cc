@@ -55,7 +55,7 @@ const std::vector<Fault>& catalogue() {
       {"width_mismatch.yaml", 6, 5, {"width mismatch", "u.out has width 3", "y.in has width 2"}},
       {"element_out_of_range.yaml", 6, 5, {"elements [2:4] are out of range", "u.out has width 3"}},
       {"algebraic_loop.yaml", 4, 3,
-       {"algebraic loop: error.out -> k.in -> k.out -> error.in1 -> error.out", "unit_delay or memory block"}},
+       {"algebraic loop: error.out -> k.in -> k.out -> error.in1 -> error.out", "Break it with a unit_delay, or with a block whose output does not depend on its input"}},
       // --- log ---
       {"log_without_port.yaml", 4, 7, {"signal 'u' needs a port"}},
       {"log_unknown_block.yaml", 4, 7, {"no block named 'signl'", "did you mean 'signal'?"}},
