@@ -43,7 +43,7 @@ Action add_sweep_command(CLI::App& app) {
   cmd->add_option("--out", options->out, "results CSV (default sweep.csv)");
   cmd->add_flag("--resume", options->resume, "keep the runs already in OUT.partial and do the rest");
   return [file, options]() {
-    const sweep::SweepSpec spec = sweep::load_sweep_file(*file);
+    const sweep::SweepSpec spec = sweep::load_sweep_file(*file, &standard_registry());
     std::signal(SIGINT, request_interrupt);
     std::signal(SIGTERM, request_interrupt);
     options->stop = &interrupt_requested;

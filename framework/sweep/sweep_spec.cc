@@ -123,11 +123,28 @@ Metric read_metric(const std::string& name, const YAML::Node& node, const std::s
   return m;
 }
 
-// A `set:` entry for a diagram parameter written with a unit must fit it: `tau: 2*T` with T a
-// time, not an angle. (A block parameter's dimension is in the block registry, which the sweep
-// file is read without.)
-void check_setting_dimension(const Setting& setting, const std::vector<Variable>& variables, const Scope& diagram) {
-  const std::optional<Dimension> declared = diagram.dimension(setting.target);
+// The dimension a `set:` target takes: a diagram parameter written with a unit (`tau: 0.5 s`),
+// or, given the registry, a block parameter ("plant.phase") as its block type documents it.
+// nullopt: not checked (a bare diagram parameter, a block parameter in the unit of a port, a
+// subsystem instance's parameter, or no registry).
+std::optional<Dimension> setting_dimension(const std::string& target, const DiagramSpec& diagram,
+                                           const BlockRegistry* registry) {
+  if (std::optional<Dimension> declared = diagram.scope->dimension(target)) return declared;
+  const size_t dot = target.rfind('.');
+  if (!registry || dot == std::string::npos) return std::nullopt;
+  const std::string block = target.substr(0, dot), parameter = target.substr(dot + 1);
+  for (const BlockSpec& spec : diagram.blocks) {
+    if (spec.name != block || !registry->contains(spec.type)) continue;
+    for (const auto* docs : {&registry->doc(spec.type).parameters, &common_block_keys()})
+      for (const ParameterDoc& doc : *docs)
+        if (doc.name == parameter) return documented_dimension(doc);
+  }
+  return std::nullopt;
+}
+
+// A `set:` entry must fit what it sets: `tau: 2*T` with T a time, not an angle.
+void check_setting_dimension(const Setting& setting, const std::vector<Variable>& variables,
+                             const std::optional<Dimension>& declared) {
   Scope scope;
   for (const Variable& v : variables) scope.set_scalar(v.name, 0.0, v.dimension);
   for (const std::string& expression : setting.expressions) {
@@ -161,7 +178,7 @@ double sample(const Variable& v, double u, Random& random) {
 
 }  // namespace
 
-SweepSpec load_sweep_file(const std::string& path) {
+SweepSpec load_sweep_file(const std::string& path, const BlockRegistry* registry) {
   SweepSpec spec;
   spec.file = path;
   const std::string text = read_yaml_file_text(path, YamlFileKind::kSweep, {path, 0, 0});
@@ -225,7 +242,7 @@ SweepSpec load_sweep_file(const std::string& path) {
       } else {
         s.expressions.push_back(it->second.Scalar());
       }
-      check_setting_dimension(s, spec.variables, *diagram.scope);
+      check_setting_dimension(s, spec.variables, setting_dimension(s.target, diagram, registry));
       spec.settings.push_back(s);
     }
   }

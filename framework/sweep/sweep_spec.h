@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "framework/diagram_spec.h"
+#include "framework/registry.h"
 
 namespace rigflow::sweep {
 
@@ -59,8 +60,11 @@ struct SweepSpec {
   SimulationSpec simulation;
 };
 
-// Reads a sweep file. Throws UserError with the file position on any problem.
-SweepSpec load_sweep_file(const std::string& path);
+// Reads a sweep file. Throws UserError with the file position on any problem. With `registry`,
+// a `set:` entry for a block parameter is checked against the dimension that block type
+// documents (`plant.phase: 2*T` with T a time is refused); without it, only the diagram's own
+// parameters are checked.
+SweepSpec load_sweep_file(const std::string& path, const BlockRegistry* registry = nullptr);
 
 // One run of the sweep: its index and the value of each variable (in declaration order).
 struct RunPoint {

@@ -60,6 +60,8 @@ const std::vector<Mistake>& catalogue() {
       {"sweep_t_end_in_degrees.sweep.yaml", 3, 8, {"'t_end' is a time", "'10 deg' is an angle"}},
       {"sweep_grid_ends_disagree.sweep.yaml", 4, 31, {"variable 'T'", "'to' is a time", "'1 V' is a voltage"}},
       {"sweep_sets_a_time_to_an_angle.sweep.yaml", 6, 8, {"'tau' is a time", "'2*A' is an angle"}},
+      // a block parameter set by a sweep is checked against the dimension its block documents
+      {"sweep_sets_a_step_time_to_a_voltage.sweep.yaml", 6, 11, {"'u.time' is a time", "'level' is a voltage"}},
       {"sweep_settled_by_in_volts.sweep.yaml", 8, 51, {"metric 'ok'", "'by' is a time", "'8 V' is a voltage"}},
       {"sweep_samples_in_seconds.sweep.yaml", 6, 10, {"'samples' is dimensionless", "'10 s' is a time"}},
   };
@@ -77,7 +79,7 @@ void load(const std::string& path) {
   if (ends_with(path, ".rig.yaml")) {
     hwio::load_rig_file(path);
   } else if (ends_with(path, ".sweep.yaml")) {
-    sweep::load_sweep_file(path);
+    sweep::load_sweep_file(path, &hwio::standard_and_hwio_registry());
   } else {
     build_diagram(load_diagram_file(path), hwio::standard_and_hwio_registry());
   }

@@ -214,7 +214,7 @@ int main(int argc, char** argv) {
   int code = 0;
   try {
     app.parse(argc, argv);
-    const auto spec = rigflow::sweep::load_sweep_file(file);
+    const auto spec = rigflow::sweep::load_sweep_file(file, &rigflow::standard_registry());
     const auto runs = rigflow::sweep::expand_runs(spec);
     if (rank == 0) {
       code = coordinate(spec, runs, out, resume, ranks);
