@@ -182,6 +182,16 @@ void Diagram::validate() {
   validated_ = true;
 }
 
+ElementUnits Diagram::output_units(int block, int port) const {
+  if (static_cast<size_t>(block) < units_.outputs.size()) return units_.outputs[block][port];
+  return ElementUnits(blocks_[block]->outputs()[port].width);
+}
+
+ElementUnits Diagram::input_units(int block, int input) const {
+  if (static_cast<size_t>(block) < units_.inputs.size()) return units_.inputs[block][input];
+  return ElementUnits(blocks_[block]->inputs()[input].width);
+}
+
 void Diagram::set_initial_state(int block, const Eigen::VectorXd& x0) {
   const Block& b = *blocks_.at(block);
   if (x0.size() != b.num_states())
@@ -231,6 +241,12 @@ class DiagramBuilder {
       if (n > 1 && n != width)
         throw UserError(spec_.log[i].where, std::to_string(n) + " units for " + spec_.log[i].text + ", which has " +
                                                 std::to_string(width) + " elements (give one unit, or one each)");
+    }
+    diagram_.units_ = infer_signal_units(diagram_, specs_, registry_);
+    for (size_t i = 0; i < spec_.log.size(); ++i) {
+      const SignalSource& s = diagram_.logged_[i].source;
+      const ElementUnits units = diagram_.output_units(s.block, s.port);
+      check_logged_units(spec_.log[i], ElementUnits(units.begin() + s.offset, units.begin() + s.offset + s.width));
     }
     apply_initial_states();
     return std::move(diagram_);

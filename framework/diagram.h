@@ -11,6 +11,7 @@
 #include "framework/design.h"
 #include "framework/diagram_spec.h"
 #include "framework/registry.h"
+#include "framework/signal_units.h"
 #include "framework/tunable.h"
 
 namespace rigflow {
@@ -54,6 +55,13 @@ class Diagram {
   const SourceLocation& block_location(int index) const { return block_locations_[index]; }
   // sources_[b][i]: what feeds input i of block b.
   const SignalSource& source(int block, int input) const { return sources_[block][input]; }
+  // Where the wire that feeds an input was written (line 0 for a diagram assembled in C++).
+  const SourceLocation& input_location(int block, int input) const { return input_locations_[block][input]; }
+  // The unit of each element of an output, as build_diagram inferred them (framework/
+  // signal_units.h); unknown elements are nullopt, and every one is for a diagram assembled in C++.
+  ElementUnits output_units(int block, int port) const;
+  // The same for an input: its declared unit where it has one, else the unit the wire brings.
+  ElementUnits input_units(int block, int input) const;
   const std::vector<LoggedSignal>& logged() const { return logged_; }
   std::vector<LoggedSignal>& mutable_logged() { return logged_; }
 
@@ -93,6 +101,7 @@ class Diagram {
   std::vector<Eigen::VectorXd> initial_states_;
   std::vector<std::vector<Eigen::VectorXd>> parameter_values_;
   std::vector<std::shared_ptr<const DesignResult>> designs_;
+  SignalUnits units_;  // empty until inferred
   bool validated_ = false;
   bool designed_ = false;
 };

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "framework/signal_units.h"
 #include "framework/units.h"
 
 namespace rigflow {
@@ -157,6 +158,8 @@ std::string dimension_description(const ParameterDoc& doc) {
 void BlockRegistry::add(BlockDoc doc, BlockFactory factory) {
   const std::string type = doc.type;
   for (const auto& p : doc.parameters) documented_dimension(p);  // refuses a malformed dimension
+  for (const auto* ports : {&doc.inputs, &doc.outputs})
+    for (const auto& port : *ports) check_unit_declaration(port.unit);
   if (entries_.count(type)) throw std::logic_error("block type '" + type + "' registered twice");
   entries_.emplace(type, Entry{std::move(doc), std::move(factory)});
 }

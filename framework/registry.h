@@ -43,6 +43,22 @@ struct PortDoc {
   std::string name;
   std::string width;  // "1", "n", "inherited", ...
   std::string description;
+  // The unit of its values where physics fixes it, in SI: "V", "rad/s", "1", or one per element
+  // ("rad, rad/s, rad, rad/s"). "" where the block does not fix it: an output's unit may then
+  // follow from the inputs' (UnitFlow), and an input takes any. framework/signal_units.h.
+  std::string unit = {};
+};
+
+// How the units of a block's outputs without a declared unit follow from its inputs and
+// parameters (framework/signal_units.cc). Outputs stay unknown where a rule cannot tell.
+enum class UnitFlow {
+  kNone,          // only the declared units
+  kSameAsInputs,  // every output element has the unit of that element of the inputs, which agree (sum)
+  kGain,          // the unit of a scalar `k` written with a unit, times the input's
+  kIntegrate,     // the input's unit times a second
+  kConcatenate,   // the inputs' units one after another (mux)
+  kSplit,         // consecutive slices of the input's units (demux)
+  kFromParameter, // the unit the parameter named in BlockDoc::unit_parameter was written in
 };
 
 struct BlockDoc {
@@ -53,6 +69,8 @@ struct BlockDoc {
   std::vector<PortDoc> outputs;
   std::vector<ParameterDoc> parameters;
   std::string equations;  // plain text
+  UnitFlow unit_flow = UnitFlow::kNone;
+  std::string unit_parameter = {};  // for UnitFlow::kFromParameter: parameter names, the first with a unit wins
 };
 
 // Choices made when a diagram is built that blocks declare themselves by (build_diagram).

@@ -34,7 +34,7 @@ void register_analog_input(BlockRegistry& registry) {
                  {"period", "number", "", "sample period (s)", "s"},
                  {"noise", "number", "0", "standard deviation of added noise, in counts", "1"},
                  {"seed", "integer", "1", "seed of the noise", "1"}},
-                "raw = clamp(round((in - offset) / scale + noise n), 0, 2^bits - 1), out = raw_prev scale + offset"},
+                "raw = clamp(round((in - offset) / scale + noise n), 0, 2^bits - 1), out = raw_prev scale + offset", UnitFlow::kSameAsInputs},
                [](const BlockParameters& p) {
                  return std::make_unique<AnalogInput>(p.number("scale"), p.number("offset", 0.0), p.integer("bits", 12),
                                                       p.number("period"), p.number("noise", 0.0),

@@ -28,8 +28,8 @@ void EncoderInput::update_discrete_state(const Context& context) const {
 
 void register_encoder_input(BlockRegistry& registry) {
   registry.add({"encoder_input", "hwio", "Incremental encoder: quantised angle, one sample late.",
-                {{"angle", "1", "true angle (rad), offline"}},
-                {{"out", "1", "measured angle (rad)"}},
+                {{"angle", "1", "true angle (rad), offline", "rad"}},
+                {{"out", "1", "measured angle (rad)", "rad"}},
                 {{"counts_per_revolution", "number", "", "counts per encoder-shaft revolution", "1"},
                  {"gear_ratio", "number", "1", "encoder-shaft turns per joint turn", "1"},
                  {"sign", "integer", "1", "+1 or -1: counting direction", "1"},

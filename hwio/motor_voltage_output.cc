@@ -24,8 +24,8 @@ void MotorVoltageOutput::update_discrete_state(const Context& context) const {
 
 void register_motor_voltage_output(BlockRegistry& registry) {
   registry.add({"motor_voltage_output", "hwio", "PWM motor drive: saturated, quantised, one sample late.",
-                {{"command", "1", "commanded voltage (V)"}},
-                {{"applied", "1", "voltage at the motor (V), offline"}},
+                {{"command", "1", "commanded voltage (V)", "V"}},
+                {{"applied", "1", "voltage at the motor (V), offline", "V"}},
                 {{"limit", "number", "", "supply voltage: the command saturates at +-limit", "V"},
                  {"pwm_steps", "number", "1000", "PWM counts at full duty", "1"},
                  {"period", "number", "", "update period (s)", "s"}},

@@ -42,8 +42,8 @@ std::unique_ptr<PulseOutput> make_steering_output(double limit, double center_pu
 
 void register_esc_output(BlockRegistry& registry) {
   registry.add({"esc_output", "hwio", "Propeller ESC: throttle as a servo pulse, quantised, one sample late.",
-                {{"throttle", "1", "throttle command (0..1)"}},
-                {{"applied", "1", "throttle reaching the ESC, offline"}},
+                {{"throttle", "1", "throttle command (0..1)", "1"}},
+                {{"applied", "1", "throttle reaching the ESC, offline", "1"}},
                 {{"min_pulse", "number", "1 ms", "pulse at zero throttle (s)", "s"},
                  {"max_pulse", "number", "2 ms", "pulse at full throttle (s)", "s"},
                  {"resolution", "number", "1 us", "pulse timer resolution (s)", "s"},
@@ -57,8 +57,8 @@ void register_esc_output(BlockRegistry& registry) {
 
 void register_steering_output(BlockRegistry& registry) {
   registry.add({"steering_output", "hwio", "Steering servo: angle as a pulse, limited, quantised, one sample late.",
-                {{"angle", "1", "steering angle command (rad)"}},
-                {{"applied", "1", "steering angle reached, offline (rad)"}},
+                {{"angle", "1", "steering angle command (rad)", "rad"}},
+                {{"applied", "1", "steering angle reached, offline (rad)", "rad"}},
                 {{"limit", "number", "", "travel: +-limit (rad)", "rad"},
                  {"center_pulse", "number", "1.5 ms", "pulse at zero angle (s)", "s"},
                  {"pulse_per_radian", "number", "0.5 ms / (pi/4)", "pulse change per radian (s/rad)", "s/rad"},

@@ -25,8 +25,8 @@ void RateGyroInput::update_discrete_state(const Context& context) const {
 
 void register_rate_gyro_input(BlockRegistry& registry) {
   registry.add({"rate_gyro_input", "hwio", "Rate gyro through an ADC: saturated, quantised, one sample late.",
-                {{"rate", "1", "true angular rate (rad/s), offline"}},
-                {{"out", "1", "measured rate (rad/s)"}},
+                {{"rate", "1", "true angular rate (rad/s), offline", "rad/s"}},
+                {{"out", "1", "measured rate (rad/s)", "rad/s"}},
                 {{"scale", "number", "", "rad/s per ADC count", "rad/s"},
                  {"bias", "number", "0", "ADC counts at zero rate", "1"},
                  {"range", "number", "", "saturation of the gyro (rad/s)", "rad/s"},

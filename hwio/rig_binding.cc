@@ -15,7 +15,28 @@ bool bound(const std::vector<RigChannelSpec>& channels, const std::string& block
 std::vector<int> bind_rig(const RigSpec& rig, const Diagram& diagram, const std::string& diagram_path) {
   std::vector<int> replaced = replaced_block_indices(rig, diagram, diagram_path);
   check_rig_bindings(rig, diagram, replaced);
+  check_rig_units(rig, diagram);
   return replaced;
+}
+
+void check_rig_units(const RigSpec& rig, const Diagram& diagram) {
+  const auto check = [&](const RigChannelSpec& channel, bool actuator) {
+    const int block = diagram.block_index(channel.block);
+    if (!channel.unit || block < 0) return;
+    const Block& b = diagram.block(block);
+    const int port = actuator ? b.input_index(channel.port) : b.output_index(channel.port);
+    if (port < 0) return;
+    const ElementUnits units = actuator ? diagram.input_units(block, port) : diagram.output_units(block, port);
+    if (channel.element >= static_cast<int>(units.size()) || !units[channel.element]) return;
+    const Dimension& expected = *units[channel.element];
+    if (!dimension_accepts(expected, *channel.unit))
+      throw UserError(channel.unit_where, "'" + channel.unit_key + "' is " + dimension_name(*channel.unit) + " ('" +
+                                              channel.unit_text + "'), but " + channel.block + "." + channel.port +
+                                              "[" + std::to_string(channel.element) + "] " +
+                                              (actuator ? "expects " : "carries ") + unit_symbol(expected));
+  };
+  for (const auto& channel : rig.sensors) check(channel, false);
+  for (const auto& channel : rig.actuators) check(channel, true);
 }
 
 std::vector<int> replaced_block_indices(const RigSpec& rig, const Diagram& diagram, const std::string& diagram_path) {

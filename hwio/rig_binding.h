@@ -12,7 +12,8 @@
 
 namespace rigflow::hwio {
 
-// The blocks the rig file's `replaces` names, checked by check_rig_bindings. Throws UserError
+// The blocks the rig file's `replaces` names, checked by check_rig_bindings and
+// check_rig_units. Throws UserError
 // for a name `diagram_path` does not have, or for a signal the channels do not carry.
 std::vector<int> bind_rig(const RigSpec& rig, const Diagram& diagram, const std::string& diagram_path);
 
@@ -25,6 +26,12 @@ std::vector<int> replaced_block_indices(const RigSpec& rig, const Diagram& diagr
 // the controller would read a silent 0 or its command would be dropped: a UserError naming
 // the signal.
 void check_rig_bindings(const RigSpec& rig, const Diagram& diagram, const std::vector<int>& replaced);
+
+// A channel's values written with a unit (`scale: 1e-6 rad`) must fit the unit of the port it
+// binds, where that is known: a sensor's is the replaced block's output, an actuator's the
+// input it drives. Throws UserError at the value. Channels naming no such port are skipped
+// (the other checks report them).
+void check_rig_units(const RigSpec& rig, const Diagram& diagram);
 
 // The emulator's side: the blocks of the plant diagram that feed the actuator channels' ports.
 // They stand for the commands that arrive from the host, so the emulator replaces them.

@@ -73,9 +73,22 @@ RigChannelSpec read_channel(const Reader& reader, const YAML::Node& node, bool a
   channel.port = match[2];
   if (match[3].length() > 9) reader.fail(node["port"], "element index " + std::string(match[3]) + " is out of range");
   channel.element = match[3].matched ? std::stoi(match[3]) : 0;
-  channel.scale = reader.number(node, "scale", 1.0, std::nullopt);
+  // A value in the port's unit; those given with a unit must agree, and the first sets the
+  // channel's (see RigChannelSpec::unit).
+  const auto in_port_unit = [&](const YAML::Node& value, const std::string& key) {
+    const Quantity q = read_quantity(value, reader.scope, reader.file);
+    check_dimension(q, {key, channel.unit, ""}, value.Scalar(), location_of(value, reader.file));
+    if (!channel.unit && q.dimension.known) {
+      channel.unit = q.dimension.dimension;
+      channel.unit_key = key;
+      channel.unit_text = value.Scalar();
+      channel.unit_where = location_of(value, reader.file);
+    }
+    return q.value;
+  };
+  channel.scale = node["scale"] ? in_port_unit(node["scale"], "scale") : 1.0;
   if (channel.scale == 0) reader.fail(node["scale"], "'scale' must not be zero");
-  channel.offset = reader.number(node, "offset", 0.0, std::nullopt);
+  channel.offset = node["offset"] ? in_port_unit(node["offset"], "offset") : 0.0;
   if (!actuator) {
     channel.stuck_timeout = reader.number(node, "stuck_timeout", 0.0, dimension::kTime);
     if (channel.stuck_timeout < 0) reader.fail(node["stuck_timeout"], "'stuck_timeout' must not be negative");
@@ -86,21 +99,16 @@ RigChannelSpec read_channel(const Reader& reader, const YAML::Node& node, bool a
   if (!limits) reader.fail(node, "actuator '" + port + "' has no 'limits': the safety envelope is mandatory");
   if (!node["safe"]) reader.fail(node, "actuator '" + port + "' has no 'safe' value: the safety envelope is mandatory");
   if (!limits.IsSequence() || limits.size() != 2) reader.fail(limits, "'limits' must be [lower, upper]");
-  // The limits and the safe value are in the port's unit, and the rate limit in that unit per
-  // second. The port's unit is not known here, but the values given with units must agree.
-  const Quantity lower = read_quantity(limits[0], reader.scope, reader.file);
-  const Quantity upper = read_quantity(limits[1], reader.scope, reader.file);
-  std::optional<Dimension> unit;
-  if (lower.dimension.known) unit = lower.dimension.dimension;
-  check_dimension(upper, {"limits", unit, ""}, limits[1].Scalar(), location_of(limits[1], reader.file));
-  if (!unit && upper.dimension.known) unit = upper.dimension.dimension;
-  channel.lower = lower.value;
-  channel.upper = upper.value;
+  // The limits and the safe value are in the port's unit too, and the rate limit in that unit
+  // per second.
+  channel.lower = in_port_unit(limits[0], "limits");
+  channel.upper = in_port_unit(limits[1], "limits");
   if (!(channel.lower < channel.upper)) reader.fail(limits, "'limits' must have lower < upper");
-  channel.safe = reader.number(node, "safe", 0.0, unit, true);
+  channel.safe = in_port_unit(node["safe"], "safe");
   if (channel.safe < channel.lower || channel.safe > channel.upper)
     reader.fail(node["safe"], "the safe value lies outside the limits");
-  const std::optional<Dimension> rate_unit = unit ? std::optional<Dimension>(*unit / dimension::kTime) : std::nullopt;
+  const std::optional<Dimension> rate_unit =
+      channel.unit ? std::optional<Dimension>(*channel.unit / dimension::kTime) : std::nullopt;
   channel.rate_limit = reader.number(node, "rate_limit", channel.rate_limit, rate_unit);
   if (!(channel.rate_limit > 0)) reader.fail(node["rate_limit"], "'rate_limit' must be positive");
   return channel;

@@ -5,10 +5,12 @@
 #pragma once
 
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "framework/error.h"
+#include "framework/units.h"
 
 namespace rigflow::hwio {
 
@@ -35,6 +37,12 @@ struct RigChannelSpec {
   // Sensors only: a raw value unchanged for longer than this is a stuck sensor (0: no check).
   double stuck_timeout = 0.0;
   SourceLocation where;
+  // Raw values are plain counts, so scale, offset, limits and safe are all in the port's unit.
+  // The first of them written with a unit (`scale: 1e-6 rad`) gives it; bind_rig checks it
+  // against the port's unit. nullopt: all bare.
+  std::optional<Dimension> unit;
+  std::string unit_key, unit_text;  // which value gave it, as written
+  SourceLocation unit_where;
 };
 
 struct RigSpec {

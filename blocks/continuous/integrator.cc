@@ -89,7 +89,7 @@ void register_integrator(BlockRegistry& registry) {
                 {{"x0", "vector", "0", "initial value; its length sets the width n", "inherited"},
                  {"lower", "number", "-inf", "lower limit (optional)", "inherited"},
                  {"upper", "number", "+inf", "upper limit (optional)", "inherited"}},
-                "dx/dt = in, held at a limit while in pushes outward"},
+                "dx/dt = in, held at a limit while in pushes outward", UnitFlow::kIntegrate},
                [inf](const BlockParameters& p) {
                  p.require_alike({"x0", "lower", "upper"});
                  return std::make_unique<Integrator>(p.vector("x0", Eigen::VectorXd::Zero(1)), p.number("lower", -inf),

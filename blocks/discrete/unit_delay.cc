@@ -31,7 +31,7 @@ void register_unit_delay(BlockRegistry& registry) {
                 {{"x0", "vector", "0", "output at the first hit; its length sets the width n", "inherited"},
                  {"period", "number (s)", "", "sample period, > 0", "s"},
                  {"offset", "number (s)", "0", "time of the first hit, in [0, period)", "s"}},
-                "out[k] = x[k], x[k+1] = in[k], x[0] = x0; held between hits"},
+                "out[k] = x[k], x[k+1] = in[k], x[0] = x0; held between hits", UnitFlow::kSameAsInputs},
                [](const BlockParameters& p) {
                  return std::make_unique<UnitDelay>(p.vector("x0", Eigen::VectorXd::Zero(1)), p.number("period"),
                                                     p.number("offset", 0.0));

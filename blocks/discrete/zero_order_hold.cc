@@ -21,7 +21,7 @@ void register_zero_order_hold(BlockRegistry& registry) {
                 {{"out", "width of in", "the held sample"}},
                 {{"period", "number (s)", "", "sample period, > 0", "s"},
                  {"offset", "number (s)", "0", "time of the first hit, in [0, period)", "s"}},
-                "out(t) = in(offset + k*period) for offset + k*period <= t < offset + (k+1)*period"},
+                "out(t) = in(offset + k*period) for offset + k*period <= t < offset + (k+1)*period", UnitFlow::kSameAsInputs},
                [](const BlockParameters& p) {
                  return std::make_unique<ZeroOrderHold>(p.number("period"), p.number("offset", 0.0));
                });

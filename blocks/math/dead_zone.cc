@@ -61,7 +61,7 @@ void register_dead_zone(BlockRegistry& registry) {
                 {{"out", "width of in", "the input with the band removed"}},
                 {{"start", "number or vector", "", "lower edge of the dead band", "inherited"},
                  {"end", "number or vector", "", "upper edge of the dead band", "inherited"}},
-                "out = in - start (in < start), 0 (start <= in <= end), in - end (in > end), per element"},
+                "out = in - start (in < start), 0 (start <= in <= end), in - end (in > end), per element", UnitFlow::kSameAsInputs},
                [](const BlockParameters& p) {
                  p.require_alike({"start", "end"});
                  return std::make_unique<DeadZone>(p.vector("start"), p.vector("end"));

@@ -32,7 +32,7 @@ void register_demux(BlockRegistry& registry) {
                 {{"out0, out1, ...", "from widths (1 each with outputs: N)", "the parts"}},
                 {{"widths", "vector of integers", "", "width of each output (instead of outputs)", "1"},
                  {"outputs", "integer", "2", "number of scalar outputs (instead of widths)", "1"}},
-                "[out0; out1; ...] = in"},
+                "[out0; out1; ...] = in", UnitFlow::kSplit},
                [](const BlockParameters& p) { return std::make_unique<Demux>(read_port_widths(p, "outputs")); });
 }
 

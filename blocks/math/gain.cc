@@ -32,7 +32,7 @@ void register_gain(BlockRegistry& registry) {
   registry.add({"gain", "math", "Multiplies by a scalar or a matrix.",
                 {{"in", "inherited (scalar k) or cols(k)", "input"}},
                 {{"out", "width of in, or rows(k)", "k * in"}},
-                {{"k", "number or matrix", "", "the gain", "any"}}, "out = k * in"},
+                {{"k", "number or matrix", "", "the gain", "any"}}, "out = k * in", UnitFlow::kGain},
                [](const BlockParameters& p) { return std::make_unique<Gain>(p.matrix("k")); });
 }
 

@@ -49,7 +49,7 @@ void register_mux(BlockRegistry& registry) {
                 {{"out", "sum of the input widths", "the stacked vector"}},
                 {{"widths", "vector of integers", "", "width of each input (instead of inputs)", "1"},
                  {"inputs", "integer", "2", "number of scalar inputs (instead of widths)", "1"}},
-                "out = [in0; in1; ...]"},
+                "out = [in0; in1; ...]", UnitFlow::kConcatenate},
                [](const BlockParameters& p) { return std::make_unique<Mux>(read_port_widths(p, "inputs")); });
 }
 

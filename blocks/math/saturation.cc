@@ -62,7 +62,7 @@ void register_saturation(BlockRegistry& registry) {
                 {{"out", "width of in", "the clipped input"}},
                 {{"lower", "number or vector", "", "lower limit (one for all elements, or one per element)", "inherited"},
                  {"upper", "number or vector", "", "upper limit (one for all elements, or one per element)", "inherited"}},
-                "out = min(max(in, lower), upper), per element"},
+                "out = min(max(in, lower), upper), per element", UnitFlow::kSameAsInputs},
                [](const BlockParameters& p) {
                  p.require_alike({"lower", "upper"});
                  return std::make_unique<Saturation>(p.vector("lower"), p.vector("upper"));

@@ -36,7 +36,7 @@ void register_sum(BlockRegistry& registry) {
   registry.add({"sum", "math", "Adds and subtracts inputs element by element.",
                 {{"in0, in1, ...", "inherited (all equal)", "one input per sign"}},
                 {{"out", "width of the inputs", "the signed sum"}},
-                {{"signs", "string", "++", "one + or - per input", "none"}}, "out = sum_i s_i * in_i"},
+                {{"signs", "string", "++", "one + or - per input", "none"}}, "out = sum_i s_i * in_i", UnitFlow::kSameAsInputs},
                [](const BlockParameters& p) { return std::make_unique<Sum>(p.text("signs", "++")); });
 }
 

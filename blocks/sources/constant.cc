@@ -16,7 +16,7 @@ void Constant::calc_outputs(const Context& context) const {
 
 void register_constant(BlockRegistry& registry) {
   registry.add({"constant", "sources", "A fixed value.", {}, {{"out", "size of value", "the value"}},
-                {{"value", "vector", "", "the value (scalar or list)", "inherited"}}, "out = value"},
+                {{"value", "vector", "", "the value (scalar or list)", "inherited"}}, "out = value", UnitFlow::kFromParameter, "value"},
                [](const BlockParameters& p) { return std::make_unique<Constant>(p.vector("value")); });
 }
 

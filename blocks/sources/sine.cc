@@ -23,7 +23,7 @@ void register_sine(BlockRegistry& registry) {
                  {"frequency", "number (Hz)", "1", "cycles per second (not rad/s)", "Hz"},
                  {"phase", "number (rad)", "0", "phase at t = 0", "rad"},
                  {"bias", "number", "0", "offset added to the wave", "inherited"}},
-                "out = bias + amplitude * sin(2*pi*frequency*t + phase)"},
+                "out = bias + amplitude * sin(2*pi*frequency*t + phase)", UnitFlow::kFromParameter, "amplitude, bias"},
                [](const BlockParameters& p) {
                  p.require_alike({"amplitude", "bias"});
                  return std::make_unique<Sine>(p.number("amplitude", 1.0), p.number("frequency", 1.0),

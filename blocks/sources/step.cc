@@ -26,7 +26,7 @@ void register_step(BlockRegistry& registry) {
                 {{"time", "number (s)", "1", "when the step happens", "s"},
                  {"before", "number", "0", "value before the step", "inherited"},
                  {"after", "number", "1", "value from the step on", "inherited"}},
-                "out = before (t < time), after (t >= time)"},
+                "out = before (t < time), after (t >= time)", UnitFlow::kFromParameter, "after, before"},
                [](const BlockParameters& p) {
                  p.require_alike({"before", "after"});
                  return std::make_unique<Step>(p.number("time", 1.0), p.number("before", 0.0),

@@ -9,6 +9,23 @@
 
 namespace rigflow::cli {
 
+namespace {
+
+// The signals whose unit is known, declared by their block or carried to it (docs/yaml.md).
+void print_signal_units(const Diagram& d) {
+  bool any = false;
+  for (int b = 0; b < d.num_blocks(); ++b)
+    for (size_t p = 0; p < d.block(b).outputs().size(); ++p) {
+      const std::string units = units_text(d.output_units(b, static_cast<int>(p)));
+      if (units.empty()) continue;
+      std::cout << (any ? "" : "  units:\n") << "    " << d.block(b).name() << "." << d.block(b).outputs()[p].name
+                << ": " << units << "\n";
+      any = true;
+    }
+}
+
+}  // namespace
+
 Action add_check_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("check", "Validate a diagram and print a summary");
   auto file = std::make_shared<std::string>();
@@ -47,6 +64,7 @@ Action add_check_command(CLI::App& app) {
     std::cout << "\n  order:         ";
     for (int b : compiled.evaluation_order()) std::cout << " " << d.block(b).name();
     std::cout << "\n";
+    print_signal_units(d);
     return 0;
   };
 }

@@ -22,6 +22,7 @@ std::unique_ptr<CompiledDiagram> compile_for_emulator(const std::string& path, c
   Diagram diagram = build_diagram(load_diagram_file(path), hwio::standard_and_hwio_registry());
   CompileOptions compile;
   compile.replaced_blocks = hwio::command_source_blocks(rig, diagram);
+  hwio::check_rig_units(rig, diagram);
   return std::make_unique<CompiledDiagram>(std::move(diagram), compile);
 }
 

@@ -102,6 +102,18 @@ TEST(Cli, CheckListsRatesWithTheirOffsets) {
   EXPECT_NE(json.out.find("\"rate_offsets\": [0, 0.025"), std::string::npos) << json.out;  // %.17g: 0.025000000000000001
 }
 
+// The pendulum's block declares its state [rad, rad/s, rad, rad/s] and its energy in joules
+// (blocks/plants/tlip.cc); check lists them. The lag's signals carry bare numbers: no units.
+TEST(Cli, CheckListsTheUnitsOfSignals) {
+  const CommandResult pendulum = run_rigflow("check " + source_path("diagrams/tlip_momentum.yaml"));
+  EXPECT_EQ(pendulum.exit_code, 0) << pendulum.err;
+  EXPECT_NE(pendulum.out.find("\n  units:\n"), std::string::npos) << pendulum.out;
+  EXPECT_NE(pendulum.out.find("\n    plant.x: rad, rad/s, rad, rad/s\n"), std::string::npos) << pendulum.out;
+  EXPECT_NE(pendulum.out.find("\n    plant.energy: N*m\n"), std::string::npos) << pendulum.out;
+  const CommandResult lag = run_rigflow("check " + kLag);
+  EXPECT_EQ(lag.out.find("units:"), std::string::npos) << lag.out;
+}
+
 TEST(Cli, RunWritesCsvWithHeaderAndAnalyticValues) {
   const Csv csv = run_lag("", "plain");
   EXPECT_EQ(csv.header, (std::vector<std::string>{"t", "u.out[0]", "y.out[0]"}));

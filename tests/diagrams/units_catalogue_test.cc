@@ -1,7 +1,7 @@
 // The catalogue of unit mistakes in tests/diagrams/unit_mistakes/: each file holds one value of
-// the wrong dimension, in a block parameter, in `simulation:`, in a rig file or in a sweep file.
-// The error must point at the value (file:line:col) and name both the dimension expected and the
-// one given. Also: every diagram, rig file and sweep file in diagrams/ still loads, and every
+// the wrong dimension, in a block parameter, in `simulation:`, in a rig file or in a sweep file,
+// or a wire or log entry whose units do not fit. The error must point at the value or the wire
+// (file:line:col) and name both the dimension (or unit) expected and the one given. Also: every diagram, rig file and sweep file in diagrams/ still loads, and every
 // parameter of every block type states its dimension.
 #include <filesystem>
 #include <set>
@@ -64,6 +64,19 @@ const std::vector<Mistake>& catalogue() {
       {"sweep_sets_a_step_time_to_a_voltage.sweep.yaml", 6, 11, {"'u.time' is a time", "'level' is a voltage"}},
       {"sweep_settled_by_in_volts.sweep.yaml", 8, 51, {"metric 'ok'", "'by' is a time", "'8 V' is a voltage"}},
       {"sweep_samples_in_seconds.sweep.yaml", 6, 10, {"'samples' is dimensionless", "'10 s' is a time"}},
+      // across wires (docs/yaml.md, "Units on ports and wires"): the error is at the wire, and
+      // names both ends and both units
+      {"wire_rate_into_motor_voltage.yaml", 6, 5, {"controller.out carries rad/s, but plant.V expects V"}},
+      {"wire_angle_into_gyro_rate.yaml", 8, 5, {"plant.x[0] carries rad, but gyro.rate expects rad/s"}},
+      {"wire_sum_of_angle_and_voltage.yaml", 9, 5,
+       {"volts.out carries V, but error.in0 carries rad", "the inputs of 'error' must have one unit"}},
+      {"wire_integrated_rate_into_gyro.yaml", 10, 5, {"integral.out carries rad, but gyro.rate expects rad/s"}},
+      {"wire_gain_with_unit_into_motor.yaml", 7, 5, {"k.out carries kg*m^2*rad/(s^4*A), but plant.V expects V"}},
+      {"wire_through_mux_and_demux.yaml", 11, 5, {"split.out0 carries rad/s, but plant.V expects V"}},
+      {"wire_bicycle_lean_into_steer_torque.yaml", 7, 5, {"bike.lean carries rad, but bike.steer_torque expects N*m"}},
+      {"wire_saturated_rate_into_motor.yaml", 7, 5, {"clip.out carries rad/s, but plant.V expects V"}},
+      {"wire_step_in_degrees_into_motor.yaml", 8, 5, {"kick.out carries rad, but plant.V expects V"}},
+      {"log_unit_disagrees_with_port.yaml", 8, 6, {"the log entry gives plant.x[3] the unit V, but it carries rad/s"}},
   };
   return mistakes;
 }
@@ -125,6 +138,9 @@ TEST(UnitMistakeCatalogue, EveryFileIsChecked) {
   for (const auto& name : listed) rigs += ends_with(name, ".rig.yaml"), sweeps += ends_with(name, ".sweep.yaml");
   EXPECT_GE(rigs, 4);
   EXPECT_GE(sweeps, 4);
+  int wires = 0;
+  for (const auto& name : listed) wires += name.rfind("wire_", 0) == 0;
+  EXPECT_GE(wires, 8);
 }
 
 // A --set value has no place in a file: the error names the option, and both dimensions.

@@ -9,6 +9,7 @@
 
 #include "framework/loader.h"
 #include "hwio/register.h"
+#include "tests/support/test_support.h"
 
 namespace rigflow::hwio {
 namespace {
@@ -106,6 +107,33 @@ TEST(RigBinding, TheEmulatorReplacesTheBlocksFeedingTheActuatorPorts) {
     EXPECT_NE(std::string(e.what()).find("rig.yaml:11:5"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("no input 'torque'"), std::string::npos) << e.what();
   }
+}
+
+// A channel's scale may carry a unit (`scale: 1e-6 rad`); it must fit the port it binds: the
+// pendulum's state is [rad, rad/s, rad, rad/s] and its input V is in volts (blocks/plants/tlip.cc).
+TEST(RigBinding, AScaleWithAUnitMustFitThePortItBinds) {
+  BuildOptions on_rig;
+  on_rig.on_rig = true;
+  const Diagram diagram = build_diagram(load_diagram_file(testing::source_path("diagrams/tlip_momentum.yaml")),
+                                        standard_and_hwio_registry(), on_rig);
+  const auto rig_with = [](const std::string& x1_scale, const std::string& v_scale) {
+    return load_rig_text("rigflow_rig: 1\n"
+                         "transport: {type: udp, port: 47400}\n"
+                         "replaces: [plant]\n"
+                         "sensors:\n"
+                         "  - {channel: 0, port: \"plant.x[0]\", scale: 1e-6 rad}\n"
+                         "  - {channel: 1, port: \"plant.x[1]\", scale: " + x1_scale + "}\n"
+                         "  - {channel: 2, port: \"plant.x[2]\", scale: 1e-6}\n"
+                         "  - {channel: 3, port: \"plant.x[3]\", scale: 1e-6 deg/s}\n"
+                         "actuators:\n"
+                         "  - {channel: 0, port: plant.V, scale: " + v_scale + ", limits: [-12, 12], safe: 0}\n",
+                         "units.rig.yaml");
+  };
+  EXPECT_EQ(error_of(rig_with("1e-6 rad/s", "1e-4 V"), diagram), "");
+  EXPECT_EQ(error_of(rig_with("1e-6 rad", "1e-4 V"), diagram),
+            "units.rig.yaml:6:45: error: 'scale' is an angle ('1e-6 rad'), but plant.x[1] carries rad/s");
+  EXPECT_EQ(error_of(rig_with("1e-6 rad/s", "1e-4 A"), diagram),
+            "units.rig.yaml:10:40: error: 'scale' is a current ('1e-4 A'), but plant.V[0] expects V");
 }
 
 }  // namespace
