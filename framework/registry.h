@@ -26,7 +26,7 @@ inline constexpr const char* kNotAQuantity = "none";             // text, flags,
 
 struct ParameterDoc {
   std::string name;
-  std::string type;           // number, integer, boolean, vector, matrix, string, ...
+  std::string type;           // number, integer, boolean, vector, matrix, string, "one of: a, b" (a fixed set of words), ...
   std::string default_value;  // "" means required
   std::string description;
   std::string dimension;      // see above; "" (not stated) is not checked

@@ -14,6 +14,7 @@ packages=(
   libgraphviz-dev fonts-dejavu-core
   chromium
   python3-scipy python3-numpy
+  python3-jsonschema python3-yaml
 )
 
 missing=()

@@ -59,7 +59,7 @@ void register_propeller_thrust(BlockRegistry& registry) {
         {"arm", "number", "1", "lever arm of the thrust about the lean axis, m", "m"},
         {"efficiency", "number", "0.75", "motor and controller efficiency", "1"},
         {"reversible", "boolean", "true", "whether the propeller can push both ways", "none"},
-        {"command", "string", "thrust", "what the input commands: thrust or torque", "none"},
+        {"command", "one of: thrust, torque", "thrust", "what the input commands", "none"},
         {"speed", "number", "0", "initial propeller speed, rad/s", "rad/s"}},
        "w_c = sign(T_c) sqrt(|T_c|/k_T), tau w' = w_c - w, thrust = k_T w|w|, torque = arm thrust, "
        "power = k_P |w|^3 / efficiency"},

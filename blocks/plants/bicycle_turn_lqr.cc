@@ -95,7 +95,7 @@ void register_bicycle_turn_lqr(BlockRegistry& registry) {
                 {{"plant", "string", "", "name of the bicycle_whipple block", "none"},
                  {"speed", "number", "", "forward speed of the design, m/s", "m/s"},
                  {"radius", "number", "5", "turn radius, m (positive turns right); design: turn only", "m"},
-                 {"design", "string", "turn", "turn (optimal posture) or straight (upright straight running)", "none"},
+                 {"design", "one of: turn, straight", "turn", "turn: the optimal-posture steady turn; straight: upright straight running", "none"},
                  {"Q", "vector or matrix", "[1, 1, 1, 1]", "state weight (diagonal or 4x4)", "any"},
                  {"R", "vector or matrix", "[1, 1]", "input weight (diagonal or 2x2)", "any"}},
                 "K = R^-1 B^T P at the design point (x0, u0); u = u0 - K (x - x0)"},
