@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../docs/schema/diagram.schema.json
 rigflow: 1
 name: tlip_switching
 description: >

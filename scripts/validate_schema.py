@@ -4,6 +4,8 @@
 
   validate_schema.py FILE...   validates the files given; the kind comes from the version key
                                (rigflow_rig: rig file, rigflow_sweep: sweep file, else diagram)
+  validate_schema.py --expect-invalid FILE...
+                               succeeds only if every file given is invalid
   validate_schema.py           the repository check (ctest `schema_validates_repository`):
                                every diagram, rig and sweep file in diagrams/, tests/ and bench/
                                is valid, and every file of MUST_BE_INVALID is invalid
@@ -141,6 +143,7 @@ def jsonschema_version():
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("files", nargs="*", type=pathlib.Path, help="files to validate (default: the repository check)")
+    parser.add_argument("--expect-invalid", action="store_true", help="succeed only if every file is invalid")
     parser.add_argument("--schemas", type=pathlib.Path, default=ROOT / "docs/schema", help="folder of the *.schema.json")
     args = parser.parse_args()
     checkers = validators(args.schemas)
@@ -148,8 +151,13 @@ def main():
         failures = []
         for path in args.files:
             kind, messages = errors_of(path, checkers)
-            failures += [f"{path} ({kind}): {message}" for message in messages]
             print(f"{path}: {'invalid' if messages else 'valid'} {kind} file")
+            for message in messages:
+                print(f"  {message}")
+            if args.expect_invalid and not messages:
+                failures.append(f"{path} should be invalid, but the {kind} schema accepts it")
+            if not args.expect_invalid and messages:
+                failures.append(f"{path} is not a valid {kind} file")
     else:
         failures = check_repository(checkers)
     for failure in failures:

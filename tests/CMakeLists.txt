@@ -67,6 +67,14 @@ add_test(NAME rig_soak_30s COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/soak.py
                                    --build ${CMAKE_BINARY_DIR} --out ${CMAKE_BINARY_DIR}/soak-ctest)
 set_tests_properties(rig_soak_30s PROPERTIES LABELS "rig;soak;timing" TIMEOUT 120)  # ~35 s unloaded
 
+# The JSON Schemas of docs/schema/ against every diagram, rig and sweep file in the repository and
+# the malformed catalogue, with python3-jsonschema (scripts/validate_schema.py); and the script's
+# own mode for named files, on one that must be refused (an unknown block type).
+add_test(NAME schema_validates_repository COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/validate_schema.py)
+add_test(NAME schema_refuses_a_malformed_file
+         COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/validate_schema.py --expect-invalid
+                 ${PROJECT_SOURCE_DIR}/tests/diagrams/malformed/unknown_block_type.yaml)
+
 # The live monitor's protocol test drives the server with a Qt WebSocket client of its own.
 if(TARGET monitor_protocol_test)
   target_link_libraries(monitor_protocol_test PRIVATE rigflow_monitor)

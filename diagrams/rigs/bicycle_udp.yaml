@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../docs/schema/rig.schema.json
 rigflow_rig: 1
 name: bicycle with a lean propeller over UDP (loopback, for the rig emulator)
 description: >

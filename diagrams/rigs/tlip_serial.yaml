@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../docs/schema/rig.schema.json
 rigflow_rig: 1
 name: tlip bench over a serial line
 description: >

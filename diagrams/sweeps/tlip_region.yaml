@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../docs/schema/sweep.schema.json
 # The pendulum's region of attraction under the momentum LQR with the saturating gyro
 # (paper 000, Fig. 4 loop): post-push states, theta1 and theta1' off the equilibrium with the
 # waist at its trim (theta2 = -20 deg, theta2' = 0). Each run says whether the nonlinear

@@ -43,7 +43,8 @@ TEST(SweepCommand, ThreadedAndMpiResultsAreIdentical) {
 TEST(SweepCommand, BadSweepFileExitsWithOne) {
   const auto result = run_rigflow("sweep " + source_path("diagrams/first_order_lag.yaml"));
   EXPECT_EQ(result.exit_code, 1);
-  EXPECT_NE(result.err.find("first_order_lag.yaml:1:1: error: unknown key 'rigflow' in sweep"), std::string::npos) << result.err;
+  // (Line 2: line 1 is the editor's schema comment.)
+  EXPECT_NE(result.err.find("first_order_lag.yaml:2:1: error: unknown key 'rigflow' in sweep"), std::string::npos) << result.err;
 }
 
 }  // namespace
