@@ -3,6 +3,7 @@
 // dimensions; the other keys follow framework/loader.cc, whose lists of keys it mirrors.
 #include "framework/cli/json_schema.h"
 
+#include <cmath>
 #include <cstdlib>
 #include <set>
 #include <stdexcept>
@@ -63,7 +64,7 @@ using schema::quantity;
 using schema::quantity_list;
 using schema::text;
 
-const char* kNamePattern = "^[A-Za-z_][A-Za-z0-9_]*$";  // valid_name in framework/loader.cc
+constexpr const char* kNamePattern = "^[A-Za-z_][A-Za-z0-9_]*$";  // valid_name in framework/loader.cc
 
 // The registry marks a parameter required by an empty default. These blocks take one of several
 // alternatives instead (mux: widths or inputs; lqr: A and B or plant, Q and R or K; the
@@ -122,10 +123,11 @@ void accept_null(Json& forms) {
   if (forms.has("anyOf")) forms["anyOf"].push(Json::object().set("type", Json::strings({"null"})));
 }
 
+// "0.02", "1e-3"; not "1 ms", "zeros" or "-inf" (which JSON cannot write).
 bool plain_number(const std::string& text) {
   char* end = nullptr;
-  std::strtod(text.c_str(), &end);
-  return !text.empty() && *end == '\0';
+  const double value = std::strtod(text.c_str(), &end);
+  return !text.empty() && *end == '\0' && std::isfinite(value);
 }
 
 Json parameter_schema(const std::string& block_type, const ParameterDoc& p, bool required) {
@@ -160,7 +162,10 @@ Json block_type_schema(const BlockDoc& doc) {
   for (const auto& p : doc.parameters) {
     const bool is_required = p.default_value.empty() && !kBlocksWithAlternatives.count(doc.type);
     then["properties"].set(p.name, parameter_schema(doc.type, p, is_required));
-    if (is_required) required.push(p.name), any_required = true;
+    if (is_required) {
+      required.push(p.name);
+      any_required = true;
+    }
   }
   if (!doc.equations.empty()) then.set("$comment", "equations: " + doc.equations);
   if (any_required) then.set("required", required);
