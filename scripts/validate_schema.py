@@ -85,7 +85,10 @@ def validators(schema_dir):
 
 def errors_of(path, checkers):
     """(kind, [messages]) for one file."""
-    document = yaml.load(path.read_text(encoding="utf-8"), Loader=Loader)
+    try:
+        document = yaml.load(path.read_text(encoding="utf-8"), Loader=Loader)
+    except yaml.YAMLError as error:  # not a schema matter, but never valid
+        return "diagram", [f"not YAML: {error}".replace("\n", " ")]
     kind = kind_of(document)
     messages = []
     for error in sorted(checkers[kind].iter_errors(document), key=lambda e: list(e.absolute_path)):
@@ -127,8 +130,8 @@ def check_repository(checkers):
         kind, messages = errors_of(path, checkers)
         if kind != "diagram" or not messages:
             failures.append(f"{path.relative_to(ROOT)} should be invalid ({reason}), but the {kind} schema accepts it")
-    print(f"validate_schema: {counts['diagram']} diagrams, {counts['rig']} rig files, {counts['sweep']} sweep files "
-          f"valid; {len(MUST_BE_INVALID)} malformed files checked invalid (jsonschema {jsonschema_version()})")
+    print(f"validate_schema: checked {counts['diagram']} diagrams, {counts['rig']} rig files, {counts['sweep']} sweep files "
+          f"and {len(MUST_BE_INVALID)} malformed files (jsonschema {jsonschema_version()})")
     return failures
 
 

@@ -9,7 +9,7 @@
 namespace rigflow::cli {
 
 Action add_schema_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("schema", "Print the JSON Schema of a diagram, rig or sweep file, for editors");
+  auto* cmd = app.add_subcommand("schema", "Print the JSON Schema of a diagram, rig or sweep file, for editors (see docs/yaml.md)");
   auto kind = std::make_shared<std::string>("diagram");
   cmd->add_option("--kind", *kind, "the file kind")
       ->check(CLI::IsMember({"diagram", "rig", "sweep"}))

@@ -25,7 +25,8 @@ TEST_P(SchemaFile, IsUpToDate) {
   EXPECT_NE(committed.find("\"$schema\": \"http://json-schema.org/draft-07/schema#\""), std::string::npos);
 }
 
-INSTANTIATE_TEST_SUITE_P(Kinds, SchemaFile, ::testing::Values("diagram", "rig", "sweep"));
+INSTANTIATE_TEST_SUITE_P(Kinds, SchemaFile, ::testing::Values("diagram", "rig", "sweep"),
+                         [](const ::testing::TestParamInfo<std::string>& kind) { return kind.param; });
 
 TEST(Schema, DiagramIsTheDefaultKind) {
   const auto plain = run_rigflow("schema");
