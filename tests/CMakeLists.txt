@@ -74,6 +74,9 @@ add_test(NAME schema_validates_repository COMMAND python3 ${PROJECT_SOURCE_DIR}/
 add_test(NAME schema_refuses_a_malformed_file
          COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/validate_schema.py --expect-invalid
                  ${PROJECT_SOURCE_DIR}/tests/diagrams/malformed/unknown_block_type.yaml)
+# The keys the schemas allow, wherever a reader refuses unknown ones, against the readers' own
+# lists (scripts/schema_keys.py): what keeps the hand-written rig and sweep schemas honest.
+add_test(NAME schema_keys_match_readers COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/schema_keys.py $<TARGET_FILE:rigflow>)
 
 # The live monitor's protocol test drives the server with a Qt WebSocket client of its own.
 if(TARGET monitor_protocol_test)

@@ -1,7 +1,8 @@
 // The schemas of rig files (hwio/rig_file.cc) and sweep files (framework/sweep/sweep_spec.cc).
 // Neither has a registry to generate from, so their keys are written out here, in the readers'
-// order; scripts/validate_schema.py checks every rig and sweep file in the repository against
-// them, so a key the readers gain shows up as a failing test.
+// order. Two ctests keep them honest: scripts/schema_keys.py compares the keys allowed at each
+// level with the readers' own lists (from their "unknown key" errors), and
+// scripts/validate_schema.py validates every rig and sweep file in the repository.
 #include "framework/cli/json_schema.h"
 
 namespace rigflow::cli {
