@@ -148,6 +148,29 @@ Json parameter_schema(const std::string& block_type, const ParameterDoc& p, bool
   return forms;
 }
 
+// `tunable:` names parameters as read_tunables (framework/tunable.cc) allows: numeric ones, each
+// bare or with a range, {k: [min, max]}. (Which of them a block lets change is its own affair.)
+Json tunable_schema(const BlockDoc& doc, Json tunable) {
+  std::vector<std::string> numeric;
+  for (const auto& p : doc.parameters)
+    for (const char* prefix : {"number", "vector", "matrix", "row"})
+      if (starts_with(p.type, prefix)) numeric.push_back(p.name);
+  if (numeric.empty()) return tunable.set("maxItems", 0);
+  const Json names = Json::object().set("enum", Json::strings(numeric));
+  const Json range = Json::object()
+                         .set("type", Json::strings({"array", "null"}))
+                         .set("items", Json::object().set("type", Json::strings({"number", "string"})))
+                         .set("minItems", 2)
+                         .set("maxItems", 2);
+  const Json ranged = Json::object()
+                          .set("type", Json::strings({"object"}))
+                          .set("minProperties", 1)
+                          .set("maxProperties", 1)
+                          .set("propertyNames", names)
+                          .set("additionalProperties", range);
+  return tunable.set("items", Json::object().set("anyOf", Json::array({names, ranged})));
+}
+
 Json block_type_schema(const BlockDoc& doc) {
   Json then = schema::closed_object(doc.type + " (" + doc.category + "): " + doc.summary);
   Json required = Json::array();
@@ -157,7 +180,8 @@ Json block_type_schema(const BlockDoc& doc) {
       then["properties"].set("type", Json::object().set("const", doc.type));
       continue;
     }
-    then["properties"].set(key.name, parameter_schema(doc.type, key, false));
+    Json value = parameter_schema(doc.type, key, false);
+    then["properties"].set(key.name, key.name == "tunable" ? tunable_schema(doc, value) : value);
   }
   for (const auto& p : doc.parameters) {
     const bool is_required = p.default_value.empty() && !kBlocksWithAlternatives.count(doc.type);
