@@ -258,6 +258,11 @@ std::string unit_symbol(const Dimension& d) {
   };
   for (const auto& [dimension, symbol] : named)
     if (dimension == d) return symbol;
+  // A named unit per or times a second or two (an integrated voltage is V*s, not kg*m^2/(s^2*A)).
+  static const std::pair<int, const char*> per_second[] = {{1, "*s"}, {-1, "/s"}, {2, "*s^2"}, {-2, "/s^2"}};
+  for (const auto& [dimension, symbol] : named)
+    for (const auto& [power, suffix] : per_second)
+      if (dimension * *dimension::kTime.raised_to(power) == d) return std::string(symbol) + suffix;
   return si_unit(d);
 }
 

@@ -41,6 +41,8 @@ TEST(UnitsText, NamesTheUnitsReadably) {
   EXPECT_EQ(unit_symbol(kVoltage), "V");
   EXPECT_EQ(unit_symbol(Dimension{2, 1, -2, 0, 0}), "N*m");
   EXPECT_EQ(unit_symbol(kAngularRate), "rad/s");
+  EXPECT_EQ(unit_symbol(kVoltage * kTime), "V*s");  // not kg*m^2/(s^2*A)
+  EXPECT_EQ(unit_symbol(kVoltage / kTime), "V/s");
   EXPECT_EQ(units_text({kAngle, kAngle}), "rad");
   EXPECT_EQ(units_text({kAngle, std::nullopt, kAngularRate}), "rad, ?, rad/s");
   EXPECT_EQ(units_text(ElementUnits(2)), "");

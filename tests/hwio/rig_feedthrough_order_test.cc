@@ -23,9 +23,11 @@ namespace {
 constexpr double kPeriod = 0.001;
 constexpr double kGain = -2.5;
 
-// The plant (replaced by the rig) -> encoder -> controller -> motor drive -> the plant.
+// The plant (replaced by the rig) -> encoder -> controller -> motor drive -> the plant. The
+// plant is 1/s from volts to radians; as an integrator it would carry the drive's volts on
+// (V*s), which the encoder, expecting radians, refuses (framework/signal_units.h).
 const std::vector<std::string> kBlocks = {
-    "  plant: {type: integrator, x0: 0}\n",
+    "  plant: {type: transfer_function, num: [1], den: [1, 0]}\n",
     "  encoder: {type: encoder_input, counts_per_revolution: 4096, period: 1 ms}\n",
     "  controller: {type: gain, k: -2.5}\n",
     "  drive: {type: motor_voltage_output, limit: 12, period: 1 ms}\n",
