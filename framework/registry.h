@@ -58,6 +58,7 @@ enum class UnitFlow {
   kIntegrate,     // the input's unit times a second
   kConcatenate,   // the inputs' units one after another (mux)
   kSplit,         // consecutive slices of the input's units (demux)
+  kSelect,        // the units of the input's elements the parameter `indices` picks (selector)
   kFromParameter, // the unit the parameter named in BlockDoc::unit_parameter was written in
 };
 

@@ -168,6 +168,20 @@ class UnitInference {
         }
         break;
       }
+      case UnitFlow::kSelect: {
+        if (in.empty() || !specs_[b]->node["indices"].IsDefined()) break;
+        Eigen::VectorXd indices;
+        try {
+          indices = read_vector(specs_[b]->node["indices"], *specs_[b]->scope, specs_[b]->file);
+        } catch (const UserError&) {
+          break;  // the block itself reported it when it was built
+        }
+        ElementUnits out(indices.size());
+        for (Eigen::Index k = 0; k < indices.size(); ++k)
+          if (indices[k] >= 0 && indices[k] < static_cast<double>(in[0].size())) out[k] = in[0][static_cast<size_t>(indices[k])];
+        changed |= fill(b, 0, out);
+        break;
+      }
       case UnitFlow::kFromParameter:  // the first of the listed parameters written with a unit
         for (const std::string& key : split_list(docs_[b]->unit_parameter))
           for (int p = 0; p < outputs; ++p)

@@ -69,14 +69,21 @@ set_tests_properties(rig_soak_30s PROPERTIES LABELS "rig;soak;timing" TIMEOUT 12
 
 # The JSON Schemas of docs/schema/ against every diagram, rig and sweep file in the repository and
 # the malformed catalogue, with python3-jsonschema (scripts/validate_schema.py); and the script's
-# own mode for named files, on one that must be refused (an unknown block type).
-add_test(NAME schema_validates_repository COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/validate_schema.py)
+# own mode for named files, on one that must be refused (an unknown block type). They run
+# Debian's python3, for which scripts/install-deps.sh installs python3-jsonschema and
+# python3-yaml, not whichever python3 comes first on PATH (a pyenv one may lack them).
+find_program(RIGFLOW_SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT RIGFLOW_SYSTEM_PYTHON3)
+  find_program(RIGFLOW_SYSTEM_PYTHON3 python3 REQUIRED)
+endif()
+add_test(NAME schema_validates_repository COMMAND ${RIGFLOW_SYSTEM_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/validate_schema.py)
 add_test(NAME schema_refuses_a_malformed_file
-         COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/validate_schema.py --expect-invalid
+         COMMAND ${RIGFLOW_SYSTEM_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/validate_schema.py --expect-invalid
                  ${PROJECT_SOURCE_DIR}/tests/diagrams/malformed/unknown_block_type.yaml)
 # The keys the schemas allow, wherever a reader refuses unknown ones, against the readers' own
 # lists (scripts/schema_keys.py): what keeps the hand-written rig and sweep schemas honest.
-add_test(NAME schema_keys_match_readers COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/schema_keys.py $<TARGET_FILE:rigflow>)
+add_test(NAME schema_keys_match_readers COMMAND ${RIGFLOW_SYSTEM_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/schema_keys.py
+                                               $<TARGET_FILE:rigflow>)
 
 # The live monitor's protocol test drives the server with a Qt WebSocket client of its own.
 if(TARGET monitor_protocol_test)

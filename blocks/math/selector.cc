@@ -34,7 +34,7 @@ void register_selector(BlockRegistry& registry) {
                 {{"in", "inherited", "the vector to pick from"}},
                 {{"out", "number of indices", "the picked elements"}},
                 {{"indices", "vector of integers", "", "0-based indices into in, in output order", "1"}},
-                "out[k] = in[indices[k]]"},
+                "out[k] = in[indices[k]]", UnitFlow::kSelect},
                [](const BlockParameters& p) {
                  const Eigen::VectorXd given = p.vector("indices");
                  std::vector<int> indices;

@@ -18,6 +18,7 @@ std::string unit_flow_text(const BlockDoc& doc) {
     case UnitFlow::kIntegrate: return "the input's unit times a second";
     case UnitFlow::kConcatenate: return "the inputs' units, one after another";
     case UnitFlow::kSplit: return "consecutive slices of the input's units";
+    case UnitFlow::kSelect: return "the units of the elements `indices` picks";
     case UnitFlow::kFromParameter: return "the unit `" + doc.unit_parameter + "` is written in (the first given)";
   }
   return "";

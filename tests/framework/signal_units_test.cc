@@ -49,7 +49,7 @@ TEST(UnitsText, NamesTheUnitsReadably) {
 }
 
 // The pendulum's state is declared [rad, rad/s, rad, rad/s]; a selection keeps the elements'
-// units, a saturation keeps its input's, an integrator multiplies by a second, and a gain whose
+// units, as does a selector, a saturation keeps its input's, an integrator multiplies by a second, and a gain whose
 // k is written with a unit multiplies by it.
 TEST(SignalUnits, FlowFromDeclaredPortsThroughBlocks) {
   const Diagram d = build(R"(rigflow: 1
@@ -61,7 +61,9 @@ blocks:
   k: {type: gain, k: 2 V/rad}
   join: {type: mux, inputs: 2}
   split: {type: demux, widths: [1, 1]}
+  pick: {type: selector, indices: [3, 0]}
 wires:
+  - plant.x -> pick.in
   - u.out -> plant.V
   - plant.x[1] -> clip.in
   - clip.out -> angle.in
@@ -77,6 +79,7 @@ wires:
   EXPECT_EQ(output(d, "join", "out"), (ElementUnits{kVoltage, kAngle}));
   EXPECT_EQ(output(d, "split", "out0"), (ElementUnits{kVoltage}));
   EXPECT_EQ(output(d, "split", "out1"), (ElementUnits{kAngle}));
+  EXPECT_EQ(output(d, "pick", "out"), (ElementUnits{kAngularRate, kAngle}));
   EXPECT_EQ(output(d, "u", "out"), ElementUnits(1));  // a bare 0: unknown
   // An input reports its declared unit.
   const int plant = d.block_index("plant");
