@@ -85,12 +85,24 @@ class UnitInference {
   }
 
   SignalUnits run() {
-    // Units only ever go from unknown to known, so this ends; a pass per block is the most a
-    // chain of blocks can need.
-    for (int pass = 0; pass <= diagram_.num_blocks(); ++pass) {
-      bool changed = false;
-      for (int b = 0; b < diagram_.num_blocks(); ++b) changed |= propagate(b);
-      if (!changed) break;
+    // A worklist: a block is looked at again only when a block feeding it learnt a unit. Units
+    // only ever go from unknown to known, so this ends, and the work grows with the number of
+    // wires, not with its square (a pass over every block per link of a chain would).
+    const int n = diagram_.num_blocks();
+    std::vector<std::vector<int>> readers(n);
+    for (int b = 0; b < n; ++b)
+      for (int i = 0; i < static_cast<int>(diagram_.block(b).inputs().size()); ++i)
+        readers[diagram_.source(b, i).block].push_back(b);
+    std::vector<int> pending(n);
+    std::vector<char> queued(n, 1);
+    for (int b = 0; b < n; ++b) pending[b] = b;
+    while (!pending.empty()) {
+      const int b = pending.back();
+      pending.pop_back();
+      queued[b] = 0;
+      if (!propagate(b)) continue;
+      for (int reader : readers[b])
+        if (!queued[reader]) queued[reader] = 1, pending.push_back(reader);
     }
     SignalUnits result;
     result.inputs.resize(diagram_.num_blocks());

@@ -33,10 +33,13 @@ int period_for_this_build(const std::string& rig, const std::string& plant) {
 TEST_F(RigLoopback, BicycleStaysUpInTheTurn) {
   const std::string rig = private_rig("diagrams/rigs/bicycle_udp.yaml");
   const std::string plant_diagram = source_path("diagrams/rigs/bicycle_plant.yaml");
-  // The shared test machine stalls for longer than the real rig's 10 ms time-out.
+  // The shared test machine stalls for longer than the real rig's 10 ms time-out: its virtual
+  // CPUs pause for about 0.1 s at times (an emulator tick woke 99.7 ms late beside two nice-19
+  // busy loops, and rt timed out at 100 ms). Twice that, as the other rig tests
+  // (docs/hardening.md); the bicycle rides through a 0.2 s hold of its last command.
   std::string text = file_text(rig);
-  text.replace(text.find("sensor_timeout: 10 ms"), 21, "sensor_timeout: 100 ms");
-  text.replace(text.find("watchdog: 50 ms"), 15, "watchdog: 150 ms");
+  text.replace(text.find("sensor_timeout: 10 ms"), 21, "sensor_timeout: 200 ms");
+  text.replace(text.find("watchdog: 50 ms"), 15, "watchdog: 250 ms");
   std::ofstream(rig) << text;
   const int period_ms = period_for_this_build(rig, plant_diagram);
   std::cout << "rig period " << period_ms << " ms" << std::endl;
@@ -48,25 +51,28 @@ TEST_F(RigLoopback, BicycleStaysUpInTheTurn) {
                                        path("emulator.out"));
   const CommandResult run = finished_rt(rt);
   EXPECT_EQ(wait_exit(emulator), 0) << file_text(path("emulator.out.err"));
-  ASSERT_EQ(run.exit_code, 0) << run.err << run.out;
+  ASSERT_EQ(run.exit_code, 0) << run.err << run.out << "the emulator said:\n" << file_text(path("emulator.out"));
   const Csv log = read_csv(path("rt.csv"));
-  ASSERT_GT(log.rows.size(), 3000u / period_ms);  // 3.5 s of ticks, less the arming
+  // 3.5 s of ticks, less the arming. Counted by tick number, not rows: a stall of the machine
+  // is an overrun whose skipped periods leave a gap, which expect_complete_log allows.
   expect_complete_log(run.out, log);
+  ASSERT_GT(log.rows.back()[log.column("tick")], 3000.0 / period_ms);
   const Csv plant = read_csv(path("plant.csv"));
   const int lean = plant.column("bike.lean[0]"), steer = plant.column("bike.steer[0]"),
             speed = plant.column("bike.forward_speed[0]"), armed = plant.column("firmware.armed");
   ASSERT_GE(lean, 0);
-  double worst = 0, last_lean = NAN, last_steer = NAN, last_speed = NAN;
-  long armed_rows = 0;
+  const int tick = plant.column("tick");
+  double worst = 0, last_lean = NAN, last_steer = NAN, last_speed = NAN, first_armed = -1, last_armed = -1;
   for (const auto& row : plant.rows) {
     if (row[armed] == 0) continue;
-    ++armed_rows;
+    if (first_armed < 0) first_armed = row[tick];
+    last_armed = row[tick];
     worst = std::max(worst, std::abs(row[lean]));
     last_lean = row[lean];
     last_steer = row[steer];
     last_speed = row[speed];
   }
-  ASSERT_GT(armed_rows, 3000 / period_ms);
+  ASSERT_GT(last_armed - first_armed, 3000.0 / period_ms);  // in ticks: stalls skip periods
   EXPECT_LT(worst, 0.9) << "the bicycle fell";  // it starts at 0.671 rad
   EXPECT_NEAR(last_lean, 0.5839217482, 0.02);
   EXPECT_NEAR(last_steer, 0.1772256135, 0.02);

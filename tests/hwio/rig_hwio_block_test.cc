@@ -24,7 +24,10 @@ TEST_F(RigLoopback, ReplacedGyroBlockTakesItsOutputFromTheRigChannel) {
   EXPECT_EQ(wait_exit(emulator), 0) << file_text(path("emulator.out.err"));
   ASSERT_EQ(rt.exit_code, 0) << rt.err << rt.out;
   const Csv log = read_csv(path("rt.csv"));
-  ASSERT_GT(log.rows.size(), 1500u);
+  // Most of the 2 s ran, counted by tick number: a stall of a loaded machine is an overrun whose
+  // skipped periods leave no rows (1425 rows of 2000 ticks were seen beside a build).
+  expect_complete_log(rt.out, log);
+  ASSERT_GT(log.rows.back()[log.column("tick")], 1500);
   const int used = log.column("gyro.out[0]"), received = log.column("rig.sensor.gyro.out[0]");
   ASSERT_GE(used, 0);
   ASSERT_GE(received, 0);
