@@ -1,7 +1,10 @@
 // Registers the sources blocks with a registry (called by register_standard_blocks).
+#include "blocks/sources/chirp.h"
 #include "blocks/sources/clock.h"
 #include "blocks/sources/constant.h"
+#include "blocks/sources/pulse.h"
 #include "blocks/sources/ramp.h"
+#include "blocks/sources/repeating_sequence.h"
 #include "blocks/sources/sine.h"
 #include "blocks/sources/step.h"
 #include "framework/registry.h"
@@ -14,6 +17,10 @@ void register_source_blocks(BlockRegistry& registry) {
   register_ramp(registry);
   register_sine(registry);
   register_clock(registry);
+  register_pulse(registry);
+  register_square(registry);
+  register_chirp(registry);
+  register_repeating_sequence(registry);
 }
 
 }  // namespace rigflow

@@ -5,4 +5,9 @@ target_compile_options(rigflow PRIVATE ${RIGFLOW_WARNINGS})
 target_link_libraries(rigflow PRIVATE rigflow_blocks rigflow_plot rigflow_hwio rigflow_monitor CLI11::CLI11)
 target_link_libraries(rigflow PRIVATE rigflow_draw)  # rigflow draw (Graphviz)
 set_target_properties(rigflow PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# CLI11 2.1 (Debian's) is header-only and defines its validators and helpers in every file that
+# includes it: about 9 s of CPU per file at -O2 even with the header precompiled, most of the
+# build time of this target (docs/build.md). Compiled as a few unity batches instead of 26 files,
+# that cost is paid a few times.
+set_target_properties(rigflow PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 9)
 add_subdirectory(mpi)

@@ -18,6 +18,7 @@
 #include "blocks/standard_blocks.h"
 #include "framework/block_evaluator.h"
 #include "framework/cli/commands.h"
+#include "framework/cli/operating_point.h"
 #include "framework/compiled_diagram.h"
 #include "framework/control/describing_function.h"
 #include "framework/design.h"
@@ -63,18 +64,6 @@ std::pair<double, double> saturation_limits(const Block& saturation, int element
     return evaluator.output(0)[element];
   };
   return {drive(-std::numeric_limits<double>::max()), drive(std::numeric_limits<double>::max())};
-}
-
-std::string json_vector(const Eigen::VectorXd& v) {
-  std::string out = "[";
-  for (Eigen::Index i = 0; i < v.size(); ++i) out += (i ? ", " : "") + json_number(v[i]);
-  return out + "]";
-}
-
-std::string json_matrix(const Eigen::MatrixXd& m) {
-  std::string out = "[";
-  for (Eigen::Index r = 0; r < m.rows(); ++r) out += (r ? ", " : "") + json_vector(m.row(r).transpose());
-  return out + "]";
 }
 
 }  // namespace

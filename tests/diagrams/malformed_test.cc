@@ -33,6 +33,8 @@ const std::vector<Fault>& catalogue() {
       {"invalid_block_name.yaml", 3, 3, {"invalid block name 'input-signal'"}},
       {"block_rejects_its_parameters.yaml", 4, 3, {"block 'y'", "'lower' must be below 'upper'"}},
       {"restitution_out_of_range.yaml", 4, 3, {"block 'ball'", "'restitution' must lie in [0, 1]"}},
+      {"repeating_sequence_times_not_increasing.yaml", 4, 40,
+       {"block 'u'", "'times' must be strictly increasing", "element 2 (1) does not exceed the one before it (2)"}},
       {"initial_state_wrong_size.yaml", 4, 34, {"'initial' has 2 values but the block has 1 states"}},
       // --- numbers ---
       {"bad_number.yaml", 4, 22, {"cannot evaluate '2..5'"}},

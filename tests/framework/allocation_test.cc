@@ -184,6 +184,10 @@ const std::vector<Fixture>& fixtures() {
   static const std::vector<Fixture> list = {
       {"constant", "constant", "value: [1, 2]"},
       {"step", "step", "time: 0.3, before: -1, after: 2"},
+      // Periods short enough that the run crosses several edges and wraps.
+      {"pulse", "pulse", "period: 0.05, width: 0.02, delay: 0.01"},
+      {"square", "square", "frequency: 20"},
+      {"repeating_sequence", "repeating_sequence", "times: [0, 0.03, 0.07], values: [0, 1, -1]"},
       {"gain_scalar", "gain", "k: 2.5", 3},
       {"gain_matrix", "gain", "k: [[1, 2], [3, 4], [5, 6]]"},
       {"sum", "sum", "signs: \"+-+\"", 2},
