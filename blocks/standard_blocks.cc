@@ -5,6 +5,8 @@ namespace rigflow {
 // Each group of blocks registers itself in <group>/register.cc.
 void register_source_blocks(BlockRegistry& registry);
 void register_math_blocks(BlockRegistry& registry);
+void register_logic_blocks(BlockRegistry& registry);
+void register_routing_blocks(BlockRegistry& registry);
 void register_continuous_blocks(BlockRegistry& registry);
 void register_discrete_blocks(BlockRegistry& registry);
 void register_control_blocks(BlockRegistry& registry);
@@ -15,6 +17,8 @@ void register_sink_blocks(BlockRegistry& registry);
 void register_standard_blocks(BlockRegistry& registry) {
   register_source_blocks(registry);
   register_math_blocks(registry);
+  register_logic_blocks(registry);
+  register_routing_blocks(registry);
   register_continuous_blocks(registry);
   register_discrete_blocks(registry);
   register_control_blocks(registry);
