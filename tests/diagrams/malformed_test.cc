@@ -34,6 +34,9 @@ const std::vector<Fault>& catalogue() {
       {"block_rejects_its_parameters.yaml", 4, 3, {"block 'y'", "'lower' must be below 'upper'"}},
       {"restitution_out_of_range.yaml", 4, 3, {"block 'ball'", "'restitution' must lie in [0, 1]"}},
       {"initial_state_wrong_size.yaml", 4, 34, {"'initial' has 2 values but the block has 1 states"}},
+      {"quantizer_interval_not_positive.yaml", 5, 40, {"block 'encoder'", "'interval' must be positive"}},
+      {"relational_unknown_operator.yaml", 7, 15, {"block 'too_fast'", "'operator' must be one of <, <=, >, >=, ==, !=", "got '=>'"}},
+      {"multiport_switch_without_inputs.yaml", 5, 42, {"block 'pick'", "'inputs' must be between 1 and 1000"}},
       // --- numbers ---
       {"bad_number.yaml", 4, 22, {"cannot evaluate '2..5'"}},
       {"unknown_unit.yaml", 3, 25, {"'fortnights' is not a known unit"}},
