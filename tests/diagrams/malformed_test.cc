@@ -36,6 +36,9 @@ const std::vector<Fault>& catalogue() {
       {"repeating_sequence_times_not_increasing.yaml", 4, 40,
        {"block 'u'", "'times' must be strictly increasing", "element 2 (1) does not exceed the one before it (2)"}},
       {"initial_state_wrong_size.yaml", 4, 34, {"'initial' has 2 values but the block has 1 states"}},
+      {"quantizer_interval_not_positive.yaml", 5, 40, {"block 'encoder'", "'interval' must be positive"}},
+      {"relational_unknown_operator.yaml", 7, 15, {"block 'too_fast'", "'operator' must be one of <, <=, >, >=, ==, !=", "got '=>'"}},
+      {"multiport_switch_without_inputs.yaml", 5, 42, {"block 'pick'", "'inputs' must be between 1 and 1000"}},
       // --- numbers ---
       {"bad_number.yaml", 4, 22, {"cannot evaluate '2..5'"}},
       {"unknown_unit.yaml", 3, 25, {"'fortnights' is not a known unit"}},
