@@ -9,6 +9,7 @@ void register_logic_blocks(BlockRegistry& registry);
 void register_routing_blocks(BlockRegistry& registry);
 void register_continuous_blocks(BlockRegistry& registry);
 void register_discrete_blocks(BlockRegistry& registry);
+void register_filter_blocks(BlockRegistry& registry);  // filters/filters.cc
 void register_control_blocks(BlockRegistry& registry);
 void register_plant_blocks(BlockRegistry& registry);
 void register_actuator_blocks(BlockRegistry& registry);
@@ -21,6 +22,7 @@ void register_standard_blocks(BlockRegistry& registry) {
   register_routing_blocks(registry);
   register_continuous_blocks(registry);
   register_discrete_blocks(registry);
+  register_filter_blocks(registry);
   register_control_blocks(registry);
   register_plant_blocks(registry);
   register_actuator_blocks(registry);

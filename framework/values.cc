@@ -5,6 +5,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <sstream>
 #include <vector>
 
 #include "framework/units.h"
@@ -224,6 +225,12 @@ Eigen::MatrixXd read_matrix(const YAML::Node& node, const Scope& scope, const st
     m.row(r) = read_vector(row, scope, file, expected).transpose();
   }
   return m;
+}
+
+std::string number_text(double value) {
+  std::ostringstream text;
+  text << value;
+  return text.str();
 }
 
 }  // namespace rigflow

@@ -89,4 +89,7 @@ Eigen::VectorXd read_vector(const YAML::Node& node, const Scope& scope, const st
 Eigen::MatrixXd read_matrix(const YAML::Node& node, const Scope& scope, const std::string& file,
                             const Expected& expected = {});
 
+// A number as a message shows it: six significant digits, no trailing zeros ("1", "0.25", "1e-06").
+std::string number_text(double value);
+
 }  // namespace rigflow

@@ -1,4 +1,5 @@
 // Registers the continuous blocks with a registry (called by register_standard_blocks).
+#include "blocks/continuous/derivative.h"
 #include "blocks/continuous/integrator.h"
 #include "blocks/continuous/state_space.h"
 #include "blocks/continuous/transfer_function.h"
@@ -12,6 +13,7 @@ void register_continuous_blocks(BlockRegistry& registry) {
   register_state_space(registry);
   register_transfer_function(registry);
   register_second_order_integrator(registry);
+  register_derivative(registry);
 }
 
 }  // namespace rigflow

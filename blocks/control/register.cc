@@ -1,6 +1,7 @@
 // Registers the control blocks with a registry (called by register_standard_blocks).
 #include "blocks/control/bumpless_transfer.h"
 #include "blocks/control/lqr.h"
+#include "blocks/control/pid.h"
 #include "blocks/control/switch_supervisor.h"
 #include "framework/registry.h"
 
@@ -10,6 +11,7 @@ void register_control_blocks(BlockRegistry& registry) {
   register_lqr(registry);
   register_switch_supervisor(registry);
   register_bumpless_transfer(registry);
+  register_pid(registry);
 }
 
 }  // namespace rigflow

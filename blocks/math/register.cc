@@ -4,10 +4,12 @@
 #include "blocks/math/demux.h"
 #include "blocks/math/expression.h"
 #include "blocks/math/gain.h"
+#include "blocks/math/lookup_table.h"
 #include "blocks/math/min_max.h"
 #include "blocks/math/mux.h"
 #include "blocks/math/product.h"
 #include "blocks/math/quantizer.h"
+#include "blocks/math/relay.h"
 #include "blocks/math/saturation.h"
 #include "blocks/math/selector.h"
 #include "blocks/math/sign.h"
@@ -25,7 +27,9 @@ void register_math_blocks(BlockRegistry& registry) {
   register_abs(registry);
   register_sign(registry);
   register_quantizer(registry);
+  register_relay(registry);
   register_min_max(registry);
+  register_lookup_table(registry);
   register_mux(registry);
   register_demux(registry);
   register_selector(registry);

@@ -2,6 +2,7 @@
 #include "blocks/sources/chirp.h"
 #include "blocks/sources/clock.h"
 #include "blocks/sources/constant.h"
+#include "blocks/sources/noise.h"
 #include "blocks/sources/pulse.h"
 #include "blocks/sources/ramp.h"
 #include "blocks/sources/repeating_sequence.h"
@@ -21,6 +22,7 @@ void register_source_blocks(BlockRegistry& registry) {
   register_square(registry);
   register_chirp(registry);
   register_repeating_sequence(registry);
+  register_noise(registry);
 }
 
 }  // namespace rigflow

@@ -1,28 +1,20 @@
 #include "blocks/sources/repeating_sequence.h"
 
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 
 #include "blocks/sources/timed_edges.h"
+#include "framework/values.h"
 
 namespace rigflow {
-
-namespace {
-std::string text(double value) {
-  std::ostringstream out;
-  out << value;
-  return out.str();
-}
-}  // namespace
 
 RepeatingSequence::Problem RepeatingSequence::check(const Eigen::VectorXd& times, const Eigen::VectorXd& values) {
   if (times.size() < 2) return {"times", "'times' needs at least two points"};
   if (times[0] != 0.0) return {"times", "'times' must start at 0"};
   for (Eigen::Index i = 1; i < times.size(); ++i)
     if (!(times[i] > times[i - 1]))
-      return {"times", "'times' must be strictly increasing: element " + std::to_string(i) + " (" + text(times[i]) +
-                           ") does not exceed the one before it (" + text(times[i - 1]) + ")"};
+      return {"times", "'times' must be strictly increasing: element " + std::to_string(i) + " (" + number_text(times[i]) +
+                           ") does not exceed the one before it (" + number_text(times[i - 1]) + ")"};
   if (!std::isfinite(times[times.size() - 1])) return {"times", "'times' must be finite"};
   if (values.size() != times.size())
     return {"values", "'values' has " + std::to_string(values.size()) + " elements but 'times' has " +

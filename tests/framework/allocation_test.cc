@@ -187,6 +187,8 @@ const std::vector<Fixture>& fixtures() {
       // Periods short enough that the run crosses several edges and wraps.
       {"pulse", "pulse", "period: 0.05, width: 0.02, delay: 0.01"},
       {"square", "square", "frequency: 20"},
+      {"derivative_discrete", "derivative", "period: 0.01", 2},
+      {"noise", "noise", "power: [0.1, 0.2], period: 0.01, seed: 3"},
       {"repeating_sequence", "repeating_sequence", "times: [0, 0.03, 0.07], values: [0, 1, -1]"},
       {"gain_scalar", "gain", "k: 2.5", 3},
       {"gain_matrix", "gain", "k: [[1, 2], [3, 4], [5, 6]]"},
@@ -196,6 +198,11 @@ const std::vector<Fixture>& fixtures() {
       {"integrator_limited", "integrator", "x0: [0, 0.01], lower: -0.02, upper: 0.03"},
       {"saturation", "saturation", "lower: -0.5, upper: 0.4", 2},
       {"dead_zone", "dead_zone", "start: -0.2, end: 0.3", 2},
+      {"lookup_table_1d", "lookup_table", "breakpoints: [-0.2, 0, 0.3], table: [1, -1, 2]", 2},
+      {"lookup_table_2d", "lookup_table",
+       "row_breakpoints: [-0.2, 0.3], column_breakpoints: [-0.1, 0, 0.2], table: [[1, 2, 3], [4, 5, 6]], "
+       "interpolation: nearest"},
+      {"relay", "relay", "on_point: 0.1, off_point: -0.1, on_value: 2, off_value: -2", 2},
       {"selector", "selector", "indices: [2, 0]", 3},
       // The drives (amplitude 0.3 about 0.05) cross these thresholds and levels within the run.
       {"quantizer", "quantizer", "interval: 0.1, mode: floor", 2},
@@ -213,10 +220,21 @@ const std::vector<Fixture>& fixtures() {
       {"discrete_state_space", "discrete_state_space",
        "A: [[0.9, 0.1], [0, 0.8]], B: [[0], [1]], C: [[1, 1]], D: [[0.5]], period: 0.02"},
       {"unit_delay", "unit_delay", "x0: [0, 0], period: 0.02"},
+      {"low_pass", "low_pass", "cutoff: 5, order: 3"},
+      {"low_pass_discrete", "low_pass", "cutoff: 5, order: 4, period: 0.01"},
+      {"high_pass", "high_pass", "cutoff: 2, order: 2, period: 0.01"},
+      {"notch", "notch", "frequency: 3, quality: 4"},
+      {"discrete_transfer_function", "discrete_transfer_function", "num: [0.5, 0.2], den: [1, -0.6, 0.1], period: 0.02"},
+      {"discrete_transfer_function_sos", "discrete_transfer_function",
+       "sos: [[1, 2, 1, 1, -0.5, 0.2], [1, 0, -1, 1, 0.1, 0.3]], period: 0.02"},
       {"zero_order_hold", "zero_order_hold", "period: 0.05, offset: 0.01", 2},
       {"lqr", "lqr", "A: [[0, 1], [0, 0]], B: [[0], [1]], Q: [[1, 0], [0, 1]], R: [[1]]"},
       {"product", "product", "ops: \"*/\"", 2},
       {"bumpless_transfer", "bumpless_transfer", "time_constant: 0.1"},
+      {"pid_limited", "pid", "Kp: 2, Ki: 5, Kd: 0.1, lower: -0.2, upper: 0.3, anti_windup: clamping, tracking: true"},
+      {"pid_discrete", "pid",
+       "Kp: 2, Ki: 5, Kd: 0.1, period: 0.01, integrator_method: tustin, filter_method: backward_euler, lower: -0.2, "
+       "upper: 0.3, anti_windup: back_calculation"},
       {"scope", "scope", "file: allocation.png"},
       {"switch_supervisor", "switch_supervisor",
        "inputs: {y: [a, b]}, expressions: {e: \"a*a + b\"}, modes: [calm, busy], "

@@ -51,6 +51,25 @@ std::string load_error(const std::string& yaml, const std::string& file) {
   return "";
 }
 
+std::vector<std::vector<double>> read_reference_csv(const std::string& relative) {
+  std::ifstream in(source_path(relative));
+  EXPECT_TRUE(in.good()) << "cannot read " << relative;
+  std::vector<std::vector<double>> rows;
+  bool header = true;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    if (header) {
+      header = false;
+      continue;
+    }
+    std::vector<double> row;
+    std::stringstream fields(line);
+    for (std::string field; std::getline(fields, field, ',');) row.push_back(std::stod(field));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
 std::string file_text(const std::string& path) {
   std::ifstream in(path);
   std::ostringstream s;

@@ -24,6 +24,9 @@ Eigen::VectorXd vec(std::initializer_list<double> values);
 std::string source_path(const std::string& relative);
 // The whole text of a file (empty if it cannot be read).
 std::string file_text(const std::string& path);
+// The numbers of a reference CSV under the source tree (`relative`): lines starting with '#' and
+// the one header line skipped, one vector per row. Fails the test if the file cannot be read.
+std::vector<std::vector<double>> read_reference_csv(const std::string& relative);
 
 std::unique_ptr<CompiledDiagram> compile_text(const std::string& yaml, const std::string& file = "test.yaml");
 std::unique_ptr<CompiledDiagram> compile_file(const std::string& path, const LoadOptions& options = {});

@@ -1,0 +1,239 @@
+#include "blocks/math/lookup_table.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "framework/values.h"
+
+namespace rigflow {
+
+namespace {
+
+// "" if `breakpoints` may serve as an axis, else what is wrong with it.
+std::string breakpoints_problem(const Eigen::VectorXd& breakpoints, const std::string& key) {
+  if (breakpoints.size() < 2) return "'" + key + "' needs at least two breakpoints";
+  for (Eigen::Index i = 0; i < breakpoints.size(); ++i)
+    if (!std::isfinite(breakpoints[i])) return "'" + key + "' must be finite";
+  for (Eigen::Index i = 1; i < breakpoints.size(); ++i)
+    if (!(breakpoints[i] > breakpoints[i - 1]))
+      return "'" + key + "' must be strictly increasing: element " + std::to_string(i) + " (" + number_text(breakpoints[i]) +
+             ") does not exceed the one before it (" + number_text(breakpoints[i - 1]) + ")";
+  return "";
+}
+
+void require_axis(const Eigen::VectorXd& breakpoints, const std::string& key) {
+  const std::string problem = breakpoints_problem(breakpoints, key);
+  if (!problem.empty()) throw std::invalid_argument(problem);
+}
+
+}  // namespace
+
+TableAxis::TableAxis(const Eigen::VectorXd& breakpoints, Interpolation interpolation, bool extrapolate)
+    : breakpoints_(breakpoints), interpolation_(interpolation), extrapolate_(extrapolate) {
+  const int n = size();
+  if (interpolation == Interpolation::kNearest) {
+    for (int i = 0; i + 1 < n; ++i) edges_.push_back(0.5 * (breakpoints[i] + breakpoints[i + 1]));
+  } else if (interpolation == Interpolation::kLinear && extrapolate) {
+    for (int i = 1; i + 1 < n; ++i) edges_.push_back(breakpoints[i]);
+  } else {
+    for (int i = 0; i < n; ++i) edges_.push_back(breakpoints[i]);
+  }
+}
+
+int TableAxis::interval(double u, int current) const {
+  const int below = static_cast<int>(std::lower_bound(edges_.begin(), edges_.end(), u) - edges_.begin());
+  const int at_or_below = static_cast<int>(std::upper_bound(edges_.begin(), edges_.end(), u) - edges_.begin());
+  if (below == at_or_below) return below;
+  // u is on an edge: the side an event put it on stands.
+  return current >= below && current <= at_or_below ? current : at_or_below;
+}
+
+double TableAxis::lower_edge_crossing(double u, int interval) const {
+  return interval == 0 ? 1.0 : u - edges_[interval - 1];
+}
+
+double TableAxis::upper_edge_crossing(double u, int interval) const {
+  return interval == static_cast<int>(edges_.size()) ? -1.0 : u - edges_[interval];
+}
+
+void TableAxis::locate(double u, int interval, int& j, double& w) const {
+  const int n = size();
+  const auto between = [&](int k) {
+    j = k;
+    w = (u - breakpoints_[k]) / (breakpoints_[k + 1] - breakpoints_[k]);
+  };
+  const auto at = [&](int k) {  // exactly table[k]
+    j = std::min(k, n - 2);
+    w = k == n - 1 ? 1.0 : 0.0;
+  };
+  switch (interpolation_) {
+    case Interpolation::kLinear:
+      if (extrapolate_) return between(interval);
+      if (interval == 0) return at(0);
+      if (interval == n) return at(n - 1);
+      return between(interval - 1);
+    case Interpolation::kPrevious:
+      return at(interval == 0 ? 0 : interval - 1);
+    case Interpolation::kNearest:
+      return at(interval);
+  }
+}
+
+LookupTable::LookupTable(const Eigen::VectorXd& breakpoints, const Eigen::VectorXd& table, Interpolation interpolation,
+                         bool extrapolate)
+    : two_d_(false), table_(table) {
+  require_axis(breakpoints, "breakpoints");
+  if (table.size() != breakpoints.size())
+    throw std::invalid_argument("'table' has " + std::to_string(table.size()) + " values but 'breakpoints' has " +
+                                std::to_string(breakpoints.size()));
+  axes_.emplace_back(breakpoints, interpolation, extrapolate);
+  declare_input("in");
+  declare_output("out", kInheritedWidth, Feedthrough::kAll);
+}
+
+LookupTable::LookupTable(const Eigen::VectorXd& row_breakpoints, const Eigen::VectorXd& column_breakpoints,
+                         const Eigen::MatrixXd& table, Interpolation interpolation, bool extrapolate)
+    : two_d_(true), table_(table) {
+  require_axis(row_breakpoints, "row_breakpoints");
+  require_axis(column_breakpoints, "column_breakpoints");
+  if (table.rows() != row_breakpoints.size() || table.cols() != column_breakpoints.size())
+    throw std::invalid_argument("'table' is " + std::to_string(table.rows()) + " x " + std::to_string(table.cols()) +
+                                " but the breakpoints make it " + std::to_string(row_breakpoints.size()) + " x " +
+                                std::to_string(column_breakpoints.size()));
+  axes_.emplace_back(row_breakpoints, interpolation, extrapolate);
+  axes_.emplace_back(column_breakpoints, interpolation, extrapolate);
+  declare_input("row", 1);
+  declare_input("column", 1);
+  declare_output("out", 1, Feedthrough::kAll);
+  declare_modes(2);
+  declare_zero_crossings(4);
+}
+
+void LookupTable::resolve_widths(const std::vector<int>& input_widths) {
+  Block::resolve_widths(input_widths);
+  if (!two_d_) {
+    declare_modes(inputs()[0].width);
+    declare_zero_crossings(2 * inputs()[0].width);
+  }
+}
+
+int LookupTable::coordinates() const { return two_d_ ? 2 : inputs()[0].width; }
+
+double LookupTable::coordinate(const Context& context, int c) const {
+  return two_d_ ? context.input(c)[0] : context.input(0)[c];
+}
+
+void LookupTable::calc_outputs(const Context& context) const {
+  const int* mode = context.modes();
+  double* out = context.output(0);
+  if (two_d_) {
+    int r, c;
+    double wr, wc;
+    axes_[0].locate(coordinate(context, 0), mode[0], r, wr);
+    axes_[1].locate(coordinate(context, 1), mode[1], c, wc);
+    const auto row = [&](int i) { return (1.0 - wc) * table_(i, c) + wc * table_(i, c + 1); };
+    out[0] = (1.0 - wr) * row(r) + wr * row(r + 1);
+    return;
+  }
+  for (int e = 0; e < coordinates(); ++e) {
+    int j;
+    double w;
+    axes_[0].locate(coordinate(context, e), mode[e], j, w);
+    out[e] = (1.0 - w) * table_(j, 0) + w * table_(j + 1, 0);
+  }
+}
+
+void LookupTable::calc_zero_crossings(const Context& context) const {
+  const int* mode = context.modes();
+  double* z = context.zero_crossings();
+  for (int c = 0; c < coordinates(); ++c) {
+    const double u = coordinate(context, c);
+    z[2 * c] = axis(c).lower_edge_crossing(u, mode[c]);
+    z[2 * c + 1] = axis(c).upper_edge_crossing(u, mode[c]);
+  }
+}
+
+void LookupTable::update_modes(const Context& context) const {
+  int* mode = context.modes();
+  for (int c = 0; c < coordinates(); ++c) mode[c] = axis(c).interval(coordinate(context, c), mode[c]);
+}
+
+void LookupTable::on_zero_crossing(const Context& context, int index, int direction) const {
+  int& mode = context.modes()[index / 2];
+  const int last = axis(index / 2).intervals() - 1;
+  if (index % 2 == 0 && direction < 0 && mode > 0) --mode;
+  if (index % 2 == 1 && direction > 0 && mode < last) ++mode;
+}
+
+namespace {
+
+Interpolation interpolation_of(const BlockParameters& p) {
+  const std::string word = p.text("interpolation", "linear");
+  if (word == "linear") return Interpolation::kLinear;
+  if (word == "nearest") return Interpolation::kNearest;
+  if (word == "previous") return Interpolation::kPrevious;
+  p.fail("interpolation", "'interpolation' must be linear, nearest or previous, not '" + word + "'");
+}
+
+bool extrapolate_of(const BlockParameters& p, Interpolation interpolation) {
+  const std::string word = p.text("outside", "clip");
+  if (word != "clip" && word != "extrapolate") p.fail("outside", "'outside' must be clip or extrapolate, not '" + word + "'");
+  if (word == "extrapolate" && interpolation != Interpolation::kLinear)
+    p.fail("outside", "'outside: extrapolate' needs linear interpolation");
+  return word == "extrapolate";
+}
+
+void check_axis(const BlockParameters& p, const std::string& key, const Eigen::VectorXd& breakpoints) {
+  const std::string problem = breakpoints_problem(breakpoints, key);
+  if (!problem.empty()) p.fail(key, problem);
+}
+
+}  // namespace
+
+void register_lookup_table(BlockRegistry& registry) {
+  registry.add(
+      {"lookup_table", "math",
+       "A 1-D or 2-D table: linear, nearest or previous interpolation, clipped or extrapolated; its breakpoints are located exactly.",
+       {{"in", "inherited", "1-D: the value looked up, per element"},
+        {"row", "1", "2-D: the value looked up along row_breakpoints"},
+        {"column", "1", "2-D: the value looked up along column_breakpoints"}},
+       {{"out", "width of in (1-D), 1 (2-D)", "the interpolated table value"}},
+       {{"breakpoints", "vector", "", "1-D: strictly increasing, at least two", "inherited"},
+        {"row_breakpoints", "vector", "", "2-D: strictly increasing, one per table row", "inherited"},
+        {"column_breakpoints", "vector", "", "2-D: strictly increasing, one per table column", "inherited"},
+        {"table", "vector or matrix", "", "1-D: one value per breakpoint; 2-D: rows by columns", "any"},
+        {"interpolation", "one of: linear, nearest, previous", "linear",
+         "previous: the value at the breakpoint at or below", "none"},
+        {"outside", "one of: clip, extrapolate", "clip", "beyond the ends: the end value, or the end segment continued",
+         "none"}},
+       "1-D: out = table[j] + (in - b[j]) (table[j+1] - table[j]) / (b[j+1] - b[j]) for b[j] <= in < b[j+1] "
+       "(linear); 2-D: bilinear in the cell of (row, column)",
+       UnitFlow::kFromParameter, "table"},
+      [](const BlockParameters& p) -> std::unique_ptr<Block> {
+        const Interpolation interpolation = interpolation_of(p);
+        const bool extrapolate = extrapolate_of(p, interpolation);
+        if (p.has("breakpoints")) {
+          if (p.has("row_breakpoints") || p.has("column_breakpoints"))
+            p.fail("breakpoints", "give 'breakpoints' (1-D) or 'row_breakpoints' and 'column_breakpoints' (2-D), not both");
+          const Eigen::VectorXd breakpoints = p.vector("breakpoints"), table = p.vector("table");
+          check_axis(p, "breakpoints", breakpoints);
+          if (table.size() != breakpoints.size())
+            p.fail("table", "'table' has " + std::to_string(table.size()) + " values but 'breakpoints' has " +
+                                std::to_string(breakpoints.size()));
+          return std::make_unique<LookupTable>(breakpoints, table, interpolation, extrapolate);
+        }
+        if (!p.has("row_breakpoints") || !p.has("column_breakpoints"))
+          p.fail("", "a lookup_table needs 'breakpoints' (1-D) or 'row_breakpoints' and 'column_breakpoints' (2-D)");
+        const Eigen::VectorXd rows = p.vector("row_breakpoints"), columns = p.vector("column_breakpoints");
+        check_axis(p, "row_breakpoints", rows);
+        check_axis(p, "column_breakpoints", columns);
+        const Eigen::MatrixXd table = p.matrix("table");
+        if (table.rows() != rows.size() || table.cols() != columns.size())
+          p.fail("table", "'table' is " + std::to_string(table.rows()) + " x " + std::to_string(table.cols()) +
+                              " but the breakpoints make it " + std::to_string(rows.size()) + " x " +
+                              std::to_string(columns.size()));
+        return std::make_unique<LookupTable>(rows, columns, table, interpolation, extrapolate);
+      });
+}
+
+}  // namespace rigflow

@@ -1,0 +1,69 @@
+// lookup_table: a 1-D or 2-D table with linear, nearest or previous interpolation, clipped or
+// extrapolated outside the breakpoints. Every place where the formula changes (a breakpoint, or
+// a midpoint for nearest) is an event, so the solver never steps across a kink or a jump.
+//   1-D: input in (inherited width, the table applied per element), output out (width of in);
+//        parameters breakpoints (strictly increasing, at least 2), table (one value per breakpoint)
+//   2-D: inputs row and column (1 each), output out (1); parameters row_breakpoints,
+//        column_breakpoints, table (a matrix, one row per row breakpoint)
+//   interpolation: linear (default) | nearest | previous (the value at the breakpoint at or below)
+//   outside: clip (default: the end value) | extrapolate (linear only: the end segment continued)
+//   modes: per looked-up coordinate, the interval between formula changes it is in
+//   zero crossings: two per coordinate, the interval's lower and upper edge
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "framework/registry.h"
+
+namespace rigflow {
+
+enum class Interpolation { kLinear, kNearest, kPrevious };
+
+// One axis of a table: where the formula changes, and how an interval and a coordinate map to a
+// pair of neighbouring breakpoints and a weight.
+class TableAxis {
+ public:
+  TableAxis(const Eigen::VectorXd& breakpoints, Interpolation interpolation, bool extrapolate);
+  int size() const { return static_cast<int>(breakpoints_.size()); }
+  int intervals() const { return static_cast<int>(edges_.size()) + 1; }
+  // The interval u lies in; exactly on an edge, `current` stands if it is one of the two sides.
+  int interval(double u, int current) const;
+  double lower_edge_crossing(double u, int interval) const;  // u - edge below (positive if none)
+  double upper_edge_crossing(double u, int interval) const;  // u - edge above (negative if none)
+  // The value as (1 - w) table[j] + w table[j + 1], 0 <= j < size() - 1.
+  void locate(double u, int interval, int& j, double& w) const;
+
+ private:
+  Eigen::VectorXd breakpoints_;
+  std::vector<double> edges_;
+  Interpolation interpolation_;
+  bool extrapolate_;
+};
+
+class LookupTable : public Block {
+ public:
+  LookupTable(const Eigen::VectorXd& breakpoints, const Eigen::VectorXd& table, Interpolation interpolation,
+              bool extrapolate);
+  LookupTable(const Eigen::VectorXd& row_breakpoints, const Eigen::VectorXd& column_breakpoints,
+              const Eigen::MatrixXd& table, Interpolation interpolation, bool extrapolate);
+  std::string type_name() const override { return "lookup_table"; }
+  void calc_outputs(const Context& context) const override;
+  void calc_zero_crossings(const Context& context) const override;
+  void update_modes(const Context& context) const override;
+  void on_zero_crossing(const Context& context, int index, int direction) const override;
+  void resolve_widths(const std::vector<int>& input_widths) override;
+
+ private:
+  double coordinate(const Context& context, int c) const;  // the c-th looked-up value
+  const TableAxis& axis(int c) const { return two_d_ ? axes_[c] : axes_[0]; }
+  int coordinates() const;
+  bool two_d_;
+  std::vector<TableAxis> axes_;
+  Eigen::MatrixXd table_;  // 1-D: one column
+};
+
+void register_lookup_table(BlockRegistry& registry);
+
+}  // namespace rigflow
