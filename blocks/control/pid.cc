@@ -87,6 +87,7 @@ void Pid::calc_derivatives(const Context& context) const {
 }
 
 void Pid::calc_zero_crossings(const Context& context) const {
+  if (!settings_.limited()) return;  // none declared (a BlockEvaluator asks regardless)
   const double v = unlimited(context);
   double* z = context.zero_crossings();
   z[0] = std::isfinite(settings_.lower) ? v - settings_.lower : 1.0;
