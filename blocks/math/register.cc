@@ -1,14 +1,17 @@
 // Registers the math blocks with a registry (called by register_standard_blocks).
 #include "blocks/math/abs.h"
+#include "blocks/math/backlash.h"
 #include "blocks/math/dead_zone.h"
 #include "blocks/math/demux.h"
 #include "blocks/math/expression.h"
+#include "blocks/math/friction.h"
 #include "blocks/math/gain.h"
 #include "blocks/math/lookup_table.h"
 #include "blocks/math/min_max.h"
 #include "blocks/math/mux.h"
 #include "blocks/math/product.h"
 #include "blocks/math/quantizer.h"
+#include "blocks/math/rate_limiter.h"
 #include "blocks/math/relay.h"
 #include "blocks/math/saturation.h"
 #include "blocks/math/selector.h"
@@ -28,6 +31,9 @@ void register_math_blocks(BlockRegistry& registry) {
   register_sign(registry);
   register_quantizer(registry);
   register_relay(registry);
+  register_rate_limiter(registry);
+  register_backlash(registry);
+  register_friction(registry);
   register_min_max(registry);
   register_lookup_table(registry);
   register_mux(registry);

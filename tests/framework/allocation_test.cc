@@ -203,6 +203,10 @@ const std::vector<Fixture>& fixtures() {
        "row_breakpoints: [-0.2, 0.3], column_breakpoints: [-0.1, 0, 0.2], table: [[1, 2, 3], [4, 5, 6]], "
        "interpolation: nearest"},
       {"relay", "relay", "on_point: 0.1, off_point: -0.1, on_value: 2, off_value: -2", 2},
+      // The drives swing faster than these limits and wider than this band within the run.
+      {"rate_limiter", "rate_limiter", "rising: 0.5, falling: -0.8, time_constant: 0.01", 2},
+      {"backlash", "backlash", "width: 0.2, time_constant: 0.01", 2},
+      {"friction", "friction", "coulomb: 0.1, static: 0.15, viscous: 0.05"},
       {"selector", "selector", "indices: [2, 0]", 3},
       // The drives (amplitude 0.3 about 0.05) cross these thresholds and levels within the run.
       {"quantizer", "quantizer", "interval: 0.1, mode: floor", 2},

@@ -36,7 +36,9 @@ SimulationRun simulate_with_events(const CompiledDiagram& compiled) {
 ResultTable simulate(const CompiledDiagram& compiled) { return simulate_with_events(compiled).table; }
 
 void expect_events_near(const std::vector<double>& events, const std::vector<double>& expected, double tolerance) {
-  ASSERT_EQ(events.size(), expected.size());
+  std::string located;
+  for (double t : events) located += " " + std::to_string(t);
+  ASSERT_EQ(events.size(), expected.size()) << "the located events:" << located;
   for (size_t i = 0; i < expected.size(); ++i) EXPECT_NEAR(events[i], expected[i], tolerance) << "event " << i;
 }
 
