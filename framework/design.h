@@ -26,13 +26,17 @@ class DesignResult {
 };
 
 // A state feedback u = u0 - K (x - x0), designed on the model dx/dt = A (x - x0) + B (u - u0)
-// when A and B are known (empty A for a given gain without a model).
+// when A and B are known (empty A for a given gain without a model). A discrete design (dlqr,
+// sample_period > 0) holds the discrete model x[k+1] - x0 = A (x[k] - x0) + B (u[k] - u0)
+// instead: its closed loop A - B K is stable when its eigenvalues lie inside the unit circle.
 class StateFeedbackDesign : public DesignResult {
  public:
   Eigen::MatrixXd A, B, K;
   Eigen::VectorXd x0, u0;
   bool designed = false;  // K computed here (false: K was given)
+  double sample_period = 0.0;  // 0: continuous
   bool has_model() const { return A.size() > 0; }
+  bool is_discrete() const { return sample_period > 0.0; }
 };
 
 // The switching condition of a supervisor: coefficients c_j (typed, or the peaks of one row of

@@ -13,47 +13,19 @@
 //        plain state feedback about x0, u0, e.g. a servo holding one joint.
 //   equations: K = R^-1 B^T P with A^T P + P A - P B R^-1 B^T P + Q = 0 (control::lqr_gain);
 //              u = u0 - K (x - x0).
+// The discrete counterpart is dlqr (dlqr.h); both are a StateFeedbackBlock (state_feedback.h).
 #pragma once
 
-#include <string>
-#include <utility>
-#include <vector>
-
-#include "framework/design.h"
-#include "framework/registry.h"
+#include "blocks/control/state_feedback.h"
 
 namespace rigflow {
 
-struct LqrSettings {
-  Eigen::MatrixXd Q, R;
-  Eigen::MatrixXd A, B;  // empty when a plant is named
-  Eigen::MatrixXd K;     // empty unless given
-  std::string plant;     // empty when A and B are given
-  std::vector<std::pair<std::string, double>> fix;  // trim conditions (plant only)
-  Eigen::VectorXd x0, u0;  // operating point, or the trim's starting guess; may be empty
-};
+using LqrSettings = StateFeedbackSettings;  // without N, Ad, Bd and sample_period
 
-class Lqr : public Block {
+class Lqr : public StateFeedbackBlock {
  public:
   explicit Lqr(LqrSettings settings);
   std::string type_name() const override { return "lqr"; }
-  void calc_outputs(const Context& context) const override;
-  // With a named plant: the trim and linearisation of that block (read as built).
-  std::vector<DesignDependency> design_dependencies() const override;
-  // Every lqr has a design: its StateFeedbackDesign is what `rigflow analyze` and a supervisor's
-  // coefficients_from read.
-  bool has_design() const override { return true; }
-  std::shared_ptr<const DesignResult> design(DesignContext& context) const override;
-
- private:
-  // K from A, B, Q, R (or the given K), with size checks; x0, u0 as given (or zeros).
-  std::shared_ptr<StateFeedbackDesign> design_on(Eigen::MatrixXd A, Eigen::MatrixXd B, Eigen::VectorXd x0,
-                                                 Eigen::VectorXd u0) const;
-
-  LqrSettings settings_;
-  // Parameter indices; K (row-major), x0 and u0 are tunable set-points while running.
-  int K_ = -1, x0_ = -1, u0_ = -1;
-  std::shared_ptr<const StateFeedbackDesign> given_;  // designed when the block was built (no plant)
 };
 
 void register_lqr(BlockRegistry& registry);

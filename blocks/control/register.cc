@@ -1,5 +1,6 @@
 // Registers the control blocks with a registry (called by register_standard_blocks).
 #include "blocks/control/bumpless_transfer.h"
+#include "blocks/control/dlqr.h"
 #include "blocks/control/lqr.h"
 #include "blocks/control/pid.h"
 #include "blocks/control/switch_supervisor.h"
@@ -9,6 +10,7 @@ namespace rigflow {
 
 void register_control_blocks(BlockRegistry& registry) {
   register_lqr(registry);
+  register_dlqr(registry);
   register_switch_supervisor(registry);
   register_bumpless_transfer(registry);
   register_pid(registry);

@@ -115,6 +115,9 @@ std::shared_ptr<const DesignResult> SwitchSupervisor::design(DesignContext& cont
     if (!lqr.has_model())
       throw std::invalid_argument("'coefficients_from': block '" + s.coefficients_from +
                                   "' has no linear model (a fixed gain): there is no closed loop to analyse");
+    if (lqr.is_discrete())
+      throw std::invalid_argument("'coefficients_from': block '" + s.coefficients_from +
+                                  "' is a discrete design; the peak coefficients are for a continuous closed loop");
     const Eigen::MatrixXd closed_loop = lqr.A - lqr.B * lqr.K;
     if (s.coefficients_row >= closed_loop.rows())
       throw std::invalid_argument("'coefficients_row' must be below " + std::to_string(closed_loop.rows()));

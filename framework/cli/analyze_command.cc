@@ -1,8 +1,9 @@
 // rigflow analyze FILE [--json] [--nyquist-csv FILE]: the analysis of paper 000 for any diagram.
 // It reads the design stage's results (framework/design.h), never a block's own class:
 //   - every state-feedback design (lqr, bicycle_turn_lqr) with a linear model: K and the
-//     closed-loop eigenvalues of A - B K;
-//   - every saturation on the measurement path of such an lqr (fed into its input x directly or
+//     closed-loop eigenvalues of A - B K; for a discrete design (dlqr) those of Ad - Bd K and
+//     their magnitudes, which must lie inside the unit circle;
+//   - every saturation on the measurement path of such a continuous lqr (fed into its input x directly or
 //     through a mux): the describing-function margin alpha_min of equations (8)-(10), the sine
 //     amplitude bound obtained by inverting alpha(A) = alpha_min, and the paper's convention
 //     level / alpha_min, each labelled; the Nyquist locus of equation (9) to a CSV file;
@@ -94,7 +95,9 @@ Action add_analyze_command(CLI::App& app) {
       if (!lqr) continue;
       const std::string name = d.block(b).name();
       text << "lqr " << name << ":\n  K = " << lqr->K.format(Eigen::IOFormat(6, 0, ", ", "; ", "", "", "[", "]"))
-           << (lqr->designed ? "  (designed: LQR on the linear model)\n" : "  (given)\n");
+           << (!lqr->designed         ? "  (given)\n"
+               : lqr->is_discrete() ? "  (designed: discrete LQR (DARE) on the discrete model)\n"
+                                    : "  (designed: LQR on the linear model)\n");
       keys.emplace_back("lqr." + name + ".K", json_matrix(lqr->K));
       if (!lqr->has_model()) {
         text << "  no linear model (a fixed state feedback): nothing more to analyse\n";
@@ -103,7 +106,7 @@ Action add_analyze_command(CLI::App& app) {
       const Eigen::MatrixXd closed_loop = lqr->A - lqr->B * lqr->K;
       const Eigen::VectorXcd eigenvalues = closed_loop.eigenvalues();
       std::string eigen_json = "[";
-      text << "  closed-loop eigenvalues of A - B K:";
+      text << (lqr->is_discrete() ? "  closed-loop eigenvalues of Ad - Bd K:" : "  closed-loop eigenvalues of A - B K:");
       for (Eigen::Index i = 0; i < eigenvalues.size(); ++i) {
         text << " " << eigenvalues[i].real() << (eigenvalues[i].imag() >= 0 ? "+" : "") << eigenvalues[i].imag() << "i";
         eigen_json += std::string(i ? ", " : "") + "[" + json_number(eigenvalues[i].real()) + ", " +
@@ -111,6 +114,21 @@ Action add_analyze_command(CLI::App& app) {
       }
       text << "\n";
       keys.emplace_back("lqr." + name + ".eigenvalues", eigen_json + "]");
+      if (lqr->is_discrete()) {
+        // A discrete loop is stable when every |eigenvalue| < 1; the describing-function analysis
+        // below is for continuous loops.
+        std::string magnitudes = "[";
+        text << "  discrete, sample period " << lqr->sample_period << " s; |eigenvalues|:";
+        for (Eigen::Index i = 0; i < eigenvalues.size(); ++i) {
+          text << " " << std::abs(eigenvalues[i]);
+          magnitudes += std::string(i ? ", " : "") + json_number(std::abs(eigenvalues[i]));
+        }
+        const bool inside = eigenvalues.cwiseAbs().maxCoeff() < 1.0;
+        text << (inside ? " (inside the unit circle)\n" : " (NOT inside the unit circle)\n");
+        keys.emplace_back("lqr." + name + ".sample_period", json_number(lqr->sample_period));
+        keys.emplace_back("lqr." + name + ".eigenvalue_magnitudes", magnitudes + "]");
+        continue;
+      }
 
       // Saturations on the measurement path.
       const int n = static_cast<int>(lqr->K.cols());

@@ -1,12 +1,15 @@
 // rigflow linearize FILE --block NAME [--at trim|initial] [--fix NAME=VALUE]... [--json]
 // rigflow linearize FILE --input SIGNAL... --output SIGNAL... [--json]
-// A, B, C, D by numerical differentiation about an operating point. See docs/control.md.
+//   [--discrete PERIOD [--method zoh|tustin] [--prewarp W]]
+// A, B, C, D by numerical differentiation about an operating point, and with --discrete also the
+// model discretised at PERIOD (control::c2d). See docs/control.md.
 #include <iomanip>
 #include <iostream>
 #include <memory>
 
 #include "framework/cli/commands.h"
 #include "framework/cli/operating_point.h"
+#include "framework/control/c2d.h"
 #include "framework/control/linearize.h"
 #include "framework/error.h"
 
@@ -31,6 +34,8 @@ Action add_linearize_command(CLI::App& app) {
     std::string file, block, at;
     std::vector<std::string> fixes, inputs, outputs;
     bool json = false;
+    double period = 0.0, prewarp = 0.0;
+    std::string method = "zoh";
   };
   auto o = std::make_shared<Options>();
   cmd->add_option("FILE", o->file, "diagram file")->required();
@@ -40,8 +45,16 @@ Action add_linearize_command(CLI::App& app) {
   cmd->add_option("--fix", o->fixes, "for --at trim: STATE=VALUE or INPUT=VALUE with units (repeatable)");
   cmd->add_option("--input", o->inputs, "whole diagram: signal where an input is added, block[.port[i]] (repeatable)");
   cmd->add_option("--output", o->outputs, "whole diagram: signal read, block.port[i] (repeatable)");
-  cmd->add_flag("--json", o->json, "machine-readable result (keys A, B, C, D, x0, u0, y0)");
-  return [o]() {
+  cmd->add_flag("--json", o->json,
+                "machine-readable result (keys A, B, C, D, x0, u0, y0; with --discrete also sample_period, method, "
+                "Ad, Bd, Cd, Dd)");
+  auto* discrete = cmd->add_option("--discrete", o->period, "also print the model discretised at this period (s)");
+  cmd->add_option("--method", o->method, "discretisation for --discrete: zoh (default) or tustin")
+      ->check(CLI::IsMember({"zoh", "tustin"}))
+      ->needs(discrete);
+  cmd->add_option("--prewarp", o->prewarp, "Tustin only: frequency (rad/s) at which the response is kept exactly")
+      ->needs(discrete);
+  return [o, discrete]() {
     LoadedDiagram loaded = load_for_analysis(o->file);
     const CompiledDiagram& compiled = *loaded.compiled;
     control::LinearModel model;
@@ -82,13 +95,30 @@ Action add_linearize_command(CLI::App& app) {
       output_names = output_labels(block);
       what = "block '" + block.name() + "' at its " + (at_trim ? "trimmed equilibrium" : "initial state and inputs");
     }
+    const bool discretise = discrete->count() > 0;  // --discrete 0 is an error, not "off"
+    control::StateSpaceModel discrete_model;
+    if (discretise) {
+      if (o->prewarp != 0.0 && o->method != "tustin") throw UserError("linearize: --prewarp needs --method tustin");
+      try {
+        discrete_model = control::c2d({model.A, model.B, model.C, model.D}, o->period,
+                                      control::parse_discretisation(o->method), o->prewarp);
+      } catch (const std::invalid_argument& e) {
+        throw UserError(std::string("linearize --discrete: ") + e.what());
+      }
+    }
     if (o->json) {
       std::cout << "{\"A\": " << json_matrix(model.A) << ", \"B\": " << json_matrix(model.B)
                 << ", \"C\": " << json_matrix(model.C) << ", \"D\": " << json_matrix(model.D)
                 << ", \"x0\": " << json_vector(model.x0) << ", \"u0\": " << json_vector(model.u0)
                 << ", \"y0\": " << json_vector(model.y0) << ", \"state_names\": " << json_strings(state_names)
                 << ", \"input_names\": " << json_strings(input_names)
-                << ", \"output_names\": " << json_strings(output_names) << "}\n";
+                << ", \"output_names\": " << json_strings(output_names);
+      if (discretise)
+        std::cout << ", \"sample_period\": " << json_number(o->period) << ", \"method\": \"" << o->method
+                  << "\", \"prewarp\": " << json_number(o->prewarp) << ", \"Ad\": " << json_matrix(discrete_model.A)
+                  << ", \"Bd\": " << json_matrix(discrete_model.B) << ", \"Cd\": " << json_matrix(discrete_model.C)
+                  << ", \"Dd\": " << json_matrix(discrete_model.D);
+      std::cout << "}\n";
       return 0;
     }
     std::cout << "linearisation of " << what << "\n" << std::setprecision(8);
@@ -101,6 +131,16 @@ Action add_linearize_command(CLI::App& app) {
     print_matrix("B", model.B);
     print_matrix("C", model.C);
     print_matrix("D", model.D);
+    if (discretise) {
+      std::cout << "discrete model, sample period " << o->period << " s, "
+                << (o->method == "zoh" ? std::string("zero-order hold") : "Tustin")
+                << (o->prewarp != 0.0 ? " prewarped at " + std::to_string(o->prewarp) + " rad/s" : std::string())
+                << ": x[k+1] = Ad x[k] + Bd u[k], y[k] = Cd x[k] + Dd u[k]\n";
+      print_matrix("Ad", discrete_model.A);
+      print_matrix("Bd", discrete_model.B);
+      print_matrix("Cd", discrete_model.C);
+      print_matrix("Dd", discrete_model.D);
+    }
     return 0;
   };
 }

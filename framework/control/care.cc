@@ -8,27 +8,11 @@
 #include <stdexcept>
 #include <string>
 
+#include "framework/control/riccati_input.h"
+
 namespace rigflow::control {
 
 namespace {
-
-void check_sizes(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
-                 const Eigen::MatrixXd& R) {
-  const auto n = A.rows(), m = B.cols();
-  auto text = [](const Eigen::MatrixXd& M) { return std::to_string(M.rows()) + "x" + std::to_string(M.cols()); };
-  if (n == 0 || A.cols() != n) throw std::invalid_argument("CARE: A must be square and non-empty, got " + text(A));
-  if (B.rows() != n || m == 0) throw std::invalid_argument("CARE: B must have " + std::to_string(n) + " rows, got " + text(B));
-  if (Q.rows() != n || Q.cols() != n)
-    throw std::invalid_argument("CARE: Q must be " + std::to_string(n) + "x" + std::to_string(n) + ", got " + text(Q));
-  if (R.rows() != m || R.cols() != m)
-    throw std::invalid_argument("CARE: R must be " + std::to_string(m) + "x" + std::to_string(m) + ", got " + text(R));
-  if (!A.allFinite() || !B.allFinite() || !Q.allFinite() || !R.allFinite())
-    throw std::invalid_argument("CARE: the matrices must be finite");
-  if ((Q - Q.transpose()).norm() > 1e-12 * std::max(1.0, Q.norm()))
-    throw std::invalid_argument("CARE: Q must be symmetric");
-  if ((R - R.transpose()).norm() > 1e-12 * std::max(1.0, R.norm()))
-    throw std::invalid_argument("CARE: R must be symmetric");
-}
 
 // log |det M| from an LU factorisation (the determinant itself over- or underflows easily).
 double log_abs_determinant(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu) {
@@ -42,7 +26,7 @@ double log_abs_determinant(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu) {
 
 Eigen::MatrixXd solve_care(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
                            const Eigen::MatrixXd& R) {
-  check_sizes(A, B, Q, R);
+  check_riccati_input("CARE", A, B, Q, R);
   const Eigen::Index n = A.rows();
   Eigen::LLT<Eigen::MatrixXd> r_factor(R);
   if (r_factor.info() != Eigen::Success) throw std::invalid_argument("CARE: R must be positive definite");

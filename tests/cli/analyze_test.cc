@@ -1,5 +1,6 @@
 // rigflow analyze on the paper's printed matrices (diagrams/tlip_printed_matrices.yaml):
 // alpha_min, the amplitude bounds and the switching coefficients against papers.md / the issue.
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <fstream>
 #include <regex>
@@ -105,6 +106,28 @@ TEST(Analyze, ReportsTheDesignedGainOfTheFigureFourDiagram) {
   const auto eigenvalues = numbers(result.out, "lqr.controller.eigenvalues");
   ASSERT_EQ(eigenvalues.size(), 8u);
   for (int i = 0; i < 4; ++i) EXPECT_LT(eigenvalues[2 * i], 0);
+}
+
+// A dlqr: the eigenvalues of Ad - Bd K and their magnitudes, from the double integrator's ZOH in
+// closed form and scipy's K (tests/framework/control/reference/dare_double_integrator_zoh.csv).
+TEST(Analyze, ReportsTheDiscreteClosedLoopOfADlqr) {
+  const CommandResult result = run_rigflow("analyze --json " + source_path("diagrams/dlqr_double_integrator.yaml"));
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  const double h = 0.1;
+  const Eigen::MatrixXd K =
+      reference_matrix(read_reference_csv("tests/framework/control/reference/dare_double_integrator_zoh.csv").at(6));
+  const Eigen::Matrix2d closed = (Eigen::Matrix2d() << 1, h, 0, 1).finished() - Eigen::Vector2d(h * h / 2, h) * K;
+  const Eigen::Vector2cd expected = closed.eigenvalues();
+  EXPECT_EQ(numbers(result.out, "lqr.controller.sample_period"), std::vector<double>{0.1});
+  const auto magnitudes = numbers(result.out, "lqr.controller.eigenvalue_magnitudes");
+  ASSERT_EQ(magnitudes.size(), 2u) << result.out;
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_NEAR(magnitudes[i], std::abs(expected[i]), 1e-10);
+    EXPECT_LT(magnitudes[i], 1.0);
+  }
+  const CommandResult text = run_rigflow("analyze " + source_path("diagrams/dlqr_double_integrator.yaml"));
+  EXPECT_NE(text.out.find("closed-loop eigenvalues of Ad - Bd K"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("(inside the unit circle)"), std::string::npos) << text.out;
 }
 
 }  // namespace

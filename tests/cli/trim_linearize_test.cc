@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <numbers>
+#include <sstream>
 
 #include "tests/support/test_support.h"
 
@@ -111,6 +112,55 @@ TEST(LinearizeCommand, LinearPlantReturnsItsMatrices) {
   EXPECT_NEAR(B[1], 3, 1e-9);
   EXPECT_EQ(D.size(), 1u);
   EXPECT_NEAR(D.at(0), 0.5, 1e-9);
+}
+
+// --discrete: the linearised plant (kLinear) discretised, against scipy.signal.cont2discrete of
+// the same matrices (tests/framework/control/reference/c2d_dare_reference.py, model cli_linear).
+TEST(LinearizeCommand, DiscreteModelMatchesScipy) {
+  const std::string file = write_file("linearize_discrete.yaml", kLinear);
+  for (const std::string method : {"zoh", "tustin"}) {
+    const auto rows = read_reference_csv("tests/framework/control/reference/c2d_cli_linear_" + method + ".csv");
+    ASSERT_EQ(rows.size(), 9u);
+    const double h = reference_matrix(rows[0])(0, 0);
+    std::ostringstream period;
+    period.precision(17);
+    period << h;
+    CommandResult r =
+        run_rigflow("linearize " + file + " --block plant --at initial --json --discrete " + period.str() + " --method " + method);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const char* keys[] = {"Ad", "Bd", "Cd", "Dd"};
+    for (int i = 0; i < 4; ++i) {
+      const Eigen::MatrixXd want = reference_matrix(rows[5 + i]);
+      const std::vector<double> got = json_numbers(r.out, keys[i]);
+      ASSERT_EQ(got.size(), static_cast<size_t>(want.size())) << keys[i] << " in " << r.out;
+      // The linearisation is numerical (exact here to ~1e-10), the discretisation exact.
+      for (Eigen::Index j = 0; j < want.size(); ++j)
+        EXPECT_NEAR(got[j], want(j / want.cols(), j % want.cols()), 1e-9) << method << " " << keys[i] << j;
+    }
+    EXPECT_NE(r.out.find("\"sample_period\": 0.1"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("\"method\": \"" + method + "\""), std::string::npos) << r.out;
+    // The text form says what it printed.
+    r = run_rigflow("linearize " + file + " --block plant --at initial --discrete 0.1 --method " + method);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("discrete model, sample period 0.1 s, " +
+                         std::string(method == "zoh" ? "zero-order hold" : "Tustin")),
+              std::string::npos)
+        << r.out;
+    EXPECT_NE(r.out.find("Ad (2x2):"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("Dd (2x1):"), std::string::npos) << r.out;
+  }
+  // The text form without --discrete has no discrete model.
+  CommandResult r = run_rigflow("linearize " + file + " --block plant --at initial");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.find("Ad ("), std::string::npos) << r.out;
+  r = run_rigflow("linearize " + file + " --block plant --at initial --discrete 0");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("period must be positive"), std::string::npos) << r.err;
+  r = run_rigflow("linearize " + file + " --block plant --at initial --discrete 0.1 --method matched");
+  EXPECT_NE(r.exit_code, 0);
+  r = run_rigflow("linearize " + file + " --block plant --at initial --discrete 0.1 --prewarp 5");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("--prewarp needs --method tustin"), std::string::npos) << r.err;
 }
 
 TEST(TrimCommand, ErrorsArePlacedAndExplained) {

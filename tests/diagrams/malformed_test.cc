@@ -47,6 +47,8 @@ const std::vector<Fault>& catalogue() {
       {"quantizer_interval_not_positive.yaml", 5, 40, {"block 'encoder'", "'interval' must be positive"}},
       {"relational_unknown_operator.yaml", 7, 15, {"block 'too_fast'", "'operator' must be one of <, <=, >, >=, ==, !=", "got '=>'"}},
       {"multiport_switch_without_inputs.yaml", 5, 42, {"block 'pick'", "'inputs' must be between 1 and 1000"}},
+      {"dlqr_not_stabilisable.yaml", 4, 3,
+       {"block 'controller'", "(A, B) is not stabilisable", "eigenvalue 1.2", "cannot be moved by B"}},
       // --- numbers ---
       {"bad_number.yaml", 4, 22, {"cannot evaluate '2..5'"}},
       {"unknown_unit.yaml", 3, 25, {"'fortnights' is not a known unit"}},

@@ -70,6 +70,17 @@ std::vector<std::vector<double>> read_reference_csv(const std::string& relative)
   return rows;
 }
 
+Eigen::MatrixXd reference_matrix(const std::vector<double>& row) {
+  EXPECT_GE(row.size(), 2u) << "a reference matrix row starts with rows, cols";
+  if (row.size() < 2) return {};
+  const auto rows = static_cast<Eigen::Index>(row[0]), cols = static_cast<Eigen::Index>(row[1]);
+  EXPECT_EQ(row.size(), static_cast<size_t>(2 + rows * cols)) << "a " << rows << "x" << cols << " reference matrix";
+  Eigen::MatrixXd m = Eigen::MatrixXd::Zero(rows, cols);
+  for (Eigen::Index i = 0; i < rows * cols && static_cast<size_t>(2 + i) < row.size(); ++i)
+    m(i / cols, i % cols) = row[static_cast<size_t>(2 + i)];
+  return m;
+}
+
 std::string file_text(const std::string& path) {
   std::ifstream in(path);
   std::ostringstream s;

@@ -27,6 +27,9 @@ std::string file_text(const std::string& path);
 // The numbers of a reference CSV under the source tree (`relative`): lines starting with '#' and
 // the one header line skipped, one vector per row. Fails the test if the file cannot be read.
 std::vector<std::vector<double>> read_reference_csv(const std::string& relative);
+// A matrix written as one reference row: rows, cols, then the entries row by row (as the SciPy
+// generators under tests/framework/control/reference write them).
+Eigen::MatrixXd reference_matrix(const std::vector<double>& row);
 
 std::unique_ptr<CompiledDiagram> compile_text(const std::string& yaml, const std::string& file = "test.yaml");
 std::unique_ptr<CompiledDiagram> compile_file(const std::string& path, const LoadOptions& options = {});
