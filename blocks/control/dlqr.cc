@@ -23,7 +23,7 @@ void register_dlqr(BlockRegistry& registry) {
       {"sample_period", "number (s)", "", "sample period h, > 0: x is sampled and u held at t = k h", "s"},
       {"Ad", "matrix (n x n)", "", "discrete model (with Bd) at the period, instead of A, B or plant", "any"},
       {"Bd", "matrix (n x m)", "", "discrete model input matrix", "any"},
-      {"N", "matrix (n x m)", "", "cross cost 2 x^T N u (optional)", "any"}};
+      {"N", "matrix (n x m)", "0", "cross cost 2 x^T N u", "any"}};
   for (ParameterDoc& doc : state_feedback_parameter_docs()) parameters.push_back(std::move(doc));
   registry.add({"dlqr", "control",
                 "Discrete LQR sampled every sample_period; designs K (DARE) from Ad, Bd, or from A, B or a named "
