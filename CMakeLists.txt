@@ -17,13 +17,10 @@ if(RIGFLOW_LINE_TABLES_ONLY)
 endif()
 
 option(RIGFLOW_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(RIGFLOW_FUZZ "Build the libFuzzer target (needs clang)" OFF)
+option(RIGFLOW_FUZZ "Also build the libFuzzer target, in the sanitized build (needs clang)" OFF)
 if(RIGFLOW_SANITIZE OR RIGFLOW_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
-endif()
-if(RIGFLOW_FUZZ)
-  add_compile_options(-fsanitize=fuzzer-no-link)  # coverage guidance inside the libraries too
 endif()
 
 find_program(CCACHE_PROGRAM ccache)
@@ -59,6 +56,16 @@ add_subdirectory(hwio)
 foreach(library rigflow_framework rigflow_blocks rigflow_hwio)
   target_compile_options(${library} PRIVATE -fno-semantic-interposition)
 endforeach()
+# The fuzzer and the sanitized suite share one build (make test-asan, docs/hardening.md), so the
+# libraries the fuzzer exercises carry its coverage guidance, edge counters and their table,
+# for which the suite pays a few per cent. Not the comparison tracing that
+# -fsanitize=fuzzer-no-link adds as well: a call at every comparison, a cost the suite's
+# real-time tests would feel. The tests and the command are not instrumented.
+if(RIGFLOW_FUZZ)
+  foreach(library rigflow_framework rigflow_blocks rigflow_hwio)
+    target_compile_options(${library} PRIVATE -fsanitize-coverage=inline-8bit-counters,pc-table)
+  endforeach()
+endif()
 # Eigen, yaml-cpp and the standard headers nearly every file includes, parsed once per target
 # instead of once per file (docs/build.md). The tests have a header of their own
 # (tests/CMakeLists.txt); the Qt libraries parse their headers themselves. eigen_instances.h

@@ -22,10 +22,11 @@ demo: configure
 # The suite, then a 60-second smoke of the loader fuzzer (issue 8): a finding fails the target.
 # ctest keeps the two cores only about half busy (its rig and real-time tests mostly wait: 144 s
 # of CPU in 137 s, docs/build.md), so the fuzzer is built beside it, at the lowest priority, rather
-# than after it. That build's output goes to build-fuzz/build.log and is shown if it fails.
+# than after it, in the sanitized build (build-asan), where make test-asan then finds its libraries
+# built. That build's output goes to build-asan/fuzz-build.log and is shown if it fails.
 test: build
 	$(MAKE) --no-print-directory -j 2 suite fuzz-build-beside
-	bash scripts/fuzz.sh build-fuzz 60
+	bash scripts/fuzz.sh build-asan 60
 
 bench: build
 	bash scripts/bench.sh $(BUILD)
@@ -42,28 +43,36 @@ SECONDS ?= 60
 ASAN_TEST_JOBS ?= 2
 ASAN_ENV = ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0 \
 	UBSAN_OPTIONS=print_stacktrace=1
-.PHONY: test-asan fuzz fuzz-configure fuzz-build-beside
-test-asan: deps
-	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g1 -O1" -DRIGFLOW_SANITIZE=ON
+.PHONY: test-asan asan-configure asan-build asan-suite fuzz fuzz-build-beside
+test-asan: asan-build
+	$(MAKE) --no-print-directory asan-suite
+
+# One sanitized build serves the suite and the fuzzer (RIGFLOW_FUZZ: the libraries carry its
+# coverage counters). clang, not g++: the fuzzer needs it, and it compiles the sanitized files
+# faster (docs/build.md).
+asan-configure: deps
+	CXX=clang++ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g1 -O1" \
+	  -DRIGFLOW_SANITIZE=ON -DRIGFLOW_FUZZ=ON > /dev/null
+
+asan-build: asan-configure
 	cmake --build build-asan -j $(JOBS)
+
+asan-suite:
 	cd build-asan && $(ASAN_ENV) ctest --output-on-failure -LE timing -j $(ASAN_TEST_JOBS)
 	cd build-asan && $(ASAN_ENV) ctest --output-on-failure -L timing -j 1
 
-fuzz: fuzz-configure
-	cmake --build build-fuzz -j $(JOBS) --target loader_fuzz
-	bash scripts/fuzz.sh build-fuzz $(SECONDS)
+fuzz: asan-configure
+	cmake --build build-asan -j $(JOBS) --target loader_fuzz
+	bash scripts/fuzz.sh build-asan $(SECONDS)
 
 suite:
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
-fuzz-configure: deps
-	CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRIGFLOW_FUZZ=ON > /dev/null
-
 # MAKEFLAGS is emptied so that the inner build does not share the jobs of the make that runs
 # the suite beside it.
-fuzz-build-beside: fuzz-configure
-	MAKEFLAGS= nice -n 19 cmake --build build-fuzz -j $(JOBS) --target loader_fuzz > build-fuzz/build.log 2>&1 \
-	  || { tail -n 40 build-fuzz/build.log; echo "make: the loader fuzzer did not build (build-fuzz/build.log)"; exit 1; }
+fuzz-build-beside: asan-configure
+	MAKEFLAGS= nice -n 19 cmake --build build-asan -j $(JOBS) --target loader_fuzz > build-asan/fuzz-build.log 2>&1 \
+	  || { tail -n 40 build-asan/fuzz-build.log; echo "make: the loader fuzzer did not build (build-asan/fuzz-build.log)"; exit 1; }
 
 # The fault-injected soak of the rig path (issue 8; docs/rig.md, "Soak"): emulator and
 # `rigflow rt` on UDP loopback at 1 kHz for MINUTES minutes with random faults.

@@ -10,7 +10,7 @@ description: >
   `rigflow analyze` prints |eig(Ad - Bd K)|).
 blocks:
   plant: {type: state_space, A: [[0, 1], [0, 0]], B: [[0], [1]], C: [[1, 0], [0, 1]], D: [[0], [0]], x0: [1, -0.5]}
-  controller: {type: dlqr, sample_period: 0.1 s, A: [[0, 1], [0, 0]], B: [[0], [1]], Q: [1, 0.5], R: 0.2}
+  controller: {type: dlqr, period: 0.1 s, A: [[0, 1], [0, 0]], B: [[0], [1]], Q: [1, 0.5], R: 0.2}
 wires:
   - plant.out -> controller.x
   - controller.u -> plant.in

@@ -17,3 +17,13 @@ add_subdirectory(plot)  # Qt-drawn plots: a library of its own, so the rest need
 add_subdirectory(draw)  # diagram pictures laid out by Graphviz: only the rigflow command links it
 add_subdirectory(monitor)  # the live monitor of rigflow rt (Qt WebSockets, Qt HTTP server)
 add_subdirectory(cli)
+
+# Eigen's decompositions, compiled once (eigen_instances.h), are Eigen's code, not ours: in a
+# sanitized build they are compiled without the sanitizers, which had made them the slowest files
+# of that build (115 s of CPU for one, against 48 s unsanitized; docs/build.md). Calls into them
+# from rigflow's own code are still checked on rigflow's side. The precompiled header, sanitized,
+# cannot serve them (clang refuses it).
+if(RIGFLOW_SANITIZE)
+  set_source_files_properties(eigen_spectral_instances.cc eigen_factorization_instances.cc
+                              PROPERTIES COMPILE_OPTIONS "-fno-sanitize=all" SKIP_PRECOMPILE_HEADERS ON)
+endif()

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Runs the loader fuzzer for SECONDS seconds, seeded with every diagram in the repository.
-# Findings (crash-*, timeout-*, oom-* files) are written to build-fuzz/findings/.
+# Findings (crash-*, timeout-*, oom-* files) are written to BUILD/findings/ (build-asan/findings/).
 # FUZZ_TIMEOUT (seconds of wall time per input, default 10) can be raised on a loaded machine.
 set -euo pipefail
-build=${1:-build-fuzz}
+build=${1:-build-asan}
 seconds=${2:-60}
 root="$(cd "$(dirname "$0")/.." && pwd)"
 corpus="$root/$build/corpus"

@@ -1,9 +1,9 @@
 // dlqr: discrete linear-quadratic regulator u[k] = u0 - K (x[k] - x0), sampled every
-// sample_period: x is read at the sample hits t_k = k h and u held until the next one.
+// period: x is read at the sample hits t_k = k h and u held until the next one.
 //   inputs:  x (n) the state measurement
 //   outputs: u (m) the command (piecewise constant)
 //   parameters:
-//     sample_period h (s, > 0, required)
+//     period h (s, > 0, required)
 //     Q (n x n, or a row meaning diag), R (m x m), N (n x m, optional): the cost
 //        J = sum over k of dx^T Q dx + 2 dx^T N du + du^T R du,  dx = x[k] - x0, du = u[k] - u0
 //     the model, one of:

@@ -78,6 +78,13 @@ Eigen::MatrixXd doubling(Eigen::MatrixXd A, Eigen::MatrixXd G, Eigen::MatrixXd H
       "on the unit circle)");
 }
 
+// K = (R + B^T P B)^-1 (B^T P A + N^T) for the solution P.
+Eigen::MatrixXd gain_from(const Eigen::MatrixXd& P, const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                          const Eigen::MatrixXd& R, const Eigen::MatrixXd& N) {
+  const Eigen::MatrixXd cross = N.size() > 0 ? N : Eigen::MatrixXd::Zero(A.rows(), B.cols());
+  return (R + B.transpose() * P * B).ldlt().solve(B.transpose() * P * A + cross.transpose());
+}
+
 }  // namespace
 
 Eigen::MatrixXd solve_dare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
@@ -113,10 +120,7 @@ Eigen::MatrixXd solve_dare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, c
 
   // The result must really be the stabilising solution (the doubling converges to a fixed point
   // only then, but a near-critical problem deserves the check).
-  const Eigen::MatrixXd S = R + B.transpose() * P * B;
-  const Eigen::MatrixXd cross = N.size() > 0 ? N : Eigen::MatrixXd::Zero(A.rows(), B.cols());
-  const Eigen::MatrixXd K = S.ldlt().solve(B.transpose() * P * A + cross.transpose());
-  const double radius = closed_loop_spectral_radius(A, B, K);
+  const double radius = closed_loop_spectral_radius(A, B, gain_from(P, A, B, R, N));
   if (!(radius < 1.0))
     throw std::invalid_argument("DARE: no stabilising solution (the closed loop has an eigenvalue of modulus " +
                                 std::to_string(radius) + ")" + undetectable());
@@ -125,9 +129,7 @@ Eigen::MatrixXd solve_dare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, c
 
 Eigen::MatrixXd dlqr_gain(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
                           const Eigen::MatrixXd& R, const Eigen::MatrixXd& N) {
-  const Eigen::MatrixXd P = solve_dare(A, B, Q, R, N);
-  const Eigen::MatrixXd cross = N.size() > 0 ? N : Eigen::MatrixXd::Zero(A.rows(), B.cols());
-  return (R + B.transpose() * P * B).ldlt().solve(B.transpose() * P * A + cross.transpose());
+  return gain_from(solve_dare(A, B, Q, R, N), A, B, R, N);
 }
 
 double closed_loop_spectral_radius(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& K) {

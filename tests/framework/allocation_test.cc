@@ -233,7 +233,7 @@ const std::vector<Fixture>& fixtures() {
        "sos: [[1, 2, 1, 1, -0.5, 0.2], [1, 0, -1, 1, 0.1, 0.3]], period: 0.02"},
       {"zero_order_hold", "zero_order_hold", "period: 0.05, offset: 0.01", 2},
       {"lqr", "lqr", "A: [[0, 1], [0, 0]], B: [[0], [1]], Q: [[1, 0], [0, 1]], R: [[1]]"},
-      {"dlqr", "dlqr", "sample_period: 0.05, A: [[0, 1], [0, 0]], B: [[0], [1]], Q: [[1, 0], [0, 1]], R: [[1]], "
+      {"dlqr", "dlqr", "period: 0.05, A: [[0, 1], [0, 0]], B: [[0], [1]], Q: [[1, 0], [0, 1]], R: [[1]], "
        "N: [[0.1], [0]]"},
       {"product", "product", "ops: \"*/\"", 2},
       {"bumpless_transfer", "bumpless_transfer", "time_constant: 0.1"},

@@ -54,7 +54,7 @@ rigflow: 1
 name: dlqr_from_a_b
 blocks:
   state: {type: constant, value: [0, 0]}
-  controller: {type: dlqr, sample_period: )" + std::to_string(h) +
+  controller: {type: dlqr, period: )" + std::to_string(h) +
                                ", A: [[0, 1], [0, 0]], B: [[0], [1]], " + kDoubleIntegratorCost + R"(}
 wires: [state.out -> controller.x]
 )");
@@ -73,7 +73,7 @@ wires: [state.out -> controller.x]
 TEST(Dlqr, DiscreteModelWithCrossTermMatchesScipy) {
   const std::string file = "dare_four_state_zoh_cross.csv";
   auto compiled = compile_text("rigflow: 1\nname: dlqr_ad_bd\nblocks:\n  state: {type: constant, value: [0, 0, 0, 0]}\n"
-                               "  controller: {type: dlqr, sample_period: 0.05, Ad: " +
+                               "  controller: {type: dlqr, period: 0.05, Ad: " +
                                yaml_matrix(reference(file, 0)) + ", Bd: " + yaml_matrix(reference(file, 1)) +
                                ", Q: " + yaml_matrix(reference(file, 2)) + ", R: " + yaml_matrix(reference(file, 3)) +
                                ", N: " + yaml_matrix(reference(file, 4)) + "}\nwires: [state.out -> controller.x]\n");
@@ -89,7 +89,7 @@ TEST(Dlqr, PlantIsLinearisedThenDiscretised) {
   auto compiled = compile_text("rigflow: 1\nname: dlqr_plant\nblocks:\n  plant: {type: state_space, A: " +
                                yaml_matrix(reference(c2d, 1)) + ", B: " + yaml_matrix(reference(c2d, 2)) +
                                ", C: [[1, 0, 0], [0, 1, 0], [0, 0, 1]], D: [[0], [0], [0]]}\n"
-                               "  controller: {type: dlqr, sample_period: 0.2, plant: plant, x0: [0, 0, 0], u0: [0], "
+                               "  controller: {type: dlqr, period: 0.2, plant: plant, x0: [0, 0, 0], u0: [0], "
                                "Q: " + yaml_matrix(reference(dare, 2)) + ", R: " + yaml_matrix(reference(dare, 3)) +
                                ", N: " + yaml_matrix(reference(dare, 4)) +
                                "}\nwires: [plant.out -> controller.x, controller.u -> plant.in]\n");
@@ -151,22 +151,22 @@ std::string dlqr_error(const std::string& parameters) {
 
 TEST(Dlqr, ReportsBadParametersAtTheBlock) {
   std::string error = dlqr_error("A: [[0, 1], [0, 0]], B: [[0], [1]], Q: [1, 1], R: 1");
-  EXPECT_NE(error.find("missing required parameter 'sample_period'"), std::string::npos) << error;
-  error = dlqr_error("sample_period: -0.1, A: [[0, 1], [0, 0]], B: [[0], [1]], Q: [1, 1], R: 1");
-  EXPECT_NE(error.find("test.yaml:5:43"), std::string::npos) << error;
-  EXPECT_NE(error.find("'sample_period' must be positive"), std::string::npos) << error;
-  error = dlqr_error("sample_period: 0.1, A: [[0, 1], [0, 0]], B: [[0], [1]], Ad: [[1, 0], [0, 1]], Bd: [[0], [1]], "
+  EXPECT_NE(error.find("missing required parameter 'period'"), std::string::npos) << error;
+  error = dlqr_error("period: -0.1, A: [[0, 1], [0, 0]], B: [[0], [1]], Q: [1, 1], R: 1");
+  EXPECT_NE(error.find("test.yaml:5:36"), std::string::npos) << error;
+  EXPECT_NE(error.find("'period' must be positive"), std::string::npos) << error;
+  error = dlqr_error("period: 0.1, A: [[0, 1], [0, 0]], B: [[0], [1]], Ad: [[1, 0], [0, 1]], Bd: [[0], [1]], "
                      "Q: [1, 1], R: 1");
   EXPECT_NE(error.find("give either 'A' and 'B' or 'Ad' and 'Bd'"), std::string::npos) << error;
-  error = dlqr_error("sample_period: 0.1, Ad: [[1, 0], [0, 1]], Q: [1, 1], R: 1");
+  error = dlqr_error("period: 0.1, Ad: [[1, 0], [0, 1]], Q: [1, 1], R: 1");
   EXPECT_NE(error.find("'Ad' and 'Bd' go together"), std::string::npos) << error;
-  error = dlqr_error("sample_period: 0.1, Ad: [[1, 0.1], [0, 1]], Bd: [[0], [1]], Q: [1, 1], R: 1, N: [[1, 2]]");
+  error = dlqr_error("period: 0.1, Ad: [[1, 0.1], [0, 1]], Bd: [[0], [1]], Q: [1, 1], R: 1, N: [[1, 2]]");
   EXPECT_NE(error.find("'N' must be 2x1"), std::string::npos) << error;
-  error = dlqr_error("sample_period: 0.1, Ad: [[1, 0.1], [0, 1]], Bd: [[0], [1]], Q: [1, 1], R: -1");
+  error = dlqr_error("period: 0.1, Ad: [[1, 0.1], [0, 1]], Bd: [[0], [1]], Q: [1, 1], R: -1");
   EXPECT_NE(error.find("R is not positive definite"), std::string::npos) << error;
   EXPECT_NE(error.find("test.yaml:5:"), std::string::npos) << error;
   // x1 grows by 1.2 per sample and nothing reaches it.
-  error = dlqr_error("sample_period: 0.1, Ad: [[1.2, 0], [0, 0.5]], Bd: [[0], [1]], Q: [1, 1], R: 1");
+  error = dlqr_error("period: 0.1, Ad: [[1.2, 0], [0, 0.5]], Bd: [[0], [1]], Q: [1, 1], R: 1");
   EXPECT_NE(error.find("(A, B) is not stabilisable"), std::string::npos) << error;
 }
 
