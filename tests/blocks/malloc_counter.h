@@ -8,6 +8,8 @@
 
 #include <cstddef>
 
+#include "tests/support/sanitizers.h"
+
 namespace rigflow::testing {
 
 inline long malloc_count = 0;
@@ -24,16 +26,7 @@ long mallocs_during(Function&& function) {
 
 }  // namespace rigflow::testing
 
-#if defined(__SANITIZE_ADDRESS__)
-#define RIGFLOW_MALLOC_COUNTING 0
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define RIGFLOW_MALLOC_COUNTING 0
-#endif
-#endif
-#ifndef RIGFLOW_MALLOC_COUNTING
-#define RIGFLOW_MALLOC_COUNTING 1
-#endif
+#define RIGFLOW_MALLOC_COUNTING (!RIGFLOW_UNDER_ASAN)
 
 namespace rigflow::testing {
 constexpr bool malloc_counting_works = RIGFLOW_MALLOC_COUNTING != 0;

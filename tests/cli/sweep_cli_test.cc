@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "tests/support/sanitizers.h"
 #include "tests/support/test_support.h"
 
 namespace rigflow::testing {
@@ -23,7 +24,7 @@ TEST(SweepCommand, ThreadedAndMpiResultsAreIdentical) {
   // Under the sanitizers LeakSanitizer would report OpenMPI's own allocations, most of them from
   // plugins it has unloaded by then (no names to suppress them by): leak checking is off for
   // the ranks, and on for everything else the suite runs.
-#if defined(__SANITIZE_ADDRESS__)
+#if RIGFLOW_UNDER_ASAN
   const std::string no_leak_check = "ASAN_OPTIONS=detect_leaks=0 ";
 #else
   const std::string no_leak_check;

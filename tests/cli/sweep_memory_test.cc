@@ -9,6 +9,7 @@
 #include <fstream>
 #include <string>
 
+#include "tests/support/sanitizers.h"
 #include "tests/support/test_support.h"
 
 namespace rigflow::testing {
@@ -32,7 +33,7 @@ void write_sweep(const std::string& path, int samples) {
 }
 
 TEST(SweepMemory, PeakResidentMemoryDoesNotGrowWithTheNumberOfRuns) {
-#if defined(__SANITIZE_ADDRESS__)
+#if RIGFLOW_UNDER_ASAN
   // AddressSanitizer holds freed memory back (a 256 MiB quarantine) to catch use after free,
   // which would read as growth: the children reuse it at once instead.
   const char* given = std::getenv("ASAN_OPTIONS");

@@ -17,6 +17,7 @@
 // rigflow's headers first: Qt's `signals` keyword macro would break Frame::signals.
 #include "framework/monitor/monitor_channel.h"
 #include "framework/monitor/monitor_server.h"
+#include "tests/support/sanitizers.h"
 #include "tests/support/test_support.h"
 // Qt after.
 #include <QJsonArray>
@@ -24,16 +25,7 @@
 #include "tests/monitor/monitor_support.h"
 
 // --- counting heap allocations and mutex locks on the loop thread only ---
-#if defined(__SANITIZE_ADDRESS__)
-#define MONITOR_COUNTING 0
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define MONITOR_COUNTING 0
-#endif
-#endif
-#ifndef MONITOR_COUNTING
-#define MONITOR_COUNTING 1
-#endif
+#define MONITOR_COUNTING (!RIGFLOW_UNDER_ASAN)
 
 namespace {
 thread_local bool watched = false;
