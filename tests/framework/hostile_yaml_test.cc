@@ -8,6 +8,7 @@
 
 #include "framework/sweep/sweep_spec.h"
 #include "hwio/rig_file.h"
+#include "tests/support/sanitizers.h"
 #include "tests/support/test_support.h"
 
 namespace rigflow::testing {
@@ -15,8 +16,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Every refusal must come within this bound: a hang detector, generous against a 2-core machine.
+// Under AddressSanitizer the same work runs several times slower (the alias bomb's expansion to
+// 100,000 blocks took 8.2 s in clang's sanitized build, with the fuzzer's coverage counters in
+// the libraries), so the bound is four times as long there; a hang still exceeds it.
+constexpr double kRefusalSeconds = RIGFLOW_UNDER_ASAN ? 20.0 : 5.0;
+
 // The error loading `yaml` gives, asserting it took less than `seconds`.
-std::string timed_error(const std::string& yaml, double seconds = 5) {
+std::string timed_error(const std::string& yaml, double seconds = kRefusalSeconds) {
   const auto start = std::chrono::steady_clock::now();
   const std::string message = load_error(yaml);
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), seconds);
@@ -190,7 +197,7 @@ TEST(HostileYaml, FileTooLarge) {
   }
   const auto start = std::chrono::steady_clock::now();
   const std::string message = file_error(path.string());
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), kRefusalSeconds);
   EXPECT_NE(message.find(path.string() + ": error: '" + path.string() + "' is larger than 16 MiB"), std::string::npos)
       << message;
   // Text in memory is held to the same limit.
@@ -241,7 +248,7 @@ const FileKind kSweep{"sweep", "rigflow_sweep: 1\n", "sweep file",
 
 class HostileFile : public ::testing::TestWithParam<FileKind> {
  protected:
-  // The UserError loading the file at `path` gives, asserting it took less than five seconds.
+  // The UserError loading the file at `path` gives, asserting it took less than kRefusalSeconds.
   std::string error_at(const std::string& path) const {
     const auto start = std::chrono::steady_clock::now();
     std::string message;
@@ -250,7 +257,7 @@ class HostileFile : public ::testing::TestWithParam<FileKind> {
     } catch (const UserError& e) {
       message = e.what();
     }
-    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5);
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), kRefusalSeconds);
     return message;
   }
   // The same for a file of this kind holding the header, then `body`.
