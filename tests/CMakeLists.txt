@@ -1,4 +1,8 @@
-# GoogleTest suites mirroring the source tree; every *_test.cc under tests/ is one test binary.
+# GoogleTest suites mirroring the source tree. The *_test.cc files of one folder are one test
+# binary, named after the folder (tests/blocks/math -> blocks_math_tests), compiled as unity
+# batches of up to RIGFLOW_TEST_BATCH files: a test file's own code is small, and most of its
+# compile time went to what every test file repeats (GoogleTest's and Eigen's templates). The 19
+# files of blocks/math took 87 s of CPU one by one and 18 s as one batch (docs/build.md).
 include(GoogleTest)
 add_library(rigflow_test_support STATIC support/test_support.cc)
 target_link_libraries(rigflow_test_support PUBLIC rigflow_blocks rigflow_hwio GTest::gtest)
@@ -8,6 +12,7 @@ add_dependencies(rigflow_test_support rigflow)
 if(TARGET rigflow-mpi)
   add_dependencies(rigflow_test_support rigflow-mpi)  # the MPI sweep test runs it
 endif()
+set(RIGFLOW_TEST_BATCH 10)
 
 file(GLOB_RECURSE TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 if(RIGFLOW_SANITIZE)
@@ -16,7 +21,7 @@ if(RIGFLOW_SANITIZE)
   list(FILTER TEST_SOURCES EXCLUDE REGEX "/framework/allocation_test\\.cc$")
 endif()
 
-# One precompiled header of GoogleTest, Eigen and yaml-cpp for all test files: it halves the
+# One precompiled header of GoogleTest, Eigen and yaml-cpp for all test binaries: it halves the
 # time of compiling a small test file (docs/build.md). It is built once, in an object library with
 # the tests' own flags, and reused by every test whose flags match. The tests below that link
 # Qt get Qt's definitions, which a shared header must not differ in (clang refuses it), so they
@@ -36,25 +41,43 @@ target_link_libraries(rigflow_test_pch PRIVATE rigflow_test_support GTest::gtest
 target_precompile_headers(rigflow_test_pch PRIVATE <gtest/gtest.h> <Eigen/Core>
                           ${RIGFLOW_EIGEN_INSTANCES_HEADER} <yaml-cpp/yaml.h> <functional> <map>
                           <memory> <string> <vector>)
-set(TESTS_ON_WALL_CLOCK_TIME "/tests/(realtime|hwio|monitor)/|/framework/hostile_yaml_test\\.cc$")
-set(TESTS_LINKING_QT "/tests/(plot|monitor)/|/(draw|figures)_test\\.cc$")
 
+# A few test files are binaries of their own: the allocation test replaces malloc for its whole
+# process, the hostile-input test races wall-clock time (it carries the `timing` label, which
+# belongs to a binary), and the two that link Qt outside the Qt folders.
+set(TESTS_ALONE "/framework/(allocation|hostile_yaml)_test\\.cc$|/cli/draw_test\\.cc$|/examples/figures_test\\.cc$")
+set(TESTS_ON_WALL_CLOCK_TIME "^(realtime|hwio|monitor)_tests$|^hostile_yaml_test$")
+set(TESTS_LINKING_QT "^(plot|monitor)_tests$|^(draw|figures)_test$")
+
+set(TEST_BINARIES)
 foreach(source ${TEST_SOURCES})
-  get_filename_component(name ${source} NAME_WE)
-  add_executable(${name} ${source})
+  if(source MATCHES "${TESTS_ALONE}")
+    get_filename_component(name ${source} NAME_WE)
+  else()
+    get_filename_component(folder ${source} DIRECTORY)
+    file(RELATIVE_PATH folder ${CMAKE_CURRENT_SOURCE_DIR} ${folder})
+    string(REPLACE "/" "_" name "${folder}_tests")
+  endif()
+  list(APPEND TEST_BINARIES ${name})
+  list(APPEND SOURCES_OF_${name} ${source})
+endforeach()
+list(REMOVE_DUPLICATES TEST_BINARIES)
+
+foreach(name ${TEST_BINARIES})
+  add_executable(${name} ${SOURCES_OF_${name}})
+  set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${RIGFLOW_TEST_BATCH})
   target_compile_options(${name} PRIVATE ${RIGFLOW_TEST_OPTIONS})
   target_link_libraries(${name} PRIVATE rigflow_test_support GTest::gtest_main)
-  if(NOT source MATCHES "${TESTS_LINKING_QT}")
-    target_precompile_headers(${name} REUSE_FROM rigflow_test_pch)
-  endif()
-  if(source MATCHES "/tests/plot/")
-    target_link_libraries(${name} PRIVATE rigflow_plot Qt6::Gui)  # only these tests need Qt
+  if(name MATCHES "${TESTS_LINKING_QT}")
+    target_link_libraries(${name} PRIVATE Qt6::Core Qt6::Gui)
     target_compile_definitions(${name} PRIVATE QT_NO_KEYWORDS)  # Qt's `signals` macro clashes with ours
+  else()
+    target_precompile_headers(${name} REUSE_FROM rigflow_test_pch)
   endif()
   # The tests that race real time (docs/hardening.md, "Tests that depend on wall-clock time")
   # carry the label `timing`: the sanitized suite runs them one at a time, the others two at
   # a time (make test-asan).
-  if(source MATCHES "${TESTS_ON_WALL_CLOCK_TIME}")
+  if(name MATCHES "${TESTS_ON_WALL_CLOCK_TIME}")
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                          PROPERTIES LABELS timing)
   else()
@@ -62,12 +85,18 @@ foreach(source ${TEST_SOURCES})
   endif()
 endforeach()
 
+find_package(Qt6 REQUIRED COMPONENTS Core Gui)
 # Diagram pictures: the picture model is tested on rigflow_draw itself; the command's SVG is read
 # back with Qt's XML reader and its PNG decoded with QImage.
-find_package(Qt6 REQUIRED COMPONENTS Core Gui)
-target_link_libraries(draw_picture_test PRIVATE rigflow_draw)
-target_link_libraries(draw_test PRIVATE Qt6::Core Qt6::Gui)
-target_compile_definitions(draw_test PRIVATE QT_NO_KEYWORDS)  # Qt's `signals` macro would rename our members
+target_link_libraries(framework_tests PRIVATE rigflow_draw)
+# The papers' figures (examples/figures, `make figures`): the test decodes the PNGs with Qt and
+# takes the series colours from the plot library's palette.
+target_link_libraries(plot_tests PRIVATE rigflow_plot)
+target_link_libraries(figures_test PRIVATE rigflow_plot)
+# The live monitor's protocol test drives the server with a Qt WebSocket client of its own.
+if(TARGET monitor_tests)
+  target_link_libraries(monitor_tests PRIVATE rigflow_monitor)
+endif()
 
 # The fault-injected soak of the rig path, 30 s (scripts/soak.py; `make soak` runs it longer).
 add_test(NAME rig_soak_30s COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/soak.py --seconds 30
@@ -92,11 +121,4 @@ add_test(NAME schema_refuses_a_malformed_file
 add_test(NAME schema_keys_match_readers COMMAND ${RIGFLOW_SYSTEM_PYTHON3} ${PROJECT_SOURCE_DIR}/scripts/schema_keys.py
                                                $<TARGET_FILE:rigflow>)
 
-# The live monitor's protocol test drives the server with a Qt WebSocket client of its own.
-if(TARGET monitor_protocol_test)
-  target_link_libraries(monitor_protocol_test PRIVATE rigflow_monitor)
-endif()
 
-# The papers' figures (examples/figures, `make figures`): the test decodes the PNGs with Qt and
-# takes the series colours from the plot library's palette.
-target_link_libraries(figures_test PRIVATE rigflow_plot Qt6::Gui)

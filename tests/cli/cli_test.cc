@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "tests/support/csv_table.h"
 #include "tests/support/test_support.h"
 
 namespace rigflow::testing {
@@ -17,32 +18,6 @@ const std::string kLag = source_path("diagrams/first_order_lag.yaml");
 std::string temporary(const std::string& name) {
   return (std::filesystem::temp_directory_path() / ("rigflow_cli_test_" + std::to_string(::getpid()) + "_" + name))
       .string();
-}
-
-struct Csv {
-  std::vector<std::string> header;
-  std::vector<std::vector<double>> rows;
-  int column(const std::string& label) const {
-    for (size_t i = 0; i < header.size(); ++i)
-      if (header[i] == label) return static_cast<int>(i);
-    return -1;
-  }
-};
-
-Csv read_csv(const std::string& path) {
-  std::ifstream in(path);
-  Csv csv;
-  std::string line;
-  if (!std::getline(in, line)) return csv;
-  std::stringstream head(line);
-  for (std::string cell; std::getline(head, cell, ',');) csv.header.push_back(cell);
-  while (std::getline(in, line)) {
-    std::stringstream row(line);
-    std::vector<double> values;
-    for (std::string cell; std::getline(row, cell, ',');) values.push_back(std::stod(cell));
-    csv.rows.push_back(values);
-  }
-  return csv;
 }
 
 // Runs the lag diagram with extra arguments and returns its CSV.

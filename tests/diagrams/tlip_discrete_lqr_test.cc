@@ -14,7 +14,7 @@
 #include "tests/support/tlip_reference.h"
 
 namespace rigflow::testing {
-namespace {
+namespace tlip_discrete_lqr {
 
 // Rows of tlip_discrete_lqr.csv, in the order the script writes them.
 enum Row { kPeriod, kA, kB, kK, kAd, kBd, kKd, kDistance, kMagnitudes };
@@ -81,5 +81,5 @@ TEST(TlipDiscreteLqr, BalancesFromEveryTableTwoState) {
   }
 }
 
-}  // namespace
+}  // namespace tlip_discrete_lqr
 }  // namespace rigflow::testing

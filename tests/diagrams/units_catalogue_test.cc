@@ -21,7 +21,7 @@ struct Mistake {
   std::vector<std::string> fragments;  // each must appear in the message
 };
 
-const std::vector<Mistake>& catalogue() {
+const std::vector<Mistake>& unit_mistakes() {
   static const std::vector<Mistake> mistakes = {
 {"step_time_in_volts.yaml", 3, 25, {"block 'u'", "'time' is a time", "'2 V' is a voltage"}},
       {"sine_frequency_in_rad_per_s.yaml", 3, 30, {"'frequency' is a frequency", "'10 rad/s' is an angular rate"}},
@@ -115,7 +115,7 @@ TEST_P(UnitMistake, ErrorNamesThePlaceAndBothDimensions) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Catalogue, UnitMistake, ::testing::ValuesIn(catalogue()),
+INSTANTIATE_TEST_SUITE_P(Catalogue, UnitMistake, ::testing::ValuesIn(unit_mistakes()),
                          [](const ::testing::TestParamInfo<Mistake>& mistake) {
                            std::string name = mistake.param.file.substr(0, mistake.param.file.find('.'));
                            return name;
@@ -124,7 +124,7 @@ INSTANTIATE_TEST_SUITE_P(Catalogue, UnitMistake, ::testing::ValuesIn(catalogue()
 // Every file in the folder has an entry (but the sweeps' correct diagram), and there are enough.
 TEST(UnitMistakeCatalogue, EveryFileIsChecked) {
   std::set<std::string> listed;
-  for (const auto& mistake : catalogue()) listed.insert(mistake.file);
+  for (const auto& mistake : unit_mistakes()) listed.insert(mistake.file);
   int files = 0;
   for (const auto& entry : std::filesystem::directory_iterator(source_path("tests/diagrams/unit_mistakes"))) {
     const std::string name = entry.path().filename().string();

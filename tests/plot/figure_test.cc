@@ -19,14 +19,10 @@ namespace {
 using testing::count_color;
 using testing::curve_row;
 using testing::frame_around;
+using testing::first_palette_color;
 
 std::string temp_path(const std::string& name) {
   return (std::filesystem::temp_directory_path() / ("rigflow_plot_" + name)).string();
-}
-
-QColor first_color() {
-  const Rgb c = palette()[0];
-  return QColor(c.r, c.g, c.b);
 }
 
 std::vector<double> linspace(double a, double b, int n) {
@@ -68,13 +64,13 @@ TEST(Figure, SineLandsWhereTheDataSays) {
   for (double x : {0.7, 2.5, 4.0, 5.5, 7.1, 9.3}) {
     const double px = f.left + 0.5 + x / 10.0 * width;
     const double expected_row = f.top + 0.5 + (1.5 - std::sin(x)) / 3.0 * height;
-    const auto row = curve_row(image, static_cast<int>(px), f.top + 1, f.bottom - 1, first_color());
+    const auto row = curve_row(image, static_cast<int>(px), f.top + 1, f.bottom - 1, first_palette_color());
     ASSERT_TRUE(row.has_value()) << "no curve pixel at x = " << x;
     EXPECT_NEAR(*row + 0.5, expected_row, 2.0) << "x = " << x;
   }
   // nothing of the curve's colour outside the frame (no legend for one series)
-  const int outside = count_color(image, first_color(), 0, 0, image.width() - 1, f.top - 2) +
-                      count_color(image, first_color(), 0, f.bottom + 2, image.width() - 1, image.height() - 1);
+  const int outside = count_color(image, first_palette_color(), 0, 0, image.width() - 1, f.top - 2) +
+                      count_color(image, first_palette_color(), 0, f.bottom + 2, image.width() - 1, image.height() - 1);
   EXPECT_EQ(outside, 0);
   std::filesystem::remove(path);
 }
@@ -88,13 +84,13 @@ TEST(Figure, LineClippedToTheFrameAndEventMarkerDrawn) {
   const QImage image(QString::fromStdString(path));
   const auto f = frame_around(image, image.width() / 2 + 17, image.height() / 2 - 23);
   const int mid_row = f.top + (f.bottom - f.top) / 2;
-  const auto row_left = curve_row(image, f.left + 10, f.top + 1, f.bottom - 1, first_color());
+  const auto row_left = curve_row(image, f.left + 10, f.top + 1, f.bottom - 1, first_palette_color());
   ASSERT_TRUE(row_left.has_value());
   EXPECT_NEAR(*row_left, mid_row, 2.0);
   // x = 1.5 is right of the half-line's end: no curve there
   const int right_col = f.left + static_cast<int>(0.5 + 3.5 / 4.0 * (f.right - f.left));
-  EXPECT_FALSE(curve_row(image, right_col, f.top + 1, f.bottom - 1, first_color()).has_value());
-  EXPECT_EQ(count_color(image, first_color(), 0, 0, f.left - 2, image.height() - 1), 0);
+  EXPECT_FALSE(curve_row(image, right_col, f.top + 1, f.bottom - 1, first_palette_color()).has_value());
+  EXPECT_EQ(count_color(image, first_palette_color(), 0, 0, f.left - 2, image.height() - 1), 0);
   // the event marker: grey dashes in the column of x = 0.5
   const int event_col = f.left + static_cast<int>(0.5 + 2.5 / 4.0 * (f.right - f.left));
   int grey = 0;

@@ -7,7 +7,12 @@
 #include <QImage>
 #include <optional>
 
+#include "framework/plot/figure.h"
+
 namespace rigflow::plot::testing {
+
+// The colour of a figure's first series, from the plot library's palette.
+inline QColor first_palette_color() { return QColor(palette()[0].r, palette()[0].g, palette()[0].b); }
 
 struct Frame {
   int left = -1, right = -1, top = -1, bottom = -1;

@@ -45,8 +45,6 @@ class PlotCommand : public ::testing::Test {
   fs::path dir_;
 };
 
-QColor first_color() { return QColor(palette()[0].r, palette()[0].g, palette()[0].b); }
-
 // Checks that the curve of the first palette colour passes through y(x) at a few columns.
 // The frame is found in the pixels; the ranges are what docs/plot.md promises: x exactly the
 // data, y the data padded by 5 % of its span on each side.
@@ -60,7 +58,7 @@ void expect_curve(const QImage& image, double x_min, double x_max, double y_min,
   for (double x : xs) {
     const double px = f.left + 0.5 + (x - x_min) / (x_max - x_min) * (f.right - f.left);
     const double expected = f.top + 0.5 + (hi - y(x)) / (hi - lo) * (f.bottom - f.top);
-    const auto row = testing::curve_row(image, static_cast<int>(px), f.top + 1, f.bottom - 1, first_color());
+    const auto row = testing::curve_row(image, static_cast<int>(px), f.top + 1, f.bottom - 1, testing::first_palette_color());
     ASSERT_TRUE(row.has_value()) << "no curve at x = " << x;
     EXPECT_NEAR(*row + 0.5, expected, 2.0) << "x = " << x;
   }

@@ -14,7 +14,7 @@
 #include "tests/realtime/test_blocks.h"
 
 namespace rigflow::testing {
-namespace {
+namespace replaced_block {
 
 using realtime::RealtimeExecutor;
 using realtime::RealtimeIo;
@@ -174,5 +174,5 @@ TEST(RealtimeExecutorStart, RunsThePreflightOnlyIfTheCallerHasNot) {
   EXPECT_LT(calls_inside_start(true), 10L);
 }
 
-}  // namespace
+}  // namespace replaced_block
 }  // namespace rigflow::testing

@@ -23,6 +23,11 @@ inline Eigen::MatrixXd reference_row(const std::string& relative, size_t index) 
   return reference_matrix(rows[index]);
 }
 
+// Row `index` of a reference CSV the design tools' scripts wrote in tests/framework/control/reference/.
+inline Eigen::MatrixXd control_reference(const std::string& file, size_t index) {
+  return reference_row("tests/framework/control/reference/" + file, index);
+}
+
 inline void expect_matrix_near(const Eigen::MatrixXd& got, const Eigen::MatrixXd& want, double tolerance) {
   ASSERT_EQ(got.rows(), want.rows());
   ASSERT_EQ(got.cols(), want.cols());

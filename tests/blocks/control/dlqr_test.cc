@@ -14,19 +14,13 @@
 namespace rigflow::testing {
 namespace {
 
-const std::string kReference = "tests/framework/control/reference/";
 
-Eigen::MatrixXd reference(const std::string& file, size_t index) { return reference_row(kReference + file, index); }
-
-void expect_near(const Eigen::MatrixXd& got, const Eigen::MatrixXd& want, double tolerance) {
-  expect_matrix_near(got, want, tolerance);
-}
 
 // The double integrator, its period and the dare_double_integrator_zoh problem's Q and R.
 const char* kDoubleIntegratorCost = "Q: [1, 0.5], R: 0.2";
 
 TEST(Dlqr, ContinuousModelIsDiscretisedByZeroOrderHold) {
-  const double h = reference("c2d_double_integrator_zoh.csv", 0)(0, 0);
+  const double h = control_reference("c2d_double_integrator_zoh.csv", 0)(0, 0);
   auto compiled = compile_text(R"(
 rigflow: 1
 name: dlqr_from_a_b
@@ -41,9 +35,9 @@ wires: [state.out -> controller.x]
   EXPECT_EQ(design.sample_period, h);
   EXPECT_TRUE(design.designed);
   // Ad = [[1, h], [0, 1]], Bd = [h^2/2, h] in closed form, and K as scipy computes it.
-  expect_near(design.A, (Eigen::Matrix2d() << 1, h, 0, 1).finished(), 1e-15);
-  expect_near(design.B, Eigen::Vector2d(h * h / 2, h), 1e-15);
-  expect_near(design.K, reference("dare_double_integrator_zoh.csv", 6), 1e-10);
+  expect_matrix_near(design.A, (Eigen::Matrix2d() << 1, h, 0, 1).finished(), 1e-15);
+  expect_matrix_near(design.B, Eigen::Vector2d(h * h / 2, h), 1e-15);
+  expect_matrix_near(design.K, control_reference("dare_double_integrator_zoh.csv", 6), 1e-10);
   EXPECT_LT((design.A - design.B * design.K).eigenvalues().cwiseAbs().maxCoeff(), 1.0);
   EXPECT_EQ(compiled->diagram().block(compiled->diagram().block_index("controller")).sample_period(), h);
 }
@@ -52,11 +46,11 @@ TEST(Dlqr, DiscreteModelWithCrossTermMatchesScipy) {
   const std::string file = "dare_four_state_zoh_cross.csv";
   auto compiled = compile_text("rigflow: 1\nname: dlqr_ad_bd\nblocks:\n  state: {type: constant, value: [0, 0, 0, 0]}\n"
                                "  controller: {type: dlqr, period: 0.05, Ad: " +
-                               yaml_matrix(reference(file, 0)) + ", Bd: " + yaml_matrix(reference(file, 1)) +
-                               ", Q: " + yaml_matrix(reference(file, 2)) + ", R: " + yaml_matrix(reference(file, 3)) +
-                               ", N: " + yaml_matrix(reference(file, 4)) + "}\nwires: [state.out -> controller.x]\n");
+                               yaml_matrix(control_reference(file, 0)) + ", Bd: " + yaml_matrix(control_reference(file, 1)) +
+                               ", Q: " + yaml_matrix(control_reference(file, 2)) + ", R: " + yaml_matrix(control_reference(file, 3)) +
+                               ", N: " + yaml_matrix(control_reference(file, 4)) + "}\nwires: [state.out -> controller.x]\n");
   const StateFeedbackDesign& design = state_feedback(compiled->diagram(), "controller");
-  expect_near(design.K, reference(file, 6), 1e-10);
+  expect_matrix_near(design.K, control_reference(file, 6), 1e-10);
   ASSERT_EQ(design.u0.size(), 2);
 }
 
@@ -65,15 +59,15 @@ TEST(Dlqr, PlantIsLinearisedThenDiscretised) {
   // its linearisation is numerical, so K agrees with scipy's to the differentiation's accuracy.
   const std::string c2d = "c2d_unstable_zoh.csv", dare = "dare_unstable_zoh_cross.csv";
   auto compiled = compile_text("rigflow: 1\nname: dlqr_plant\nblocks:\n  plant: {type: state_space, A: " +
-                               yaml_matrix(reference(c2d, 1)) + ", B: " + yaml_matrix(reference(c2d, 2)) +
+                               yaml_matrix(control_reference(c2d, 1)) + ", B: " + yaml_matrix(control_reference(c2d, 2)) +
                                ", C: [[1, 0, 0], [0, 1, 0], [0, 0, 1]], D: [[0], [0], [0]]}\n"
                                "  controller: {type: dlqr, period: 0.2, plant: plant, x0: [0, 0, 0], u0: [0], "
-                               "Q: " + yaml_matrix(reference(dare, 2)) + ", R: " + yaml_matrix(reference(dare, 3)) +
-                               ", N: " + yaml_matrix(reference(dare, 4)) +
+                               "Q: " + yaml_matrix(control_reference(dare, 2)) + ", R: " + yaml_matrix(control_reference(dare, 3)) +
+                               ", N: " + yaml_matrix(control_reference(dare, 4)) +
                                "}\nwires: [plant.out -> controller.x, controller.u -> plant.in]\n");
   const StateFeedbackDesign& design = state_feedback(compiled->diagram(), "controller");
-  expect_near(design.A, reference(c2d, 5), 1e-8);
-  expect_near(design.K, reference(dare, 6), 1e-7);
+  expect_matrix_near(design.A, control_reference(c2d, 5), 1e-8);
+  expect_matrix_near(design.K, control_reference(dare, 6), 1e-7);
 }
 
 TEST(Dlqr, LoopAroundADoubleIntegratorFollowsTheDiscreteRecursion) {
@@ -85,7 +79,7 @@ TEST(Dlqr, LoopAroundADoubleIntegratorFollowsTheDiscreteRecursion) {
   const StateFeedbackDesign& design = state_feedback(compiled->diagram(), "controller");
   const Eigen::Matrix2d Ad = (Eigen::Matrix2d() << 1, h, 0, 1).finished();
   const Eigen::Vector2d Bd(h * h / 2, h);
-  const Eigen::RowVector2d K = reference("dare_double_integrator_zoh.csv", 6);
+  const Eigen::RowVector2d K = control_reference("dare_double_integrator_zoh.csv", 6);
   const ResultTable table = simulate(*compiled);
   const auto x1 = table.series("plant.out[0]"), x2 = table.series("plant.out[1]"), u = table.series("controller.u[0]");
   Eigen::Vector2d x(1, -0.5);

@@ -12,24 +12,13 @@
 #include "framework/block_evaluator.h"
 #include "tests/support/test_support.h"
 #include "tests/support/matrix_reference.h"
+#include "tests/blocks/control/estimator_support.h"
 
 namespace rigflow::testing {
 namespace {
 
-const std::string kReference = "tests/framework/control/reference/";
 enum Row { kH, kA, kB, kAd, kBd, kC, kD, kQn, kRn, kN, kP, kL, kM, kP0, kX0, kU, kY, kXss, kEss, kXtv, kEtv };
 
-Eigen::MatrixXd reference(const std::string& file, size_t index) { return reference_row(kReference + file, index); }
-
-void expect_near(const Eigen::MatrixXd& got, const Eigen::MatrixXd& want, double tolerance) {
-  expect_matrix_near(got, want, tolerance);
-}
-
-const EstimatorDesign& estimator(const Diagram& diagram, const std::string& name) {
-  const auto* design = dynamic_cast<const EstimatorDesign*>(diagram.design(diagram.block_index(name)));
-  if (!design) throw std::invalid_argument("block '" + name + "' has no estimator design");
-  return *design;
-}
 
 // A filter on line 6 fed by constants of widths m (u) and p (y).
 std::string filter_diagram(const std::string& parameters, int m = 1, int p = 1) {
@@ -46,53 +35,53 @@ std::string filter_diagram(const std::string& parameters, int m = 1, int p = 1) 
 TEST(KalmanFilter, SteadyStateGainFromAContinuousModelMatchesScipy) {
   const std::string f = "kalman_double_integrator.csv";
   auto compiled = compile_text(filter_diagram("period: 0.1, A: [[0, 1], [0, 0]], B: [[0], [1]], C: [[1, 0]], Qn: " +
-                                              yaml_matrix(reference(f, kQn)) + ", Rn: 0.01"));
+                                              yaml_matrix(control_reference(f, kQn)) + ", Rn: 0.01"));
   const EstimatorDesign& d = estimator(compiled->diagram(), "kf");
   EXPECT_EQ(d.sample_period, 0.1);
-  expect_near(d.A, reference(f, kAd), 1e-15);
-  expect_near(d.B, reference(f, kBd), 1e-15);
-  expect_near(d.L, reference(f, kL), 1e-10);
+  expect_matrix_near(d.A, control_reference(f, kAd), 1e-15);
+  expect_matrix_near(d.B, control_reference(f, kBd), 1e-15);
+  expect_matrix_near(d.L, control_reference(f, kL), 1e-10);
   EXPECT_LT((d.A - d.L * d.C).eigenvalues().cwiseAbs().maxCoeff(), 1.0);
 }
 
 TEST(KalmanFilter, SteadyStateGainWithCrossCovarianceMatchesScipy) {
   const std::string f = "kalman_three_state_cross.csv";
-  auto compiled = compile_text(filter_diagram("period: 0.02, Ad: " + yaml_matrix(reference(f, kAd)) +
-                                                  ", Bd: " + yaml_matrix(reference(f, kBd)) +
-                                                  ", C: " + yaml_matrix(reference(f, kC)) +
-                                                  ", D: " + yaml_matrix(reference(f, kD)) +
-                                                  ", Qn: " + yaml_matrix(reference(f, kQn)) +
-                                                  ", Rn: " + yaml_matrix(reference(f, kRn)) +
-                                                  ", N: " + yaml_matrix(reference(f, kN)),
+  auto compiled = compile_text(filter_diagram("period: 0.02, Ad: " + yaml_matrix(control_reference(f, kAd)) +
+                                                  ", Bd: " + yaml_matrix(control_reference(f, kBd)) +
+                                                  ", C: " + yaml_matrix(control_reference(f, kC)) +
+                                                  ", D: " + yaml_matrix(control_reference(f, kD)) +
+                                                  ", Qn: " + yaml_matrix(control_reference(f, kQn)) +
+                                                  ", Rn: " + yaml_matrix(control_reference(f, kRn)) +
+                                                  ", N: " + yaml_matrix(control_reference(f, kN)),
                                               1, 2));
-  expect_near(estimator(compiled->diagram(), "kf").L, reference(f, kL), 1e-10);
+  expect_matrix_near(estimator(compiled->diagram(), "kf").L, control_reference(f, kL), 1e-10);
 }
 
 // Steps the block on the stored sequence and compares x_hat[k|k] and the innovation with the
 // script's filter at every step.
 void expect_filter_matches(const std::string& f, bool time_varying) {
   KalmanSettings s;
-  s.model.sample_period = reference(f, kH)(0, 0);
-  s.model.Ad = reference(f, kAd);
-  s.model.Bd = reference(f, kBd);
-  s.model.C = reference(f, kC);
-  s.model.D = reference(f, kD);
-  s.Qn = reference(f, kQn);
-  s.Rn = reference(f, kRn);
-  s.N = reference(f, kN);
+  s.model.sample_period = control_reference(f, kH)(0, 0);
+  s.model.Ad = control_reference(f, kAd);
+  s.model.Bd = control_reference(f, kBd);
+  s.model.C = control_reference(f, kC);
+  s.model.D = control_reference(f, kD);
+  s.Qn = control_reference(f, kQn);
+  s.Rn = control_reference(f, kRn);
+  s.N = control_reference(f, kN);
   s.time_varying = time_varying;
-  if (time_varying) s.P0 = reference(f, kP0);
-  s.x0 = reference(f, kX0).row(0).transpose();
+  if (time_varying) s.P0 = control_reference(f, kP0);
+  s.x0 = control_reference(f, kX0).row(0).transpose();
   KalmanFilter filter(s);
   BlockEvaluator evaluator(filter);
-  const Eigen::MatrixXd U = reference(f, kU), Y = reference(f, kY);
-  const Eigen::MatrixXd X = reference(f, time_varying ? kXtv : kXss), E = reference(f, time_varying ? kEtv : kEss);
+  const Eigen::MatrixXd U = control_reference(f, kU), Y = control_reference(f, kY);
+  const Eigen::MatrixXd X = control_reference(f, time_varying ? kXtv : kXss), E = control_reference(f, time_varying ? kEtv : kEss);
   ASSERT_GT(U.rows(), 50);
   for (Eigen::Index k = 0; k < U.rows(); ++k) {
     evaluator.set_input(0, U.row(k).transpose());
     evaluator.set_input(1, Y.row(k).transpose());
-    expect_near(evaluator.output(0).transpose(), X.row(k), 1e-10);
-    expect_near(evaluator.output(1).transpose(), E.row(k), 1e-10);
+    expect_matrix_near(evaluator.output(0).transpose(), X.row(k), 1e-10);
+    expect_matrix_near(evaluator.output(1).transpose(), E.row(k), 1e-10);
     evaluator.update_discrete_state();
   }
 }
@@ -114,9 +103,9 @@ TEST(KalmanFilter, NoiselessLoopFollowsTheErrorRecursion) {
   const std::string f = "kalman_double_integrator.csv";
   auto compiled = compile_file(source_path("diagrams/kalman_double_integrator.yaml"));
   const EstimatorDesign& d = estimator(compiled->diagram(), "filter");
-  expect_near(d.L, reference(f, kL), 1e-10);
+  expect_matrix_near(d.L, control_reference(f, kL), 1e-10);
   const Eigen::Matrix2d F = d.A - d.L * d.C;
-  const Eigen::Matrix2d I_MC = Eigen::Matrix2d::Identity() - reference(f, kM) * d.C;
+  const Eigen::Matrix2d I_MC = Eigen::Matrix2d::Identity() - control_reference(f, kM) * d.C;
   const ResultTable table = simulate(*compiled);
   const auto h1 = table.series("filter.x_hat[0]"), h2 = table.series("filter.x_hat[1]");
   const auto innovation = table.series("filter.innovation[0]");

@@ -7,16 +7,11 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 
+#include "tests/blocks/control/estimator_support.h"
 #include "tests/support/test_support.h"
 
 namespace rigflow::testing {
 namespace {
-
-const EstimatorDesign& estimator(const Diagram& diagram, const std::string& name) {
-  const auto* design = dynamic_cast<const EstimatorDesign*>(diagram.design(diagram.block_index(name)));
-  if (!design) throw std::invalid_argument("block '" + name + "' has no estimator design");
-  return *design;
-}
 
 // The sorted real parts and |imaginary parts| of eig(M), to compare with a pole list.
 std::vector<std::pair<double, double>> spectrum(const Eigen::MatrixXd& M) {

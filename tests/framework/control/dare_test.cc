@@ -16,7 +16,7 @@ struct Problem {
   Eigen::MatrixXd A, B, Q, R, N, P, K;
 };
 
-Problem reference(const std::string& name) {
+Problem dare_problem(const std::string& name) {
   const auto rows = read_reference_csv("tests/framework/control/reference/dare_" + name + ".csv");
   Problem p;
   if (rows.size() != 7) {
@@ -42,7 +42,7 @@ Eigen::MatrixXd residual(const Problem& p, const Eigen::MatrixXd& P) {
 
 TEST(Dare, MatchesScipySolveDiscreteAre) {
   for (const std::string name : {"double_integrator_zoh", "four_state_zoh", "four_state_zoh_cross", "unstable_zoh_cross"}) {
-    const Problem p = reference(name);
+    const Problem p = dare_problem(name);
     const Eigen::MatrixXd P = control::solve_dare(p.A, p.B, p.Q, p.R, p.N);
     EXPECT_LE((P - p.P).lpNorm<Eigen::Infinity>(), 1e-10 * p.P.lpNorm<Eigen::Infinity>()) << name << "\n" << P;
     EXPECT_LE(residual(p, P).lpNorm<Eigen::Infinity>(), 1e-11 * std::max(1.0, P.lpNorm<Eigen::Infinity>())) << name;
@@ -58,7 +58,7 @@ TEST(Dare, MatchesScipySolveDiscreteAre) {
 
 TEST(Dare, CrossTermChangesTheGain) {
   // The two four-state references differ only in N: the solver must not ignore it.
-  const Problem with = reference("four_state_zoh_cross"), without = reference("four_state_zoh");
+  const Problem with = dare_problem("four_state_zoh_cross"), without = dare_problem("four_state_zoh");
   EXPECT_GT((control::dlqr_gain(with.A, with.B, with.Q, with.R, with.N) -
              control::dlqr_gain(without.A, without.B, without.Q, without.R))
                 .norm(),
