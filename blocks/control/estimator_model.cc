@@ -4,17 +4,23 @@
 #include <stdexcept>
 
 #include "blocks/continuous/state_space.h"
+#include "blocks/control/state_feedback.h"
 #include "framework/control/c2d.h"
 
 namespace rigflow {
 
 EstimatorModel estimator_model(const EstimatorModelSettings& s) {
+  if (s.from_plant()) throw std::logic_error("estimator_model: a plant's model is made in the design stage");
+  if (!s.fix.empty() || s.x_op.size() > 0 || s.u_op.size() > 0)
+    throw std::invalid_argument(std::string(!s.fix.empty() ? "'fix'" : s.x_op.size() > 0 ? "'x_op'" : "'u_op'") +
+                                " needs 'plant'");
   const bool continuous = s.A.size() > 0 || s.B.size() > 0;
   const bool discrete = s.Ad.size() > 0 || s.Bd.size() > 0;
   if (continuous && discrete) throw std::invalid_argument("give either 'A' and 'B' or 'Ad' and 'Bd', not both");
   if (!continuous && !discrete)
-    throw std::invalid_argument(s.sample_period > 0 ? "give the model: 'A' and 'B', or 'Ad' and 'Bd', with 'C'"
-                                                    : "give the model: 'A', 'B' and 'C'");
+    throw std::invalid_argument(s.sample_period > 0
+                                    ? "give the model: 'A' and 'B', or 'Ad' and 'Bd', with 'C'; or 'plant' with 'C'"
+                                    : "give the model: 'A', 'B' and 'C', or 'plant' with 'C'");
   if (discrete && !(s.sample_period > 0)) throw std::invalid_argument("'Ad' and 'Bd' are a discrete model: give 'period'");
   const Eigen::MatrixXd& A = continuous ? s.A : s.Ad;
   const Eigen::MatrixXd& B = continuous ? s.B : s.Bd;
@@ -44,12 +50,46 @@ EstimatorModel estimator_model(const EstimatorModelSettings& s) {
   return model;
 }
 
+EstimatorWidths plant_route_widths(const EstimatorModelSettings& s) {
+  const std::initializer_list<std::pair<const char*, const Eigen::MatrixXd*>> models = {
+      {"A", &s.A}, {"B", &s.B}, {"Ad", &s.Ad}, {"Bd", &s.Bd}};
+  for (const auto& [key, m] : models)
+    if (m->size() > 0)
+      throw std::invalid_argument(std::string("give either 'plant' or the model matrices, not both ('") + key + "')");
+  if (s.C.size() == 0)
+    throw std::invalid_argument("with 'plant', give the measurement matrix 'C' (p x n): it says what is measured, "
+                                "and its shape gives the estimator's widths before the plant is linearised");
+  if (!s.C.allFinite() || !s.D.allFinite()) throw std::invalid_argument("the model matrices must be finite");
+  EstimatorWidths w;
+  w.states = static_cast<int>(s.C.cols());
+  w.outputs = static_cast<int>(s.C.rows());
+  w.inputs = kInheritedWidth;
+  if (s.D.size() > 0) {
+    if (s.D.rows() != s.C.rows())
+      throw std::invalid_argument("'D' must have " + std::to_string(s.C.rows()) + " rows (as 'C'), it has " +
+                                  std::to_string(s.D.rows()));
+    w.inputs = static_cast<int>(s.D.cols());
+  }
+  if (s.u_op.size() > 0) {
+    if (w.inputs != kInheritedWidth && s.u_op.size() != w.inputs)
+      throw std::invalid_argument("'u_op' must have " + std::to_string(w.inputs) + " values (the columns of 'D')");
+    w.inputs = static_cast<int>(s.u_op.size());
+  }
+  if (s.x_op.size() > 0 && s.x_op.size() != w.states)
+    throw std::invalid_argument("'x_op' must have " + std::to_string(w.states) + " values (the columns of 'C')");
+  return w;
+}
+
 EstimatorModelSettings read_estimator_model(const BlockParameters& p, bool discrete_only) {
   EstimatorModelSettings s;
   const std::initializer_list<std::pair<const char*, Eigen::MatrixXd*>> matrices = {
       {"A", &s.A}, {"B", &s.B}, {"Ad", &s.Ad}, {"Bd", &s.Bd}, {"C", &s.C}, {"D", &s.D}};
   for (const auto& [key, target] : matrices)
     if (p.has(key)) *target = p.matrix(key);
+  if (p.has("plant")) s.plant = p.text("plant");
+  if (p.has("x_op")) s.x_op = p.vector("x_op");
+  if (p.has("u_op")) s.u_op = p.vector("u_op");
+  if (p.has("fix")) s.fix = read_trim_conditions(p);
   if (discrete_only || p.has("period")) {
     s.sample_period = p.number("period");  // required when discrete_only
     if (!std::isfinite(s.sample_period) || s.sample_period < 0 || (discrete_only && s.sample_period == 0))
@@ -67,8 +107,16 @@ std::vector<ParameterDoc> estimator_model_docs(bool discrete_only) {
           {"B", "matrix (n x m)", "", "input matrix of the continuous model", "any"},
           {"Ad", "matrix (n x n)", "", "discrete model at the period (with Bd), instead of A and B", "any"},
           {"Bd", "matrix (n x m)", "", "input matrix of the discrete model", "any"},
-          {"C", "matrix (p x n)", "", "measurement matrix: y = C x + D u", "any"},
-          {"D", "matrix (p x m)", "zeros", "feedthrough of the known input into y", "any"}};
+          {"C", "matrix (p x n)", "", "measurement matrix: y = C x + D u (required; with 'plant' it sets n and p)", "any"},
+          {"D", "matrix (p x m)", "zeros", "feedthrough of the known input into y", "any"},
+          {"plant", "string", "",
+           "instead of the model matrices: the block trimmed and linearised at its operating point in the design stage" +
+               std::string(discrete_only ? ", then discretised by zero-order hold at the period" : ""),
+           "none"},
+          {"fix", "mapping name: value", "", "trim conditions of the plant: its state names or inputs 'port[i]'", "any"},
+          {"x_op", "vector (n)", "zeros", "plant only: the operating-point state (the trim's starting guess)", "inherited"},
+          {"u_op", "vector (m)", "zeros", "plant only: the operating-point input (the trim's starting guess); sets m",
+           "inherited"}};
 }
 
 Eigen::VectorXcd read_poles(const BlockParameters& p, const std::string& key) {

@@ -2,11 +2,13 @@
 //   x' = A x + B u  (continuous)  or  x[k+1] = Ad x[k] + Bd u[k]  (discrete, at the period h),
 //   y = C x + D u,
 // given as A, B (discretised by zero-order hold at h when the estimator is discrete) or as Ad,
-// Bd (discrete only), with C and D (default zeros); and the reading of a list of poles.
+// Bd (discrete only), with C and D (default zeros), or as a named `plant` linearised in the
+// design stage (estimator_plant.h); and the reading of a list of poles.
 #pragma once
 
 #include <Eigen/Core>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "framework/registry.h"
@@ -18,6 +20,12 @@ struct EstimatorModelSettings {
   Eigen::MatrixXd Ad, Bd;  // discrete model at the period
   Eigen::MatrixXd C, D;    // D may be empty (zeros)
   double sample_period = 0.0;  // 0: a continuous estimator
+  // The plant route, instead of A, B (Ad, Bd): the block trimmed (with `fix`) and linearised at
+  // the operating point x_op, u_op (the trim's starting guess; zeros if empty).
+  std::string plant;
+  std::vector<std::pair<std::string, double>> fix;
+  Eigen::VectorXd x_op, u_op;
+  bool from_plant() const { return !plant.empty(); }
 };
 
 // The model the estimator runs on: continuous, or discrete at sample_period (A, B then hold Ad, Bd).
@@ -32,7 +40,15 @@ struct EstimatorModel {
 // Checks the choice of model and the sizes, and discretises. Throws std::invalid_argument.
 EstimatorModel estimator_model(const EstimatorModelSettings& settings);
 
-// Reads A, B, Ad, Bd, C, D (whichever are given) and 'period': required and positive when
+// The port widths of an estimator on a named plant, known before the design stage: n and p from
+// C (p x n), m from D or u_op, else inherited from the signal wired to `u` (kInheritedWidth).
+// Checks that no matrix model is given with the plant. Throws std::invalid_argument.
+struct EstimatorWidths {
+  int states = 0, inputs = 0, outputs = 0;
+};
+EstimatorWidths plant_route_widths(const EstimatorModelSettings& settings);
+
+// Reads A, B, Ad, Bd, C, D, plant, fix, x_op, u_op (whichever are given) and 'period': required and positive when
 // `discrete_only`, else optional with 0 (the default) meaning continuous.
 EstimatorModelSettings read_estimator_model(const BlockParameters& p, bool discrete_only);
 // Their documentation; `discrete_only` for the Kalman filter, whose period is required.

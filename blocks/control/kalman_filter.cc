@@ -4,6 +4,7 @@
 #include <Eigen/Eigenvalues>
 #include <stdexcept>
 
+#include "blocks/control/estimator_plant.h"
 #include "framework/control/dare.h"
 #include "framework/control/place.h"
 #include "framework/control/riccati_input.h"
@@ -34,18 +35,31 @@ struct KalmanScratch : BlockScratch {
   Eigen::LLT<Eigen::MatrixXd> llt;
 };
 
+using RowMajorMap = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>;
+
 }  // namespace
 
-KalmanFilter::KalmanFilter(const KalmanSettings& s) : design_(std::make_shared<EstimatorDesign>()) {
+KalmanFilter::KalmanFilter(KalmanSettings settings) : settings_(std::move(settings)) {
+  const KalmanSettings& s = settings_;
   if (!(s.model.sample_period > 0)) throw std::invalid_argument("'period' must be positive");
-  const EstimatorModel model = estimator_model(s.model);
-  const Eigen::Index n = model.states(), m = model.inputs(), p = model.outputs();
-  EstimatorDesign& d = *design_;
-  d.A = model.A;
-  d.B = model.B;
-  d.C = model.C;
-  d.D = model.D;
-  d.sample_period = model.sample_period;
+  int n, m, p;
+  EstimatorModel model;
+  bool has_feedthrough;
+  if (s.model.from_plant()) {
+    const EstimatorWidths widths = plant_route_widths(s.model);
+    n = widths.states;
+    m = widths.inputs;
+    p = widths.outputs;
+    has_feedthrough = s.model.D.size() > 0 && (s.model.D.array() != 0.0).any();
+    if (s.x0.size() > 0)
+      throw std::invalid_argument("with 'plant' the first prediction is the operating point; 'x0' is for a given model");
+  } else {
+    model = estimator_model(s.model);
+    n = model.states();
+    m = model.inputs();
+    p = model.outputs();
+    has_feedthrough = (model.D.array() != 0.0).any();
+  }
   Qn_ = diagonal_if_row(s.Qn);
   Rn_ = diagonal_if_row(s.Rn);
   if (Qn_.size() == 0 || Rn_.size() == 0) throw std::invalid_argument("give the noise covariances 'Qn' and 'Rn'");
@@ -56,31 +70,14 @@ KalmanFilter::KalmanFilter(const KalmanSettings& s) : design_(std::make_shared<E
     throw std::invalid_argument("'N' must be " + std::to_string(n) + "x" + std::to_string(p) + ", it is " +
                                 control::size_text(N_));
   if (!N_.allFinite()) throw std::invalid_argument("'N' must be finite");
-  // Without detectability the error of an unseen unstable mode grows whatever the gain.
-  if (const auto mode = control::unreachable_mode(d.A.transpose(), d.C.transpose(), 1.0))
-    throw std::invalid_argument("(A, C) is not detectable: the mode at eigenvalue " + control::complex_text(*mode) +
-                                " (|lambda| = " + std::to_string(std::abs(*mode)) +
-                                " >= 1) is not seen by the measurement C");
   time_varying_ = s.time_varying;
   if (time_varying_ && s.P0.size() == 0) throw std::invalid_argument("the time-varying filter needs 'P0'");
   if (!time_varying_ && s.P0.size() > 0)
     throw std::invalid_argument("'P0' is only used by the time-varying filter (gain: time_varying)");
-  // The steady state, by duality: the filter DARE is the control DARE of (Ad^T, C^T, Qn, Rn, N).
-  try {
-    const Eigen::MatrixXd P = control::solve_dare(d.A.transpose(), d.C.transpose(), Qn_, Rn_, N_);
-    const Eigen::MatrixXd S = d.C * P * d.C.transpose() + Rn_;
-    const Eigen::LLT<Eigen::MatrixXd> S_factor(S);
-    M_ = S_factor.solve(d.C * P).transpose();  // P C^T S^-1
-    d.L = S_factor.solve((d.A * P * d.C.transpose() + N_).transpose()).transpose();
-    d.gain = time_varying_ ? "time-varying Kalman (its steady-state limit, DARE)" : "steady-state Kalman (DARE)";
-  } catch (const std::invalid_argument& e) {
-    if (!time_varying_) throw std::invalid_argument(std::string("steady-state Kalman gain: ") + e.what());
-    d.gain = std::string("time-varying Kalman (no steady state: ") + e.what() + ")";
-  }
-  if (d.L.size() > 0) {
-    F_ = d.A - d.L * d.C;
-    G_ = d.B - d.L * d.D;
-  }
+  std::vector<Eigen::VectorXd> values(kSlots);
+  if (!s.model.from_plant()) given_ = design_on(model, Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(m), values);
+  static const char* const names[kSlots] = {"A", "B", "C", "D", "L", "M", "F", "G", "offset", "x_op", "C_x_op"};
+  for (int i = 0; i < kSlots; ++i) slot_[i] = declare_parameter(names[i], values[i]);
   Eigen::VectorXd x0 = s.x0.size() > 0 ? s.x0 : Eigen::VectorXd::Zero(n);
   if (x0.size() != n) throw std::invalid_argument("'x0' must have " + std::to_string(n) + " values (one per state)");
   Eigen::VectorXd state;
@@ -93,77 +90,141 @@ KalmanFilter::KalmanFilter(const KalmanSettings& s) : design_(std::make_shared<E
     state = Eigen::VectorXd::Zero(2 * n);  // x_hat[k|k-1], then room for x_hat[k+1|k]
     state.head(n) = x0;
   }
-  declare_input("u", static_cast<int>(m));
-  declare_input("y", static_cast<int>(p));
+  declare_input("u", m);
+  declare_input("y", p);
   // Both outputs read y[k]; u only through D (so a controller fed by x_hat may drive u).
-  const std::vector<int> direct = (d.D.array() != 0.0).any() ? std::vector<int>{0, 1} : std::vector<int>{1};
-  declare_output("x_hat", static_cast<int>(n), direct);
-  declare_output("innovation", static_cast<int>(p), direct);
+  const std::vector<int> direct = has_feedthrough ? std::vector<int>{0, 1} : std::vector<int>{1};
+  declare_output("x_hat", n, direct);
+  declare_output("innovation", p, direct);
   declare_discrete_state(state);
-  declare_sample_period(d.sample_period);
+  declare_sample_period(s.model.sample_period);
+}
+
+std::shared_ptr<EstimatorDesign> KalmanFilter::design_on(const EstimatorModel& model, const Eigen::VectorXd& x_op,
+                                                         const Eigen::VectorXd& u_op,
+                                                         std::vector<Eigen::VectorXd>& values) const {
+  auto design = std::make_shared<EstimatorDesign>();
+  EstimatorDesign& d = *design;
+  d.A = model.A;
+  d.B = model.B;
+  d.C = model.C;
+  d.D = model.D;
+  d.sample_period = model.sample_period;
+  // Without detectability the error of an unseen unstable mode grows whatever the gain.
+  if (const auto mode = control::unreachable_mode(d.A.transpose(), d.C.transpose(), 1.0))
+    throw std::invalid_argument("(A, C) is not detectable: the mode at eigenvalue " + control::complex_text(*mode) +
+                                " (|lambda| = " + std::to_string(std::abs(*mode)) +
+                                " >= 1) is not seen by the measurement C");
+  // The steady state, by duality: the filter DARE is the control DARE of (Ad^T, C^T, Qn, Rn, N).
+  Eigen::MatrixXd M;
+  try {
+    const Eigen::MatrixXd P = control::solve_dare(d.A.transpose(), d.C.transpose(), Qn_, Rn_, N_);
+    const Eigen::MatrixXd S = d.C * P * d.C.transpose() + Rn_;
+    const Eigen::LLT<Eigen::MatrixXd> S_factor(S);
+    M = S_factor.solve(d.C * P).transpose();  // P C^T S^-1
+    d.L = S_factor.solve((d.A * P * d.C.transpose() + N_).transpose()).transpose();
+    d.gain = time_varying_ ? "time-varying Kalman (its steady-state limit, DARE)" : "steady-state Kalman (DARE)";
+  } catch (const std::invalid_argument& e) {
+    if (!time_varying_) throw std::invalid_argument(std::string("steady-state Kalman gain: ") + e.what());
+    d.gain = std::string("time-varying Kalman (no steady state: ") + e.what() + ")";
+  }
+  values.assign(kSlots, Eigen::VectorXd());
+  values[kA] = row_major(d.A);
+  values[kB] = row_major(d.B);
+  values[kC] = row_major(d.C);
+  values[kD] = row_major(d.D);
+  values[kXop] = x_op;
+  values[kCXop] = d.C * x_op;
+  if (time_varying_) {
+    values[kOffset] = -(d.B * u_op);
+  } else {
+    values[kL] = row_major(d.L);
+    values[kM] = row_major(M);
+    values[kF] = row_major(d.A - d.L * d.C);
+    values[kG] = row_major(d.B - d.L * d.D);
+    values[kOffset] = -(d.B * u_op + d.L * (d.C * x_op));
+  }
+  return design;
+}
+
+std::vector<DesignDependency> KalmanFilter::design_dependencies() const {
+  if (!settings_.model.from_plant()) return {};
+  return {{"plant", settings_.model.plant}};
+}
+
+std::shared_ptr<const DesignResult> KalmanFilter::design(DesignContext& context) const {
+  if (!settings_.model.from_plant()) return given_;
+  const OperatingModel op = linearise_plant_for_estimator(context.dependency(0), settings_.model, inputs()[0].width);
+  std::vector<Eigen::VectorXd> values;
+  std::shared_ptr<EstimatorDesign> d = design_on(op.model, op.x_op, op.u_op, values);
+  for (int i = 0; i < kSlots; ++i) context.set_parameter(slot_[i], std::move(values[i]));
+  return d;
 }
 
 std::unique_ptr<BlockScratch> KalmanFilter::make_scratch(const std::vector<Eigen::VectorXd>&) const {
   if (!time_varying_) return nullptr;
-  return std::make_unique<KalmanScratch>(design_->A.rows(), design_->C.rows());
+  return std::make_unique<KalmanScratch>(outputs()[0].width, inputs()[1].width);
 }
 
 void KalmanFilter::calc_outputs(const Context& context) const {
-  const EstimatorDesign& d = *design_;
-  const Eigen::Index n = d.A.rows(), m = d.B.cols(), p = d.C.rows();
+  const Eigen::Index n = outputs()[0].width, m = inputs()[0].width, p = inputs()[1].width;
   const Eigen::Map<const Eigen::VectorXd> x(context.discrete_state(), n), u(context.input(0), m), y(context.input(1), p);
+  const RowMajorMap C(context.parameter(slot_[kC]), p, n), D(context.parameter(slot_[kD]), p, m);
   Eigen::Map<Eigen::VectorXd> x_hat(context.output(0), n), e(context.output(1), p);
-  e = y;
-  e.noalias() -= d.C * x;
-  e.noalias() -= d.D * u;
-  x_hat = x;
+  e = y - Eigen::Map<const Eigen::VectorXd>(context.parameter(slot_[kCXop]), p);
+  e.noalias() -= C * x;
+  e.noalias() -= D * u;
+  x_hat = x + Eigen::Map<const Eigen::VectorXd>(context.parameter(slot_[kXop]), n);
   if (!time_varying_) {
-    x_hat.noalias() += M_ * e;
+    x_hat.noalias() += RowMajorMap(context.parameter(slot_[kM]), n, p) * e;
     return;
   }
   KalmanScratch& sc = context.scratch<KalmanScratch>();
   const Eigen::Map<const Eigen::MatrixXd> P(context.discrete_state() + n, n, n);
-  sc.PCt.noalias() = P * d.C.transpose();
+  sc.PCt.noalias() = P * C.transpose();
   sc.S = Rn_;
-  sc.S.noalias() += d.C * sc.PCt;
+  sc.S.noalias() += C * sc.PCt;
   sc.llt.compute(sc.S);
   sc.Mt = sc.llt.solve(sc.PCt.transpose());  // M^T = S^-1 C P
   x_hat.noalias() += sc.Mt.transpose() * e;
 }
 
 void KalmanFilter::update_discrete_state(const Context& context) const {
-  const EstimatorDesign& d = *design_;
-  const Eigen::Index n = d.A.rows(), m = d.B.cols(), p = d.C.rows();
+  const Eigen::Index n = outputs()[0].width, m = inputs()[0].width, p = inputs()[1].width;
   const Eigen::Map<const Eigen::VectorXd> u(context.input(0), m), y(context.input(1), p);
+  const Eigen::Map<const Eigen::VectorXd> offset(context.parameter(slot_[kOffset]), n);
   Eigen::Map<Eigen::VectorXd> x(context.discrete_state(), n);
   if (!time_varying_) {
     Eigen::Map<Eigen::VectorXd> next(context.discrete_state() + n, n);
-    next.noalias() = F_ * x;
-    next.noalias() += G_ * u;
-    next.noalias() += d.L * y;
-    x = next;
+    next.noalias() = RowMajorMap(context.parameter(slot_[kF]), n, n) * x;
+    next.noalias() += RowMajorMap(context.parameter(slot_[kG]), n, m) * u;
+    next.noalias() += RowMajorMap(context.parameter(slot_[kL]), n, p) * y;
+    x = next + offset;
     return;
   }
+  const RowMajorMap A(context.parameter(slot_[kA]), n, n), B(context.parameter(slot_[kB]), n, m);
+  const RowMajorMap C(context.parameter(slot_[kC]), p, n), D(context.parameter(slot_[kD]), p, m);
   KalmanScratch& sc = context.scratch<KalmanScratch>();
   Eigen::Map<Eigen::MatrixXd> P(context.discrete_state() + n, n, n);
-  sc.e = y;
-  sc.e.noalias() -= d.C * x;
-  sc.e.noalias() -= d.D * u;
-  sc.PCt.noalias() = P * d.C.transpose();
+  sc.e = y - Eigen::Map<const Eigen::VectorXd>(context.parameter(slot_[kCXop]), p);
+  sc.e.noalias() -= C * x;
+  sc.e.noalias() -= D * u;
+  sc.PCt.noalias() = P * C.transpose();
   sc.S = Rn_;
-  sc.S.noalias() += d.C * sc.PCt;
+  sc.S.noalias() += C * sc.PCt;
   sc.llt.compute(sc.S);
   sc.APCt = N_;
-  sc.APCt.noalias() += d.A * sc.PCt;
+  sc.APCt.noalias() += A * sc.PCt;
   sc.Lt = sc.llt.solve(sc.APCt.transpose());  // L^T = S^-1 (Ad P C^T + N)^T
-  sc.next.noalias() = d.A * x;
-  sc.next.noalias() += d.B * u;
+  sc.next = offset;
+  sc.next.noalias() += A * x;
+  sc.next.noalias() += B * u;
   sc.next.noalias() += sc.Lt.transpose() * sc.e;
   x = sc.next;
   // P[k+1|k] = Ad P Ad^T + Qn - L S L^T, and L S L^T = L (Ad P C^T + N)^T.
-  sc.AP.noalias() = d.A * P;
+  sc.AP.noalias() = A * P;
   sc.Pn = Qn_;
-  sc.Pn.noalias() += sc.AP * d.A.transpose();
+  sc.Pn.noalias() += sc.AP * A.transpose();
   sc.Pn.noalias() -= sc.Lt.transpose() * sc.APCt.transpose();
   for (Eigen::Index i = 0; i < n; ++i)  // kept symmetric against rounding
     for (Eigen::Index j = 0; j < n; ++j) P(i, j) = 0.5 * (sc.Pn(i, j) + sc.Pn(j, i));
@@ -180,7 +241,8 @@ void register_kalman_filter(BlockRegistry& registry) {
                         "steady_state: M and L from the DARE; time_varying: the covariance recursion from P0", "none"});
   parameters.push_back({"P0", "matrix (n x n) or row (diag)", "",
                         "covariance of the first prediction x_pred[0] (time-varying filter only; required there)", "any"});
-  parameters.push_back({"x0", "vector (n)", "zeros", "the first prediction x_pred[0]", "any"});
+  parameters.push_back({"x0", "vector (n)", "zeros",
+                        "the first prediction x_pred[0] (a given model; with 'plant' it is the operating point)", "any"});
   registry.add({"kalman_filter", "control",
                 "Discrete Kalman filter sampled every period (current-estimator form); steady-state gain from the "
                 "DARE or time-varying covariance recursion.",
@@ -202,7 +264,7 @@ void register_kalman_filter(BlockRegistry& registry) {
                  s.time_varying = gain == "time_varying";
                  if (p.has("P0")) s.P0 = p.matrix("P0");
                  if (p.has("x0")) s.x0 = p.vector("x0");
-                 return std::make_unique<KalmanFilter>(s);
+                 return std::make_unique<KalmanFilter>(std::move(s));
                });
 }
 

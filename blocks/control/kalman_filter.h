@@ -20,11 +20,14 @@
 //   outputs: x_hat (n) = x_hat[k|k]; innovation (p) = e[k]
 //   parameters: period (required); A, B or Ad, Bd; C; D; Qn (n x n, or a row meaning diag);
 //     Rn (p x p, or a row); N (n x p); gain; P0 (n x n or a row; time_varying only, required
-//     there); x0 (n, default zeros): x_hat[0|-1].
+//     there); x0 (n, default zeros): x_hat[0|-1]; or, instead of the model matrices, plant (with
+//     C, and fix, x_op, u_op): the plant linearised at its operating point in the design stage
+//     and discretised at the period (estimator_plant.h); the first prediction is then x_op.
 // (A, C) must be detectable (every mode |lambda| >= 1 seen by C): otherwise a placed error says
 // which mode is not.
 #pragma once
 
+#include <array>
 #include <memory>
 
 #include "blocks/control/estimator_model.h"
@@ -42,22 +45,31 @@ struct KalmanSettings {
 
 class KalmanFilter : public Block {
  public:
-  explicit KalmanFilter(const KalmanSettings& settings);
+  explicit KalmanFilter(KalmanSettings settings);
   std::string type_name() const override { return "kalman_filter"; }
   void calc_outputs(const Context& context) const override;
   void update_discrete_state(const Context& context) const override;
+  std::vector<DesignDependency> design_dependencies() const override;
   bool has_design() const override { return true; }
-  std::shared_ptr<const DesignResult> design(DesignContext&) const override { return design_; }
-  const EstimatorDesign& estimator() const { return *design_; }
+  std::shared_ptr<const DesignResult> design(DesignContext& context) const override;
   // The time-varying filter's per-run matrices, sized once.
   std::unique_ptr<BlockScratch> make_scratch(const std::vector<Eigen::VectorXd>& parameters) const override;
 
  private:
-  std::shared_ptr<EstimatorDesign> design_;  // L empty if time-varying without a steady state
+  // The gains for the model (checks detectability; solves the DARE), and the workspace values of
+  // the matrices below in Slot order.
+  std::shared_ptr<EstimatorDesign> design_on(const EstimatorModel& model, const Eigen::VectorXd& x_op,
+                                             const Eigen::VectorXd& u_op, std::vector<Eigen::VectorXd>& values) const;
+  // Row-major matrices in the workspace. The state is the deviation dx = x_pred - x_op; the
+  // innovation e = y - C dx - D u - C x_op. Steady state: the prediction F dx + G u + L y + offset,
+  // F = Ad - L C, G = Bd - L D, offset = -(Bd u_op + L C x_op). Time-varying: Ad dx + Bd u + L e +
+  // offset, offset = -Bd u_op.
+  enum Slot { kA, kB, kC, kD, kL, kM, kF, kG, kOffset, kXop, kCXop, kSlots };
+  KalmanSettings settings_;
+  std::array<int, kSlots> slot_{};
+  std::shared_ptr<const EstimatorDesign> given_;  // designed when built (no plant)
   Eigen::MatrixXd Qn_, Rn_, N_;
   bool time_varying_ = false;
-  // Steady state: M and F = Ad - L C, G = Bd - L D (the prediction F x + G u + L y).
-  Eigen::MatrixXd M_, F_, G_;
 };
 
 void register_kalman_filter(BlockRegistry& registry);

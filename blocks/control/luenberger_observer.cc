@@ -2,37 +2,52 @@
 
 #include <stdexcept>
 
+#include "blocks/control/estimator_plant.h"
 #include "framework/control/riccati_input.h"
 
 namespace rigflow {
+namespace {
 
-LuenbergerObserver::LuenbergerObserver(const LuenbergerSettings& s) : design_(std::make_shared<EstimatorDesign>()) {
-  const EstimatorModel model = estimator_model(s.model);
-  const int n = model.states(), m = model.inputs(), p = model.outputs();
+using RowMajorMap = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>;
+
+}  // namespace
+
+LuenbergerObserver::LuenbergerObserver(LuenbergerSettings settings) : settings_(std::move(settings)) {
+  const LuenbergerSettings& s = settings_;
   if (s.L.size() > 0 && s.poles.size() > 0) throw std::invalid_argument("give either 'L' or 'poles', not both");
   if (s.L.size() == 0 && s.poles.size() == 0) throw std::invalid_argument("give the observer gain 'L' or its 'poles'");
-  EstimatorDesign& d = *design_;
-  d.A = model.A;
-  d.B = model.B;
-  d.C = model.C;
-  d.D = model.D;
-  d.sample_period = model.sample_period;
-  if (s.L.size() > 0) {
-    if (s.L.rows() != n || s.L.cols() != p)
+  std::vector<Eigen::VectorXd> values(kSlots);
+  int n, m, p;
+  const auto check_gain = [&] {
+    if (s.L.size() > 0 && (s.L.rows() != n || s.L.cols() != p))
       throw std::invalid_argument("'L' must be " + std::to_string(n) + "x" + std::to_string(p) +
                                   " (states x measurements), it is " + control::size_text(s.L));
-    if (!s.L.allFinite()) throw std::invalid_argument("'L' must be finite");
-    d.L = s.L;
-    d.gain = "given";
+    if (s.L.size() > 0 && !s.L.allFinite()) throw std::invalid_argument("'L' must be finite");
+  };
+  Eigen::VectorXd x0;
+  if (s.model.from_plant()) {
+    const EstimatorWidths widths = plant_route_widths(s.model);
+    n = widths.states;
+    m = widths.inputs;
+    p = widths.outputs;
+    check_gain();
+    if (s.x0.size() > 0)
+      throw std::invalid_argument("with 'plant' the estimate starts at the operating point; 'x0' is for a given model");
+    x0 = Eigen::VectorXd::Zero(n);
+    has_feedthrough_ = s.model.D.size() > 0 && (s.model.D.array() != 0.0).any();
   } else {
-    d.L = control::place_observer_poles(model.A, model.C, s.poles, s.method);
-    d.gain = s.method == control::PlacementMethod::kAckermann ? "placed (Ackermann)" : "placed (robust)";
+    const EstimatorModel model = estimator_model(s.model);
+    n = model.states();
+    m = model.inputs();
+    p = model.outputs();
+    check_gain();
+    given_ = design_on(model, Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(m), values);
+    x0 = s.x0.size() > 0 ? s.x0 : Eigen::VectorXd::Zero(n);
+    if (x0.size() != n) throw std::invalid_argument("'x0' must have " + std::to_string(n) + " values (one per state)");
+    has_feedthrough_ = (model.D.array() != 0.0).any();
   }
-  F_ = d.A - d.L * d.C;
-  G_ = d.B - d.L * d.D;
-  Eigen::VectorXd x0 = s.x0.size() > 0 ? s.x0 : Eigen::VectorXd::Zero(n);
-  if (x0.size() != n) throw std::invalid_argument("'x0' must have " + std::to_string(n) + " values (one per state)");
-  has_feedthrough_ = (d.D.array() != 0.0).any();
+  static const char* const names[kSlots] = {"F", "G", "L", "C", "D", "offset", "x_op", "C_x_op"};
+  for (int i = 0; i < kSlots; ++i) slot_[i] = declare_parameter(names[i], values[i]);
   declare_input("u", m);
   declare_input("y", p);
   declare_output("x_hat", n, Feedthrough::kNone);
@@ -41,37 +56,86 @@ LuenbergerObserver::LuenbergerObserver(const LuenbergerSettings& s) : design_(st
     Eigen::VectorXd state = Eigen::VectorXd::Zero(2 * n);  // x_hat[k], then room for x_hat[k+1]
     state.head(n) = x0;
     declare_discrete_state(state);
-    declare_sample_period(d.sample_period);
+    declare_sample_period(s.model.sample_period);
   } else {
     declare_continuous_state(x0);
   }
 }
 
+std::shared_ptr<EstimatorDesign> LuenbergerObserver::design_on(const EstimatorModel& model, const Eigen::VectorXd& x_op,
+                                                               const Eigen::VectorXd& u_op,
+                                                               std::vector<Eigen::VectorXd>& values) const {
+  const LuenbergerSettings& s = settings_;
+  auto d = std::make_shared<EstimatorDesign>();
+  d->A = model.A;
+  d->B = model.B;
+  d->C = model.C;
+  d->D = model.D;
+  d->sample_period = model.sample_period;
+  if (s.L.size() > 0) {
+    d->L = s.L;
+    d->gain = "given";
+  } else {
+    d->L = control::place_observer_poles(model.A, model.C, s.poles, s.method);
+    d->gain = s.method == control::PlacementMethod::kAckermann ? "placed (Ackermann)" : "placed (robust)";
+  }
+  values.assign(kSlots, Eigen::VectorXd());
+  values[kF] = row_major(d->A - d->L * d->C);
+  values[kG] = row_major(d->B - d->L * d->D);
+  values[kL] = row_major(d->L);
+  values[kC] = row_major(d->C);
+  values[kD] = row_major(d->D);
+  values[kOffset] = -(d->B * u_op + d->L * (d->C * x_op));
+  values[kXop] = x_op;
+  values[kYop] = d->C * x_op;
+  return d;
+}
+
+std::vector<DesignDependency> LuenbergerObserver::design_dependencies() const {
+  if (!settings_.model.from_plant()) return {};
+  return {{"plant", settings_.model.plant}};
+}
+
+std::shared_ptr<const DesignResult> LuenbergerObserver::design(DesignContext& context) const {
+  if (!settings_.model.from_plant()) return given_;
+  const OperatingModel op = linearise_plant_for_estimator(context.dependency(0), settings_.model, inputs()[0].width);
+  std::vector<Eigen::VectorXd> values;
+  std::shared_ptr<EstimatorDesign> d = design_on(op.model, op.x_op, op.u_op, values);
+  for (int i = 0; i < kSlots; ++i) context.set_parameter(slot_[i], std::move(values[i]));
+  return d;
+}
+
 template <class Out>
-void LuenbergerObserver::step(const Context& context, const double* x_hat, Out&& out) const {
-  const Eigen::Index n = F_.rows();
-  out.noalias() = F_ * Eigen::Map<const Eigen::VectorXd>(x_hat, n);
-  out.noalias() += G_ * Eigen::Map<const Eigen::VectorXd>(context.input(0), G_.cols());
-  out.noalias() += design_->L * Eigen::Map<const Eigen::VectorXd>(context.input(1), design_->L.cols());
+void LuenbergerObserver::step(const Context& context, const double* deviation, Out&& out) const {
+  const Eigen::Index n = outputs()[0].width, m = inputs()[0].width, p = inputs()[1].width;
+  const Eigen::Map<const Eigen::VectorXd> x(deviation, n), u(context.input(0), m), y(context.input(1), p);
+  out.noalias() = RowMajorMap(context.parameter(slot_[kF]), n, n) * x;
+  out.noalias() += RowMajorMap(context.parameter(slot_[kG]), n, m) * u;
+  out.noalias() += RowMajorMap(context.parameter(slot_[kL]), n, p) * y;
+  out += Eigen::Map<const Eigen::VectorXd>(context.parameter(slot_[kOffset]), n);
 }
 
 void LuenbergerObserver::calc_outputs(const Context& context) const {
-  const Eigen::Index n = F_.rows();
+  const Eigen::Index n = outputs()[0].width, m = inputs()[0].width, p = inputs()[1].width;
   const double* state = discrete() ? context.discrete_state() : context.state();
-  const Eigen::Map<const Eigen::VectorXd> x_hat(state, n);
-  Eigen::Map<Eigen::VectorXd>(context.output(0), n) = x_hat;
-  Eigen::Map<Eigen::VectorXd> y_hat(context.output(1), design_->C.rows());
-  y_hat.noalias() = design_->C * x_hat;
-  if (has_feedthrough_) y_hat.noalias() += design_->D * Eigen::Map<const Eigen::VectorXd>(context.input(0), G_.cols());
+  const Eigen::Map<const Eigen::VectorXd> deviation(state, n), x_op(context.parameter(slot_[kXop]), n);
+  Eigen::Map<Eigen::VectorXd>(context.output(0), n) = deviation + x_op;
+  Eigen::Map<Eigen::VectorXd> y_hat(context.output(1), p);
+  y_hat.noalias() = RowMajorMap(context.parameter(slot_[kC]), p, n) * deviation;
+  y_hat += Eigen::Map<const Eigen::VectorXd>(context.parameter(slot_[kYop]), p);
+  if (has_feedthrough_) {
+    const Eigen::Map<const Eigen::VectorXd> u(context.input(0), m);
+    y_hat.noalias() += RowMajorMap(context.parameter(slot_[kD]), p, m) * u;
+  }
 }
 
 void LuenbergerObserver::calc_derivatives(const Context& context) const {
   if (discrete()) return;
-  step(context, context.state(), Eigen::Map<Eigen::VectorXd>(context.derivative(), F_.rows()));
+  step(context, context.state(), Eigen::Map<Eigen::VectorXd>(context.derivative(), outputs()[0].width));
 }
 
 void LuenbergerObserver::update_discrete_state(const Context& context) const {
-  const Eigen::Index n = F_.rows();
+  const Eigen::Index n = outputs()[0].width;
   double* x = context.discrete_state();
   Eigen::Map<Eigen::VectorXd> next(x + n, n);
   step(context, x, next);
@@ -89,7 +153,8 @@ void register_luenberger_observer(BlockRegistry& registry) {
                         "placement: robust (Kautsky-Nichols-Van Dooren, each pole at most rank(C) times) or "
                         "ackermann (one measurement only; repeated poles allowed)",
                         "none"});
-  parameters.push_back({"x0", "vector (n)", "zeros", "initial estimate", "any"});
+  parameters.push_back({"x0", "vector (n)", "zeros",
+                        "initial estimate (a given model; with 'plant' the estimate starts at the operating point)", "any"});
   registry.add({"luenberger_observer", "control",
                 "Luenberger state observer, continuous or discrete (period); the gain L given or placed from "
                 "the poles of A - L C.",
@@ -113,7 +178,7 @@ void register_luenberger_observer(BlockRegistry& registry) {
                    }
                  }
                  if (p.has("x0")) s.x0 = p.vector("x0");
-                 return std::make_unique<LuenbergerObserver>(s);
+                 return std::make_unique<LuenbergerObserver>(std::move(s));
                });
 }
 

@@ -6,6 +6,7 @@
 #include "blocks/control/luenberger_observer.h"
 #include "blocks/control/pid.h"
 #include "blocks/control/switch_supervisor.h"
+#include "blocks/control/variable_state_feedback.h"
 #include "framework/registry.h"
 
 namespace rigflow {
@@ -18,6 +19,7 @@ void register_control_blocks(BlockRegistry& registry) {
   register_switch_supervisor(registry);
   register_bumpless_transfer(registry);
   register_pid(registry);
+  register_variable_state_feedback(registry);
 }
 
 }  // namespace rigflow

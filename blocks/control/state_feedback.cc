@@ -195,13 +195,17 @@ StateFeedbackSettings read_state_feedback_settings(const BlockParameters& p) {
   if (p.has("plant")) s.plant = p.text("plant");
   if (p.has("x0")) s.x0 = p.vector("x0");
   if (p.has("u0")) s.u0 = p.vector("u0");
-  if (p.has("fix")) {
-    const YAML::Node fix = p.raw("fix");
-    if (!fix.IsMap()) p.fail("fix", "'fix' must be a mapping of names to values, e.g. {theta2: -20 deg}");
-    for (auto it = fix.begin(); it != fix.end(); ++it)
-      s.fix.emplace_back(it->first.Scalar(), read_scalar(it->second, p.scope(), p.file()));
-  }
+  if (p.has("fix")) s.fix = read_trim_conditions(p);
   return s;
+}
+
+std::vector<std::pair<std::string, double>> read_trim_conditions(const BlockParameters& p) {
+  const YAML::Node fix = p.raw("fix");
+  if (!fix.IsMap()) p.fail("fix", "'fix' must be a mapping of names to values, e.g. {theta2: -20 deg}");
+  std::vector<std::pair<std::string, double>> conditions;
+  for (auto it = fix.begin(); it != fix.end(); ++it)
+    conditions.emplace_back(it->first.Scalar(), read_scalar(it->second, p.scope(), p.file()));
+  return conditions;
 }
 
 }  // namespace rigflow

@@ -52,6 +52,10 @@ class StateFeedbackBlock : public Block {
   std::shared_ptr<const StateFeedbackDesign> given_;  // designed when the block was built (no plant)
 };
 
+// `fix`: trim conditions, a mapping of plant state names or inputs 'port[i]' to values (also read
+// by the estimators' plant route).
+std::vector<std::pair<std::string, double>> read_trim_conditions(const BlockParameters& p);
+
 // The parameters both blocks document and read: Q, R, A, B, K, plant, fix, x0, u0.
 std::vector<ParameterDoc> state_feedback_parameter_docs();
 StateFeedbackSettings read_state_feedback_settings(const BlockParameters& p);

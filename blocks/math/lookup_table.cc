@@ -88,21 +88,74 @@ void TableAxis::locate(double u, int interval, int& j, double& w) const {
   }
 }
 
-LookupTable::LookupTable(const Eigen::VectorXd& breakpoints, const Eigen::VectorXd& table, Interpolation interpolation,
+LookupTable::LookupTable(const Eigen::VectorXd& breakpoints, const Eigen::MatrixXd& table, Interpolation interpolation,
                          bool extrapolate)
-    : two_d_(false), table_(table) {
+    : two_d_(false) {
   require_axis(breakpoints, "breakpoints");
-  if (table.size() != breakpoints.size())
-    throw std::invalid_argument("'table' has " + std::to_string(table.size()) + " values but 'breakpoints' has " +
-                                std::to_string(breakpoints.size()));
+  // A row of values (one per breakpoint) is the scalar table as much as a column is.
+  const Eigen::MatrixXd rows = table.rows() == 1 && table.cols() == breakpoints.size() ? table.transpose() : table;
+  vector_valued_ = rows.cols() > 1;
+  if (rows.rows() != breakpoints.size())
+    throw std::invalid_argument(vector_valued_ ? "'table' has " + std::to_string(rows.rows()) +
+                                                     " rows but 'breakpoints' has " + std::to_string(breakpoints.size()) +
+                                                     " (one row per breakpoint)"
+                                               : "'table' has " + std::to_string(rows.size()) +
+                                                     " values but 'breakpoints' has " + std::to_string(breakpoints.size()));
+  columns_ = static_cast<int>(rows.cols());
   axes_.emplace_back(breakpoints, interpolation, extrapolate);
-  declare_input("in");
-  declare_output("out", kInheritedWidth, Feedthrough::kAll);
+  table_ = declare_parameter("table", row_major(rows));
+  if (vector_valued_) {
+    declare_input("in", 1);
+    declare_output("out", columns_, Feedthrough::kAll);
+    declare_modes(1);
+    declare_zero_crossings(2);
+  } else {
+    declare_input("in");
+    declare_output("out", kInheritedWidth, Feedthrough::kAll);
+  }
+}
+
+LookupTable::LookupTable(const Eigen::VectorXd& breakpoints, std::vector<std::string> rows_from, int width,
+                         Interpolation interpolation, bool extrapolate)
+    : two_d_(false), vector_valued_(true), columns_(width), rows_from_(std::move(rows_from)) {
+  require_axis(breakpoints, "breakpoints");
+  if (static_cast<Eigen::Index>(rows_from_.size()) != breakpoints.size())
+    throw std::invalid_argument("'rows_from' names " + std::to_string(rows_from_.size()) + " blocks but 'breakpoints' has " +
+                                std::to_string(breakpoints.size()) + " (one block per breakpoint)");
+  if (width < 1) throw std::invalid_argument("'width' must be at least 1");
+  axes_.emplace_back(breakpoints, interpolation, extrapolate);
+  table_ = declare_parameter("table", Eigen::VectorXd::Zero(breakpoints.size() * width));
+  declare_input("in", 1);
+  declare_output("out", width, Feedthrough::kAll);
+  declare_modes(1);
+  declare_zero_crossings(2);
+}
+
+std::vector<DesignDependency> LookupTable::design_dependencies() const {
+  std::vector<DesignDependency> dependencies;
+  for (const std::string& name : rows_from_) dependencies.push_back({"rows_from", name});
+  return dependencies;
+}
+
+std::shared_ptr<const DesignResult> LookupTable::design(DesignContext& context) const {
+  Eigen::VectorXd table(static_cast<Eigen::Index>(rows_from_.size()) * columns_);
+  for (size_t i = 0; i < rows_from_.size(); ++i) {
+    const auto& feedback = context.dependency_design_as<StateFeedbackDesign>(
+        static_cast<int>(i), "a state feedback whose gain fills a row (lqr, dlqr, bicycle_turn_lqr)");
+    if (feedback.K.size() != columns_)
+      throw std::invalid_argument("'rows_from': the gain of '" + rows_from_[i] + "' is " + std::to_string(feedback.K.rows()) +
+                                  "x" + std::to_string(feedback.K.cols()) + ", " + std::to_string(feedback.K.size()) +
+                                  " values, but 'width' is " +
+                                  std::to_string(columns_));
+    table.segment(static_cast<Eigen::Index>(i) * columns_, columns_) = row_major(feedback.K);
+  }
+  context.set_parameter(table_, std::move(table));
+  return nullptr;
 }
 
 LookupTable::LookupTable(const Eigen::VectorXd& row_breakpoints, const Eigen::VectorXd& column_breakpoints,
                          const Eigen::MatrixXd& table, Interpolation interpolation, bool extrapolate)
-    : two_d_(true), table_(table) {
+    : two_d_(true) {
   require_axis(row_breakpoints, "row_breakpoints");
   require_axis(column_breakpoints, "column_breakpoints");
   if (table.rows() != row_breakpoints.size() || table.cols() != column_breakpoints.size())
@@ -111,6 +164,8 @@ LookupTable::LookupTable(const Eigen::VectorXd& row_breakpoints, const Eigen::Ve
                                 std::to_string(column_breakpoints.size()));
   axes_.emplace_back(row_breakpoints, interpolation, extrapolate);
   axes_.emplace_back(column_breakpoints, interpolation, extrapolate);
+  columns_ = static_cast<int>(table.cols());
+  table_ = declare_parameter("table", row_major(table));
   declare_input("row", 1);
   declare_input("column", 1);
   declare_output("out", 1, Feedthrough::kAll);
@@ -120,13 +175,13 @@ LookupTable::LookupTable(const Eigen::VectorXd& row_breakpoints, const Eigen::Ve
 
 void LookupTable::resolve_widths(const std::vector<int>& input_widths) {
   Block::resolve_widths(input_widths);
-  if (!two_d_) {
+  if (!two_d_ && !vector_valued_) {
     declare_modes(inputs()[0].width);
     declare_zero_crossings(2 * inputs()[0].width);
   }
 }
 
-int LookupTable::coordinates() const { return two_d_ ? 2 : inputs()[0].width; }
+int LookupTable::coordinates() const { return two_d_ ? 2 : vector_valued_ ? 1 : inputs()[0].width; }
 
 double LookupTable::coordinate(const Context& context, int c) const {
   return two_d_ ? context.input(c)[0] : context.input(0)[c];
@@ -140,15 +195,22 @@ void LookupTable::calc_outputs(const Context& context) const {
     double wr, wc;
     axes_[0].locate(coordinate(context, 0), mode[0], r, wr);
     axes_[1].locate(coordinate(context, 1), mode[1], c, wc);
-    const auto row = [&](int i) { return (1.0 - wc) * table_(i, c) + wc * table_(i, c + 1); };
+    const auto row = [&](int i) { return (1.0 - wc) * entry(context, i, c) + wc * entry(context, i, c + 1); };
     out[0] = (1.0 - wr) * row(r) + wr * row(r + 1);
+    return;
+  }
+  if (vector_valued_) {
+    int j;
+    double w;
+    axes_[0].locate(coordinate(context, 0), mode[0], j, w);
+    for (int c = 0; c < columns_; ++c) out[c] = (1.0 - w) * entry(context, j, c) + w * entry(context, j + 1, c);
     return;
   }
   for (int e = 0; e < coordinates(); ++e) {
     int j;
     double w;
     axes_[0].locate(coordinate(context, e), mode[e], j, w);
-    out[e] = (1.0 - w) * table_(j, 0) + w * table_(j + 1, 0);
+    out[e] = (1.0 - w) * entry(context, j, 0) + w * entry(context, j + 1, 0);
   }
 }
 
@@ -268,7 +330,27 @@ std::unique_ptr<Block> from_table_file(const BlockParameters& p, Interpolation i
   FileTable file;
   read_placed_at(p, "table_file", [&](const std::string& path) { file = read_table_file(path, p.where("table_file")); });
   if (file.two_d) return std::make_unique<LookupTable>(file.rows, file.columns, file.table, interpolation, extrapolate);
-  return std::make_unique<LookupTable>(file.rows, Eigen::VectorXd(file.table.col(0)), interpolation, extrapolate);
+  return std::make_unique<LookupTable>(file.rows, Eigen::MatrixXd(file.table.col(0)), interpolation, extrapolate);
+}
+
+// A gain schedule: the rows are the gains the named blocks design.
+std::unique_ptr<Block> gain_schedule(const BlockParameters& p, const Eigen::VectorXd& breakpoints,
+                                     Interpolation interpolation, bool extrapolate) {
+  if (p.has("table")) p.fail("table", "give 'table' or 'rows_from', not both");
+  std::vector<std::string> names;
+  const YAML::Node list = p.raw("rows_from");
+  if (!list.IsSequence()) p.fail("rows_from", "'rows_from' must be a list of block names, one per breakpoint");
+  for (const YAML::Node& name : list) {
+    if (!name.IsScalar()) p.fail("rows_from", "'rows_from' must be a list of block names, one per breakpoint");
+    names.push_back(name.Scalar());
+  }
+  if (static_cast<Eigen::Index>(names.size()) != breakpoints.size())
+    p.fail("rows_from", "'rows_from' names " + std::to_string(names.size()) + " blocks but 'breakpoints' has " +
+                            std::to_string(breakpoints.size()) + " (one block per breakpoint)");
+  if (!p.has("width")) p.fail("rows_from", "'rows_from' needs 'width', the number of values in each gain (m n)");
+  const int width = p.integer("width");
+  if (width < 1) p.fail("width", "'width' must be at least 1");
+  return std::make_unique<LookupTable>(breakpoints, std::move(names), width, interpolation, extrapolate);
 }
 
 }  // namespace
@@ -280,11 +362,19 @@ void register_lookup_table(BlockRegistry& registry) {
        {{"in", "inherited", "1-D: the value looked up, per element"},
         {"row", "1", "2-D: the value looked up along row_breakpoints"},
         {"column", "1", "2-D: the value looked up along column_breakpoints"}},
-       {{"out", "width of in (1-D), 1 (2-D)", "the interpolated table value"}},
+       {{"out", "width of in (1-D), the row length (1-D, vector-valued), 1 (2-D)", "the interpolated table value"}},
        {{"breakpoints", "vector", "", "1-D: strictly increasing, at least two", "inherited"},
         {"row_breakpoints", "vector", "", "2-D: strictly increasing, one per table row", "inherited"},
         {"column_breakpoints", "vector", "", "2-D: strictly increasing, one per table column", "inherited"},
-        {"table", "vector or matrix", "", "1-D: one value per breakpoint; 2-D: rows by columns", "any"},
+        {"table", "vector or matrix", "",
+         "1-D: one value per breakpoint, or a matrix of one row per breakpoint (a vector-valued table, scalar "
+         "input); 2-D: rows by columns",
+         "any"},
+        {"rows_from", "list of block names", "",
+         "1-D, instead of table: one state feedback block per breakpoint (lqr, dlqr, bicycle_turn_lqr); row i is "
+         "the gain K the i-th designs, row-major (a gain schedule, filled in the design stage)",
+         "none"},
+        {"width", "integer", "", "with rows_from: the number of values in each gain, m n (the output's width)", "1"},
         {"table_file", "string", "",
          "instead of the breakpoints and table: a CSV file, relative to the folder of the diagram file; 1-D: two "
          "columns, breakpoint and value, under a header of names; 2-D: a header of a label and the column "
@@ -304,11 +394,18 @@ void register_lookup_table(BlockRegistry& registry) {
         if (p.has("breakpoints")) {
           if (p.has("row_breakpoints") || p.has("column_breakpoints"))
             p.fail("breakpoints", "give 'breakpoints' (1-D) or 'row_breakpoints' and 'column_breakpoints' (2-D), not both");
-          const Eigen::VectorXd breakpoints = p.vector("breakpoints"), table = p.vector("table");
+          const Eigen::VectorXd breakpoints = p.vector("breakpoints");
           check_axis(p, "breakpoints", breakpoints);
-          if (table.size() != breakpoints.size())
+          if (p.has("rows_from")) return gain_schedule(p, breakpoints, interpolation, extrapolate);
+          if (p.has("width")) p.fail("width", "'width' goes with 'rows_from'; a given table's rows set the width");
+          const Eigen::MatrixXd table = p.matrix("table");
+          const bool scalar = table.rows() == 1 || table.cols() == 1;
+          if (scalar && table.size() != breakpoints.size())
             p.fail("table", "'table' has " + std::to_string(table.size()) + " values but 'breakpoints' has " +
                                 std::to_string(breakpoints.size()));
+          if (!scalar && table.rows() != breakpoints.size())
+            p.fail("table", "'table' has " + std::to_string(table.rows()) + " rows but 'breakpoints' has " +
+                                std::to_string(breakpoints.size()) + " (one row per breakpoint)");
           return std::make_unique<LookupTable>(breakpoints, table, interpolation, extrapolate);
         }
         if (!p.has("row_breakpoints") || !p.has("column_breakpoints"))

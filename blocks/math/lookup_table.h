@@ -3,6 +3,11 @@
 // a midpoint for nearest) is an event, so the solver never steps across a kink or a jump.
 //   1-D: input in (inherited width, the table applied per element), output out (width of in);
 //        parameters breakpoints (strictly increasing, at least 2), table (one value per breakpoint)
+//   1-D with vector values: table a matrix with one row per breakpoint; input in (1), output out
+//        (the row length), each element interpolated along the breakpoints. Instead of `table`,
+//        rows_from names one state feedback block per breakpoint (lqr, dlqr, bicycle_turn_lqr) and
+//        width gives the row length: row i is the gain K of the i-th design, row-major, filled in
+//        the design stage (a gain schedule).
 //   2-D: inputs row and column (1 each), output out (1); parameters row_breakpoints,
 //        column_breakpoints, table (a matrix, one row per row breakpoint)
 //   table_file (instead of the breakpoints and table): a CSV file, relative to the folder of the
@@ -26,6 +31,7 @@
 #include <string>
 #include <vector>
 
+#include "framework/design.h"
 #include "framework/registry.h"
 
 namespace rigflow {
@@ -55,8 +61,14 @@ class TableAxis {
 
 class LookupTable : public Block {
  public:
-  LookupTable(const Eigen::VectorXd& breakpoints, const Eigen::VectorXd& table, Interpolation interpolation,
+  // 1-D: one value per breakpoint (a row or a column) is applied per element of `in`; a matrix of
+  // one row per breakpoint and two or more columns is a vector per breakpoint, looked up by a
+  // scalar `in`.
+  LookupTable(const Eigen::VectorXd& breakpoints, const Eigen::MatrixXd& table, Interpolation interpolation,
               bool extrapolate);
+  // 1-D with vector values of `width`, the rows the gains of the blocks `rows_from` designed.
+  LookupTable(const Eigen::VectorXd& breakpoints, std::vector<std::string> rows_from, int width,
+              Interpolation interpolation, bool extrapolate);
   LookupTable(const Eigen::VectorXd& row_breakpoints, const Eigen::VectorXd& column_breakpoints,
               const Eigen::MatrixXd& table, Interpolation interpolation, bool extrapolate);
   std::string type_name() const override { return "lookup_table"; }
@@ -65,14 +77,22 @@ class LookupTable : public Block {
   void update_modes(const Context& context) const override;
   void on_zero_crossing(const Context& context, int index, int direction) const override;
   void resolve_widths(const std::vector<int>& input_widths) override;
+  std::vector<DesignDependency> design_dependencies() const override;
+  std::shared_ptr<const DesignResult> design(DesignContext& context) const override;
 
  private:
   double coordinate(const Context& context, int c) const;  // the c-th looked-up value
   const TableAxis& axis(int c) const { return two_d_ ? axes_[c] : axes_[0]; }
   int coordinates() const;
+  double entry(const Context& context, int row, int column) const {
+    return context.parameter(table_)[row * columns_ + column];
+  }
   bool two_d_;
+  bool vector_valued_ = false;  // 1-D with a vector per breakpoint
   std::vector<TableAxis> axes_;
-  Eigen::MatrixXd table_;  // 1-D: one column
+  int table_ = -1;   // parameter index: the table, row-major, one row per (row) breakpoint
+  int columns_ = 1;  // 1-D per element: 1
+  std::vector<std::string> rows_from_;
 };
 
 void register_lookup_table(BlockRegistry& registry);

@@ -61,6 +61,9 @@ const std::vector<Fault>& catalogue() {
        {"block 'controller'", "(A, B) is not stabilisable", "eigenvalue 1.2", "cannot be moved by B"}},
       {"kalman_not_detectable.yaml", 4, 3,
        {"block 'estimator'", "(A, C) is not detectable", "eigenvalue 1.1", "is not seen by the measurement C"}},
+      {"kalman_plant_unknown.yaml", 4, 3, {"block 'estimator'", "'plant'", "no block named 'pendulum'"}},
+      {"kalman_plant_size_mismatch.yaml", 4, 3,
+       {"block 'estimator'", "'C' has 3 columns but plant 'plant' has 2 states"}},
       // --- numbers ---
       {"bad_number.yaml", 4, 22, {"cannot evaluate '2..5'"}},
       {"unknown_unit.yaml", 3, 25, {"'fortnights' is not a known unit"}},

@@ -251,6 +251,24 @@ const std::vector<Fixture>& fixtures() {
        "period: 0.02, Ad: [[1, 0.02, 0], [0, 1, 0.02], [0, 0, 0.9]], Bd: [[0], [0], [0.02]], "
        "C: [[1, 0, 0], [0, 0, 1]], Qn: [1e-3, 1e-2, 1e-2], Rn: [0.1, 0.2], N: [[0.001, 0], [0, 0], [0, 0.001]], "
        "gain: time_varying, P0: [1, 1, 1]"},
+      // The plant route: the model and gains are workspace parameters set by the design stage.
+      {"kalman_filter_plant", "kalman_filter", "period: 0.02, plant: plant, C: [[1, 0]], Qn: [1e-3, 1e-2], Rn: 0.1, u_op: [0]", 1,
+       "  plant: {type: state_space, A: [[0, 1], [-2, -1]], B: [[0], [1]], C: [[1, 0]]}\n  zero: {type: constant, value: 0}\n",
+       "  - zero.out -> plant.in\n"},
+      {"kalman_filter_plant_time_varying", "kalman_filter",
+       "period: 0.02, plant: plant, C: [[1, 0]], Qn: [1e-3, 1e-2], Rn: 0.1, u_op: [0], gain: time_varying, P0: [1, 1]", 1,
+       "  plant: {type: state_space, A: [[0, 1], [-2, -1]], B: [[0], [1]], C: [[1, 0]]}\n  zero: {type: constant, value: 0}\n",
+       "  - zero.out -> plant.in\n"},
+      {"luenberger_observer_plant", "luenberger_observer", "plant: plant, C: [[1, 0]], poles: [-3, -4], u_op: [0.1]", 1,
+       "  plant: {type: state_space, A: [[0, 1], [-2, -1]], B: [[0], [1]], C: [[1, 0]]}\n  zero: {type: constant, value: 0}\n",
+       "  - zero.out -> plant.in\n"},
+      {"lookup_table_vector", "lookup_table", "breakpoints: [-0.2, 0, 0.3], table: [[1, 2], [-1, 0], [2, 5]]"},
+      {"lookup_table_rows_from", "lookup_table", "breakpoints: [-0.2, 0.3], rows_from: [k1, k2], width: 2", 1,
+       "  x: {type: constant, value: [0, 0]}\n"
+       "  k1: {type: lqr, A: [[0, 1], [0, 0]], B: [[0], [1]], Q: [1, 0], R: 1}\n"
+       "  k2: {type: lqr, A: [[0, 1], [0, 0]], B: [[0], [1]], Q: [4, 0], R: 1}\n",
+       "  - x.out -> k1.x\n  - x.out -> k2.x\n"},
+      {"variable_state_feedback", "variable_state_feedback", "x0: [0.1, 0]", 4},
       {"product", "product", "ops: \"*/\"", 2},
       {"bumpless_transfer", "bumpless_transfer", "time_constant: 0.1"},
       {"pid_limited", "pid", "Kp: 2, Ki: 5, Kd: 0.1, lower: -0.2, upper: 0.3, anti_windup: clamping, tracking: true"},

@@ -3,7 +3,9 @@
 // events and integral are compared with the breakpoint times and trapezoid areas.
 #include "blocks/math/lookup_table.h"
 
+#include <array>
 #include <cmath>
+#include <tuple>
 
 #include "framework/block_evaluator.h"
 #include "tests/support/test_support.h"
@@ -136,6 +138,77 @@ TEST(LookupTable, RefusesBreakpointsThatDoNotIncrease) {
                        "interpolation: nearest, outside: extrapolate}\n")
                 .find("needs linear interpolation"),
             std::string::npos);
+}
+
+// A vector per breakpoint: each element interpolated along the one scalar input.
+TEST(LookupTable, VectorValuedTableInterpolatesEveryElement) {
+  Eigen::MatrixXd table(3, 2);
+  table << 10, -1, 20, -2, 0, 4;  // rows at breakpoints 0, 1, 3
+  for (const auto& [in, first, second] :
+       std::initializer_list<std::tuple<double, double, double>>{{-1, 10, -1}, {0.25, 12.5, -1.25}, {2, 10, 1}, {5, 0, 4}}) {
+    LookupTable block(vec({0.0, 1.0, 3.0}), table, Interpolation::kLinear, false);
+    block.resolve_widths({1});
+    ASSERT_EQ(block.outputs()[0].width, 2);
+    BlockEvaluator evaluator(block);
+    evaluator.set_input(0, vec({in}));
+    evaluator.update_modes();
+    EXPECT_NEAR(evaluator.output(0)[0], first, 1e-12) << "in = " << in;
+    EXPECT_NEAR(evaluator.output(0)[1], second, 1e-12) << "in = " << in;
+  }
+}
+
+// rows_from: the rows are the gains of LQR designs, here of the double integrator x1' = x2,
+// x2' = u with Q = diag(q, 0), R = 1, whose gain is K = [sqrt(q), sqrt(2 sqrt(q))] (the CARE
+// solved by hand: P12 = sqrt(q), P22 = sqrt(2 sqrt(q)), K = B^T P). A ramp from 1 to 3 in the
+// scheduling input passes the breakpoints 1, 2, 3 (q = 1, 4, 16).
+TEST(LookupTable, RowsFromFillsTheTableWithDesignedGains) {
+  auto compiled = compile_text(R"(
+rigflow: 1
+name: schedule
+blocks:
+  x: {type: constant, value: [0, 0]}
+  k1: {type: lqr, A: [[0, 1], [0, 0]], B: [[0], [1]], Q: [1, 0], R: 1}
+  k2: {type: lqr, A: [[0, 1], [0, 0]], B: [[0], [1]], Q: [4, 0], R: 1}
+  k3: {type: lqr, A: [[0, 1], [0, 0]], B: [[0], [1]], Q: [16, 0], R: 1}
+  s: {type: ramp, slope: 1, initial_value: 1}
+  gains: {type: lookup_table, breakpoints: [1, 2, 3], rows_from: [k1, k2, k3], width: 2}
+wires: [x.out -> k1.x, x.out -> k2.x, x.out -> k3.x, s.out -> gains.in]
+log: [gains.out]
+simulation: {t_end: 2, dt_out: 0.25}
+)");
+  const ResultTable table = simulate(*compiled);
+  const auto k0 = table.series("gains.out[0]"), k1 = table.series("gains.out[1]");
+  const auto gain = [](double q) { return std::array<double, 2>{std::sqrt(q), std::sqrt(2 * std::sqrt(q))}; };
+  for (int r = 0; r < table.rows(); ++r) {
+    const double s = 1 + table.times()[r];
+    const int j = s < 2 ? 0 : 1;
+    const double w = s - (1 + j);
+    const auto lo = gain(j == 0 ? 1 : 4), hi = gain(j == 0 ? 4 : 16);
+    EXPECT_NEAR(k0[r], (1 - w) * lo[0] + w * hi[0], 1e-9) << "s = " << s;
+    EXPECT_NEAR(k1[r], (1 - w) * lo[1] + w * hi[1], 1e-9) << "s = " << s;
+  }
+}
+
+TEST(LookupTable, RefusesABadGainSchedule) {
+  const std::string head = "rigflow: 1\nname: l\nblocks:\n  x: {type: constant, value: [0, 0]}\n"
+                           "  k: {type: lqr, A: [[0, 1], [0, 0]], B: [[0], [1]], Q: [1, 0], R: 1}\n  l: {type: lookup_table, ";
+  const std::string tail = "}\n  s: {type: constant, value: 0}\nwires: [x.out -> k.x, s.out -> l.in]\n";
+  std::string error = load_error(head + "breakpoints: [0, 1], rows_from: [k], width: 2" + tail);
+  EXPECT_NE(error.find("'rows_from' names 1 blocks but 'breakpoints' has 2"), std::string::npos) << error;
+  EXPECT_NE(error.find("test.yaml:6:"), std::string::npos) << error;
+  error = load_error(head + "breakpoints: [0, 1], rows_from: [k, k], width: 3" + tail);
+  EXPECT_NE(error.find("the gain of 'k' is 1x2, 2 values, but 'width' is 3"), std::string::npos) << error;
+  EXPECT_NE(error.find("test.yaml:6:3"), std::string::npos) << error;
+  error = load_error(head + "breakpoints: [0, 1], rows_from: [k, x], width: 2" + tail);
+  EXPECT_NE(error.find("state feedback whose gain fills a row"), std::string::npos) << error;
+  error = load_error(head + "breakpoints: [0, 1], rows_from: [k, nothing], width: 2" + tail);
+  EXPECT_NE(error.find("nothing"), std::string::npos) << error;
+  error = load_error(head + "breakpoints: [0, 1], rows_from: [k, k]" + tail);
+  EXPECT_NE(error.find("'rows_from' needs 'width'"), std::string::npos) << error;
+  error = load_error(head + "breakpoints: [0, 1], table: [[1, 2], [3, 4]], width: 2" + tail);
+  EXPECT_NE(error.find("'width' goes with 'rows_from'"), std::string::npos) << error;
+  error = load_error(head + "breakpoints: [0, 1, 2], table: [[1, 2], [3, 4]]" + tail);
+  EXPECT_NE(error.find("'table' has 2 rows but 'breakpoints' has 3 (one row per breakpoint)"), std::string::npos) << error;
 }
 
 }  // namespace
