@@ -77,6 +77,13 @@ foreach(target rigflow_framework rigflow_blocks rigflow_hwio rigflow)
                             <yaml-cpp/yaml.h> <algorithm> <cmath> <functional> <map> <memory>
                             <stdexcept> <string> <vector>)
 endforeach()
+# The libraries compile in unity batches of up to RIGFLOW_LIBRARY_BATCH files, as the tests and
+# the command do: each file repeats the instantiations of Eigen and yaml-cpp it uses, and a batch
+# makes them once (docs/build.md). Files whose names clash inside a batch are renamed, not split.
+set(RIGFLOW_LIBRARY_BATCH 8)
+foreach(target rigflow_framework rigflow_blocks rigflow_hwio)
+  set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${RIGFLOW_LIBRARY_BATCH})
+endforeach()
 add_subdirectory(examples)
 # The benchmarks are timed, not tested: a sanitized build leaves them out (make test-asan).
 if(NOT RIGFLOW_SANITIZE)

@@ -23,6 +23,9 @@ add_subdirectory(cli)
 # of that build (115 s of CPU for one, against 48 s unsanitized; docs/build.md). Calls into them
 # from rigflow's own code are still checked on rigflow's side. The precompiled header, sanitized,
 # cannot serve them (clang refuses it).
+# They are compiled on their own, outside the unity batches: each is one of the longest compiles.
+set_source_files_properties(eigen_spectral_instances.cc eigen_factorization_instances.cc
+                            PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 if(RIGFLOW_SANITIZE)
   set_source_files_properties(eigen_spectral_instances.cc eigen_factorization_instances.cc
                               PROPERTIES COMPILE_OPTIONS "-fno-sanitize=all" SKIP_PRECOMPILE_HEADERS ON)

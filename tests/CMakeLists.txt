@@ -77,9 +77,12 @@ foreach(name ${TEST_BINARIES})
   # The tests that race real time (docs/hardening.md, "Tests that depend on wall-clock time")
   # carry the label `timing`: the sanitized suite runs them one at a time, the others two at
   # a time (make test-asan).
+  # They also share the lock `wall_clock`, so that `ctest -j2` runs one of them at a time beside
+  # the other tests: two real-time pairs (rt and an emulator each) on two cores overran each
+  # other's periods.
   if(name MATCHES "${TESTS_ON_WALL_CLOCK_TIME}")
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                         PROPERTIES LABELS timing)
+                         PROPERTIES LABELS timing RESOURCE_LOCK wall_clock)
   else()
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   endif()
@@ -101,7 +104,7 @@ endif()
 # The fault-injected soak of the rig path, 30 s (scripts/soak.py; `make soak` runs it longer).
 add_test(NAME rig_soak_30s COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/soak.py --seconds 30
                                    --build ${CMAKE_BINARY_DIR} --out ${CMAKE_BINARY_DIR}/soak-ctest)
-set_tests_properties(rig_soak_30s PROPERTIES LABELS "rig;soak;timing" TIMEOUT 120)  # ~35 s unloaded
+set_tests_properties(rig_soak_30s PROPERTIES LABELS "rig;soak;timing" RESOURCE_LOCK wall_clock TIMEOUT 120)  # ~35 s unloaded
 
 # The JSON Schemas of docs/schema/ against every diagram, rig and sweep file in the repository and
 # the malformed catalogue, with python3-jsonschema (scripts/validate_schema.py); and the script's

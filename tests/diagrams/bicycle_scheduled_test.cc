@@ -16,7 +16,7 @@
 #include "tests/support/test_support.h"
 
 namespace rigflow::testing {
-namespace {
+namespace bicycle_scheduled {
 
 const double kSpeeds[] = {2, 3, 4, 5, 6, 7, 8};
 
@@ -103,5 +103,5 @@ TEST(BicycleScheduled, BothStayUprightThroughTheAccelerationAndTheFiguresAreRepo
   EXPECT_LT(linear(0, 0), linear(0, 1));
 }
 
-}  // namespace
+}  // namespace bicycle_scheduled
 }  // namespace rigflow::testing

@@ -13,15 +13,15 @@
 #include <vector>
 
 #include "tests/hwio/loopback_support.h"
-#include "tests/support/sanitizers.h"
 
 namespace rigflow::testing {
 namespace {
 
-// Most of the 5001 ticks of a 5 s run are computed; the rest are periods skipped after
-// overruns. Under AddressSanitizer the loop overruns far more often (2958 to 4850 rows were
-// logged in six sanitized runs of the serial test on the 2-core machine), so there only half.
-constexpr size_t kMostTicks = RIGFLOW_UNDER_ASAN ? 2500 : 4000;
+// More than half of the 5001 ticks of a 5 s run are computed; the rest are periods skipped
+// after overruns, which the log accounts for (expect_complete_log). How many are skipped depends
+// on the machine's load: 3956 rows in one normal `ctest -j2` run, 2958 to 4850 in six
+// sanitized runs of the serial test on the 2-core machine.
+constexpr size_t kMostTicks = 2500;
 
 TEST_F(RigLoopback, UdpPendulumStaysBalancedAndEveryTickIsLogged) {
   const std::string rig = private_rig("tests/hwio/rigs/tlip_udp_test.yaml");

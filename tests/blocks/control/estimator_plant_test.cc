@@ -18,7 +18,7 @@
 #include "tests/support/tlip_reference.h"
 
 namespace rigflow::testing {
-namespace {
+namespace estimator_plant {
 
 const std::string kReference = "tests/diagrams/reference/tlip_discrete_lqr.csv";
 enum Row { kH, kA, kB };
@@ -167,5 +167,5 @@ TEST(EstimatorPlant, ReportsAWrongPlantAndSizesAtTheBlock) {
   EXPECT_NE(error.find("theta9"), std::string::npos) << error;
 }
 
-}  // namespace
+}  // namespace estimator_plant
 }  // namespace rigflow::testing
