@@ -8,7 +8,7 @@ deps:
 	bash scripts/install-deps.sh
 
 configure: deps
-	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo
+	bash scripts/configure.sh $(BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo
 
 build: configure
 	cmake --build $(BUILD) -j $(JOBS)
@@ -19,14 +19,12 @@ demo: configure
 	cmake --build $(BUILD) -j $(JOBS) --target rigflow
 	bash scripts/demo.sh $(BUILD)
 
-# The suite, then a 60-second smoke of the loader fuzzer (issue 8): a finding fails the target.
-# ctest keeps the two cores only about half busy (its rig and real-time tests mostly wait: 144 s
-# of CPU in 137 s, docs/build.md), so the fuzzer is built beside it, at the lowest priority, rather
-# than after it, in the sanitized build (build-asan), where make test-asan then finds its libraries
-# built. That build's output goes to build-asan/fuzz-build.log and is shown if it fails.
+# The suite, 882 tests two at a time. The loader fuzzer's 60-second smoke (issue 8) runs in
+# `make test-asan`, which has the sanitized clang build it needs: built inside `make test`, that
+# build kept a newcomer's first `make test` waiting about five minutes longer (docs/build.md,
+# "make test in a fresh clone").
 test: build
-	$(MAKE) --no-print-directory -j 2 suite fuzz-build-beside
-	bash scripts/fuzz.sh build-asan 60
+	$(MAKE) --no-print-directory suite
 
 bench: build
 	bash scripts/bench.sh $(BUILD)
@@ -43,15 +41,16 @@ SECONDS ?= 60
 ASAN_TEST_JOBS ?= 2
 ASAN_ENV = ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0 \
 	UBSAN_OPTIONS=print_stacktrace=1
-.PHONY: test-asan asan-configure asan-build asan-suite fuzz fuzz-build-beside
+.PHONY: test-asan asan-configure asan-build asan-suite fuzz
 test-asan: asan-build
 	$(MAKE) --no-print-directory asan-suite
+	bash scripts/fuzz.sh build-asan 60
 
 # One sanitized build serves the suite and the fuzzer (RIGFLOW_FUZZ: the libraries carry its
 # coverage counters). clang, not g++: the fuzzer needs it, and it compiles the sanitized files
 # faster (docs/build.md).
 asan-configure: deps
-	CXX=clang++ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g1 -O1" \
+	CXX=clang++ bash scripts/configure.sh build-asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g1 -O1" \
 	  -DRIGFLOW_SANITIZE=ON -DRIGFLOW_FUZZ=ON > /dev/null
 
 asan-build: asan-configure
@@ -67,12 +66,6 @@ fuzz: asan-configure
 
 suite:
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
-
-# MAKEFLAGS is emptied so that the inner build does not share the jobs of the make that runs
-# the suite beside it.
-fuzz-build-beside: asan-configure
-	MAKEFLAGS= nice -n 19 cmake --build build-asan -j $(JOBS) --target loader_fuzz > build-asan/fuzz-build.log 2>&1 \
-	  || { tail -n 40 build-asan/fuzz-build.log; echo "make: the loader fuzzer did not build (build-asan/fuzz-build.log)"; exit 1; }
 
 # The fault-injected soak of the rig path (issue 8; docs/rig.md, "Soak"): emulator and
 # `rigflow rt` on UDP loopback at 1 kHz for MINUTES minutes with random faults.

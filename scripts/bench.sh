@@ -8,7 +8,7 @@ case "$build" in /*) ;; *) build="$root/$build" ;; esac
 jobs=${JOBS:-1}
 
 if [ ! -f "$build/CMakeCache.txt" ]; then
-  cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo
+  bash "$root/scripts/configure.sh" "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo
 fi
 cmake --build "$build" -j "$jobs" --target evaluation_bench linear_plant_bench tlip_bench rigflow rigflow-mpi
 

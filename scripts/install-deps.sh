@@ -4,7 +4,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake pkg-config
+  build-essential cmake ninja-build pkg-config
   libeigen3-dev libsundials-dev libyaml-cpp-dev
   libmuparser-dev libmatio-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
