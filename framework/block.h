@@ -184,6 +184,11 @@ class Block {
   // True for a block with a design of its own but no dependencies (an LQR on given A, B).
   virtual bool has_design() const { return false; }
 
+  // Why the block cannot start from continuous state x0 (a plant beyond its hard stops), or
+  // empty. The builder checks the state `initial:` gives, or the declared one, and reports the
+  // reason at the key; Simulator::set_initial_state (a sweep's runs) checks its own.
+  virtual std::string initial_state_problem(const Eigen::VectorXd& /*x0*/) const { return {}; }
+
   // A picture to draw after an offline run (a scope), or null.
   virtual const PictureRequest* picture_request() const { return nullptr; }
 

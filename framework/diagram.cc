@@ -305,13 +305,20 @@ class DiagramBuilder {
     for (size_t i = 0; i < specs_.size(); ++i) {
       const BlockSpec& b = *specs_[i];
       const YAML::Node initial = b.node["initial"];
-      if (!initial.IsDefined()) continue;
       const Block& block = *diagram_.blocks_[i];
+      if (!initial.IsDefined()) {
+        const std::string problem = block.initial_state_problem(block.initial_state());
+        if (!problem.empty())
+          throw UserError(b.where, "block '" + b.name + "': " + problem + " (the declared initial state; give 'initial')");
+        continue;
+      }
       Eigen::VectorXd x0 = read_vector(initial, *b.scope, b.file);
       if (x0.size() != block.num_states())
         throw UserError(location_of(initial, b.file), "block '" + b.name + "': 'initial' has " +
                                                           std::to_string(x0.size()) + " values but the block has " +
                                                           std::to_string(block.num_states()) + " states");
+      const std::string problem = block.initial_state_problem(x0);
+      if (!problem.empty()) throw UserError(location_of(initial, b.file), "block '" + b.name + "': " + problem);
       diagram_.set_initial_state(static_cast<int>(i), x0);
     }
   }

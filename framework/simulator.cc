@@ -70,6 +70,8 @@ void Simulator::set_initial_state(int block, const Eigen::VectorXd& x0) {
   if (x0.size() != b.num_states())
     throw std::invalid_argument("initial state of '" + b.name() + "' needs " + std::to_string(b.num_states()) +
                                 " values, got " + std::to_string(x0.size()));
+  const std::string problem = b.initial_state_problem(x0);
+  if (!problem.empty()) throw std::invalid_argument("initial state of '" + b.name() + "': " + problem);
   ws_.initial_states.segment(compiled_.state_offset(block), x0.size()) = x0;
 }
 

@@ -19,6 +19,13 @@
 //     M1 = m1 (l1/2)^2/2 + J1/2 + m2 l1^2/2 + J2/2 + m3 l1^2/2 + m4 l1^2/2
 //     M2 = m3 (l2/2)^2/2 + J3/2 + m4 l2^2/2 + J4/2,   M3 = m3 l1 l2/2 + m4 l1 l2
 //     M4 = -g l1 (m1/2 + m2 + m3 + m4),               M5 = -g l2 (m3/2 + m4)
+//   Hard stops (optional, blocks/plants/hard_stop.h): `tilt_stops: [lo, hi]` on theta1 (the floor;
+//   |lo|, |hi| <= pi/2, where the lower link lies flat) and `joint_stops: [lo, hi]` on theta2
+//   (|lo|, |hi| <= pi). Inelastic: at an impact of coordinate i the impulse acts on q_i alone, so
+//   q_i' becomes 0 and M's coupling carries the other rate on: M dq' = [P, 0] (tilt) or [0, P]
+//   (joint). Held, q_i'' = 0 and the other row of M q'' = tau - C - G gives the other
+//   acceleration; the stop's reaction r_i = (M q'')_i - (tau - C - G)_i must push away from the
+//   stop, and the coordinate lifts off when it would have to pull.
 //   Errata fixed (see docs/pendulum.md): J1, J2 enter M1 linearly (printed squared); C row 2 has
 //   theta1'^2 (printed theta1'); the back-EMF term is +(Kt Kb/R) theta2' on the left (damping).
 //
@@ -32,6 +39,7 @@
 //   dE/dt = theta2' ((Kt/R) V - (B + Kt Kb/R) theta2').
 #pragma once
 
+#include "blocks/plants/hard_stop.h"
 #include "framework/registry.h"
 
 namespace rigflow {
@@ -53,17 +61,37 @@ struct TlipCoefficients {
 };
 TlipCoefficients tlip_coefficients(const TlipParameters& p);
 
+struct TlipStops {
+  HardStop tilt, joint;  // on theta1 and on theta2
+};
+
 class Tlip : public Block {
  public:
-  explicit Tlip(const TlipParameters& parameters, const Eigen::Vector4d& x0 = Eigen::Vector4d::Zero());
+  explicit Tlip(const TlipParameters& parameters, const Eigen::Vector4d& x0 = Eigen::Vector4d::Zero(),
+                const TlipStops& stops = {});
   std::string type_name() const override { return "tlip"; }
   void calc_outputs(const Context& context) const override;
   void calc_derivatives(const Context& context) const override;
+  void calc_zero_crossings(const Context& context) const override;
+  void update_modes(const Context& context) const override;
+  void on_zero_crossing(const Context& context, int index, int direction) const override;
+  std::string initial_state_problem(const Eigen::VectorXd& x0) const override;
   const TlipParameters& parameters() const { return parameters_; }
 
  private:
+  // The accelerations [theta1'', theta2''] and the stops' reactions for the given contacts.
+  struct Motion {
+    double acceleration[2], reaction[2];
+  };
+  Motion motion(const double* x, double voltage, const StopContact contact[2]) const;
+  // An inelastic impact of coordinate `which` (0 tilt, 1 joint) on `side`, the other held or not.
+  void impact(double* x, int which, StopContact side, bool other_held) const;
+  const HardStop& stop(int which) const { return which == 0 ? stops_.tilt : stops_.joint; }
+  bool has_stops() const { return stops_.tilt.enabled() || stops_.joint.enabled(); }
+
   TlipParameters parameters_;
   TlipCoefficients c_;
+  TlipStops stops_;
 };
 
 void register_tlip(BlockRegistry& registry);

@@ -8,36 +8,13 @@
 #include "framework/block_evaluator.h"
 #include "framework/control/linearize.h"
 #include "framework/control/trim.h"
+#include "tests/blocks/plants/tlip_energy_reference.h"
 #include "tests/support/test_support.h"
 
 namespace rigflow::testing {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-// Energy of the pendulum from first principles: point masses m1 (middle of the lower link),
-// m2 (the joint), m3 (middle of the upper link), m4 (end of the upper link), plus rotational
-// inertias J1, J2 turning with theta1, J3, J4 with theta1 + theta2 and Jm with theta2.
-double cartesian_energy(const TlipParameters& p, double theta1, double rate1, double theta2, double rate2) {
-  const double absolute = theta1 + theta2, absolute_rate = rate1 + rate2;
-  struct Point {
-    double mass, along_lower, along_upper;
-  };
-  const Point points[] = {{p.m1, p.l1 / 2, 0}, {p.m2, p.l1, 0}, {p.m3, p.l1, p.l2 / 2}, {p.m4, p.l1, p.l2}};
-  double energy = 0;
-  for (const Point& q : points) {
-    const double horizontal_velocity =
-        q.along_lower * std::cos(theta1) * rate1 + q.along_upper * std::cos(absolute) * absolute_rate;
-    const double vertical_velocity =
-        -q.along_lower * std::sin(theta1) * rate1 - q.along_upper * std::sin(absolute) * absolute_rate;
-    const double height = q.along_lower * std::cos(theta1) + q.along_upper * std::cos(absolute);
-    energy += 0.5 * q.mass * (horizontal_velocity * horizontal_velocity + vertical_velocity * vertical_velocity) +
-              q.mass * p.g * height;
-  }
-  energy += 0.5 * (p.J1 + p.J2) * rate1 * rate1 + 0.5 * (p.J3 + p.J4) * absolute_rate * absolute_rate +
-            0.5 * p.Jm * rate2 * rate2;
-  return energy;
-}
 
 TEST(Tlip, ConservesEnergyWithoutDampingBackEmfOrVoltage) {
   ResultTable table = simulate_text(R"(
