@@ -3,12 +3,15 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <regex>
+#include <stdexcept>
 #include <set>
 #include <vector>
 
 #include "framework/values.h"
+#include "blocks/control/guard_program.h"
 #include "framework/yaml_reader.h"
 #include "hwio/protocol.h"
 
@@ -57,7 +60,7 @@ struct Reader {
 RigChannelSpec read_channel(const Reader& reader, const YAML::Node& node, bool actuator) {
   std::vector<std::string> keys = {"channel", "port", "scale", "offset"};
   if (actuator) keys.insert(keys.end(), {"limits", "rate_limit", "safe"});
-  if (!actuator) keys.push_back("stuck_timeout");
+  if (!actuator) keys.insert(keys.end(), {"name", "limits", "stuck_timeout"});
   reader.check_keys(node, keys, actuator ? "an actuator" : "a sensor");
   RigChannelSpec channel;
   channel.where = location_of(node, reader.file);
@@ -92,6 +95,18 @@ RigChannelSpec read_channel(const Reader& reader, const YAML::Node& node, bool a
   if (!actuator) {
     channel.stuck_timeout = reader.number(node, "stuck_timeout", 0.0, dimension::kTime);
     if (channel.stuck_timeout < 0) reader.fail(node["stuck_timeout"], "'stuck_timeout' must not be negative");
+    channel.name = reader.text(node, "name", "");
+    static const std::regex identifier(R"(^[A-Za-z]\w*$)");
+    if (node["name"] && !std::regex_match(channel.name, identifier))
+      reader.fail(node["name"], "sensor name '" + channel.name +
+                                    "' is not a name (a letter, then letters, digits or '_')");
+    if (const YAML::Node limits = node["limits"]) {
+      if (!limits.IsSequence() || limits.size() != 2) reader.fail(limits, "'limits' must be [lowest, highest]");
+      channel.lowest = in_port_unit(limits[0], "limits");
+      channel.highest = in_port_unit(limits[1], "limits");
+      if (!(channel.lowest < channel.highest))
+        reader.fail(limits, "'limits' of sensor '" + port + "' are reversed: the lowest value comes first");
+    }
     return channel;
   }
   // The safety envelope is mandatory: no actuator without limits and a safe value.
@@ -114,6 +129,54 @@ RigChannelSpec read_channel(const Reader& reader, const YAML::Node& node, bool a
   return channel;
 }
 
+// arm_when's condition refers to sensors by their `name`; anything else it names that is not
+// a function (a name before '(') or muParser's constants is an error placed at the condition.
+void check_condition_names(const Reader& reader, const YAML::Node& node, const std::vector<RigChannelSpec>& sensors) {
+  const std::string text = node.Scalar();
+  static const std::regex word(R"([A-Za-z_]\w*)");
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), word); it != std::sregex_iterator(); ++it) {
+    const std::string name = it->str();
+    const std::size_t after = text.find_first_not_of(" \t", static_cast<std::size_t>(it->position() + it->length()));
+    const bool number_exponent = it->position() > 0 && std::isdigit(static_cast<unsigned char>(text[it->position() - 1]));
+    if (number_exponent || (after != std::string::npos && text[after] == '(')) continue;
+    if (name == "and" || name == "or" || name == "_pi" || name == "_e") continue;
+    if (std::any_of(sensors.begin(), sensors.end(), [&](const RigChannelSpec& s) { return s.name == name; })) continue;
+    std::string known;
+    for (const auto& sensor : sensors)
+      if (!sensor.name.empty()) known += (known.empty() ? "" : ", ") + sensor.name;
+    reader.fail(node, "'arm_when' refers to '" + name + "', which is not the name of a sensor" +
+                          (known.empty() ? std::string(" (no sensor has a 'name')") : " (the sensors are named " + known + ")"));
+  }
+}
+
+RigArmCondition read_arm_condition(const Reader& reader, const YAML::Node& node,
+                                   const std::vector<RigChannelSpec>& sensors) {
+  if (!node.IsMap()) reader.fail(node, "'arm_when' must be {condition: ..., dwell: ..., disarm_when_lost: ...}");
+  reader.check_keys(node, {"condition", "dwell", "disarm_when_lost"}, "arm_when");
+  RigArmCondition arm;
+  arm.condition = reader.text(node, "condition", "", true);
+  arm.where = location_of(node["condition"], reader.file);
+  check_condition_names(reader, node["condition"], sensors);
+  try {
+    GuardProgram program;
+    for (const auto& sensor : sensors)
+      if (!sensor.name.empty()) program.add_variable(sensor.name);
+    program.add_condition(arm.condition, 0.0, "'arm_when'");
+    GuardEvaluator compiled(program);  // muParser reads every expression now
+  } catch (const std::invalid_argument& e) {
+    reader.fail(node["condition"], std::string("'arm_when' must be a condition (comparisons joined by 'and' and 'or'): ") +
+                                       e.what());
+  }
+  arm.dwell = reader.number(node, "dwell", 0.0, dimension::kTime, true);
+  if (arm.dwell < 0) reader.fail(node["dwell"], "'dwell' must not be negative");
+  if (const YAML::Node lost = node["disarm_when_lost"]) {
+    if (!lost.IsScalar() || (lost.Scalar() != "true" && lost.Scalar() != "false"))
+      reader.fail(lost, "'disarm_when_lost' must be true or false");
+    arm.disarm_when_lost = lost.Scalar() == "true";
+  }
+  return arm;
+}
+
 }  // namespace
 
 RigSpec load_rig_text(const std::string& text, const std::string& file) {
@@ -121,7 +184,8 @@ RigSpec load_rig_text(const std::string& text, const std::string& file) {
   Reader reader{file, {}};
   reader.check_keys(root,
                     {"rigflow_rig", "name", "description", "transport", "period", "replaces", "sensors",
-                     "actuators", "watchdog", "sensor_timeout", "heartbeat", "max_consecutive_overruns"},
+                     "actuators", "watchdog", "sensor_timeout", "heartbeat", "max_consecutive_overruns", "arm_when",
+                     "max_saturated"},
                     "the rig file");
   if (!root["rigflow_rig"] || !root["rigflow_rig"].IsScalar() || root["rigflow_rig"].Scalar() != "1")
     reader.fail(root, "a rig file starts with 'rigflow_rig: 1' (the schema version)");
@@ -162,6 +226,9 @@ RigSpec load_rig_text(const std::string& text, const std::string& file) {
       RigChannelSpec channel = read_channel(reader, item, section[0] == 'a');
       if (!used.insert(channel.channel).second)
         reader.fail(item, "channel " + std::to_string(channel.channel) + " is used twice in '" + section + "'");
+      const auto same_name = [&](const RigChannelSpec& other) { return other.name == channel.name; };
+      if (!channel.name.empty() && std::any_of(rig.sensors.begin(), rig.sensors.end(), same_name))
+        reader.fail(item["name"], "sensor name '" + channel.name + "' is used twice");
       (section[0] == 'a' ? rig.actuators : rig.sensors).push_back(channel);
     }
   }
@@ -176,6 +243,9 @@ RigSpec load_rig_text(const std::string& text, const std::string& file) {
                 "host it has not heard from for a watchdog time)");
   rig.max_consecutive_overruns = reader.integer(root, "max_consecutive_overruns", rig.max_consecutive_overruns);
   if (rig.max_consecutive_overruns < 1) reader.fail(root["max_consecutive_overruns"], "must be at least 1");
+  rig.max_saturated = reader.number(root, "max_saturated", rig.max_saturated, dimension::kTime);
+  if (!(rig.max_saturated > 0)) reader.fail(root["max_saturated"], "'max_saturated' must be positive");
+  if (const YAML::Node arm = root["arm_when"]) rig.arm_when = read_arm_condition(reader, arm, rig.sensors);
   return rig;
 }
 

@@ -36,6 +36,11 @@ struct RigChannelSpec {
   double safe = 0.0;                // value when disarmed, on a fault, on the watchdog
   // Sensors only: a raw value unchanged for longer than this is a stuck sensor (0: no check).
   double stuck_timeout = 0.0;
+  // Sensors only, the interlock: while armed, a value outside [lowest, highest] is a safety
+  // stop (±inf: no limit). `name`: how arm_when refers to the sensor ("" : it cannot).
+  double lowest = -std::numeric_limits<double>::infinity();
+  double highest = std::numeric_limits<double>::infinity();
+  std::string name;
   SourceLocation where;
   // Raw values are plain counts, so scale, offset, limits and safe are all in the port's unit.
   // The first of them written with a unit (`scale: 1e-6 rad`) gives it; bind_rig checks it
@@ -43,6 +48,15 @@ struct RigChannelSpec {
   std::optional<Dimension> unit;
   std::string unit_key, unit_text;  // which value gave it, as written
   SourceLocation unit_where;
+};
+
+// `arm_when`: the host sends safe, unarmed commands until `condition` (over the sensors'
+// names, GuardProgram's syntax) has held for `dwell` s. Empty: arm at the first sensor frame.
+struct RigArmCondition {
+  std::string condition;
+  SourceLocation where;  // of the condition's text
+  double dwell = 0.0;
+  bool disarm_when_lost = false;  // armed and the condition fails: safety stop
 };
 
 struct RigSpec {
@@ -59,6 +73,9 @@ struct RigSpec {
   // firmware streams sensor frames only while a host frame arrived within `watchdog`.
   double heartbeat = 0.02;
   int max_consecutive_overruns = 10;
+  RigArmCondition arm_when;
+  // Host: an actuator clipped by its envelope for longer than this is a safety stop (s).
+  double max_saturated = std::numeric_limits<double>::infinity();
 };
 
 // The host's safety envelope for one actuator command: a non-finite value becomes the safe

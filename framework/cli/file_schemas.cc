@@ -44,8 +44,20 @@ Json channel_schema(bool actuator) {
         .set("safe", quantity("the value the firmware applies on a fault; mandatory, inside the limits"));
     required.push("limits").push("safe");
   } else {
-    channel["properties"].set("stuck_timeout", quantity("a sensor unchanged this long is a fault; a time (s). "
-                                                         "Default: 0 (not checked)"));
+    channel["properties"]
+        .set("name", Json::object()
+                         .set("type", Json::strings({"string"}))
+                         .set("pattern", R"(^[A-Za-z]\w*$)")
+                         .set("description", "how arm_when refers to this sensor"))
+        .set("limits", Json::object()
+                           .set("type", Json::strings({"array"}))
+                           .set("items", Json::object().set("type", Json::strings({"number", "string"})))
+                           .set("minItems", 2)
+                           .set("maxItems", 2)
+                           .set("description", "[lowest, highest] in the port's unit: outside them while armed, "
+                                               "a safety stop"))
+        .set("stuck_timeout", quantity("a sensor unchanged this long is a fault; a time (s). "
+                                       "Default: 0 (not checked)"));
   }
   return channel.set("required", required);
 }
@@ -69,6 +81,17 @@ Json transport_schema() {
         .set("then", Json::object().set("required", Json::strings({key})));
   };
   return transport.set("allOf", Json::array({needs("serial", "device"), needs("udp", "port")}));
+}
+
+Json arm_when_schema() {
+  Json arm = schema::closed_object("the host sends safe, unarmed commands until the condition has held for the dwell");
+  arm["properties"]
+      .set("condition", text("comparisons of expressions over the sensors' names, joined by and / or"))
+      .set("dwell", quantity("how long the condition must hold before arming; a time (s)"))
+      .set("disarm_when_lost", Json::object()
+                                   .set("type", Json::strings({"boolean"}))
+                                   .set("description", "armed and the condition fails: a safety stop. Default: false"));
+  return arm.set("required", Json::strings({"condition", "dwell"}));
 }
 
 Json list_of(const std::string& definition, const std::string& description) {
@@ -98,11 +121,15 @@ Json rig_schema() {
       .set("heartbeat", quantity("the host's keep-alive interval, shorter than the watchdog; a time (s)"))
       .set("max_consecutive_overruns", Json::object()
                                            .set("type", Json::strings({"integer", "string"}))
-                                           .set("description", "control periods in a row that may overrun"));
+                                           .set("description", "control periods in a row that may overrun"))
+      .set("arm_when", ref("arm_when"))
+      .set("max_saturated", quantity("an actuator clipped by its envelope longer than this is a safety stop; "
+                                     "a time (s). Default: no limit"));
   root.set("additionalProperties", false);
   root.set("required", Json::strings({"rigflow_rig", "transport"}));
   root.set("definitions", Json::object()
                               .set("transport", transport_schema())
+                              .set("arm_when", arm_when_schema())
                               .set("sensor", channel_schema(false))
                               .set("actuator", channel_schema(true)));
   return root;
