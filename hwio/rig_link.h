@@ -18,6 +18,7 @@
 #include "framework/compiled_diagram.h"
 #include "framework/realtime/realtime_executor.h"
 #include "hwio/faults.h"
+#include "hwio/interlocks.h"
 #include "hwio/protocol.h"
 #include "hwio/rig_file.h"
 #include "hwio/transport.h"
@@ -64,6 +65,9 @@ class HostLink : public realtime::RealtimeIo {
   long frames_lost() const { return tracker_.lost(); }
   long duplicates() const { return tracker_.duplicates(); }
   long sensor_timeouts() const { return timeouts_; }
+  // arm_when, the sensor limits and the saturation accounting (hwio/interlocks.h).
+  Interlocks& interlocks() { return interlocks_; }
+  const Interlocks& interlocks() const { return interlocks_; }
 
  private:
   bool receive();  // drains the transport; false on a transport error
@@ -74,6 +78,8 @@ class HostLink : public realtime::RealtimeIo {
   double period_;
   std::vector<int> sensor_offsets_, actuator_offsets_;
   std::vector<double> sensor_values_, command_values_, last_command_;
+  std::vector<double> asked_;  // armed: the diagram's commands before the envelope
+  Interlocks interlocks_;
   bool inputs_ok_ = true;  // logged: false on the tick whose inputs were lost
   std::vector<std::int32_t> last_raw_;         // per sensor: the last raw value ...
   std::vector<std::int64_t> raw_changed_;      // ... and when it last changed

@@ -15,7 +15,7 @@ using link::to_raw;
 using link::to_value;
 
 HostLink::HostLink(const RigSpec& rig, const CompiledDiagram& compiled, Transport& transport, double period)
-    : rig_(rig), transport_(transport), period_(period > 0 ? period : rig.period) {
+    : rig_(rig), transport_(transport), period_(period > 0 ? period : rig.period), interlocks_(rig, period_) {
   for (const auto& channel : rig.sensors) sensor_offsets_.push_back(output_signal_offset(compiled, channel));
   for (const auto& channel : rig.actuators) {
     actuator_offsets_.push_back(input_source_offset(compiled, channel));
@@ -31,6 +31,7 @@ HostLink::HostLink(const RigSpec& rig, const CompiledDiagram& compiled, Transpor
     stuck_messages_.push_back(stuck.str());
   }
   command_values_.assign(rig.actuators.size(), 0.0);
+  asked_.assign(rig.actuators.size(), 0.0);
   count_ = channel_count(rig.actuators);
   std::ostringstream message;
   message << "sensor time-out: no sensor frame from the rig for more than " << rig.sensor_timeout * 1e3 << " ms";
@@ -102,7 +103,7 @@ void HostLink::stop_heartbeats() {
   if (heartbeat_thread_.joinable()) heartbeat_thread_.join();
 }
 
-bool HostLink::read_inputs(std::int64_t, double) {
+bool HostLink::read_inputs(std::int64_t tick, double) {
   inputs_ok_ = false;
   if (!receive()) {
     failure_ = "the link to the rig failed (transport error)";
@@ -126,16 +127,31 @@ bool HostLink::read_inputs(std::int64_t, double) {
     failure_ = "emergency stop on the rig";
     return false;
   }
+  if (!interlocks_.check_sensors(tick, sensor_values_.data())) {
+    failure_ = interlocks_.message();
+    return false;
+  }
   for (std::size_t s = 0; s < sensor_offsets_.size(); ++s) signals_[sensor_offsets_[s]] = sensor_values_[s];
   inputs_ok_ = true;
   return true;
 }
 
-bool HostLink::write_outputs(std::int64_t, double) {
+bool HostLink::write_outputs(std::int64_t tick, double) {
+  if (!interlocks_.armed()) {  // the diagram runs, but the rig gets safe, unarmed commands
+    for (std::size_t a = 0; a < rig_.actuators.size(); ++a)
+      command_values_[a] = last_command_[a] = rig_.actuators[a].safe;
+    send(command_values_.data(), 0);
+    return true;
+  }
   for (std::size_t a = 0; a < actuator_offsets_.size(); ++a) {
     const RigChannelSpec& channel = rig_.actuators[a];
-    const double value = apply_envelope(channel, signals_[actuator_offsets_[a]], last_command_[a], period_);
-    command_values_[a] = last_command_[a] = value;
+    asked_[a] = signals_[actuator_offsets_[a]];
+    command_values_[a] = last_command_[a] = apply_envelope(channel, asked_[a], last_command_[a], period_);
+  }
+  // On a stop here the log shows the clipped commands of this tick; the executor sends safe ones.
+  if (!interlocks_.account_commands(tick, asked_.data(), command_values_.data())) {
+    failure_ = interlocks_.message();
+    return false;
   }
   send(command_values_.data(), flags::kArmed);
   return true;
@@ -167,7 +183,7 @@ std::vector<std::string> HostLink::log_columns() const {
   for (const auto& channel : rig_.actuators)
     columns.push_back("rig.command." + channel_name(channel));
   for (const char* name : {"rig.frames", "rig.crc_errors", "rig.lost", "rig.sensor_age", "rig.inputs_ok",
-                           "rig.sequence"})
+                           "rig.sequence", "rig.armed"})
     columns.push_back(name);
   return columns;
 }
@@ -182,6 +198,7 @@ void HostLink::fill_log_columns(double* values) const {
   values[at++] = static_cast<double>(monotonic_nanoseconds() - last_sensor_) * 1e-9;
   values[at++] = inputs_ok_ ? 1.0 : 0.0;
   values[at++] = static_cast<double>(tracker_.last());  // the last sensor frame accepted
+  values[at++] = interlocks_.armed() ? 1.0 : 0.0;
 }
 
 }  // namespace rigflow::hwio
