@@ -28,11 +28,12 @@ struct ReplayOptions {
 };
 
 // What the host link does offline: the logged sensor values go where the link put the
-// received ones; the commands pass the same safety envelope.
+// received ones; the commands pass the same safety envelope, and on the ticks the run was not
+// armed (its `rig.armed` column 0; logs without the column were armed throughout) they are safe.
 class ReplayIo : public realtime::RealtimeIo {
  public:
   ReplayIo(const hwio::RigSpec& rig, const CompiledDiagram& compiled, double period, const RtLog& log)
-      : rig_(rig), period_(period), inputs_ok_column_(log.column("rig.inputs_ok")) {
+      : rig_(rig), period_(period), inputs_ok_column_(log.column("rig.inputs_ok")), armed_column_(log.column("rig.armed")) {
     for (const auto& channel : rig.sensors) {
       sensor_offsets_.push_back(hwio::output_signal_offset(compiled, channel));
       sensor_columns_.push_back(required_column(log, "rig.sensor." + hwio::channel_name(channel)));
@@ -59,8 +60,10 @@ class ReplayIo : public realtime::RealtimeIo {
     return true;
   }
   bool write_outputs(std::int64_t, double) override {
+    const bool armed = armed_column_ < 0 || (*row_)[armed_column_] != 0;
     for (std::size_t a = 0; a < actuator_offsets_.size(); ++a)
-      commands_[a] = last_[a] = hwio::apply_envelope(rig_.actuators[a], signals_[actuator_offsets_[a]], last_[a], period_);
+      commands_[a] = last_[a] = armed ? hwio::apply_envelope(rig_.actuators[a], signals_[actuator_offsets_[a]], last_[a], period_)
+                                      : rig_.actuators[a].safe;
     return true;
   }
   void write_safe_outputs() override {}
@@ -69,7 +72,7 @@ class ReplayIo : public realtime::RealtimeIo {
  private:
   const hwio::RigSpec& rig_;
   double period_;
-  int inputs_ok_column_;
+  int inputs_ok_column_, armed_column_;
   std::vector<int> sensor_offsets_, sensor_columns_, actuator_offsets_;
   std::vector<double> last_, commands_;
   double* signals_ = nullptr;

@@ -45,7 +45,7 @@ void block_stop_signals() {
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
 }
 
-bool wait_running(realtime::RealtimeExecutor& executor) {
+bool wait_running(realtime::RealtimeExecutor& executor, const std::function<void()>& each_poll) {
   sigset_t set;
   sigemptyset(&set);
   sigaddset(&set, SIGINT);
@@ -56,6 +56,7 @@ bool wait_running(realtime::RealtimeExecutor& executor) {
       executor.request_stop();
       return true;
     }
+    if (each_poll) each_poll();
   }
   return false;
 }

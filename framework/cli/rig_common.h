@@ -2,6 +2,7 @@
 // for a rig, executor options from a rig file, and stopping on SIGINT/SIGTERM.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -24,6 +25,7 @@ realtime::RealtimeOptions realtime_options(const hwio::RigSpec& rig, double peri
 // Blocks SIGINT and SIGTERM in this thread and every thread it starts later.
 void block_stop_signals();
 // Waits while the executor runs; on SIGINT/SIGTERM asks it to stop. True if a signal came.
-bool wait_running(realtime::RealtimeExecutor& executor);
+// `each_poll`, if given, is called every 20 ms meanwhile (on this thread).
+bool wait_running(realtime::RealtimeExecutor& executor, const std::function<void()>& each_poll = {});
 
 }  // namespace rigflow::cli

@@ -1,7 +1,9 @@
 // rigflow rt DIAGRAM --rig RIG: runs a diagram's controller in real time against the rig (or
 // the rig emulator). Arms (pre-flight, actuators at their safe values, first sensor frame),
 // runs, disarms. Ctrl-C or SIGTERM: safe values sent, log flushed, statistics printed, exit 0.
-// A lost link or a sensor time-out: safe state, a clear error, exit 1, the log complete.
+// A lost link or a sensor time-out: safe state, a clear error, exit 1, the log complete. The
+// rig file's interlocks (hwio/interlocks.h) hold the commands safe until arm_when has held for
+// its dwell, and stop the same way on a sensor limit, a lost arm_when or a long saturation.
 #include <csignal>
 #include <iostream>
 #include <memory>
@@ -18,7 +20,7 @@ namespace {
 
 struct RtOptions {
   std::string diagram, rig, log;
-  double duration = 0, period = 0, connect_timeout = 2.0;
+  double duration = 0, period = 0, connect_timeout = 2.0, arm_timeout = -1;
   int cpu = -1;
   bool no_realtime = false, no_block_timing = false;
   MonitorCliOptions monitor;  // --monitor (rt_monitor.h)
@@ -33,6 +35,7 @@ int run_rt(const RtOptions& o) {
   auto monitor = RtMonitor::create(o.monitor, *compiled, options);  // null without --monitor
   auto transport = hwio::open_transport(rig.transport, /*firmware_side=*/false);
   hwio::HostLink link(rig, *compiled, *transport, options.period);
+  link.interlocks().set_arm_timeout(o.arm_timeout);
   std::unique_ptr<realtime::CsvLog> log;
   if (!o.log.empty()) log = std::make_unique<realtime::CsvLog>(o.log, replay_preamble(o.diagram, o.rig, options.period));
   realtime::RealtimeExecutor executor(*compiled, options, &link, log.get());
@@ -47,15 +50,26 @@ int run_rt(const RtOptions& o) {
               << (link.heartbeats_received() > 0 ? " (its heartbeats arrive: it does not hear the host)" : "") << "\n";
     return 1;
   }
-  std::cerr << "rt: armed\n";
+  const hwio::Interlocks& interlocks = link.interlocks();
+  if (interlocks.has_condition())
+    std::cerr << "rt: connected; commands stay safe until arm_when '" << rig.arm_when.condition << "' holds for "
+              << rig.arm_when.dwell << " s\n";
   // Until the loop's first command, heartbeats keep the firmware streaming (docs/rig-protocol.md).
   link.start_heartbeats();
   realtime::LoopHooks hooks;
   hooks.loop_begin = [&link] { link.stop_heartbeats(); };
   executor.start(hooks);
-  const bool interrupted = wait_running(executor);
+  bool told_armed = false;
+  const auto tell_armed = [&] {
+    if (told_armed || !interlocks.armed()) return;
+    told_armed = true;
+    std::cerr << "rt: armed at tick " << interlocks.armed_at_tick() << "\n";
+  };
+  const bool interrupted = wait_running(executor, tell_armed);
   const realtime::StopReason reason = executor.wait();
+  tell_armed();
   std::cout << executor.statistics().report(options.period);
+  std::cout << interlocks.saturation_report();
   std::cout << "link: " << link.frames_received() << " sensor frames, " << link.frames_lost() << " lost, "
             << link.duplicates() << " duplicated or late, " << link.crc_errors() << " with a bad CRC; "
             << link.heartbeats_sent() << " heartbeats sent, " << link.heartbeats_received() << " received\n";
@@ -66,6 +80,11 @@ int run_rt(const RtOptions& o) {
   if (reason == realtime::StopReason::kOverruns) {
     std::cerr << "error: " << options.max_consecutive_overruns
               << " consecutive overruns; actuators set to their safe values\n";
+    return 1;
+  }
+  if (interlocks.has_condition() && interlocks.armed_at_tick() < 0 && !interrupted) {
+    std::cerr << "error: never armed in the run's " << o.duration << " s: " << interlocks.unmet_condition()
+              << "; actuators kept at their safe values\n";
     return 1;
   }
   std::cerr << "rt: disarmed (" << (interrupted ? "signal" : realtime::to_string(reason)) << ")\n";
@@ -84,6 +103,10 @@ Action add_rt_command(CLI::App& app) {
   cmd->add_option("--period", o->period, "period in seconds (default: the rig file's)")->check(CLI::PositiveNumber);
   cmd->add_option("--cpu", o->cpu, "pin the loop thread to this CPU");
   cmd->add_option("--connect-timeout", o->connect_timeout, "seconds to wait for the rig's first frame");
+  cmd->add_option("--arm-timeout", o->arm_timeout,
+                  "seconds the rig file's arm_when may take to hold for its dwell; then safe state, exit 1 "
+                  "(default: wait)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--no-realtime", o->no_realtime, "do not ask for SCHED_FIFO and mlockall");
   cmd->add_flag("--no-block-timing", o->no_block_timing,
                 "do not time each block (saves two clock reads per block per tick; the report then has no per-block table)");
