@@ -3,6 +3,7 @@
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
+#include <iomanip>
 #include <sstream>
 #include <stdexcept>
 
@@ -66,7 +67,10 @@ Interlocks::Interlocks(const RigSpec& rig, double period) : rig_(rig), period_(p
 
 Interlocks::~Interlocks() = default;
 
-void Interlocks::set_arm_timeout(double seconds) { timeout_tick_ = seconds < 0 ? -1 : ticks_in(seconds, period_); }
+void Interlocks::set_arm_timeout(double seconds) {
+  arm_timeout_ = seconds;
+  timeout_tick_ = seconds < 0 ? -1 : ticks_in(seconds, period_);
+}
 
 void Interlocks::load_values(const double* sensor_values) {
   if (!evaluator_) return;
@@ -110,8 +114,9 @@ bool Interlocks::check_sensors(std::int64_t tick, const double* sensor_values) {
     if (armed()) return true;  // arm_when holds, and the limits lie around it
     if (timeout_tick_ >= 0 && tick >= timeout_tick_) {
       const int used = std::snprintf(message_, sizeof message_,
-                                     "not armed within the arm time-out (%.6g s, tick %" PRId64 "): arm_when '%s' %s; ",
-                                     seconds, tick, rig_.arm_when.condition.c_str(),
+                                     "not armed within the arm time-out of %.6g s: at tick %" PRId64
+                                     " (%.6g s) arm_when '%s' %s; ",
+                                     arm_timeout_, tick, seconds, rig_.arm_when.condition.c_str(),
                                      held_since_ >= 0 ? "held, but not yet for its dwell" : "does not hold");
       if (held_since_ < 0 && used > 0 && static_cast<std::size_t>(used) < sizeof message_)
         describe_term(message_ + used, sizeof message_ - used);
@@ -169,7 +174,7 @@ std::string Interlocks::saturation_report() const {
   for (std::size_t a = 0; a < saturation_.size(); ++a) {
     const ActuatorSaturation& s = saturation_[a];
     const double share = armed_ticks_ > 0 ? 100.0 * static_cast<double>(s.clipped_ticks) / static_cast<double>(armed_ticks_) : 0;
-    out << "saturation: " << channel_name(rig_.actuators[a]) << " clipped in " << s.clipped_ticks << " of "
+    out << std::setprecision(3) << "saturation: " << channel_name(rig_.actuators[a]) << " clipped in " << s.clipped_ticks << " of "
         << armed_ticks_ << " armed ticks (" << share << " %), longest run " << s.longest_run << " ticks ("
         << static_cast<double>(s.longest_run) * period_ * 1e3 << " ms)\n";
   }

@@ -69,7 +69,7 @@ TEST(Interlocks, TheArmTimeOutNamesTheTermThatFailedAndItsValue) {
   EXPECT_EQ(feed(interlocks, 0, 300, -1.25, 0.1), 250);
   EXPECT_FALSE(interlocks.armed());
   EXPECT_EQ(std::string(interlocks.message()),
-            "not armed within the arm time-out (0.25 s, tick 250): arm_when 'abs(theta1) < 0.05 and abs(rate) < 0.2' "
+            "not armed within the arm time-out of 0.25 s: at tick 250 (0.25 s) arm_when 'abs(theta1) < 0.05 and abs(rate) < 0.2' "
             "does not hold; its term 'abs(theta1) < 0.05' fails: abs(theta1) = 1.25, not < 0.05");
   // The term with the most negative margin: here the rate (margin 0.2 - 3 = -2.8 against -0.01).
   Interlocks rate(rig, kPeriod);

@@ -164,7 +164,7 @@ TEST_F(InterlockLoop, AFallenPendulumIsNeverArmedAndTheArmTimeOutStopsTheRun) {
     EXPECT_GT(std::abs(records_[k].state[0] - 0.1356), 0.03) << "the pendulum came into the window at tick " << k;
   }
   const std::string message = link_->failure_message();
-  EXPECT_EQ(message.rfind("not armed within the arm time-out (0.5 s, tick 500): arm_when '", 0), 0u) << message;
+  EXPECT_EQ(message.rfind("not armed within the arm time-out of 0.5 s: at tick 500 (0.5 s) arm_when '", 0), 0u) << message;
   // The term named is the one with the most negative margin, from the values the plant sent at
   // the last tick (the shipped arm_when's terms, written out here).
   double sent[4];

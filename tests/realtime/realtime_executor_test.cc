@@ -232,7 +232,10 @@ TEST(RealtimeExecutor, ModedLoopAllocatesNothingAndLocksNoMutex) {
 
 // The same on the rig path as `rigflow rt` runs it: the pendulum's controller with the plant
 // replaced by the rig (replaced blocks left out of the compiled schedule), the real HostLink decoding sensor frames,
-// checking the safety envelope and encoding commands, over an in-memory rig.
+// checking the safety envelope and encoding commands, over an in-memory rig. The rig file's
+// interlocks run too: the in-memory rig's wobble passes through arm_when's window for about 60
+// ticks in every 200, so the loop evaluates arm_when unarmed, arms after its dwell, and then
+// checks the sensor limits and counts saturation on every tick.
 TEST(RealtimeExecutor, RigLoopWithReplacedBlocksAllocatesNothingAndLocksNoMutex) {
   hwio::RigSpec rig = hwio::load_rig_file(source_path("diagrams/rigs/tlip_udp.yaml"));
   rig.sensor_timeout = 1.0;  // a loaded test machine may be slow to start the loop
@@ -253,6 +256,9 @@ TEST(RealtimeExecutor, RigLoopWithReplacedBlocksAllocatesNothingAndLocksNoMutex)
   EXPECT_GT(executor.statistics().ticks, 20);
   EXPECT_GE(transport.frames_answered(), executor.statistics().ticks);  // every tick sent its commands
   EXPECT_EQ(link.frames_lost(), 0);
+  ASSERT_FALSE(rig.arm_when.condition.empty());
+  EXPECT_GT(link.interlocks().armed_at_tick(), 0);  // unarmed ticks first, then armed ones
+  EXPECT_GT(link.interlocks().armed_ticks(), 20);
   EXPECT_EQ(allocations_on_watched.load(), 0);
   EXPECT_EQ(mutex_locks_on_watched.load(), 0);
 }

@@ -1,0 +1,72 @@
+// Issue 16's scenario with real processes on 127.0.0.1: the rig emulator's pendulum lies fallen
+// when `rigflow rt diagrams/tlip_momentum.yaml --rig diagrams/rigs/tlip_udp.yaml` starts. The
+// shipped rig file's arm_when keeps rt from ever arming: the firmware only ever applies the
+// safe 0 V, and `--arm-timeout` ends the run with exit status 1 and the term that failed.
+// (Limits, saturation and disarm_when_lost tick by tick: rig_interlock_loop_test.cc.)
+#include <cmath>
+#include <regex>
+#include <string>
+
+#include "tests/hwio/loopback_support.h"
+
+namespace rigflow::testing {
+namespace rig_interlock_test {
+
+TEST_F(RigLoopback, AFallenPendulumIsNeverArmedAndTheArmTimeOutEndsTheRun) {
+  std::string rig = file_text(private_rig("diagrams/rigs/tlip_udp.yaml"));
+  // The shared test machine stalls for longer than the real rig's time-outs (see
+  // rig_bicycle_test.cc); the interlocks are what this test is about.
+  rig.replace(rig.find("sensor_timeout: 10 ms"), 21, "sensor_timeout: 200 ms");
+  rig.replace(rig.find("watchdog: 50 ms"), 15, "watchdog: 250 ms");
+  std::ofstream(path("tlip_udp.yaml")) << rig;
+  std::string plant = file_text(source_path("diagrams/rigs/tlip_plant.yaml"));
+  const std::string upright = "initial: [0.1370, -0.0015, -0.3517, 0.0]";
+  ASSERT_NE(plant.find(upright), std::string::npos);
+  plant.replace(plant.find(upright), upright.size(), "initial: [2.5, 0.0, -0.3517, 0.0]");  // lying on the floor
+  std::ofstream(path("fallen_plant.yaml")) << plant;
+
+  const pid_t rt = start_pendulum_rt_first(path("tlip_udp.yaml"), 6, {"--arm-timeout", "1"});
+  const pid_t emulator = spawn_rigflow({"rig-emulator", "--rig", path("tlip_udp.yaml"), "--plant",
+                                        path("fallen_plant.yaml"), "--duration", "4", "--log", path("plant.csv")},
+                                       path("emulator.out"));
+  const CommandResult run = finished_rt(rt);
+  EXPECT_EQ(wait_exit(emulator), 0) << file_text(path("emulator.out.err"));
+  EXPECT_EQ(run.exit_code, 1) << run.err;
+  EXPECT_EQ(run.err.find("rt: armed"), std::string::npos) << run.err;
+  std::smatch stop;
+  ASSERT_TRUE(std::regex_search(run.err, stop,
+                                std::regex("error: not armed within the arm time-out of 1 s: at tick (\\d+) \\(")))
+      << run.err;
+  EXPECT_NE(run.err.find("does not hold; its term 'abs("), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("actuators set to their safe values"), std::string::npos) << run.err;
+  EXPECT_NE(run.out.find("saturation: plant.V[0] clipped in 0 of 0 armed ticks"), std::string::npos) << run.out;
+
+  // rt's log: never armed, only the safe 0 V sent, and the last tick is the one that gave up:
+  // the first computed tick at or after 1 s (an overrun may have skipped tick 1000 itself).
+  const Csv log = read_csv(path("rt.csv"));
+  expect_complete_log(run.out, log);
+  const int armed = log.column("rig.armed"), command = log.column("rig.command.plant.V[0]"), tick = log.column("tick");
+  ASSERT_GE(armed, 0);
+  for (const auto& row : log.rows) {
+    ASSERT_EQ(row[armed], 0) << "tick " << row[tick];
+    ASSERT_EQ(row[command], 0) << "tick " << row[tick];
+  }
+  EXPECT_EQ(log.rows.back()[tick], std::stod(stop[1].str()));
+  EXPECT_GE(log.rows.back()[tick], 1000);
+  if (log.rows.size() >= 2) {
+    EXPECT_LT(log.rows.end()[-2][tick], 1000);
+  }
+  // The plant's side: the pendulum stayed far outside the window and the motor was never armed.
+  const Csv emulated = read_csv(path("plant.csv"));
+  ASSERT_FALSE(emulated.rows.empty());
+  const int theta1 = emulated.column("plant.x[0]"), applied = emulated.column("firmware.applied.plant.V[0]"),
+            firmware_armed = emulated.column("firmware.armed");
+  for (const auto& row : emulated.rows) {
+    ASSERT_EQ(row[firmware_armed], 0);
+    ASSERT_EQ(row[applied], 0);
+    ASSERT_GT(std::abs(row[theta1] - 0.1356), 0.03);
+  }
+}
+
+}  // namespace rig_interlock_test
+}  // namespace rigflow::testing
