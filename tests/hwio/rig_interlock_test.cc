@@ -1,7 +1,8 @@
 // Issue 16's scenario with real processes on 127.0.0.1: the rig emulator's pendulum lies fallen
 // when `rigflow rt diagrams/tlip_momentum.yaml --rig diagrams/rigs/tlip_udp.yaml` starts. The
 // shipped rig file's arm_when keeps rt from ever arming: the firmware only ever applies the
-// safe 0 V, and `--arm-timeout` ends the run with exit status 1 and the term that failed.
+// safe 0 V, and `--arm-timeout` ends the run with exit status 1 and the term that failed;
+// `rigflow replay` reproduces the run's safe commands.
 // (Limits, saturation and disarm_when_lost tick by tick: rig_interlock_loop_test.cc.)
 #include <cmath>
 #include <regex>
@@ -56,6 +57,12 @@ TEST_F(RigLoopback, AFallenPendulumIsNeverArmedAndTheArmTimeOutEndsTheRun) {
   if (log.rows.size() >= 2) {
     EXPECT_LT(log.rows.end()[-2][tick], 1000);
   }
+  // Replay reproduces the run: on its unarmed ticks the commands are the safe values, not the
+  // controller's (which asked for the 12 V limit all along).
+  const CommandResult replay = run_rigflow("replay " + source_path("diagrams/tlip_momentum.yaml") + " --log " +
+                                           path("rt.csv") + " --rig " + path("tlip_udp.yaml"));
+  EXPECT_EQ(replay.exit_code, 0) << replay.err;
+  EXPECT_NE(replay.out.find("reproduced bit for bit"), std::string::npos) << replay.out << replay.err;
   // The plant's side: the pendulum stayed far outside the window and the motor was never armed.
   const Csv emulated = read_csv(path("plant.csv"));
   ASSERT_FALSE(emulated.rows.empty());
