@@ -263,6 +263,43 @@ TEST(RealtimeExecutor, RigLoopWithReplacedBlocksAllocatesNothingAndLocksNoMutex)
   EXPECT_EQ(mutex_locks_on_watched.load(), 0);
 }
 
+// The interlocks' stops, formatting their messages on the loop thread, allocate nothing either:
+// a sensor limit the in-memory rig's wobble crosses once armed (theta1 reaches 0.2346 rad), and
+// an arm time-out with an arm_when the wobble never meets.
+StopReason run_interlocked_rig_loop(hwio::RigSpec rig, double arm_timeout, std::string* message) {
+  rig.sensor_timeout = 1.0;
+  Diagram diagram =
+      build_diagram(load_diagram_file(source_path("diagrams/tlip_momentum.yaml")), hwio::standard_and_hwio_registry());
+  CompileOptions compile;
+  for (const std::string& name : rig.replaces) compile.replaced_blocks.push_back(diagram.block_index(name));
+  const CompiledDiagram compiled(std::move(diagram), compile);
+  hwio::InMemoryRig transport(rig);
+  hwio::HostLink link(rig, compiled, transport);
+  link.interlocks().set_arm_timeout(arm_timeout);
+  CollectingLog log;
+  RealtimeExecutor executor(compiled, quiet_options(0.001, 1.0), &link, &log);
+  EXPECT_TRUE(link.wait_for_rig(1.0));
+  executor.start({[] { watched = true; }, [] { watched = false; }});
+  const StopReason reason = executor.wait();
+  *message = link.failure_message();
+  return reason;
+}
+
+TEST(RealtimeExecutor, InterlockStopsOnTheRigLoopAllocateNothing) {
+  hwio::RigSpec rig = hwio::load_rig_file(source_path("diagrams/rigs/tlip_udp.yaml"));
+  rig.sensors[0].highest = 0.2;
+  std::string message;
+  EXPECT_EQ(run_interlocked_rig_loop(rig, -1, &message), StopReason::kIoFailure);
+  EXPECT_EQ(message.rfind("sensor limit: channel 0 (plant.x[0], theta1) reads 0.2", 0), 0u) << message;
+  rig = hwio::load_rig_file(source_path("diagrams/rigs/tlip_udp.yaml"));
+  rig.arm_when.condition = "theta1 > 1";
+  EXPECT_EQ(run_interlocked_rig_loop(rig, 0.05, &message), StopReason::kIoFailure);
+  EXPECT_EQ(message.rfind("not armed within the arm time-out of 0.05 s: at tick ", 0), 0u) << message;
+  EXPECT_NE(message.find("its term 'theta1 > 1' fails: theta1 = "), std::string::npos) << message;
+  EXPECT_EQ(allocations_on_watched.load(), 0);
+  EXPECT_EQ(mutex_locks_on_watched.load(), 0);
+}
+
 // A log consumer that blocks until released: the writer thread is stuck inside it.
 class StalledLog : public LogConsumer {
  public:
