@@ -75,5 +75,56 @@ TEST_F(RigLoopback, AFallenPendulumIsNeverArmedAndTheArmTimeOutEndsTheRun) {
   }
 }
 
+// A limit crossed while armed, seen in rt's own log: θ2's upper limit is moved to −0.3505 rad,
+// between Table 2's start (−0.3517) and the trim the controller brings it to (−0.349), so a
+// balancing run must cross it (a falling one crosses another limit first). The stop comes on
+// the tick whose sensor frame first lies outside a limit: the log's last row.
+TEST_F(RigLoopback, ALimitCrossedWhileArmedStopsOnTheTickOfTheCrossing) {
+  std::string rig = file_text(private_rig("diagrams/rigs/tlip_udp.yaml"));
+  rig.replace(rig.find("sensor_timeout: 10 ms"), 21, "sensor_timeout: 200 ms");
+  rig.replace(rig.find("watchdog: 50 ms"), 15, "watchdog: 250 ms");
+  const std::string theta2_limits = "limits: [-1.2, 1.2]";
+  ASSERT_NE(rig.find(theta2_limits), std::string::npos);
+  rig.replace(rig.find(theta2_limits), theta2_limits.size(), "limits: [-1.2, -0.3505]");
+  std::ofstream(path("tlip_udp.yaml")) << rig;
+  const pid_t rt = start_pendulum_rt_first(path("tlip_udp.yaml"), 8, {"--arm-timeout", "5"});
+  const pid_t emulator = start_pendulum_emulator(path("tlip_udp.yaml"), 10, {"--log", path("plant.csv")});
+  const CommandResult run = finished_rt(rt);
+  kill(emulator, SIGTERM);
+  wait_exit(emulator);
+  EXPECT_EQ(run.exit_code, 1) << run.err;
+  EXPECT_NE(run.err.find("rt: armed at tick"), std::string::npos) << run.err;
+  std::smatch stop;
+  ASSERT_TRUE(std::regex_search(run.err, stop, std::regex("error: sensor limit: channel (\\d) \\(plant\\.x\\[\\d\\], \\w+\\) "
+                                                          "reads \\S+ at tick (\\d+) ")))
+      << run.err;
+  const Csv log = read_csv(path("rt.csv"));
+  expect_complete_log(run.out, log);
+  const int tick = log.column("tick"), armed = log.column("rig.armed");
+  const double lowest[4] = {-0.15, -1.7, -1.2, -8}, highest[4] = {0.45, 1.7, -0.3505, 8};  // as in tlip_udp.yaml here
+  std::size_t crossing = log.rows.size();
+  int channel = -1;
+  for (std::size_t r = 0; r < log.rows.size() && channel < 0; ++r) {
+    if (log.rows[r][armed] == 0) continue;
+    for (int s = 0; s < 4; ++s) {
+      const double value = log.rows[r][log.column("rig.sensor.plant.x[" + std::to_string(s) + "]")];
+      if (value < lowest[s] || value > highest[s]) {
+        crossing = r;
+        channel = s;
+        break;
+      }
+    }
+  }
+  ASSERT_LT(crossing, log.rows.size()) << "no armed row outside the limits";
+  EXPECT_EQ(crossing, log.rows.size() - 1) << "the run went on after the crossing";
+  EXPECT_EQ(std::to_string(channel), stop[1].str());
+  EXPECT_EQ(log.rows[crossing][tick], std::stod(stop[2].str()));
+  // The firmware got the safe values: its motor is at 0 V at the end of its log.
+  const Csv plant = read_csv(path("plant.csv"));
+  ASSERT_FALSE(plant.rows.empty());
+  EXPECT_EQ(plant.rows.back()[plant.column("firmware.applied.plant.V[0]")], 0);
+  EXPECT_EQ(plant.rows.back()[plant.column("firmware.armed")], 0);
+}
+
 }  // namespace rig_interlock_test
 }  // namespace rigflow::testing
