@@ -60,7 +60,8 @@ Interlocks::Interlocks(const RigSpec& rig, double period) : rig_(rig), period_(p
     if (node.kind == GuardCondition::kAnd || node.kind == GuardCondition::kOr) continue;
     const std::string left = trimmed(program_.expressions()[node.left].text);
     const std::string right = trimmed(program_.expressions()[node.right].text);
-    terms_.push_back({c, node.left, node.right, relation_of(node.kind), left + " " + relation_of(node.kind) + " " + right});
+    const char* relation = relation_of(node.kind);
+    terms_.push_back({c, node.left, node.right, relation, left + " " + relation + " " + right});
   }
   dwell_ticks_ = ticks_in(rig.arm_when.dwell, period);
 }
@@ -140,7 +141,8 @@ bool Interlocks::check_sensors(std::int64_t tick, const double* sensor_values) {
                                    "arm_when '%s' no longer holds at tick %" PRId64 " (%.6g s), disarmed "
                                    "(disarm_when_lost): ",
                                    rig_.arm_when.condition.c_str(), tick, seconds);
-    if (used > 0 && static_cast<std::size_t>(used) < sizeof message_) describe_term(message_ + used, sizeof message_ - used);
+    if (used > 0 && static_cast<std::size_t>(used) < sizeof message_)
+      describe_term(message_ + used, sizeof message_ - used);
     return false;
   }
   return true;
@@ -173,9 +175,10 @@ std::string Interlocks::saturation_report() const {
   std::ostringstream out;
   for (std::size_t a = 0; a < saturation_.size(); ++a) {
     const ActuatorSaturation& s = saturation_[a];
-    const double share = armed_ticks_ > 0 ? 100.0 * static_cast<double>(s.clipped_ticks) / static_cast<double>(armed_ticks_) : 0;
-    out << std::setprecision(3) << "saturation: " << channel_name(rig_.actuators[a]) << " clipped in " << s.clipped_ticks << " of "
-        << armed_ticks_ << " armed ticks (" << share << " %), longest run " << s.longest_run << " ticks ("
+    const double share =
+        armed_ticks_ > 0 ? 100.0 * static_cast<double>(s.clipped_ticks) / static_cast<double>(armed_ticks_) : 0;
+    out << std::setprecision(3) << "saturation: " << channel_name(rig_.actuators[a]) << " clipped in "
+        << s.clipped_ticks << " of " << armed_ticks_ << " armed ticks (" << share << " %), longest run " << s.longest_run << " ticks ("
         << static_cast<double>(s.longest_run) * period_ * 1e3 << " ms)\n";
   }
   return out.str();

@@ -137,7 +137,8 @@ void check_condition_names(const Reader& reader, const YAML::Node& node, const s
   for (auto it = std::sregex_iterator(text.begin(), text.end(), word); it != std::sregex_iterator(); ++it) {
     const std::string name = it->str();
     const std::size_t after = text.find_first_not_of(" \t", static_cast<std::size_t>(it->position() + it->length()));
-    const bool number_exponent = it->position() > 0 && std::isdigit(static_cast<unsigned char>(text[it->position() - 1]));
+    const auto before = static_cast<unsigned char>(it->position() > 0 ? text[it->position() - 1] : ' ');
+    const bool number_exponent = std::isdigit(before) != 0;  // the `e` of 1e-3
     if (number_exponent || (after != std::string::npos && text[after] == '(')) continue;
     if (name == "and" || name == "or" || name == "_pi" || name == "_e") continue;
     if (std::any_of(sensors.begin(), sensors.end(), [&](const RigChannelSpec& s) { return s.name == name; })) continue;
@@ -145,7 +146,8 @@ void check_condition_names(const Reader& reader, const YAML::Node& node, const s
     for (const auto& sensor : sensors)
       if (!sensor.name.empty()) known += (known.empty() ? "" : ", ") + sensor.name;
     reader.fail(node, "'arm_when' refers to '" + name + "', which is not the name of a sensor" +
-                          (known.empty() ? std::string(" (no sensor has a 'name')") : " (the sensors are named " + known + ")"));
+                          (known.empty() ? std::string(" (no sensor has a 'name')")
+                                         : " (the sensors are named " + known + ")"));
   }
 }
 
@@ -164,8 +166,8 @@ RigArmCondition read_arm_condition(const Reader& reader, const YAML::Node& node,
     program.add_condition(arm.condition, 0.0, "'arm_when'");
     GuardEvaluator compiled(program);  // muParser reads every expression now
   } catch (const std::invalid_argument& e) {
-    reader.fail(node["condition"], std::string("'arm_when' must be a condition (comparisons joined by 'and' and 'or'): ") +
-                                       e.what());
+    reader.fail(node["condition"],
+                std::string("'arm_when' must be a condition (comparisons joined by 'and' and 'or'): ") + e.what());
   }
   arm.dwell = reader.number(node, "dwell", 0.0, dimension::kTime, true);
   if (arm.dwell < 0) reader.fail(node["dwell"], "'dwell' must not be negative");

@@ -158,7 +158,8 @@ bool HostLink::write_outputs(std::int64_t tick, double) {
 }
 
 void HostLink::write_safe_outputs() {
-  for (std::size_t a = 0; a < rig_.actuators.size(); ++a) command_values_[a] = last_command_[a] = rig_.actuators[a].safe;
+  for (std::size_t a = 0; a < rig_.actuators.size(); ++a)
+    command_values_[a] = last_command_[a] = rig_.actuators[a].safe;
   // Twice: one lost datagram must not leave the actuators armed (the watchdog is the backstop).
   send(command_values_.data(), 0);
   send(command_values_.data(), 0);

@@ -33,7 +33,8 @@ struct ReplayOptions {
 class ReplayIo : public realtime::RealtimeIo {
  public:
   ReplayIo(const hwio::RigSpec& rig, const CompiledDiagram& compiled, double period, const RtLog& log)
-      : rig_(rig), period_(period), inputs_ok_column_(log.column("rig.inputs_ok")), armed_column_(log.column("rig.armed")) {
+      : rig_(rig), period_(period), inputs_ok_column_(log.column("rig.inputs_ok")),
+        armed_column_(log.column("rig.armed")) {
     for (const auto& channel : rig.sensors) {
       sensor_offsets_.push_back(hwio::output_signal_offset(compiled, channel));
       sensor_columns_.push_back(required_column(log, "rig.sensor." + hwio::channel_name(channel)));
@@ -62,7 +63,8 @@ class ReplayIo : public realtime::RealtimeIo {
   bool write_outputs(std::int64_t, double) override {
     const bool armed = armed_column_ < 0 || (*row_)[armed_column_] != 0;
     for (std::size_t a = 0; a < actuator_offsets_.size(); ++a)
-      commands_[a] = last_[a] = armed ? hwio::apply_envelope(rig_.actuators[a], signals_[actuator_offsets_[a]], last_[a], period_)
+      commands_[a] = last_[a] = armed ? hwio::apply_envelope(rig_.actuators[a], signals_[actuator_offsets_[a]],
+                                                             last_[a], period_)
                                       : rig_.actuators[a].safe;
     return true;
   }
