@@ -61,7 +61,7 @@ Interlocks::Interlocks(const RigSpec& rig, double period) : rig_(rig), period_(p
     const std::string left = trimmed(program_.expressions()[node.left].text);
     const std::string right = trimmed(program_.expressions()[node.right].text);
     const char* relation = relation_of(node.kind);
-    terms_.push_back({c, node.left, node.right, relation, left + " " + relation + " " + right});
+    terms_.push_back({c, node.left, node.right, relation, left + " " + relation + " " + right, left});
   }
   dwell_ticks_ = ticks_in(rig.arm_when.dwell, period);
 }
@@ -92,9 +92,8 @@ const Interlocks::Term& Interlocks::weakest_term() const {
 
 int Interlocks::describe_term(char* out, std::size_t size) const {
   const Term& term = weakest_term();
-  const std::string& left = program_.expressions()[term.left].text;
   return std::snprintf(out, size, "its term '%s' fails: %s = %.9g, not %s %.9g", term.text.c_str(),
-                       trimmed(left).c_str(), evaluator_->expression(term.left), term.relation,
+                       term.left_text.c_str(), evaluator_->expression(term.left), term.relation,
                        evaluator_->expression(term.right));
 }
 

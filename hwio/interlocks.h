@@ -56,6 +56,7 @@ class Interlocks {
     int left, right;     // expression indices
     const char* relation;
     std::string text;    // as written
+    std::string left_text;
   };
   void load_values(const double* sensor_values);
   const Term& weakest_term() const;

@@ -292,10 +292,11 @@ TEST(RealtimeExecutor, InterlockStopsOnTheRigLoopAllocateNothing) {
   EXPECT_EQ(run_interlocked_rig_loop(rig, -1, &message), StopReason::kIoFailure);
   EXPECT_EQ(message.rfind("sensor limit: channel 0 (plant.x[0], theta1) reads 0.2", 0), 0u) << message;
   rig = hwio::load_rig_file(source_path("diagrams/rigs/tlip_udp.yaml"));
-  rig.arm_when.condition = "theta1 > 1";
+  rig.arm_when.condition = "abs(theta1 - 0.1356) > 1";  // a left side longer than a short string holds
   EXPECT_EQ(run_interlocked_rig_loop(rig, 0.05, &message), StopReason::kIoFailure);
   EXPECT_EQ(message.rfind("not armed within the arm time-out of 0.05 s: at tick ", 0), 0u) << message;
-  EXPECT_NE(message.find("its term 'theta1 > 1' fails: theta1 = "), std::string::npos) << message;
+  EXPECT_NE(message.find("its term 'abs(theta1 - 0.1356) > 1' fails: abs(theta1 - 0.1356) = "), std::string::npos)
+      << message;
   EXPECT_EQ(allocations_on_watched.load(), 0);
   EXPECT_EQ(mutex_locks_on_watched.load(), 0);
 }
