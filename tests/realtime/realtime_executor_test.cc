@@ -264,8 +264,8 @@ TEST(RealtimeExecutor, RigLoopWithReplacedBlocksAllocatesNothingAndLocksNoMutex)
 }
 
 // The interlocks' stops, formatting their messages on the loop thread, allocate nothing either:
-// a sensor limit the in-memory rig's wobble crosses once armed (theta1 reaches 0.2346 rad), and
-// an arm time-out with an arm_when the wobble never meets.
+// a sensor limit the in-memory rig's wobble crosses once armed (theta1 reaches 0.2346 rad), an
+// arm time-out with an arm_when the wobble never meets, and arm_when lost (disarm_when_lost).
 StopReason run_interlocked_rig_loop(hwio::RigSpec rig, double arm_timeout, std::string* message) {
   rig.sensor_timeout = 1.0;
   Diagram diagram =
@@ -297,6 +297,10 @@ TEST(RealtimeExecutor, InterlockStopsOnTheRigLoopAllocateNothing) {
   EXPECT_EQ(message.rfind("not armed within the arm time-out of 0.05 s: at tick ", 0), 0u) << message;
   EXPECT_NE(message.find("its term 'abs(theta1 - 0.1356) > 1' fails: abs(theta1 - 0.1356) = "), std::string::npos)
       << message;
+  rig = hwio::load_rig_file(source_path("diagrams/rigs/tlip_udp.yaml"));
+  rig.arm_when.disarm_when_lost = true;  // the wobble leaves the window it armed in
+  EXPECT_EQ(run_interlocked_rig_loop(rig, -1, &message), StopReason::kIoFailure);
+  EXPECT_NE(message.find("no longer holds at tick "), std::string::npos) << message;
   EXPECT_EQ(allocations_on_watched.load(), 0);
   EXPECT_EQ(mutex_locks_on_watched.load(), 0);
 }
