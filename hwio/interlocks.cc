@@ -101,6 +101,9 @@ bool Interlocks::check_sensors(std::int64_t tick, const double* sensor_values) {
   load_values(sensor_values);
   const double seconds = static_cast<double>(tick) * period_;
   if (!armed()) {
+    // The dwell is of consecutive ticks seen: periods an overrun skipped were not observed.
+    if (tick != last_tick_ + 1) held_since_ = -1;
+    last_tick_ = tick;
     const bool holds = condition_ < 0 || evaluator_->condition_holds(condition_);
     if (!holds) {
       held_since_ = -1;

@@ -73,7 +73,7 @@ class Interlocks {
   std::vector<std::string> sensor_labels_, actuator_labels_;  // "channel 0 (plant.x[0], theta1)"
   double arm_timeout_ = -1;
   std::int64_t dwell_ticks_ = 0, max_run_ticks_ = INT64_MAX, timeout_tick_ = -1;
-  std::int64_t held_since_ = -1, armed_at_tick_ = -1, armed_ticks_ = 0;
+  std::int64_t held_since_ = -1, last_tick_ = -1, armed_at_tick_ = -1, armed_ticks_ = 0;
   std::atomic<bool> armed_{false};
   std::vector<ActuatorSaturation> saturation_;
   char message_[768] = "";

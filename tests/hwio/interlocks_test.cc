@@ -62,6 +62,17 @@ TEST(Interlocks, ArmsOnceTheConditionHeldForTheDwell) {
   EXPECT_EQ(interlocks.armed_at_tick(), 117);
 }
 
+// Periods an overrun skipped were not seen: the dwell starts again after the gap.
+TEST(Interlocks, SkippedTicksRestartTheDwell) {
+  const RigSpec rig = rig_with(kArmWhen);
+  Interlocks interlocks(rig, kPeriod);
+  EXPECT_EQ(feed(interlocks, 0, 5, 0.01, 0.0), -1);
+  EXPECT_EQ(feed(interlocks, 8, 17, 0.01, 0.0), -1);  // ticks 6 and 7 skipped
+  EXPECT_FALSE(interlocks.armed());                   // 17 - 0 >= 10, but not seen throughout
+  EXPECT_EQ(feed(interlocks, 18, 18, 0.01, 0.0), -1);  // 18 - 8 = 10
+  EXPECT_EQ(interlocks.armed_at_tick(), 18);
+}
+
 TEST(Interlocks, TheArmTimeOutNamesTheTermThatFailedAndItsValue) {
   const RigSpec rig = rig_with(kArmWhen);
   Interlocks interlocks(rig, kPeriod);
