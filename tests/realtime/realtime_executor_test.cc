@@ -239,6 +239,7 @@ TEST(RealtimeExecutor, ModedLoopAllocatesNothingAndLocksNoMutex) {
 TEST(RealtimeExecutor, RigLoopWithReplacedBlocksAllocatesNothingAndLocksNoMutex) {
   hwio::RigSpec rig = hwio::load_rig_file(source_path("diagrams/rigs/tlip_udp.yaml"));
   rig.sensor_timeout = 1.0;  // a loaded test machine may be slow to start the loop
+  rig.arm_when.dwell = 0.005;  // 5 ticks seen in a row: an overrun restarts the dwell
   Diagram diagram =
       build_diagram(load_diagram_file(source_path("diagrams/tlip_momentum.yaml")), hwio::standard_and_hwio_registry());
   CompileOptions compile;
@@ -268,6 +269,7 @@ TEST(RealtimeExecutor, RigLoopWithReplacedBlocksAllocatesNothingAndLocksNoMutex)
 // arm time-out with an arm_when the wobble never meets, and arm_when lost (disarm_when_lost).
 StopReason run_interlocked_rig_loop(hwio::RigSpec rig, double arm_timeout, std::string* message) {
   rig.sensor_timeout = 1.0;
+  rig.arm_when.dwell = 0.005;
   Diagram diagram =
       build_diagram(load_diagram_file(source_path("diagrams/tlip_momentum.yaml")), hwio::standard_and_hwio_registry());
   CompileOptions compile;
