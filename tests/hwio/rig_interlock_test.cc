@@ -86,6 +86,9 @@ TEST_F(RigLoopback, ALimitCrossedWhileArmedStopsOnTheTickOfTheCrossing) {
   const std::string theta2_limits = "limits: [-1.2, 1.2]";
   ASSERT_NE(rig.find(theta2_limits), std::string::npos);
   rig.replace(rig.find(theta2_limits), theta2_limits.size(), "limits: [-1.2, -0.3505]");
+  // No dwell: under ASan a third of the periods may be skipped, and each skip restarts it.
+  ASSERT_NE(rig.find("dwell: 20 ms"), std::string::npos);
+  rig.replace(rig.find("dwell: 20 ms"), 12, "dwell: 0 s");
   std::ofstream(path("tlip_udp.yaml")) << rig;
   const pid_t rt = start_pendulum_rt_first(path("tlip_udp.yaml"), 8, {"--arm-timeout", "5"});
   const pid_t emulator = start_pendulum_emulator(path("tlip_udp.yaml"), 10, {"--log", path("plant.csv")});
