@@ -40,6 +40,9 @@ TEST_F(RigLoopback, BicycleStaysUpInTheTurn) {
   std::string text = file_text(rig);
   text.replace(text.find("sensor_timeout: 10 ms"), 21, "sensor_timeout: 200 ms");
   text.replace(text.find("watchdog: 50 ms"), 15, "watchdog: 250 ms");
+  // Armed on the first tick inside arm_when: under ASan a third of the periods may be skipped,
+  // each skip restarts the 20 ms dwell, and the free bicycle would leave the window meanwhile.
+  text.replace(text.find("dwell: 20 ms"), 12, "dwell: 0 s");
   std::ofstream(rig) << text;
   const int period_ms = period_for_this_build(rig, plant_diagram);
   std::cout << "rig period " << period_ms << " ms" << std::endl;
