@@ -232,10 +232,14 @@ TEST(RealtimeExecutor, ModedLoopAllocatesNothingAndLocksNoMutex) {
 
 // The same on the rig path as `rigflow rt` runs it: the pendulum's controller with the plant
 // replaced by the rig (replaced blocks left out of the compiled schedule), the real HostLink decoding sensor frames,
-// checking the safety envelope and encoding commands, over an in-memory rig.
+// checking the safety envelope and encoding commands, over an in-memory rig. The rig file's
+// interlocks run too: the in-memory rig's wobble passes through arm_when's window for about 60
+// ticks in every 200, so the loop evaluates arm_when unarmed, arms after its dwell, and then
+// checks the sensor limits and counts saturation on every tick.
 TEST(RealtimeExecutor, RigLoopWithReplacedBlocksAllocatesNothingAndLocksNoMutex) {
   hwio::RigSpec rig = hwio::load_rig_file(source_path("diagrams/rigs/tlip_udp.yaml"));
   rig.sensor_timeout = 1.0;  // a loaded test machine may be slow to start the loop
+  rig.arm_when.dwell = 0.005;  // 5 ticks seen in a row: an overrun restarts the dwell
   Diagram diagram =
       build_diagram(load_diagram_file(source_path("diagrams/tlip_momentum.yaml")), hwio::standard_and_hwio_registry());
   CompileOptions compile;
@@ -253,6 +257,52 @@ TEST(RealtimeExecutor, RigLoopWithReplacedBlocksAllocatesNothingAndLocksNoMutex)
   EXPECT_GT(executor.statistics().ticks, 20);
   EXPECT_GE(transport.frames_answered(), executor.statistics().ticks);  // every tick sent its commands
   EXPECT_EQ(link.frames_lost(), 0);
+  ASSERT_FALSE(rig.arm_when.condition.empty());
+  EXPECT_GT(link.interlocks().armed_at_tick(), 0);  // unarmed ticks first, then armed ones
+  EXPECT_GT(link.interlocks().armed_ticks(), 20);
+  EXPECT_EQ(allocations_on_watched.load(), 0);
+  EXPECT_EQ(mutex_locks_on_watched.load(), 0);
+}
+
+// The interlocks' stops, formatting their messages on the loop thread, allocate nothing either:
+// a sensor limit the in-memory rig's wobble crosses once armed (theta1 reaches 0.2346 rad), an
+// arm time-out with an arm_when the wobble never meets, and arm_when lost (disarm_when_lost).
+StopReason run_interlocked_rig_loop(hwio::RigSpec rig, double arm_timeout, std::string* message) {
+  rig.sensor_timeout = 1.0;
+  rig.arm_when.dwell = 0.005;
+  Diagram diagram =
+      build_diagram(load_diagram_file(source_path("diagrams/tlip_momentum.yaml")), hwio::standard_and_hwio_registry());
+  CompileOptions compile;
+  for (const std::string& name : rig.replaces) compile.replaced_blocks.push_back(diagram.block_index(name));
+  const CompiledDiagram compiled(std::move(diagram), compile);
+  hwio::InMemoryRig transport(rig);
+  hwio::HostLink link(rig, compiled, transport);
+  link.interlocks().set_arm_timeout(arm_timeout);
+  CollectingLog log;
+  RealtimeExecutor executor(compiled, quiet_options(0.001, 1.0), &link, &log);
+  EXPECT_TRUE(link.wait_for_rig(1.0));
+  executor.start({[] { watched = true; }, [] { watched = false; }});
+  const StopReason reason = executor.wait();
+  *message = link.failure_message();
+  return reason;
+}
+
+TEST(RealtimeExecutor, InterlockStopsOnTheRigLoopAllocateNothing) {
+  hwio::RigSpec rig = hwio::load_rig_file(source_path("diagrams/rigs/tlip_udp.yaml"));
+  rig.sensors[0].highest = 0.2;
+  std::string message;
+  EXPECT_EQ(run_interlocked_rig_loop(rig, -1, &message), StopReason::kIoFailure);
+  EXPECT_EQ(message.rfind("sensor limit: channel 0 (plant.x[0], theta1) reads 0.2", 0), 0u) << message;
+  rig = hwio::load_rig_file(source_path("diagrams/rigs/tlip_udp.yaml"));
+  rig.arm_when.condition = "abs(theta1 - 0.1356) > 1";  // a left side longer than a short string holds
+  EXPECT_EQ(run_interlocked_rig_loop(rig, 0.05, &message), StopReason::kIoFailure);
+  EXPECT_EQ(message.rfind("not armed within the arm time-out of 0.05 s: at tick ", 0), 0u) << message;
+  EXPECT_NE(message.find("its term 'abs(theta1 - 0.1356) > 1' fails: abs(theta1 - 0.1356) = "), std::string::npos)
+      << message;
+  rig = hwio::load_rig_file(source_path("diagrams/rigs/tlip_udp.yaml"));
+  rig.arm_when.disarm_when_lost = true;  // the wobble leaves the window it armed in
+  EXPECT_EQ(run_interlocked_rig_loop(rig, -1, &message), StopReason::kIoFailure);
+  EXPECT_NE(message.find("no longer holds at tick "), std::string::npos) << message;
   EXPECT_EQ(allocations_on_watched.load(), 0);
   EXPECT_EQ(mutex_locks_on_watched.load(), 0);
 }
