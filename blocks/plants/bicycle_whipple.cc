@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 namespace rigflow {
 namespace {
@@ -14,8 +15,11 @@ enum Output {
 
 }  // namespace
 
-BicycleWhipple::BicycleWhipple(const BicycleParameters& parameters, const Eigen::Matrix<double, 10, 1>& x0)
-    : dynamics_(parameters) {
+BicycleWhipple::BicycleWhipple(const BicycleParameters& parameters, const Eigen::Matrix<double, 10, 1>& x0,
+                               double lean_stop)
+    : dynamics_(parameters), lean_stop_(lean_stop) {
+  if (!((lean_stop > 0 && lean_stop < M_PI / 2) || lean_stop == std::numeric_limits<double>::infinity()))
+    throw std::invalid_argument("'lean_stop' must lie within (0, 90) degrees");
   if (!x0.allFinite()) throw std::invalid_argument("the initial state must be finite");
   if (std::abs(x0[kLean]) >= M_PI / 2) throw std::invalid_argument("'lean' must lie within (-90, 90) degrees");
   if (!dynamics_.geometry(x0[kLean], x0[kSteer]).converged)
@@ -31,6 +35,10 @@ BicycleWhipple::BicycleWhipple(const BicycleParameters& parameters, const Eigen:
   declare_output("front_contact", 2, Feedthrough::kNone);
   declare_continuous_state(x0, {"x", "y", "yaw", "lean", "steer", "rear_wheel_angle", "front_wheel_angle",
                                 "lean_rate", "steer_rate", "rear_wheel_rate"});
+  if (has_stop()) {
+    declare_zero_crossings(1);
+    declare_modes(1);
+  }
 }
 
 Eigen::Matrix<double, 10, 1> BicycleWhipple::state_for(const BicycleParameters& parameters, double lean,
@@ -78,6 +86,10 @@ void BicycleWhipple::calc_outputs(const Context& context) const {
 void BicycleWhipple::calc_derivatives(const Context& context) const {
   const double* x = context.state();
   double* dx = context.derivative();
+  if (fallen(context)) {
+    for (int i = 0; i < 10; ++i) dx[i] = 0.0;
+    return;
+  }
   const Eigen::Vector3d u(x[kLeanRate], x[kSteerRate], x[kRearWheelRate]);
   const Eigen::Vector3d inputs(context.input(0)[0], context.input(1)[0], context.input(2)[0]);
   Eigen::Vector3d acceleration;
@@ -98,6 +110,38 @@ void BicycleWhipple::calc_derivatives(const Context& context) const {
   dx[kLeanRate] = acceleration[0];
   dx[kSteerRate] = acceleration[1];
   dx[kRearWheelRate] = acceleration[2];
+}
+
+void BicycleWhipple::calc_zero_crossings(const Context& context) const {
+  // Upright: the margin to the ground, falling through zero as the bicycle lands on its side.
+  context.zero_crossings()[0] = fallen(context) ? 1.0 : lean_stop_ - std::abs(context.state()[kLean]);
+}
+
+void BicycleWhipple::fall(double* x) const {
+  x[kLean] = std::copysign(lean_stop_, x[kLean]);
+  x[kLeanRate] = x[kSteerRate] = x[kRearWheelRate] = 0.0;
+}
+
+void BicycleWhipple::on_zero_crossing(const Context& context, int /*index*/, int direction) const {
+  if (direction > 0 || fallen(context)) return;
+  fall(context.reset_state());
+  context.modes()[0] = kFallen;
+}
+
+void BicycleWhipple::update_modes(const Context& context) const {
+  // A fixed step notices the ground at the end of the step that passed it.
+  if (!has_stop() || fallen(context)) return;
+  double* x = context.reset_state();
+  if (std::abs(x[kLean]) >= lean_stop_) {
+    fall(x);
+    context.modes()[0] = kFallen;
+  }
+}
+
+std::string BicycleWhipple::initial_state_problem(const Eigen::VectorXd& x0) const {
+  if (has_stop() && std::abs(x0[kLean]) >= lean_stop_)
+    return "the initial lean lies on or beyond 'lean_stop' (" + std::to_string(lean_stop_) + " rad): it starts on the ground";
+  return {};
 }
 
 double BicycleWhipple::turn_radius(double lean, double steer) const {
@@ -125,7 +169,8 @@ void register_bicycle_whipple(BlockRegistry& registry) {
       {"steer_rate", "number", "0", "initial steer rate, rad/s", "rad/s"},
       {"x", "number", "0", "initial rear contact x, m", "m"},
       {"y", "number", "0", "initial rear contact y, m (positive to the right)", "m"},
-      {"yaw", "number", "0", "initial heading, rad (positive turning right)", "rad"}};
+      {"yaw", "number", "0", "initial heading, rad (positive turning right)", "rad"},
+      {"lean_stop", "number", "none", "|lean| at which the bicycle lies on its side and stops, rad in (0, pi/2)", "rad"}};
   for (ParameterDoc& doc : bicycle_parameter_docs()) parameters.push_back(std::move(doc));
   registry.add(
       {"bicycle_whipple", "plants",
@@ -153,7 +198,12 @@ void register_bicycle_whipple(BlockRegistry& registry) {
         x0[BicycleWhipple::kX] = p.number("x", 0);
         x0[BicycleWhipple::kY] = p.number("y", 0);
         x0[BicycleWhipple::kYaw] = p.number("yaw", 0);
-        return std::make_unique<BicycleWhipple>(bicycle, x0);
+        const double lean_stop = p.number("lean_stop", std::numeric_limits<double>::infinity());
+        if (p.has("lean_stop") && !(lean_stop > 0 && lean_stop < M_PI / 2))
+          p.fail("lean_stop", "'lean_stop' must lie within (0, pi/2) rad: the bicycle lies on its side before it is flat");
+        if (std::abs(x0[BicycleWhipple::kLean]) >= lean_stop)
+          p.fail("lean", "the initial lean lies on or beyond 'lean_stop': the bicycle would start on the ground");
+        return std::make_unique<BicycleWhipple>(bicycle, x0, lean_stop);
       });
 }
 

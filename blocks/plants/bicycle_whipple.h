@@ -15,9 +15,14 @@
 //     for u = [lean rate, steer rate, rear wheel rate], pitch from the front contact constraint
 //     (blocks/plants/bicycle_kinematics.h, docs/bicycle.md). Axes: x forward, y right, z down;
 //     lean and steer positive to the right; a wheel rolling forward turns negatively (v = -r w).
+//   fallen (optional `lean_stop`, rad in (0, pi/2)): when |lean| reaches it (a zero crossing) the
+//     bicycle lies on its side: lean stays at +-lean_stop, every rate is zero and nothing moves
+//     again (a mode that never ends; the rolling constraints no longer hold on the ground).
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
+#include <limits>
 
 #include "blocks/plants/bicycle_kinematics.h"
 #include "framework/control/steady_turn.h"
@@ -29,10 +34,15 @@ class BicycleWhipple : public Block, public control::SteadyTurnPlant {
  public:
   enum State { kX, kY, kYaw, kLean, kSteer, kRearWheelAngle, kFrontWheelAngle, kLeanRate, kSteerRate, kRearWheelRate };
 
-  BicycleWhipple(const BicycleParameters& parameters, const Eigen::Matrix<double, 10, 1>& initial_state);
+  BicycleWhipple(const BicycleParameters& parameters, const Eigen::Matrix<double, 10, 1>& initial_state,
+                 double lean_stop = std::numeric_limits<double>::infinity());
   std::string type_name() const override { return "bicycle_whipple"; }
   void calc_outputs(const Context& context) const override;
   void calc_derivatives(const Context& context) const override;
+  void calc_zero_crossings(const Context& context) const override;
+  void update_modes(const Context& context) const override;
+  void on_zero_crossing(const Context& context, int index, int direction) const override;
+  std::string initial_state_problem(const Eigen::VectorXd& x0) const override;
 
   const BicycleDynamics& dynamics() const { return dynamics_; }
   // The initial state for a given posture and forward speed (wheel rate -speed / r_R).
@@ -47,7 +57,14 @@ class BicycleWhipple : public Block, public control::SteadyTurnPlant {
   std::array<int, 2> posture_inputs() const override { return {0, 1}; }
 
  private:
+  enum Mode { kUpright = 0, kFallen = 1 };
+  bool fallen(const Context& context) const { return has_stop() && context.modes()[0] == kFallen; }
+  bool has_stop() const { return std::isfinite(lean_stop_); }
+  // Onto the ground on the side of `lean`: lean at the stop, every rate zero.
+  void fall(double* x) const;
+
   BicycleDynamics dynamics_;
+  double lean_stop_;
 };
 
 void register_bicycle_whipple(BlockRegistry& registry);

@@ -11,7 +11,9 @@ parameters:
   steer_turn: 0.1772256135
   offset: 5 deg
 blocks:
-  bike: {type: bicycle_whipple, speed: 6, lean: lean_turn + offset, steer: steer_turn + offset}
+  # lean_stop: where it lies on its side (an assumption, docs/rig.md), beyond the rig file's
+  # lean limit of 1 rad so that the interlock acts first.
+  bike: {type: bicycle_whipple, speed: 6, lean: lean_turn + offset, steer: steer_turn + offset, lean_stop: 1.2}
   propeller: {type: propeller_thrust, command: torque}
   lean_command: {type: constant, value: 0}
   steer_command: {type: constant, value: 0}

@@ -9,6 +9,9 @@ blocks:
   plant:
     type: tlip
     initial: [0.1370, -0.0015, -0.3517, 0.0]
+    # The floor (docs/rig.md, "The emulated rig at its edges"): the lower link lying flat. A
+    # fallen pendulum lies there instead of turning through the ground.
+    tilt_stops: [-90 deg, 90 deg]
   motor: {type: constant, value: 0}
 wires:
   - motor.out -> plant.V

@@ -23,7 +23,8 @@ TEST_F(RigLoopback, AFallenPendulumIsNeverArmedAndTheArmTimeOutEndsTheRun) {
   std::string plant = file_text(source_path("diagrams/rigs/tlip_plant.yaml"));
   const std::string upright = "initial: [0.1370, -0.0015, -0.3517, 0.0]";
   ASSERT_NE(plant.find(upright), std::string::npos);
-  plant.replace(plant.find(upright), upright.size(), "initial: [2.5, 0.0, -0.3517, 0.0]");  // lying on the floor
+  // Lying on the floor: theta1 at the plant file's tilt stop.
+  plant.replace(plant.find(upright), upright.size(), "initial: [90 deg, 0.0, -0.3517, 0.0]");
   std::ofstream(path("fallen_plant.yaml")) << plant;
 
   const pid_t rt = start_pendulum_rt_first(path("tlip_udp.yaml"), 6, {"--arm-timeout", "1"});

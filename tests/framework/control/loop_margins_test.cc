@@ -12,7 +12,7 @@ namespace {
 
 using std::numbers::pi;
 constexpr double kDegrees = 180.0 / pi;
-const std::complex<double> j(0.0, 1.0);
+const std::complex<double> kJ(0.0, 1.0);  // the imaginary unit (j: a loop index elsewhere in the batch)
 
 LoopMargins margins(const FrequencyResponse& L) { return loop_margins(L, 1e-4, 1e4, 8001); }
 
@@ -21,13 +21,13 @@ LoopMargins margins(const FrequencyResponse& L) { return loop_margins(L, 1e-4, 1
 // (w^2 (w^2 + 1) (w^2 + 4) = 10), and PM = 180 - 90 - atan 1 - atan 1/2 = 18.435 deg.
 TEST(LoopMargins, ThirdOrderTypeOneLoopHasGainMarginSixOverK) {
   for (double K : {0.5, 1.0, 2.0, 4.0, std::sqrt(10.0)}) {
-    const LoopMargins m = margins([K](double w) { return K / (j * w * (j * w + 1.0) * (j * w + 2.0)); });
+    const LoopMargins m = margins([K](double w) { return K / (kJ * w * (kJ * w + 1.0) * (kJ * w + 2.0)); });
     EXPECT_NEAR(m.phase_crossover, std::sqrt(2.0), 1e-9) << K;
     EXPECT_NEAR(m.gain_margin, 6.0 / K, 1e-9) << K;
     EXPECT_NEAR(m.gain_margin_db, 20 * std::log10(6.0 / K), 1e-8) << K;
   }
   const LoopMargins m =
-      margins([](double w) { return std::sqrt(10.0) / (j * w * (j * w + 1.0) * (j * w + 2.0)); });
+      margins([](double w) { return std::sqrt(10.0) / (kJ * w * (kJ * w + 1.0) * (kJ * w + 2.0)); });
   EXPECT_NEAR(m.gain_crossover, 1.0, 1e-9);
   const double pm = 90.0 - 45.0 - std::atan(0.5) * kDegrees;
   EXPECT_NEAR(m.phase_margin, pm, 1e-7);
@@ -41,7 +41,7 @@ TEST(LoopMargins, ThirdOrderTypeOneLoopHasGainMarginSixOverK) {
 // 2^(3/2), w = 1, and PM = 180 - 3 x 45 = 45 deg; the delay margin is (pi/4) / 1 s.
 TEST(LoopMargins, TripleLagLoop) {
   const double k = 2.0 * std::sqrt(2.0);
-  const LoopMargins m = margins([k](double w) { return k / std::pow(j * w + 1.0, 3); });
+  const LoopMargins m = margins([k](double w) { return k / std::pow(kJ * w + 1.0, 3); });
   EXPECT_NEAR(m.phase_crossover, std::sqrt(3.0), 1e-9);
   EXPECT_NEAR(m.gain_margin, 8.0 / k, 1e-9);
   EXPECT_NEAR(m.gain_crossover, 1.0, 1e-9);
@@ -57,7 +57,7 @@ TEST(LoopMargins, TripleLagLoop) {
 //   = 0: the bandwidth is sqrt of the golden ratio. d|T|^2/dx has the numerator -4x^2 - 2x - 3 < 0,
 //   so Mt = |T(0)| = 1; |S|^2 = (x^2 + x) / (x^2 + 7x + 1) rises to 1: Ms = 1 (at w -> inf).
 TEST(LoopMargins, PiControllerOnAFirstOrderPlant) {
-  const LoopMargins m = margins([](double w) { return (2.0 * j * w + 1.0) / (j * w * (j * w + 1.0)); });
+  const LoopMargins m = margins([](double w) { return (2.0 * kJ * w + 1.0) / (kJ * w * (kJ * w + 1.0)); });
   const double wc = std::sqrt((3.0 + std::sqrt(13.0)) / 2.0);
   EXPECT_NEAR(m.gain_crossover, wc, 1e-9);
   EXPECT_NEAR(m.phase_margin, 90.0 + (std::atan(2 * wc) - std::atan(wc)) * kDegrees, 1e-7);
@@ -77,7 +77,7 @@ TEST(LoopMargins, PiControllerOnAFirstOrderPlant) {
 // x = (1 + sqrt 3) / 2, and there Ms^2 = 1 + 2 / sqrt 3.
 // |L| = 1 where x (x + 1) = 1, x = (sqrt 5 - 1) / 2; PM = 90 - atan wc.
 TEST(LoopMargins, SecondOrderPeaksAndBandwidth) {
-  const LoopMargins m = margins([](double w) { return 1.0 / (j * w * (j * w + 1.0)); });
+  const LoopMargins m = margins([](double w) { return 1.0 / (kJ * w * (kJ * w + 1.0)); });
   EXPECT_NEAR(m.complementary_sensitivity_peak, 2.0 / std::sqrt(3.0), 1e-12);
   EXPECT_NEAR(m.complementary_sensitivity_peak_frequency, 1.0 / std::sqrt(2.0), 1e-6);
   EXPECT_NEAR(m.sensitivity_peak, std::sqrt(1.0 + 2.0 / std::sqrt(3.0)), 1e-12);
@@ -94,7 +94,7 @@ TEST(LoopMargins, SecondOrderPeaksAndBandwidth) {
 // delay margin is the extra delay the loop takes before it oscillates, pi / (2k) - tau.
 TEST(LoopMargins, DelayedIntegratorReportsTheWorstOfSeveralPhaseCrossovers) {
   const double k = 1.0, tau = 0.5;
-  const LoopMargins m = margins([=](double w) { return k * std::exp(-j * w * tau) / (j * w); });
+  const LoopMargins m = margins([=](double w) { return k * std::exp(-kJ * w * tau) / (kJ * w); });
   EXPECT_NEAR(m.gain_crossover, k, 1e-9);
   EXPECT_NEAR(m.phase_margin, 90.0 - k * tau * kDegrees, 1e-7);
   EXPECT_NEAR(m.delay_margin, pi / (2 * k) - tau, 1e-9);
@@ -107,7 +107,7 @@ TEST(LoopMargins, DelayedIntegratorReportsTheWorstOfSeveralPhaseCrossovers) {
 // An unstable closed loop, L = 10 / (s + 1)^3 (beyond GM = 8/k < 1): the gain margin is below
 // one and the phase margin negative, PM = 180 - 3 atan wc with wc = sqrt(10^(2/3) - 1).
 TEST(LoopMargins, UnstableLoopHasAGainMarginBelowOne) {
-  const LoopMargins m = margins([](double w) { return 10.0 / std::pow(j * w + 1.0, 3); });
+  const LoopMargins m = margins([](double w) { return 10.0 / std::pow(kJ * w + 1.0, 3); });
   EXPECT_NEAR(m.gain_margin, 0.8, 1e-9);
   const double wc = std::sqrt(std::pow(10.0, 2.0 / 3.0) - 1.0);
   EXPECT_NEAR(m.phase_margin, 180.0 - 3 * std::atan(wc) * kDegrees, 1e-7);
@@ -144,7 +144,7 @@ TEST(LoopMargins, OpenSignalAndBadInput) {
   EXPECT_TRUE(loop_is_open(S));
   S.B = Eigen::MatrixXd::Ones(1, 2);
   EXPECT_THROW(margins_from_sensitivity(S), std::invalid_argument);
-  const FrequencyResponse L = [](double w) { return 1.0 / (j * w); };
+  const FrequencyResponse L = [](double w) { return 1.0 / (kJ * w); };
   EXPECT_THROW(loop_margins(L, 0.0, 1.0, 100), std::invalid_argument);
   EXPECT_THROW(loop_margins(L, 2.0, 1.0, 100), std::invalid_argument);
   EXPECT_THROW(loop_margins(L, 1.0, 2.0, 1), std::invalid_argument);
