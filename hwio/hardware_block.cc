@@ -13,6 +13,52 @@ void HardwareBlock::declare_channel(const std::string& input_name, const std::st
   declare_sample_period(period);
 }
 
+void HardwareBlock::declare_sensor(const std::string& input_name, const std::string& output_name, double period,
+                                   const SensorModel& model) {
+  if (!(period > 0) || !std::isfinite(period)) throw std::invalid_argument("'period' must be positive");
+  declare_input(input_name, 1);
+  declare_output(output_name, 1, on_rig_ ? Feedthrough::kAll : Feedthrough::kNone);
+  Eigen::VectorXd state = Eigen::VectorXd::Zero(model.delay + 2);
+  state[2] = model.bias;
+  declare_discrete_state(state);
+  declare_sample_period(period);
+  sensor_ = true;
+  delay_ = model.delay;
+  white_sigma_ = model.noise_density / std::sqrt(period);
+  drift_step_ = model.bias_drift * std::sqrt(period);
+}
+
+SensorModel read_sensor_model(const BlockParameters& p) {
+  SensorModel model;
+  const auto not_negative = [&p](const char* key) {
+    const double value = p.number(key, 0.0);
+    if (!(value >= 0) || !std::isfinite(value)) p.fail(key, std::string("'") + key + "' must not be negative");
+    return value;
+  };
+  model.noise_density = not_negative("noise_density");
+  model.bias_drift = not_negative("bias_drift");
+  model.bias = p.number("bias", 0.0);
+  if (!std::isfinite(model.bias)) p.fail("bias", "'bias' must be finite");
+  model.delay = p.integer("delay", 1);
+  if (model.delay < 1 || model.delay > kMaxSensorDelay)
+    p.fail("delay", "'delay' must be a whole number of samples in 1.." + std::to_string(kMaxSensorDelay) + ", not " +
+                        std::to_string(model.delay));
+  return model;
+}
+
+std::vector<ParameterDoc> sensor_model_parameters(const std::string& unit) {
+  return {{"noise_density", "number", "0",
+           "white noise density, in the output's unit per sqrt(Hz), written as a bare SI number: "
+           "per-sample standard deviation noise_density / sqrt(period)",
+           "any"},
+          {"bias", "number", "0", "bias at the first sample, not known to the reader", unit},
+          {"bias_drift", "number", "0",
+           "random walk of the bias, in the output's unit per s per sqrt(Hz), a bare SI number: "
+           "per-sample step of standard deviation bias_drift sqrt(period)",
+           "any"},
+          {"delay", "integer", "1", "samples from sampling to the output (1..1000)", "1"}};
+}
+
 double HardwareBlock::gaussian(std::uint64_t seed, std::uint64_t counter) {
   // splitmix64 of (seed, counter) gives two uniform numbers; Box-Muller makes them normal.
   auto mix = [](std::uint64_t z) {

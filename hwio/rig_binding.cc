@@ -1,5 +1,10 @@
 #include "hwio/rig_binding.h"
 
+#include <cmath>
+#include <sstream>
+
+#include "hwio/hardware_block.h"
+
 namespace rigflow::hwio {
 namespace {
 
@@ -89,6 +94,34 @@ std::vector<int> command_source_blocks(const RigSpec& rig, const Diagram& plant)
     blocks.push_back(plant.source(block, port).block);
   }
   return blocks;
+}
+
+int sensor_model_block(const RigChannelSpec& channel, const Diagram& plant) {
+  const int block = plant.block_index(channel.block);
+  if (block < 0) return -1;
+  const int port = plant.block(block).output_index(channel.port);
+  int found = -1;
+  for (int b = 0; b < plant.num_blocks() && port >= 0; ++b) {
+    const auto* sensor = dynamic_cast<const HardwareBlock*>(&plant.block(b));
+    if (!sensor || !sensor->is_sensor()) continue;
+    const SignalSource& source = plant.source(b, 0);
+    if (source.block != block || source.port != port || source.offset != channel.element) continue;
+    if (found >= 0)
+      throw UserError(channel.where, "two sensor blocks, '" + plant.block(found).name() + "' and '" + sensor->name() +
+                                         "', read " + channel.block + "." + channel.port + "[" +
+                                         std::to_string(channel.element) + "]: the emulator streams one");
+    found = b;
+    const double count = sensor->physical_per_count();
+    if (std::abs(std::abs(channel.scale) - count) > 1e-9 * count) {
+      std::ostringstream message;
+      message.precision(10);
+      message << "'scale' " << channel.scale << " differs from the count " << count << " of sensor block '"
+              << sensor->name() << "', which reads " << channel.block << "." << channel.port << "["
+              << channel.element << "]: the channel would not carry its counts";
+      throw UserError(channel.where, message.str());
+    }
+  }
+  return found;
 }
 
 }  // namespace rigflow::hwio

@@ -38,4 +38,12 @@ void check_rig_units(const RigSpec& rig, const Diagram& diagram);
 // Throws UserError at a channel whose block or input the diagram does not have.
 std::vector<int> command_source_blocks(const RigSpec& rig, const Diagram& plant);
 
+// The emulator's side: the plant diagram's sensor block (encoder_input, rate_gyro_input,
+// analog_input) whose input reads the port `channel` names, or -1. The emulator streams that
+// block's output on the channel instead of the port's true value, so emulated and offline
+// sensing are the same model. Throws UserError at the channel when two sensor blocks read the
+// port, or when the block's count is not the channel's scale (the streamed counts would not be
+// the block's).
+int sensor_model_block(const RigChannelSpec& channel, const Diagram& plant);
+
 }  // namespace rigflow::hwio

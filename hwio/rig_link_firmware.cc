@@ -1,4 +1,5 @@
 // The firmware end of a rig link, as the rig emulator runs it: see rig_link.h.
+#include "hwio/rig_binding.h"
 #include "hwio/rig_link.h"
 #include "hwio/rig_link_common.h"
 
@@ -11,7 +12,11 @@ using link::to_value;
 
 FirmwareLink::FirmwareLink(const RigSpec& rig, const CompiledDiagram& plant, Transport& transport, FaultSpec faults)
     : rig_(rig), transport_(transport), faults_(faults), random_(faults.seed) {
-  for (const auto& channel : rig.sensors) sensor_offsets_.push_back(output_signal_offset(plant, channel));
+  // A sensor block of the plant reading a channel's port models that sensor: stream its output.
+  for (const auto& channel : rig.sensors) {
+    const int model = sensor_model_block(channel, plant.diagram());
+    sensor_offsets_.push_back(model < 0 ? output_signal_offset(plant, channel) : plant.output_offset(model, 0));
+  }
   for (const auto& channel : rig.actuators) actuator_offsets_.push_back(input_source_offset(plant, channel));
   count_ = channel_count(rig.sensors);
   if (faults.cut_every > 0) cut_window_ = FaultWindow::recurring(faults.cut_every, faults.cut_length);
