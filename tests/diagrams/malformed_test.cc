@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <set>
 
+#include "hwio/register.h"
 #include "tests/support/test_support.h"
 
 namespace rigflow::testing {
@@ -64,6 +65,14 @@ const std::vector<Fault>& catalogue() {
       {"kalman_plant_unknown.yaml", 4, 3, {"block 'estimator'", "'plant'", "no block named 'pendulum'"}},
       {"kalman_plant_size_mismatch.yaml", 4, 3,
        {"block 'estimator'", "'C' has 3 columns but plant 'plant' has 2 states"}},
+      // --- hwio sensor models ---
+      {"sensor_noise_density_negative.yaml", 5, 87, {"block 'gyro'", "'noise_density' must not be negative"}},
+      {"sensor_bias_drift_negative.yaml", 5, 89, {"block 'encoder'", "'bias_drift' must not be negative"}},
+      {"sensor_delay_below_one.yaml", 5, 79, {"block 'gyro'", "'delay' must be a whole number of samples in 1..1000, not 0"}},
+      {"sensor_delay_not_whole.yaml", 5, 79, {"block 'gyro'", "'delay' must be an integer"}},
+      {"analog_input_bits_out_of_range.yaml", 5, 49, {"block 'adc'", "'bits' must lie in 1..24, not 32"}},
+      {"gyro_bias_outside_range.yaml", 5, 78,
+       {"block 'gyro'", "'bias' (rad/s) must lie inside the range", "the ADC counts at zero rate are 'zero'"}},
       // --- numbers ---
       {"bad_number.yaml", 4, 22, {"cannot evaluate '2..5'"}},
       {"unknown_unit.yaml", 3, 25, {"'fortnights' is not a known unit"}},
@@ -112,7 +121,8 @@ TEST_P(MalformedDiagram, ErrorNamesThePlaceAndTheFault) {
   const Fault& fault = GetParam();
   const std::string path = malformed_path(fault.file);
   try {
-    compile_file(path);
+    // The hwio registry too: the sensor models' faults are in the catalogue.
+    auto compiled = std::make_unique<CompiledDiagram>(build_diagram(load_diagram_file(path), hwio::standard_and_hwio_registry()));
     FAIL() << fault.file << " was accepted";
   } catch (const UserError& error) {
     const std::string expected_file =
