@@ -13,7 +13,9 @@
 #include "hwio/analog_input.h"
 #include "hwio/encoder_input.h"
 #include "hwio/rate_gyro_input.h"
+#include "hwio/register.h"
 #include "tests/hwio/hwio_block_support.h"
+#include "tests/support/test_support.h"
 
 namespace rigflow::hwio {
 namespace sensor_model_test {
@@ -135,6 +137,21 @@ TEST(SensorModel, OnTheRigTheSensorPassesThrough) {
   RateGyroInput gyro(0.01, 0, 1.0, kPeriod, 0.0, 1, Placement::kOnRig, model);
   BlockEvaluator evaluator(gyro);
   EXPECT_DOUBLE_EQ(hit(evaluator, 0.25), 0.25);
+}
+
+TEST(SensorModel, LoadsFromYamlWithTheBiasInTheUnitOfThePort) {
+  Diagram diagram = build_diagram(
+      load_diagram_text("rigflow: 1\nname: t\nblocks:\n  rate: {type: constant, value: 0}\n"
+                        "  gyro: {type: rate_gyro_input, scale: 1e-6, range: 10, period: 1 ms, bias: 1 deg/s, delay: 2}\n"
+                        "wires: [rate.out -> gyro.rate]\n",
+                        "t.yaml"),
+      standard_and_hwio_registry());
+  const Block& gyro = diagram.block(diagram.block_index("gyro"));
+  EXPECT_EQ(gyro.num_discrete_states(), 4);  // two raw samples, the counter and the bias
+  BlockEvaluator evaluator(gyro);
+  EXPECT_EQ(hit(evaluator, 0.0), 0.0);
+  EXPECT_EQ(hit(evaluator, 0.0), 0.0);
+  EXPECT_NEAR(hit(evaluator, 0.0), M_PI / 180, 1e-6);  // 1 deg/s in rad/s, to the count
 }
 
 }  // namespace sensor_model_test
