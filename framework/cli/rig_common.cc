@@ -23,6 +23,7 @@ std::unique_ptr<CompiledDiagram> compile_for_emulator(const std::string& path, c
   CompileOptions compile;
   compile.replaced_blocks = hwio::command_source_blocks(rig, diagram);
   hwio::check_rig_units(rig, diagram);
+  for (const auto& channel : rig.sensors) hwio::sensor_model_block(channel, diagram);  // refuses before the link opens
   return std::make_unique<CompiledDiagram>(std::move(diagram), compile);
 }
 

@@ -4,10 +4,13 @@
 // with FirmwareLink on a transport that records the frames; the same gyro block, built here
 // offline with the same parameters and fed the same input sequence, must give the same counts.
 // A plant with two sensor blocks on one port, or a channel whose scale is not the block's count,
-// is refused at the channel.
+// is refused at the channel, by FirmwareLink and by `rigflow rig-emulator`.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
 #include <string>
 #include <vector>
 
@@ -18,6 +21,7 @@
 #include "hwio/rig_binding.h"
 #include "hwio/rig_link.h"
 #include "tests/hwio/hwio_block_support.h"
+#include "tests/support/test_support.h"
 
 namespace rigflow::hwio {
 namespace sensor_emulator_test {
@@ -136,6 +140,23 @@ TEST(SensorEmulator, RefusesTwoSensorsOnOnePortAndAScaleThatIsNotTheCount) {
               std::string::npos)
         << e.what();
   }
+}
+
+TEST(SensorEmulator, RigEmulatorRefusesAMismatchedSensorChannelAtTheChannel) {
+  const std::filesystem::path folder =
+      std::filesystem::path(::testing::TempDir()) / ("sensor_emulator_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(folder);
+  const std::string rig = (folder / "gyro.rig.yaml").string(), plant = (folder / "plant.yaml").string();
+  std::ofstream(rig) << rig_text("0.002");
+  std::ofstream(plant) << plant_text("  gyro: " + std::string(kGyro) + "\n");
+  const testing::CommandResult result =
+      testing::run_rigflow("rig-emulator --rig " + rig + " --plant " + plant + " --duration 0.1 --no-realtime");
+  EXPECT_NE(result.exit_code, 0);
+  EXPECT_NE(result.err.find(rig + ":7:"), std::string::npos) << result.err;
+  EXPECT_NE(result.err.find("error: 'scale' 0.002 differs from the count 0.001 of sensor block 'gyro'"),
+            std::string::npos)
+      << result.err;
+  std::filesystem::remove_all(folder);
 }
 
 }  // namespace sensor_emulator_test
