@@ -44,7 +44,7 @@ void register_rate_gyro_input(BlockRegistry& registry) {
                [](const BlockParameters& p) {
                  const SensorModel model = read_sensor_model(p);
                  const double range = p.number("range");
-                 if (std::abs(model.bias) >= range)
+                 if (range > 0 && std::abs(model.bias) >= range)  // a bad range is the constructor's error
                    p.fail("bias", "'bias' (rad/s) must lie inside the range; the ADC counts at zero rate are 'zero'");
                  return std::make_unique<RateGyroInput>(p.number("scale"), p.number("zero", 0.0), range,
                                                         p.number("period"), p.number("noise", 0.0),
