@@ -65,6 +65,11 @@ const std::vector<Fault>& catalogue() {
       {"kalman_plant_unknown.yaml", 4, 3, {"block 'estimator'", "'plant'", "no block named 'pendulum'"}},
       {"kalman_plant_size_mismatch.yaml", 4, 3,
        {"block 'estimator'", "'C' has 3 columns but plant 'plant' has 2 states"}},
+      // --- hard stops of the plants ---
+      {"tlip_tilt_stops_outside_range.yaml", 4, 35, {"block 'plant'", "'tilt_stops' lies outside the range of theta1"}},
+      {"tlip_initial_beyond_stop.yaml", 4, 58,
+       {"block 'plant'", "the initial theta2 = 0.7 rad lies beyond 'joint_stops' [-0.5, 0.5]"}},
+      {"bicycle_lean_stop_outside_range.yaml", 5, 54, {"block 'bike'", "'lean_stop' must lie within (0, pi/2) rad"}},
       // --- hwio sensor models ---
       {"sensor_noise_density_negative.yaml", 5, 87, {"block 'gyro'", "'noise_density' must not be negative"}},
       {"sensor_bias_drift_negative.yaml", 5, 89, {"block 'encoder'", "'bias_drift' must not be negative"}},
