@@ -17,6 +17,7 @@
 #include "hwio/register.h"
 #include "hwio/rig_binding.h"
 #include "hwio/rig_link.h"
+#include "tests/hwio/pipe_transport.h"
 #include "tests/support/test_support.h"
 
 namespace rigflow::hwio {
@@ -24,35 +25,6 @@ namespace rig_interlock_loop_test {
 
 using rigflow::testing::file_text;
 using rigflow::testing::source_path;
-
-struct Pipe {
-  std::mutex mutex;
-  std::deque<std::vector<std::uint8_t>> to_firmware, to_host;
-};
-
-class PipeEnd : public Transport {
- public:
-  PipeEnd(Pipe& pipe, bool host) : pipe_(pipe), host_(host) {}
-  bool send(const std::uint8_t* data, std::size_t size) override {
-    std::lock_guard<std::mutex> lock(pipe_.mutex);
-    (host_ ? pipe_.to_firmware : pipe_.to_host).emplace_back(data, data + size);
-    return true;
-  }
-  long receive(std::uint8_t* buffer, std::size_t capacity) override {
-    std::lock_guard<std::mutex> lock(pipe_.mutex);
-    auto& queue = host_ ? pipe_.to_host : pipe_.to_firmware;
-    if (queue.empty()) return 0;
-    const std::size_t size = std::min(capacity, queue.front().size());
-    std::copy(queue.front().begin(), queue.front().begin() + static_cast<long>(size), buffer);
-    queue.pop_front();
-    return static_cast<long>(size);
-  }
-  std::string describe() const override { return "pipe"; }
-
- private:
-  Pipe& pipe_;
-  bool host_;
-};
 
 // What each tick left behind, read from the plant's side.
 struct TickRecord {
