@@ -77,6 +77,15 @@ EstimatorWidths plant_route_widths(const EstimatorModelSettings& s) {
   }
   if (s.x_op.size() > 0 && s.x_op.size() != w.states)
     throw std::invalid_argument("'x_op' must have " + std::to_string(w.states) + " values (the columns of 'C')");
+  for (std::size_t j = 0; j < s.bias_on.size(); ++j) {
+    if (s.bias_on[j] < 0 || s.bias_on[j] >= w.outputs)
+      throw std::invalid_argument("'bias_on' lists row " + std::to_string(s.bias_on[j]) + " but 'C' has rows 0.." +
+                                  std::to_string(w.outputs - 1));
+    for (std::size_t i = 0; i < j; ++i)
+      if (s.bias_on[i] == s.bias_on[j])
+        throw std::invalid_argument("'bias_on' lists row " + std::to_string(s.bias_on[j]) + " twice");
+  }
+  w.states += static_cast<int>(s.bias_on.size());
   return w;
 }
 
@@ -90,6 +99,14 @@ EstimatorModelSettings read_estimator_model(const BlockParameters& p, bool discr
   if (p.has("x_op")) s.x_op = p.vector("x_op");
   if (p.has("u_op")) s.u_op = p.vector("u_op");
   if (p.has("fix")) s.fix = read_trim_conditions(p);
+  if (p.has("bias_on")) {
+    const Eigen::VectorXd rows = p.vector("bias_on");
+    for (const double r : rows) {
+      if (r != std::floor(r)) p.fail("bias_on", "'bias_on' lists row indices of 'C': whole numbers");
+      s.bias_on.push_back(static_cast<int>(r));
+    }
+    if (!s.from_plant()) p.fail("bias_on", "'bias_on' is for the 'plant' route: with given matrices, augment them");
+  }
   if (discrete_only || p.has("period")) {
     s.sample_period = p.number("period");  // required when discrete_only
     if (!std::isfinite(s.sample_period) || s.sample_period < 0 || (discrete_only && s.sample_period == 0))
@@ -116,7 +133,10 @@ std::vector<ParameterDoc> estimator_model_docs(bool discrete_only) {
           {"fix", "mapping name: value", "", "trim conditions of the plant: its state names or inputs 'port[i]'", "any"},
           {"x_op", "vector (n)", "zeros", "plant only: the operating-point state (the trim's starting guess)", "inherited"},
           {"u_op", "vector (m)", "zeros", "plant only: the operating-point input (the trim's starting guess); sets m",
-           "inherited"}};
+           "inherited"},
+          {"bias_on", "vector of row indices of C", "none",
+           "plant only: one constant bias state per listed measurement, appended to the state (random walk under Qn)",
+           "none"}};
 }
 
 Eigen::VectorXcd read_poles(const BlockParameters& p, const std::string& key) {

@@ -25,6 +25,10 @@ struct EstimatorModelSettings {
   std::string plant;
   std::vector<std::pair<std::string, double>> fix;
   Eigen::VectorXd x_op, u_op;
+  // Plant only: one constant (random-walk) bias state per listed row of C, appended after the
+  // plant's states; row i then reads C x + b. The augmented model is [[A, 0], [0, 0]], [B; 0],
+  // [C, E] with E(i, j) = 1 for the j-th listed row i.
+  std::vector<int> bias_on;
   bool from_plant() const { return !plant.empty(); }
 };
 
@@ -41,7 +45,7 @@ struct EstimatorModel {
 EstimatorModel estimator_model(const EstimatorModelSettings& settings);
 
 // The port widths of an estimator on a named plant, known before the design stage: n and p from
-// C (p x n), m from D or u_op, else inherited from the signal wired to `u` (kInheritedWidth).
+// C (p x n) plus one state per 'bias_on' row, m from D or u_op, else inherited from the signal wired to `u` (kInheritedWidth).
 // Checks that no matrix model is given with the plant. Throws std::invalid_argument.
 struct EstimatorWidths {
   int states = 0, inputs = 0, outputs = 0;

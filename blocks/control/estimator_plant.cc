@@ -9,6 +9,27 @@
 
 namespace rigflow {
 
+namespace {
+
+// Appends a state b_j with b_j' = 0 per listed row of C (estimator_model.h); its operating value is 0.
+void augment_bias_states(const std::vector<int>& rows, EstimatorModel& model, Eigen::VectorXd& x_op) {
+  if (rows.empty()) return;
+  const Eigen::Index n = model.A.rows(), nb = static_cast<Eigen::Index>(rows.size());
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n + nb, n + nb), B = Eigen::MatrixXd::Zero(n + nb, model.B.cols());
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(model.C.rows(), n + nb);
+  A.topLeftCorner(n, n) = model.A;
+  B.topRows(n) = model.B;
+  C.leftCols(n) = model.C;
+  for (Eigen::Index j = 0; j < nb; ++j) C(rows[j], n + j) = 1.0;
+  model.A = A;
+  model.B = B;
+  model.C = C;
+  x_op.conservativeResize(n + nb);
+  x_op.tail(nb).setZero();
+}
+
+}  // namespace
+
 OperatingModel linearise_plant_for_estimator(const Block& plant, const EstimatorModelSettings& s, int input_width) {
   const std::string name = "plant '" + s.plant + "'";
   const int n = plant.num_states();
@@ -40,6 +61,7 @@ OperatingModel linearise_plant_for_estimator(const Block& plant, const Estimator
   model.C = s.C;
   model.D = s.D.size() > 0 ? s.D : Eigen::MatrixXd::Zero(s.C.rows(), plant_inputs);
   model.sample_period = s.sample_period;
+  augment_bias_states(s.bias_on, model, result.x_op);
   if (s.sample_period > 0) {
     const control::StateSpaceModel zoh = control::c2d({model.A, model.B, {}, {}}, s.sample_period);
     model.A = zoh.A;
