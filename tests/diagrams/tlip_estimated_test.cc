@@ -100,8 +100,9 @@ TEST(TlipEstimated, BalancesFromEveryTableTwoStateWithTenNoiseSeeds) {
         EXPECT_LT(f.settled[j], kSettledBound[j]) << "state " << j << ", row " << row.x[0] << ", seed " << seed;
       }
       EXPECT_LT(f.worst[0], kLeanBound) << "row " << row.x[0] << ", seed " << seed;
-      // The walk's rms after 6 s is 1e-4 * sqrt(6) = 2.4e-4 rad/s; the bound adds the filter's own error.
-      EXPECT_NEAR(f.last_bias, kBias, 2e-3) << "row " << row.x[0] << ", seed " << seed;
+      // The walk's rms after 6 s is 1e-4 * sqrt(6) = 2.4e-4 rad/s. The bound, about twice the
+      // worst measured, is well below the bias: an estimate stuck at 0 fails.
+      EXPECT_NEAR(f.last_bias, kBias, 1.5e-3) << "row " << row.x[0] << ", seed " << seed;
       bias_error = std::max(bias_error, std::abs(f.last_bias - kBias));
       ++runs;
     }
