@@ -11,23 +11,15 @@
 #include <cstdio>
 #include <string>
 
-#include "blocks/standard_blocks.h"
-#include "hwio/register.h"
 #include "tests/support/test_support.h"
 #include "tests/support/tlip_reference.h"
 
 namespace rigflow::testing {
 namespace tlip_estimated {
 
-// The diagram has hwio sensor blocks: the standard blocks and the hwio ones.
+// The diagram has hwio sensor blocks.
 std::unique_ptr<CompiledDiagram> compile_with_sensors(const std::string& relative, const LoadOptions& options = {}) {
-  static const BlockRegistry registry = [] {
-    BlockRegistry r;
-    register_standard_blocks(r);
-    hwio::register_hwio_blocks(r);
-    return r;
-  }();
-  return std::make_unique<CompiledDiagram>(build_diagram(load_diagram_file(source_path(relative), options), registry));
+  return compile_file_with_hwio(source_path(relative), options);
 }
 
 constexpr double kBias = 0.005;  // rad/s, the diagram's gyro_bias

@@ -6,6 +6,8 @@
 #include <sstream>
 #include <sys/wait.h>
 
+#include "hwio/register.h"
+
 namespace rigflow::testing {
 
 Eigen::VectorXd vec(std::initializer_list<double> values) {
@@ -23,6 +25,11 @@ std::unique_ptr<CompiledDiagram> compile_text(const std::string& yaml, const std
 
 std::unique_ptr<CompiledDiagram> compile_file(const std::string& path, const LoadOptions& options) {
   return std::make_unique<CompiledDiagram>(build_diagram(load_diagram_file(path, options), standard_registry()));
+}
+
+std::unique_ptr<CompiledDiagram> compile_file_with_hwio(const std::string& path, const LoadOptions& options) {
+  return std::make_unique<CompiledDiagram>(
+      build_diagram(load_diagram_file(path, options), hwio::standard_and_hwio_registry()));
 }
 
 SimulationRun simulate_with_events(const CompiledDiagram& compiled) {

@@ -33,6 +33,8 @@ Eigen::MatrixXd reference_matrix(const std::vector<double>& row);
 
 std::unique_ptr<CompiledDiagram> compile_text(const std::string& yaml, const std::string& file = "test.yaml");
 std::unique_ptr<CompiledDiagram> compile_file(const std::string& path, const LoadOptions& options = {});
+// The same for a diagram with hwio blocks (sensor and actuator models): the standard and the hwio registry.
+std::unique_ptr<CompiledDiagram> compile_file_with_hwio(const std::string& path, const LoadOptions& options = {});
 // The design stage's StateFeedbackDesign of block `name` (an lqr, bicycle_turn_lqr); fails the
 // test (throws) if it has none.
 const StateFeedbackDesign& state_feedback(const Diagram& diagram, const std::string& name);

@@ -6,22 +6,14 @@
 #include <string>
 
 #include "tests/support/matrix_reference.h"
-#include "blocks/standard_blocks.h"
-#include "hwio/register.h"
 #include "tests/support/test_support.h"
 
 namespace rigflow::testing {
 namespace kalman_bias {
 
-// The diagram has hwio sensor blocks: the standard blocks and the hwio ones.
+// The diagram has hwio sensor blocks.
 std::unique_ptr<CompiledDiagram> compile_with_sensors(const std::string& relative, const LoadOptions& options = {}) {
-  static const BlockRegistry registry = [] {
-    BlockRegistry r;
-    register_standard_blocks(r);
-    hwio::register_hwio_blocks(r);
-    return r;
-  }();
-  return std::make_unique<CompiledDiagram>(build_diagram(load_diagram_file(source_path(relative), options), registry));
+  return compile_file_with_hwio(source_path(relative), options);
 }
 
 const std::string kReference = "tests/blocks/control/reference/kalman_bias.csv";
