@@ -70,4 +70,9 @@ OperatingModel linearise_plant_for_estimator(const Block& plant, const Estimator
   return result;
 }
 
+std::vector<DesignDependency> estimator_design_dependencies(const EstimatorModelSettings& settings) {
+  if (!settings.from_plant()) return {};
+  return {{"plant", settings.plant}};
+}
+
 }  // namespace rigflow

@@ -10,9 +10,13 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
+#include <memory>
+#include <vector>
 
 #include "blocks/control/estimator_model.h"
 #include "framework/block.h"
+#include "framework/design.h"
 
 namespace rigflow {
 
@@ -25,5 +29,24 @@ struct OperatingModel {
 // message naming the plant when its states or inputs do not match C, D or u, or the trim fails.
 OperatingModel linearise_plant_for_estimator(const Block& plant, const EstimatorModelSettings& settings,
                                              int input_width);
+
+// The design stage of both estimators. With the plant route they depend on the plant.
+std::vector<DesignDependency> estimator_design_dependencies(const EstimatorModelSettings& settings);
+
+// With the plant route: linearises the plant (the stage's dependency 0), designs on it with
+// `design_on(op, values)`, which returns the design and fills one value per parameter slot, and
+// sets those values in the block's `slots`. Without it: `given`, designed when the block was built.
+template <class DesignOn, std::size_t N>
+std::shared_ptr<const DesignResult> design_estimator(DesignContext& context, const EstimatorModelSettings& settings,
+                                                     int input_width, const std::array<int, N>& slots,
+                                                     const std::shared_ptr<const DesignResult>& given,
+                                                     DesignOn design_on) {
+  if (!settings.from_plant()) return given;
+  const OperatingModel op = linearise_plant_for_estimator(context.dependency(0), settings, input_width);
+  std::vector<Eigen::VectorXd> values;
+  std::shared_ptr<const DesignResult> design = design_on(op, values);
+  for (std::size_t i = 0; i < N; ++i) context.set_parameter(slots[i], std::move(values[i]));
+  return design;
+}
 
 }  // namespace rigflow

@@ -92,17 +92,14 @@ std::shared_ptr<EstimatorDesign> LuenbergerObserver::design_on(const EstimatorMo
 }
 
 std::vector<DesignDependency> LuenbergerObserver::design_dependencies() const {
-  if (!settings_.model.from_plant()) return {};
-  return {{"plant", settings_.model.plant}};
+  return estimator_design_dependencies(settings_.model);
 }
 
 std::shared_ptr<const DesignResult> LuenbergerObserver::design(DesignContext& context) const {
-  if (!settings_.model.from_plant()) return given_;
-  const OperatingModel op = linearise_plant_for_estimator(context.dependency(0), settings_.model, inputs()[0].width);
-  std::vector<Eigen::VectorXd> values;
-  std::shared_ptr<EstimatorDesign> d = design_on(op.model, op.x_op, op.u_op, values);
-  for (int i = 0; i < kSlots; ++i) context.set_parameter(slot_[i], std::move(values[i]));
-  return d;
+  return design_estimator(context, settings_.model, inputs()[0].width, slot_, given_,
+                          [this](const OperatingModel& op, std::vector<Eigen::VectorXd>& values) {
+                            return design_on(op.model, op.x_op, op.u_op, values);
+                          });
 }
 
 template <class Out>

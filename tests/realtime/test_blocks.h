@@ -55,9 +55,9 @@ inline BlockRegistry realtime_test_registry() {
   BlockRegistry registry;
   register_standard_blocks(registry);
   registry.add({"sample_hold", "test", "sample and hold", {{"in", "1", ""}}, {{"out", "1", ""}},
-                {{"period", "number", "", ""}}, ""},
+                {{"period", "number", "", "", "s"}}, ""},
                [](const BlockParameters& p) { return std::make_unique<SampleHold>(p.number("period")); });
-  registry.add({"busy", "test", "spins", {{"in", "1", ""}}, {{"out", "1", ""}}, {{"seconds", "number", "", ""}}, ""},
+  registry.add({"busy", "test", "spins", {{"in", "1", ""}}, {{"out", "1", ""}}, {{"seconds", "number", "", "", "s"}}, ""},
                [](const BlockParameters& p) { return std::make_unique<Busy>(p.number("seconds")); });
   return registry;
 }

@@ -13,12 +13,13 @@ namespace {
 TEST(RepeatingSequence, InterpolatesAndRepeats) {
   const RepeatingSequence block(vec({0.0, 1.0, 3.0}), vec({0.0, 2.0, -2.0}));
   BlockEvaluator evaluator(block);
-  struct Case {
+  struct SampleCase {
     double t, value;
   };
   // Period 3: up from 0 to 2 in 1 s, down to -2 in 2 s, then back to 0 at once.
-  for (const Case& c : {Case{0.0, 0.0}, Case{0.5, 1.0}, Case{1.0, 2.0}, Case{2.0, 0.0}, Case{2.5, -1.0},
-                        Case{3.0, 0.0}, Case{3.25, 0.5}, Case{7.0, 2.0}, Case{300.5, 1.0}}) {
+  for (const SampleCase& c : {SampleCase{0.0, 0.0}, SampleCase{0.5, 1.0}, SampleCase{1.0, 2.0}, SampleCase{2.0, 0.0},
+                              SampleCase{2.5, -1.0}, SampleCase{3.0, 0.0}, SampleCase{3.25, 0.5}, SampleCase{7.0, 2.0},
+                              SampleCase{300.5, 1.0}}) {
     evaluator.set_time(c.t);
     evaluator.update_modes();
     EXPECT_NEAR(evaluator.output(0)[0], c.value, 1e-12) << "t = " << c.t;
