@@ -19,6 +19,14 @@ TlipCoefficients tlip_coefficients(const TlipParameters& p) {
   return c;
 }
 
+namespace {
+std::string tlip_number_text(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%g", value);
+  return buffer;
+}
+}  // namespace
+
 Tlip::Tlip(const TlipParameters& parameters, const Eigen::Vector4d& x0, const TlipStops& stops)
     : parameters_(parameters), c_(tlip_coefficients(parameters)), stops_(stops) {
   const TlipParameters& p = parameters;
@@ -58,11 +66,13 @@ void Tlip::calc_outputs(const Context& context) const {
   const double s1 = std::sin(theta1), s12 = std::sin(theta1 + theta2);
   const double c1 = std::cos(theta1), c12 = std::cos(theta1 + theta2);
   context.output(1)[0] = std::atan2(-c_.M4 * s1 - c_.M5 * s12, -c_.M4 * c1 - c_.M5 * c12);
-  const double cos2 = std::cos(theta2);
-  const double m11 = 2 * c_.M1 + 2 * c_.M2 + 2 * c_.M3 * cos2, m12 = 2 * c_.M2 + c_.M3 * cos2;
-  const double m22 = 2 * c_.M2 + parameters_.Jm;
+  const auto [m11, m12, m22] = mass_matrix(std::cos(theta2));
   const double kinetic = 0.5 * (m11 * rate1 * rate1 + 2 * m12 * rate1 * rate2 + m22 * rate2 * rate2);
   context.output(2)[0] = kinetic - c_.M4 * c1 - c_.M5 * c12;
+}
+
+Tlip::MassMatrix Tlip::mass_matrix(double cos2) const {
+  return {2 * c_.M1 + 2 * c_.M2 + 2 * c_.M3 * cos2, 2 * c_.M2 + c_.M3 * cos2, 2 * c_.M2 + parameters_.Jm};
 }
 
 Tlip::Motion Tlip::motion(const double* x, double voltage, const StopContact contact[2]) const {
@@ -70,8 +80,7 @@ Tlip::Motion Tlip::motion(const double* x, double voltage, const StopContact con
   const double theta1 = x[0], rate1 = x[1], theta2 = x[2], rate2 = x[3];
   const double sin2 = std::sin(theta2), cos2 = std::cos(theta2);
   const double s1 = std::sin(theta1), s12 = std::sin(theta1 + theta2);
-  const double m11 = 2 * c_.M1 + 2 * c_.M2 + 2 * c_.M3 * cos2, m12 = 2 * c_.M2 + c_.M3 * cos2;
-  const double m22 = 2 * c_.M2 + p.Jm;
+  const auto [m11, m12, m22] = mass_matrix(cos2);
   const double coriolis1 = -c_.M3 * sin2 * (2 * rate1 * rate2 + rate2 * rate2);
   const double coriolis2 = c_.M3 * sin2 * rate1 * rate1 + (p.B + p.Kt * p.Kb / p.R) * rate2;
   const double gravity1 = c_.M4 * s1 + c_.M5 * s12, gravity2 = c_.M5 * s12;
@@ -131,9 +140,7 @@ void Tlip::calc_zero_crossings(const Context& context) const {
 }
 
 void Tlip::impact(double* x, int which, StopContact side, bool other_held) const {
-  const double cos2 = std::cos(x[2]);
-  const double m11 = 2 * c_.M1 + 2 * c_.M2 + 2 * c_.M3 * cos2, m12 = 2 * c_.M2 + c_.M3 * cos2;
-  const double m22 = 2 * c_.M2 + parameters_.Jm;
+  const auto [m11, m12, m22] = mass_matrix(std::cos(x[2]));
   double& q = x[2 * which];
   double& rate = x[2 * which + 1];
   double& other_rate = x[2 * (1 - which) + 1];
@@ -143,26 +150,18 @@ void Tlip::impact(double* x, int which, StopContact side, bool other_held) const
   rate = 0.0;
 }
 
+// An impact takes the rate into the stop away here. Which coordinates are then held, and a
+// lift-off (a held stop's reaction falling through zero), update_modes decides: the simulator
+// and the fixed step call it right after every event.
 void Tlip::on_zero_crossing(const Context& context, int index, int direction) const {
   if (direction > 0) return;  // every function of a stop falls through zero when it acts
   const int which = index / 2;
   const StopContact side = index % 2 == 0 ? StopContact::kAtLower : StopContact::kAtUpper;
   int* mode = context.modes();
-  if (mode[which] == static_cast<int>(StopContact::kFree)) {
-    impact(context.reset_state(), which, side, mode[1 - which] != static_cast<int>(StopContact::kFree));
-    mode[which] = static_cast<int>(side);
-  } else if (mode[which] == static_cast<int>(side)) {
-    mode[which] = static_cast<int>(StopContact::kFree);  // the reaction would have to pull: lift-off
-  }
+  if (mode[which] != static_cast<int>(StopContact::kFree)) return;
+  impact(context.reset_state(), which, side, mode[1 - which] != static_cast<int>(StopContact::kFree));
+  mode[which] = static_cast<int>(side);
 }
-
-namespace {
-std::string tlip_number_text(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%g", value);
-  return buffer;
-}
-}  // namespace
 
 std::string Tlip::initial_state_problem(const Eigen::VectorXd& x0) const {
   // A pendulum that starts beyond a stop would be inside the floor or past the joint's end.
@@ -231,11 +230,6 @@ HardStop read_stops(const BlockParameters& p, const std::string& key, double ran
 
 void register_tlip(BlockRegistry& registry) {
   const TlipParameters d;
-  auto text = [](double v) {
-    char buffer[32];
-    std::snprintf(buffer, sizeof buffer, "%g", v);
-    return std::string(buffer);
-  };
   registry.add(
       {"tlip", "plants",
        "Two-link inverted pendulum on one edge with a motor at the waist (paper 000, equation (1)).",
@@ -243,23 +237,24 @@ void register_tlip(BlockRegistry& registry) {
        {{"x", "4", "[theta1, theta1', theta2, theta2'] (rad, rad/s)", "rad, rad/s, rad, rad/s"},
         {"center_of_mass_angle", "1", "angle of the centre of mass from the vertical through the edge (rad)", "rad"},
         {"energy", "1", "kinetic + potential energy (J)", "J"}},
-       {{"m1", "number (kg)", text(d.m1), "lower link mass", "kg"},
-        {"m2", "number (kg)", text(d.m2), "motor and gear mass", "kg"},
-        {"m3", "number (kg)", text(d.m3), "upper link mass", "kg"},
-        {"m4", "number (kg)", text(d.m4), "end mass on the upper link", "kg"},
-        {"l1", "number (m)", text(d.l1), "virtual lower link length (edge to joint)", "m"},
-        {"l2", "number (m)", text(d.l2), "upper link length", "m"},
-        {"J1", "number (kg m^2)", text(d.J1), "lower link inertia", "kg*m^2"},
-        {"J2", "number (kg m^2)", text(d.J2), "motor inertia", "kg*m^2"},
-        {"J3", "number (kg m^2)", text(d.J3), "upper link inertia", "kg*m^2"},
-        {"J4", "number (kg m^2)", text(d.J4), "end mass inertia", "kg*m^2"},
-        {"Jm", "number (kg m^2)", text(d.Jm), "rotor inertia seen at the joint", "kg*m^2"},
-        {"B", "number (N m s)", text(d.B), "joint damping", "N*m*s/rad"},
-        {"Kt", "number (N m/A)", text(d.Kt), "torque constant", "N*m/A"},
-        {"Kb", "number (V s)", text(d.Kb), "back-EMF constant", "V*s/rad"},
-        {"R", "number (ohm)", text(d.R), "winding resistance", "ohm"},
-        {"g", "number (m/s^2)", text(d.g), "gravity", "m/s^2"},
-        {"tilt_stops", "vector (2)", "none", "[lo, hi]: inelastic stops on theta1, the floor (|lo|, |hi| <= pi/2)", "rad"},
+       {{"m1", "number (kg)", tlip_number_text(d.m1), "lower link mass", "kg"},
+        {"m2", "number (kg)", tlip_number_text(d.m2), "motor and gear mass", "kg"},
+        {"m3", "number (kg)", tlip_number_text(d.m3), "upper link mass", "kg"},
+        {"m4", "number (kg)", tlip_number_text(d.m4), "end mass on the upper link", "kg"},
+        {"l1", "number (m)", tlip_number_text(d.l1), "virtual lower link length (edge to joint)", "m"},
+        {"l2", "number (m)", tlip_number_text(d.l2), "upper link length", "m"},
+        {"J1", "number (kg m^2)", tlip_number_text(d.J1), "lower link inertia", "kg*m^2"},
+        {"J2", "number (kg m^2)", tlip_number_text(d.J2), "motor inertia", "kg*m^2"},
+        {"J3", "number (kg m^2)", tlip_number_text(d.J3), "upper link inertia", "kg*m^2"},
+        {"J4", "number (kg m^2)", tlip_number_text(d.J4), "end mass inertia", "kg*m^2"},
+        {"Jm", "number (kg m^2)", tlip_number_text(d.Jm), "rotor inertia seen at the joint", "kg*m^2"},
+        {"B", "number (N m s)", tlip_number_text(d.B), "joint damping", "N*m*s/rad"},
+        {"Kt", "number (N m/A)", tlip_number_text(d.Kt), "torque constant", "N*m/A"},
+        {"Kb", "number (V s)", tlip_number_text(d.Kb), "back-EMF constant", "V*s/rad"},
+        {"R", "number (ohm)", tlip_number_text(d.R), "winding resistance", "ohm"},
+        {"g", "number (m/s^2)", tlip_number_text(d.g), "gravity", "m/s^2"},
+        {"tilt_stops", "vector (2)", "none", "[lo, hi]: inelastic stops on theta1, the floor (|lo|, |hi| <= pi/2)",
+         "rad"},
         {"joint_stops", "vector (2)", "none", "[lo, hi]: inelastic stops on theta2 (|lo|, |hi| <= pi)", "rad"}},
        "M(theta2) q'' + C(q, q') + G(q) = [0, Kt V / R]; see blocks/plants/tlip.h"},
       [d](const BlockParameters& p) {
@@ -271,7 +266,8 @@ void register_tlip(BlockRegistry& registry) {
         t.Kt = p.number("Kt", d.Kt), t.Kb = p.number("Kb", d.Kb), t.R = p.number("R", d.R);
         t.g = p.number("g", d.g);
         TlipStops stops;
-        stops.tilt = read_stops(p, "tilt_stops", std::numbers::pi / 2, "theta1, [-pi/2, pi/2]: beyond it the lower link is below the floor");
+        stops.tilt = read_stops(p, "tilt_stops", std::numbers::pi / 2,
+                                "theta1, [-pi/2, pi/2]: beyond it the lower link is below the floor");
         stops.joint = read_stops(p, "joint_stops", std::numbers::pi, "theta2, [-pi, pi]");
         return std::make_unique<Tlip>(t, Eigen::Vector4d::Zero(), stops);
       });

@@ -79,6 +79,11 @@ class Tlip : public Block {
   const TlipParameters& parameters() const { return parameters_; }
 
  private:
+  // The entries of the symmetric mass matrix M(theta2), from cos(theta2).
+  struct MassMatrix {
+    double m11, m12, m22;
+  };
+  MassMatrix mass_matrix(double cos2) const;
   // The accelerations [theta1'', theta2''] and the stops' reactions for the given contacts.
   struct Motion {
     double acceleration[2], reaction[2];
