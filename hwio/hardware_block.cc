@@ -5,24 +5,24 @@
 
 namespace rigflow::hwio {
 
-void HardwareBlock::declare_channel(const std::string& input_name, const std::string& output_name, double period) {
+void HardwareBlock::declare_ports(const std::string& input_name, const std::string& output_name, double period,
+                                  const Eigen::VectorXd& discrete_state) {
   if (!(period > 0) || !std::isfinite(period)) throw std::invalid_argument("'period' must be positive");
   declare_input(input_name, 1);
   declare_output(output_name, 1, on_rig_ ? Feedthrough::kAll : Feedthrough::kNone);
-  declare_discrete_state(Eigen::VectorXd::Zero(2));
+  declare_discrete_state(discrete_state);
   declare_sample_period(period);
+}
+
+void HardwareBlock::declare_channel(const std::string& input_name, const std::string& output_name, double period) {
+  declare_ports(input_name, output_name, period, Eigen::VectorXd::Zero(2));
 }
 
 void HardwareBlock::declare_sensor(const std::string& input_name, const std::string& output_name, double period,
                                    const SensorModel& model) {
-  if (!(period > 0) || !std::isfinite(period)) throw std::invalid_argument("'period' must be positive");
-  declare_input(input_name, 1);
-  declare_output(output_name, 1, on_rig_ ? Feedthrough::kAll : Feedthrough::kNone);
   Eigen::VectorXd state = Eigen::VectorXd::Zero(model.delay + 2);
   state[2] = model.bias;
-  declare_discrete_state(state);
-  declare_sample_period(period);
-  sensor_ = true;
+  declare_ports(input_name, output_name, period, state);
   delay_ = model.delay;
   white_sigma_ = model.noise_density / std::sqrt(period);
   drift_step_ = model.bias_drift * std::sqrt(period);

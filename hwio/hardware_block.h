@@ -48,7 +48,7 @@ class HardwareBlock : public Block {
   // Sensor blocks: the physical size of one count of their raw sample (0 for other blocks), so
   // that the emulator can check that a rig channel carries the same counts.
   virtual double physical_per_count() const { return 0.0; }
-  bool is_sensor() const { return sensor_; }
+  bool is_sensor() const { return physical_per_count() > 0.0; }
 
  protected:
   explicit HardwareBlock(Placement placement) : on_rig_(placement == Placement::kOnRig) {}
@@ -99,10 +99,12 @@ class HardwareBlock : public Block {
   }
 
  private:
+  // The ports, the sample period and the initial discrete state every channel declares.
+  void declare_ports(const std::string& input_name, const std::string& output_name, double period,
+                     const Eigen::VectorXd& discrete_state);
   static int line(int age) { return age == 0 ? 0 : age + 2; }
   static std::uint64_t stream(std::uint64_t seed, std::uint64_t number) { return seed ^ (0xD1B54A32D192ED03ULL * number); }
   const bool on_rig_;
-  bool sensor_ = false;
   int delay_ = 1;
   double white_sigma_ = 0.0, drift_step_ = 0.0;
 };
