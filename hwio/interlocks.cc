@@ -23,12 +23,6 @@ const char* relation_of(GuardCondition::Kind kind) {
   }
 }
 
-std::string trimmed(const std::string& text) {
-  const auto begin = text.find_first_not_of(" \t\n");
-  if (begin == std::string::npos) return "";
-  return text.substr(begin, text.find_last_not_of(" \t\n") - begin + 1);
-}
-
 // Whole ticks in `seconds`, rounding up (a dwell of 0.5 s at 1 ms: 500 ticks).
 std::int64_t ticks_in(double seconds, double period) {
   return static_cast<std::int64_t>(std::ceil(seconds / period - 1e-9));
@@ -58,8 +52,8 @@ Interlocks::Interlocks(const RigSpec& rig, double period) : rig_(rig), period_(p
   for (int c = 0; c < static_cast<int>(conditions.size()); ++c) {
     const GuardCondition& node = conditions[c];
     if (node.kind == GuardCondition::kAnd || node.kind == GuardCondition::kOr) continue;
-    const std::string left = trimmed(program_.expressions()[node.left].text);
-    const std::string right = trimmed(program_.expressions()[node.right].text);
+    const std::string left = program_.expression_text(node.left);
+    const std::string right = program_.expression_text(node.right);
     const char* relation = relation_of(node.kind);
     terms_.push_back({c, node.left, node.right, relation, left + " " + relation + " " + right, left});
   }

@@ -76,6 +76,8 @@ int GuardProgram::add_expression(const std::string& text, const std::string& own
   return static_cast<int>(expressions_.size()) - 1;
 }
 
+std::string GuardProgram::expression_text(int index) const { return trim(expressions_[index].text); }
+
 int GuardProgram::add_condition(const std::string& raw, double margin, const std::string& owner) {
   const std::string text = trim(raw);
   if (text.empty()) throw std::invalid_argument("an empty condition");

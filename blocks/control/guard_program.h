@@ -41,6 +41,8 @@ class GuardProgram {
     std::string text, owner;
   };
   const std::vector<ExpressionText>& expressions() const { return expressions_; }
+  // Expression `index` as written, without the blanks around it (a comparison's side).
+  std::string expression_text(int index) const;
 
  private:
   std::vector<std::string> variables_;
