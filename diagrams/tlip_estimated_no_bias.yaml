@@ -14,18 +14,19 @@ parameters:
   encoder_q: 2*pi/(2000*111) # rad per count
   h: 1e-3                    # s, the rig's period
   seed: 1
+  sensor_delay: 2            # samples: the sample-and-hold and the link, as tlip_estimated.yaml
 blocks:
   plant:
     type: tlip
     initial: [0.1370, -0.0015, -0.3517, 0.0]
-  encoder: {type: encoder_input, counts_per_revolution: 2000, gear_ratio: 111, period: 1 ms}
+  encoder: {type: encoder_input, counts_per_revolution: 2000, gear_ratio: 111, period: 1 ms, delay: sensor_delay}
   gyro: {type: rate_gyro_input, scale: gyro_scale, zero: 2048, range: 100 deg/s, period: 1 ms,
-         noise_density: gyro_density, bias: gyro_bias, bias_drift: gyro_drift, seed: seed}
+         noise_density: gyro_density, bias: gyro_bias, bias_drift: gyro_drift, seed: seed, delay: sensor_delay}
   measured: {type: mux, inputs: 2}
   # Offline the sensor blocks output count 0 until their first sample arrives one period late
   # (the gyro then reads -2.048 rad/s); a rig's first frame is already a reading. So for that
   # first period the filter reads the trim's measurement, [theta2 = -20 deg, theta1' = 0].
-  first_sample: {type: step, time: h}
+  first_sample: {type: step, time: sensor_delay*h}
   trim_reading: {type: constant, value: [-20*pi/180, 0]}
   reading: {type: switch, criterion: ">", threshold: 0.5}
   # x_hat = [theta1, theta1', theta2, theta2']; y = [theta2, theta1'] (the bias unmodelled).
@@ -39,6 +40,7 @@ blocks:
     plant: plant
     fix: {theta2: -20 deg}
     C: [[0, 0, 1, 0], [0, 1, 0, 0]]
+    measurement_delay: sensor_delay
     Qn: [1e-14, 1e-8, 1e-10, 1e-8]
     Rn: [encoder_q^2/12, gyro_scale^2/12 + gyro_density^2/h]
   estimate: {type: mux, inputs: 4}

@@ -158,6 +158,26 @@ Eigen::VectorXcd read_poles(const BlockParameters& p, const std::string& key) {
   return Eigen::Map<Eigen::VectorXcd>(poles.data(), static_cast<Eigen::Index>(poles.size()));
 }
 
+void delay_measurement(int samples, EstimatorModel& model, Eigen::VectorXd& x_op, const Eigen::VectorXd& u_op) {
+  if (samples <= 0) return;
+  const Eigen::Index n = model.states(), m = model.inputs(), p = model.outputs(), size = n + p * samples;
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(size, size), B = Eigen::MatrixXd::Zero(size, m);
+  A.topLeftCorner(n, n) = model.A;
+  B.topRows(n) = model.B;
+  A.block(n, 0, p, n) = model.C;
+  B.middleRows(n, p) = model.D;
+  for (Eigen::Index j = 1; j < samples; ++j) A.block(n + j * p, n + (j - 1) * p, p, p).setIdentity();
+  Eigen::MatrixXd C = Eigen::MatrixXd::Zero(p, size);
+  C.rightCols(p).setIdentity();
+  const Eigen::VectorXd y_op = model.C * x_op + model.D * u_op;
+  x_op.conservativeResize(size);
+  for (Eigen::Index j = 0; j < samples; ++j) x_op.segment(n + j * p, p) = y_op;
+  model.A = std::move(A);
+  model.B = std::move(B);
+  model.C = std::move(C);
+  model.D = Eigen::MatrixXd::Zero(p, m);
+}
+
 Eigen::MatrixXd diagonal_if_row(const Eigen::MatrixXd& m) {
   if (m.rows() == 1 && m.cols() > 1) return m.row(0).transpose().asDiagonal();
   return m;

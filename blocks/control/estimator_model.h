@@ -58,6 +58,12 @@ EstimatorModelSettings read_estimator_model(const BlockParameters& p, bool discr
 // Their documentation; `discrete_only` for the Kalman filter, whose period is required.
 std::vector<ParameterDoc> estimator_model_docs(bool discrete_only);
 
+// A discrete model whose measurement arrives `samples` periods late, y[k] = C x[k-d] + D u[k-d]
+// (a sensor's sample-and-hold and a link's latency): the state gains the d measurements on their
+// way, z = [x; w_1; ...; w_d] with w_1[k+1] = C x[k] + D u[k], w_j[k+1] = w_{j-1}[k] and
+// y[k] = w_d[k]. The operating point's pending measurements are y_op = C x_op + D u_op.
+void delay_measurement(int samples, EstimatorModel& model, Eigen::VectorXd& x_op, const Eigen::VectorXd& u_op);
+
 // A list of poles: each entry a number (a real pole) or [re, im] (the pair re +- im i).
 Eigen::VectorXcd read_poles(const BlockParameters& p, const std::string& key);
 

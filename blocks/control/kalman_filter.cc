@@ -35,6 +35,9 @@ struct KalmanScratch : BlockScratch {
   Eigen::LLT<Eigen::MatrixXd> llt;
 };
 
+// Each pending measurement is p states of the filter's model (and p^2 of its Riccati equation).
+constexpr int kMaxMeasurementDelay = 100;
+
 using RowMajorMap = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>;
 
 }  // namespace
@@ -74,12 +77,24 @@ KalmanFilter::KalmanFilter(KalmanSettings settings) : settings_(std::move(settin
   if (time_varying_ && s.P0.size() == 0) throw std::invalid_argument("the time-varying filter needs 'P0'");
   if (!time_varying_ && s.P0.size() > 0)
     throw std::invalid_argument("'P0' is only used by the time-varying filter (gain: time_varying)");
+  const int delay = s.measurement_delay;
+  if (delay > 0 && time_varying_)
+    throw std::invalid_argument("'measurement_delay' needs the steady-state gain (gain: steady_state)");
+  // The noise of a delayed measurement is not the noise of the step it was taken in.
+  if (delay > 0 && s.N.size() > 0) throw std::invalid_argument("'N' cannot be combined with 'measurement_delay'");
+  states_ = n + p * delay;
+  Qn_.conservativeResizeLike(Eigen::MatrixXd::Zero(states_, states_));  // no noise on the pending measurements
+  N_.conservativeResizeLike(Eigen::MatrixXd::Zero(states_, p));
   std::vector<Eigen::VectorXd> values(kSlots);
   if (!s.model.from_plant()) given_ = design_on(model, Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(m), values);
   static const char* const names[kSlots] = {"A", "B", "C", "D", "L", "M", "F", "G", "offset", "x_op", "C_x_op"};
   for (int i = 0; i < kSlots; ++i) slot_[i] = declare_parameter(names[i], values[i]);
   Eigen::VectorXd x0 = s.x0.size() > 0 ? s.x0 : Eigen::VectorXd::Zero(n);
   if (x0.size() != n) throw std::invalid_argument("'x0' must have " + std::to_string(n) + " values (one per state)");
+  // A given model's pending measurements start as x0's (with the plant route all start at the
+  // operating point: the deviation 0).
+  if (s.model.from_plant()) x0 = Eigen::VectorXd::Zero(states_);
+  else delay_measurement(delay, model, x0, Eigen::VectorXd::Zero(m));
   Eigen::VectorXd state;
   if (time_varying_) {
     const Eigen::MatrixXd P0 = diagonal_if_row(s.P0);
@@ -87,8 +102,8 @@ KalmanFilter::KalmanFilter(KalmanSettings settings) : settings_(std::move(settin
     state.resize(n + n * n);
     state << x0, Eigen::Map<const Eigen::VectorXd>(P0.data(), n * n);
   } else {
-    state = Eigen::VectorXd::Zero(2 * n);  // x_hat[k|k-1], then room for x_hat[k+1|k]
-    state.head(n) = x0;
+    state = Eigen::VectorXd::Zero(2 * states_);  // x_hat[k|k-1], then room for x_hat[k+1|k]
+    state.head(states_) = x0;
   }
   declare_input("u", m);
   declare_input("y", p);
@@ -100,9 +115,13 @@ KalmanFilter::KalmanFilter(KalmanSettings settings) : settings_(std::move(settin
   declare_sample_period(s.model.sample_period);
 }
 
-std::shared_ptr<EstimatorDesign> KalmanFilter::design_on(const EstimatorModel& model, const Eigen::VectorXd& x_op,
-                                                         const Eigen::VectorXd& u_op,
+std::shared_ptr<EstimatorDesign> KalmanFilter::design_on(const EstimatorModel& plant_model,
+                                                         const Eigen::VectorXd& plant_x_op, const Eigen::VectorXd& u_op,
                                                          std::vector<Eigen::VectorXd>& values) const {
+  const Eigen::Index estimated = plant_model.states();
+  EstimatorModel model = plant_model;
+  Eigen::VectorXd x_op = plant_x_op;
+  delay_measurement(settings_.measurement_delay, model, x_op, u_op);
   auto design = std::make_shared<EstimatorDesign>();
   EstimatorDesign& d = *design;
   d.A = model.A;
@@ -139,7 +158,7 @@ std::shared_ptr<EstimatorDesign> KalmanFilter::design_on(const EstimatorModel& m
     values[kOffset] = -(d.B * u_op);
   } else {
     values[kL] = row_major(d.L);
-    values[kM] = row_major(M);
+    values[kM] = row_major(M.topRows(estimated));  // x_hat: the plant's states only
     values[kF] = row_major(d.A - d.L * d.C);
     values[kG] = row_major(d.B - d.L * d.D);
     values[kOffset] = -(d.B * u_op + d.L * (d.C * x_op));
@@ -160,18 +179,19 @@ std::shared_ptr<const DesignResult> KalmanFilter::design(DesignContext& context)
 
 std::unique_ptr<BlockScratch> KalmanFilter::make_scratch(const std::vector<Eigen::VectorXd>&) const {
   if (!time_varying_) return nullptr;
-  return std::make_unique<KalmanScratch>(outputs()[0].width, inputs()[1].width);
+  return std::make_unique<KalmanScratch>(states_, inputs()[1].width);
 }
 
 void KalmanFilter::calc_outputs(const Context& context) const {
   const Eigen::Index n = outputs()[0].width, m = inputs()[0].width, p = inputs()[1].width;
-  const Eigen::Map<const Eigen::VectorXd> x(context.discrete_state(), n), u(context.input(0), m), y(context.input(1), p);
-  const RowMajorMap C(context.parameter(slot_[kC]), p, n), D(context.parameter(slot_[kD]), p, m);
+  const Eigen::Map<const Eigen::VectorXd> x(context.discrete_state(), states_), u(context.input(0), m),
+      y(context.input(1), p);
+  const RowMajorMap C(context.parameter(slot_[kC]), p, states_), D(context.parameter(slot_[kD]), p, m);
   Eigen::Map<Eigen::VectorXd> x_hat(context.output(0), n), e(context.output(1), p);
   e = y - Eigen::Map<const Eigen::VectorXd>(context.parameter(slot_[kCXop]), p);
   e.noalias() -= C * x;
   e.noalias() -= D * u;
-  x_hat = x + Eigen::Map<const Eigen::VectorXd>(context.parameter(slot_[kXop]), n);
+  x_hat = x.head(n) + Eigen::Map<const Eigen::VectorXd>(context.parameter(slot_[kXop]), n);
   if (!time_varying_) {
     x_hat.noalias() += RowMajorMap(context.parameter(slot_[kM]), n, p) * e;
     return;
@@ -187,7 +207,7 @@ void KalmanFilter::calc_outputs(const Context& context) const {
 }
 
 void KalmanFilter::update_discrete_state(const Context& context) const {
-  const Eigen::Index n = outputs()[0].width, m = inputs()[0].width, p = inputs()[1].width;
+  const Eigen::Index n = states_, m = inputs()[0].width, p = inputs()[1].width;
   const Eigen::Map<const Eigen::VectorXd> u(context.input(0), m), y(context.input(1), p);
   const Eigen::Map<const Eigen::VectorXd> offset(context.parameter(slot_[kOffset]), n);
   Eigen::Map<Eigen::VectorXd> x(context.discrete_state(), n);
@@ -240,6 +260,10 @@ void register_kalman_filter(BlockRegistry& registry) {
                         "covariance of the first prediction x_pred[0] (time-varying filter only; required there)", "any"});
   parameters.push_back({"x0", "vector (n)", "zeros",
                         "the first prediction x_pred[0] (a given model; with 'plant' it is the operating point)", "any"});
+  parameters.push_back({"measurement_delay", "integer", "0",
+                        "samples by which y is late, y[k] = C x[k-d] + D u[k-d] (0..100); x_hat stays the estimate "
+                        "of x[k] (steady-state gain only)",
+                        "1"});
   registry.add({"kalman_filter", "control",
                 "Discrete Kalman filter sampled every period (current-estimator form); steady-state gain from the "
                 "DARE or time-varying covariance recursion.",
@@ -261,6 +285,11 @@ void register_kalman_filter(BlockRegistry& registry) {
                  s.time_varying = gain == "time_varying";
                  if (p.has("P0")) s.P0 = p.matrix("P0");
                  if (p.has("x0")) s.x0 = p.vector("x0");
+                 s.measurement_delay = p.integer("measurement_delay", 0);
+                 if (s.measurement_delay < 0 || s.measurement_delay > kMaxMeasurementDelay)
+                   p.fail("measurement_delay", "'measurement_delay' must be a whole number of samples in 0.." +
+                                                   std::to_string(kMaxMeasurementDelay) + ", not " +
+                                                   std::to_string(s.measurement_delay));
                  return std::make_unique<KalmanFilter>(std::move(s));
                });
 }

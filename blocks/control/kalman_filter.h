@@ -23,6 +23,10 @@
 //     there); x0 (n, default zeros): x_hat[0|-1]; or, instead of the model matrices, plant (with
 //     C, and fix, x_op, u_op): the plant linearised at its operating point in the design stage
 //     and discretised at the period (estimator_plant.h); the first prediction is then x_op.
+//   measurement_delay d (samples, default 0): y[k] = C x[k-d] + D u[k-d], a sensor's sample-and-hold
+//     and a link's latency; the filter runs on the model with the d pending measurements as states
+//     (delay_measurement in estimator_model.h; Qn stays n x n, the pending measurements get no process
+//     noise) and x_hat is still the estimate of the plant's x[k]. Steady-state gain, no N, with it.
 // (A, C) must be detectable (every mode |lambda| >= 1 seen by C): otherwise a placed error says
 // which mode is not.
 #pragma once
@@ -41,6 +45,7 @@ struct KalmanSettings {
   bool time_varying = false;
   Eigen::MatrixXd P0;            // time_varying only
   Eigen::VectorXd x0;            // empty: zeros
+  int measurement_delay = 0;     // samples
 };
 
 class KalmanFilter : public Block {
@@ -68,8 +73,9 @@ class KalmanFilter : public Block {
   KalmanSettings settings_;
   std::array<int, kSlots> slot_{};
   std::shared_ptr<const EstimatorDesign> given_;  // designed when built (no plant)
-  Eigen::MatrixXd Qn_, Rn_, N_;
+  Eigen::MatrixXd Qn_, Rn_, N_;  // on the filter's state: the model's n plus p per pending measurement
   bool time_varying_ = false;
+  int states_ = 0;               // the filter's state; x_hat is its first outputs()[0].width
 };
 
 void register_kalman_filter(BlockRegistry& registry);

@@ -20,7 +20,11 @@ const std::string kReference = "tests/blocks/control/reference/kalman_bias.csv";
 enum Row { kQn, kRn, kAd, kBd, kC, kL, kM, kMagnitudes };
 
 TEST(KalmanBias, AugmentedFilterOfThePendulumAgreesWithScipy) {
-  auto compiled = compile_with_sensors("diagrams/tlip_estimated.yaml");
+  // The script's filter reads its measurement at once: the diagram's filter without its
+  // measurement_delay (kalman_delay_test.cc checks that part).
+  LoadOptions undelayed;
+  undelayed.overrides["filter.measurement_delay"] = "0";
+  auto compiled = compile_with_sensors("diagrams/tlip_estimated.yaml", undelayed);
   const Diagram& diagram = compiled->diagram();
   const auto* d = dynamic_cast<const EstimatorDesign*>(diagram.design(diagram.block_index("filter")));
   ASSERT_NE(d, nullptr);
