@@ -63,6 +63,7 @@ const std::vector<Fault>& catalogue() {
       {"kalman_not_detectable.yaml", 4, 3,
        {"block 'estimator'", "(A, C) is not detectable", "eigenvalue 1.1", "is not seen by the measurement C"}},
       {"kalman_plant_unknown.yaml", 4, 3, {"block 'estimator'", "'plant'", "no block named 'pendulum'"}},
+      {"kalman_measurement_delay_negative.yaml", 7, 34, {"block 'estimator'", "'measurement_delay' must be a whole number of samples in 0..100, not -2"}},
       {"kalman_plant_size_mismatch.yaml", 4, 3,
        {"block 'estimator'", "'C' has 3 columns but plant 'plant' has 2 states"}},
       // --- hard stops of the plants ---
