@@ -189,6 +189,10 @@ class Block {
   // reason at the key; Simulator::set_initial_state (a sweep's runs) checks its own.
   virtual std::string initial_state_problem(const Eigen::VectorXd& /*x0*/) const { return {}; }
 
+  // The output port whose value is the continuous state itself (width num_states()), or -1.
+  // `rigflow rt --twin` puts the model of such a block back on the state the rig measures.
+  virtual int state_output_port() const { return -1; }
+
   // A picture to draw after an offline run (a scope), or null.
   virtual const PictureRequest* picture_request() const { return nullptr; }
 

@@ -1,5 +1,6 @@
 #include "hwio/rig_binding.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -54,6 +55,14 @@ std::vector<int> replaced_block_indices(const RigSpec& rig, const Diagram& diagr
     blocks.push_back(block);
   }
   return blocks;
+}
+
+std::vector<int> twin_replaced_blocks(const RigSpec& rig, const Diagram& diagram, const std::string& diagram_path) {
+  const std::vector<int> simulated = replaced_block_indices(rig, diagram, diagram_path);
+  std::vector<int> others;
+  for (int b = 0; b < diagram.num_blocks(); ++b)
+    if (std::find(simulated.begin(), simulated.end(), b) == simulated.end()) others.push_back(b);
+  return others;
 }
 
 void check_rig_bindings(const RigSpec& rig, const Diagram& diagram, const std::vector<int>& replaced) {

@@ -20,6 +20,10 @@ std::vector<int> bind_rig(const RigSpec& rig, const Diagram& diagram, const std:
 // Indices of the blocks `replaces` names. Throws UserError for an unknown one.
 std::vector<int> replaced_block_indices(const RigSpec& rig, const Diagram& diagram, const std::string& diagram_path);
 
+// `rt --twin`'s model (hwio/rig_twin.h) simulates exactly the blocks `replaces` names: it is
+// compiled with all the others replaced. Their indices. Throws as replaced_block_indices.
+std::vector<int> twin_replaced_blocks(const RigSpec& rig, const Diagram& diagram, const std::string& diagram_path);
+
 // What the hardware stands in for must be wired to it: every element of a replaced block's
 // output that another block reads must come from a sensor channel, and every input of a
 // replaced block that another block computes must go out on an actuator channel. Otherwise

@@ -179,6 +179,45 @@ RigArmCondition read_arm_condition(const Reader& reader, const YAML::Node& node,
   return arm;
 }
 
+RigTwinSpec read_twin(const Reader& reader, const YAML::Node& node, const std::vector<RigChannelSpec>& sensors) {
+  if (!node.IsMap()) reader.fail(node, "'twin' must be {resync: ..., alarms: [...]}");
+  reader.check_keys(node, {"resync", "alarms"}, "twin");
+  RigTwinSpec twin;
+  if (const YAML::Node resync = node["resync"]) {
+    twin.resync_where = location_of(resync, reader.file);
+    if (!(resync.IsScalar() && resync.Scalar() == "never")) {
+      twin.resync = reader.number(node, "resync", 0.0, dimension::kTime);
+      if (!(twin.resync > 0) || !std::isfinite(twin.resync))
+        reader.fail(resync, "'resync' must be a positive time or 'never'");
+    }
+  }
+  const YAML::Node alarms = node["alarms"];
+  if (!alarms) return twin;
+  if (!alarms.IsSequence()) reader.fail(alarms, "'alarms' must be a list of {channel, above, for, stop}");
+  for (const YAML::Node& item : alarms) {
+    if (!item.IsMap()) reader.fail(item, "an alarm is {channel: NAME, above: VALUE, for: TIME, stop: true|false}");
+    reader.check_keys(item, {"channel", "above", "for", "stop"}, "a twin alarm");
+    RigTwinAlarm alarm;
+    alarm.where = location_of(item, reader.file);
+    const std::string name = reader.text(item, "channel", "", true);
+    for (std::size_t s = 0; s < sensors.size(); ++s)
+      if (sensors[s].name == name) alarm.sensor = static_cast<int>(s);
+    if (alarm.sensor < 0) reader.fail(item["channel"], "a twin alarm's channel '" + name + "' is not the name of a sensor");
+    alarm.above = reader.number(item, "above", 0.0, sensors[alarm.sensor].unit, true);
+    if (!(alarm.above > 0) || !std::isfinite(alarm.above)) reader.fail(item["above"], "'above' must be positive");
+    alarm.duration = reader.number(item, "for", 0.0, dimension::kTime);
+    if (!(alarm.duration >= 0) || !std::isfinite(alarm.duration))
+      reader.fail(item["for"], "'for' must be a time >= 0");
+    if (const YAML::Node stop = item["stop"]) {
+      if (!stop.IsScalar() || (stop.Scalar() != "true" && stop.Scalar() != "false"))
+        reader.fail(stop, "'stop' must be true or false");
+      alarm.stop = stop.Scalar() == "true";
+    }
+    twin.alarms.push_back(alarm);
+  }
+  return twin;
+}
+
 }  // namespace
 
 RigSpec load_rig_text(const std::string& text, const std::string& file) {
@@ -187,7 +226,7 @@ RigSpec load_rig_text(const std::string& text, const std::string& file) {
   reader.check_keys(root,
                     {"rigflow_rig", "name", "description", "transport", "period", "replaces", "sensors",
                      "actuators", "watchdog", "sensor_timeout", "heartbeat", "max_consecutive_overruns", "arm_when",
-                     "max_saturated"},
+                     "max_saturated", "twin"},
                     "the rig file");
   if (!root["rigflow_rig"] || !root["rigflow_rig"].IsScalar() || root["rigflow_rig"].Scalar() != "1")
     reader.fail(root, "a rig file starts with 'rigflow_rig: 1' (the schema version)");
@@ -248,6 +287,7 @@ RigSpec load_rig_text(const std::string& text, const std::string& file) {
   rig.max_saturated = reader.number(root, "max_saturated", rig.max_saturated, dimension::kTime);
   if (!(rig.max_saturated > 0)) reader.fail(root["max_saturated"], "'max_saturated' must be positive");
   if (const YAML::Node arm = root["arm_when"]) rig.arm_when = read_arm_condition(reader, arm, rig.sensors);
+  if (const YAML::Node twin = root["twin"]) rig.twin = read_twin(reader, twin, rig.sensors);
   return rig;
 }
 

@@ -59,6 +59,21 @@ struct RigArmCondition {
   bool disarm_when_lost = false;  // armed and the condition fails: safety stop
 };
 
+// `twin:` (used by `rigflow rt --twin`, hwio/rig_twin.h): when the model beside the rig is put
+// back on the measured state, and the residuals that warn or stop.
+struct RigTwinAlarm {
+  int sensor = -1;       // index into RigSpec::sensors, found by the sensor's `name`
+  double above = 0.0;    // |measured - modelled| above this (the channel's unit) ...
+  double duration = 0.0; // ... for longer than this (s) raises the alarm
+  bool stop = false;     // false: a warning; true: safe values and stop
+  SourceLocation where;
+};
+struct RigTwinSpec {
+  double resync = 0.0;  // s between resets of the model to the measured state; 0: never
+  SourceLocation resync_where;
+  std::vector<RigTwinAlarm> alarms;
+};
+
 struct RigSpec {
   std::string file;
   std::string name;
@@ -76,6 +91,7 @@ struct RigSpec {
   RigArmCondition arm_when;
   // Host: an actuator clipped by its envelope for longer than this is a safety stop (s).
   double max_saturated = std::numeric_limits<double>::infinity();
+  RigTwinSpec twin;
 };
 
 // The host's safety envelope for one actuator command: a non-finite value becomes the safe

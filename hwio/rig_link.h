@@ -21,6 +21,7 @@
 #include "hwio/interlocks.h"
 #include "hwio/protocol.h"
 #include "hwio/rig_file.h"
+#include "hwio/rig_twin.h"
 #include "hwio/transport.h"
 
 namespace rigflow::hwio {
@@ -65,12 +66,16 @@ class HostLink : public realtime::RealtimeIo {
   long frames_lost() const { return tracker_.lost(); }
   long duplicates() const { return tracker_.duplicates(); }
   long sensor_timeouts() const { return timeouts_; }
+  // The model beside the rig (`rt --twin`, hwio/rig_twin.h), stepped by write_outputs with the
+  // commands sent; before the executor is made (the twin adds log columns). Not owned.
+  void attach_twin(RigTwin* twin) { twin_ = twin; }
   // arm_when, the sensor limits and the saturation accounting (hwio/interlocks.h).
   Interlocks& interlocks() { return interlocks_; }
   const Interlocks& interlocks() const { return interlocks_; }
 
  private:
   bool receive();  // drains the transport; false on a transport error
+  bool step_twin(std::int64_t tick);  // false: a twin alarm that stops
   void send(const double* values, std::uint8_t flags);
 
   const RigSpec& rig_;
@@ -80,6 +85,7 @@ class HostLink : public realtime::RealtimeIo {
   std::vector<double> sensor_values_, command_values_, last_command_;
   std::vector<double> asked_;  // armed: the diagram's commands before the envelope
   Interlocks interlocks_;
+  RigTwin* twin_ = nullptr;
   bool inputs_ok_ = true;  // logged: false on the tick whose inputs were lost
   std::vector<std::int32_t> last_raw_;         // per sensor: the last raw value ...
   std::vector<std::int64_t> raw_changed_;      // ... and when it last changed

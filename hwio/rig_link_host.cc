@@ -141,7 +141,7 @@ bool HostLink::write_outputs(std::int64_t tick, double) {
     for (std::size_t a = 0; a < rig_.actuators.size(); ++a)
       command_values_[a] = last_command_[a] = rig_.actuators[a].safe;
     send(command_values_.data(), 0);
-    return true;
+    return step_twin(tick);
   }
   for (std::size_t a = 0; a < actuator_offsets_.size(); ++a) {
     const RigChannelSpec& channel = rig_.actuators[a];
@@ -154,7 +154,15 @@ bool HostLink::write_outputs(std::int64_t tick, double) {
     return false;
   }
   send(command_values_.data(), flags::kArmed);
-  return true;
+  return step_twin(tick);
+}
+
+// The twin is fed what the rig was sent: the safe values while unarmed, the envelope's output
+// while armed.
+bool HostLink::step_twin(std::int64_t tick) {
+  if (!twin_ || twin_->step(tick, sensor_values_.data(), command_values_.data(), interlocks_.armed())) return true;
+  failure_ = twin_->stop_message();
+  return false;
 }
 
 void HostLink::write_safe_outputs() {
@@ -186,6 +194,8 @@ std::vector<std::string> HostLink::log_columns() const {
   for (const char* name : {"rig.frames", "rig.crc_errors", "rig.lost", "rig.sensor_age", "rig.inputs_ok",
                            "rig.sequence", "rig.armed"})
     columns.push_back(name);
+  if (twin_)
+    for (const auto& name : twin_->log_columns()) columns.push_back(name);
   return columns;
 }
 
@@ -200,6 +210,7 @@ void HostLink::fill_log_columns(double* values) const {
   values[at++] = inputs_ok_ ? 1.0 : 0.0;
   values[at++] = static_cast<double>(tracker_.last());  // the last sensor frame accepted
   values[at++] = interlocks_.armed() ? 1.0 : 0.0;
+  if (twin_) twin_->fill_log_columns(values + at);
 }
 
 }  // namespace rigflow::hwio

@@ -76,6 +76,7 @@ class Tlip : public Block {
   void update_modes(const Context& context) const override;
   void on_zero_crossing(const Context& context, int index, int direction) const override;
   std::string initial_state_problem(const Eigen::VectorXd& x0) const override;
+  int state_output_port() const override { return 0; }  // x
   const TlipParameters& parameters() const { return parameters_; }
 
  private:

@@ -18,6 +18,13 @@ std::unique_ptr<CompiledDiagram> compile_for_rig(const std::string& path, const 
   return std::make_unique<CompiledDiagram>(std::move(diagram), compile);
 }
 
+std::unique_ptr<CompiledDiagram> compile_twin(const std::string& path, const hwio::RigSpec& rig) {
+  Diagram diagram = build_diagram(load_diagram_file(path), hwio::standard_and_hwio_registry());
+  CompileOptions compile;
+  compile.replaced_blocks = hwio::twin_replaced_blocks(rig, diagram, path);
+  return std::make_unique<CompiledDiagram>(std::move(diagram), compile);
+}
+
 std::unique_ptr<CompiledDiagram> compile_for_emulator(const std::string& path, const hwio::RigSpec& rig) {
   Diagram diagram = build_diagram(load_diagram_file(path), hwio::standard_and_hwio_registry());
   CompileOptions compile;

@@ -17,6 +17,9 @@ namespace rigflow::cli {
 // the rig file (hwio::bind_rig: the replaced blocks, every boundary signal on a channel) and
 // compiles it with the replaced blocks known.
 std::unique_ptr<CompiledDiagram> compile_for_rig(const std::string& path, const hwio::RigSpec& rig);
+// `rt --twin`'s model (hwio/rig_twin.h): the same diagram built as offline (the sensor blocks
+// model their sensors) and compiled with every block replaced but those the rig replaces.
+std::unique_ptr<CompiledDiagram> compile_twin(const std::string& path, const hwio::RigSpec& rig);
 // The emulator's plant: built as offline (hwio blocks model their devices) and compiled with the
 // blocks that feed the actuator ports replaced by the commands from the host.
 std::unique_ptr<CompiledDiagram> compile_for_emulator(const std::string& path, const hwio::RigSpec& rig);

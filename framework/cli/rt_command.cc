@@ -22,7 +22,7 @@ struct RtOptions {
   std::string diagram, rig, log;
   double duration = 0, period = 0, connect_timeout = 2.0, arm_timeout = -1;
   int cpu = -1;
-  bool no_realtime = false, no_block_timing = false;
+  bool no_realtime = false, no_block_timing = false, twin = false;
   MonitorCliOptions monitor;  // --monitor (rt_monitor.h)
 };
 
@@ -36,14 +36,30 @@ int run_rt(const RtOptions& o) {
   auto transport = hwio::open_transport(rig.transport, /*firmware_side=*/false);
   hwio::HostLink link(rig, *compiled, *transport, options.period);
   link.interlocks().set_arm_timeout(o.arm_timeout);
+  std::unique_ptr<hwio::RigTwin> twin;
+  if (o.twin) {
+    twin = std::make_unique<hwio::RigTwin>(rig, compile_twin(o.diagram, rig), options.period);
+    link.attach_twin(twin.get());
+    if (monitor) monitor->add_twin_residuals(*twin, rig);
+  }
   std::unique_ptr<realtime::CsvLog> log;
   if (!o.log.empty()) log = std::make_unique<realtime::CsvLog>(o.log, replay_preamble(o.diagram, o.rig, options.period));
   realtime::RealtimeExecutor executor(*compiled, options, &link, log.get());
   if (monitor) monitor->start(executor);
   std::cerr << "rt: pre-flight...\n";
   const double worst = executor.preflight();
-  std::cerr << "rt: worst compute " << worst * 1e6 << " us at a period of " << options.period * 1e6
-            << " us; waiting for the rig on " << transport->describe() << "\n";
+  std::cerr << "rt: worst compute " << worst * 1e6 << " us at a period of " << options.period * 1e6 << " us";
+  if (twin) {
+    const double twin_worst = twin->preflight(options.preflight_ticks);
+    std::cerr << ", the twin " << twin_worst * 1e6 << " us more";
+    if (worst + twin_worst > options.preflight_budget * options.period) {
+      std::cerr << "\nerror: --twin: the controller's worst tick takes " << worst * 1e6 << " us and the twin's "
+                << twin_worst * 1e6 << " us; together they exceed " << options.preflight_budget * 100 << " % of the "
+                << options.period * 1e6 << " us period. Run without --twin, or with a longer --period\n";
+      return 1;
+    }
+  }
+  std::cerr << "; waiting for the rig on " << transport->describe() << "\n";
   if (!link.wait_for_rig(o.connect_timeout)) {
     std::cerr << "error: no sensor frame from the rig on " << transport->describe() << " within "
               << o.connect_timeout << " s"
@@ -61,6 +77,8 @@ int run_rt(const RtOptions& o) {
   executor.start(hooks);
   bool told_armed = false;
   const auto tell_armed = [&] {
+    if (twin)
+      if (const char* warning = twin->take_warning()) std::cerr << "warning: " << warning << "\n";
     if (told_armed || !interlocks.armed()) return;
     told_armed = true;
     std::cerr << "rt: armed at tick " << interlocks.armed_at_tick() << "\n";
@@ -70,6 +88,7 @@ int run_rt(const RtOptions& o) {
   tell_armed();
   std::cout << executor.statistics().report(options.period);
   std::cout << interlocks.saturation_report();
+  if (twin) std::cout << twin->report();
   std::cout << "link: " << link.frames_received() << " sensor frames, " << link.frames_lost() << " lost, "
             << link.duplicates() << " duplicated or late, " << link.crc_errors() << " with a bad CRC; "
             << link.heartbeats_sent() << " heartbeats sent, " << link.heartbeats_received() << " received\n";
@@ -110,6 +129,9 @@ Action add_rt_command(CLI::App& app) {
   cmd->add_flag("--no-realtime", o->no_realtime, "do not ask for SCHED_FIFO and mlockall");
   cmd->add_flag("--no-block-timing", o->no_block_timing,
                 "do not time each block (saves two clock reads per block per tick; the report then has no per-block table)");
+  cmd->add_flag("--twin", o->twin,
+                "simulate the blocks the rig replaces beside it, fed the commands sent; log and report each sensor's "
+                "modelled value and residual (the rig file's 'twin:' section: resync, alarms)");
   add_monitor_options(cmd, o->monitor);
   return [o]() { return run_rt(*o); };
 }

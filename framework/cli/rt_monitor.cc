@@ -5,6 +5,8 @@
 #include <iostream>
 #include <sstream>
 
+#include "hwio/rig_link.h"
+
 namespace rigflow::cli {
 namespace {
 
@@ -54,6 +56,11 @@ std::unique_ptr<RtMonitor> RtMonitor::create(const MonitorCliOptions& cli, Compi
   std::unique_ptr<RtMonitor> monitor(new RtMonitor(cli, compiled, options.period));
   options.observer = &monitor->channel_;
   return monitor;
+}
+
+void RtMonitor::add_twin_residuals(const hwio::RigTwin& twin, const hwio::RigSpec& rig) {
+  for (std::size_t s = 0; s < rig.sensors.size(); ++s)
+    channel_.add_external_column("twin.residual." + hwio::channel_name(rig.sensors[s]), &twin.residuals()[s]);
 }
 
 void RtMonitor::start(realtime::RealtimeExecutor& executor) {

@@ -9,6 +9,7 @@
 #include "framework/compiled_diagram.h"
 #include "framework/monitor/monitor_server.h"
 #include "framework/realtime/realtime_executor.h"
+#include "hwio/rig_twin.h"
 
 namespace rigflow::cli {
 
@@ -25,6 +26,8 @@ class RtMonitor {
   // Null without --monitor. Sets options.observer; `compiled` must outlive the monitor.
   static std::unique_ptr<RtMonitor> create(const MonitorCliOptions& cli, CompiledDiagram& compiled,
                                            realtime::RealtimeOptions& options);
+  // rt --twin: plots each sensor's residual (twin.residual.CHANNEL) beside the signals.
+  void add_twin_residuals(const hwio::RigTwin& twin, const hwio::RigSpec& rig);
   // Binds to the executor's signals, starts the server and prints the page's address.
   void start(realtime::RealtimeExecutor& executor);
 

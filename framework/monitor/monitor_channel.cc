@@ -73,6 +73,13 @@ MonitorChannel::MonitorChannel(const CompiledDiagram& compiled, ChannelOptions o
   applied_ = std::make_unique<realtime::RecordRing>(options_.change_capacity, 4);
 }
 
+void MonitorChannel::add_external_column(const std::string& label, const double* source) {
+  labels_.push_back(label);
+  externals_.push_back(source);
+  sample_.assign(2 + offsets_.size() + externals_.size(), 0.0);
+  samples_ = std::make_unique<realtime::RecordRing>(options_.sample_capacity, sample_.size());
+}
+
 void MonitorChannel::after_tick(std::int64_t tick, double time, std::int64_t lateness_nanoseconds,
                                 std::int64_t compute_nanoseconds, bool overrun) {
   const double tick_record[3] = {static_cast<double>(lateness_nanoseconds), static_cast<double>(compute_nanoseconds),
@@ -86,6 +93,7 @@ void MonitorChannel::after_tick(std::int64_t tick, double time, std::int64_t lat
     record[1] = time;
     const std::size_t n = offsets_.size();
     for (std::size_t i = 0; i < n; ++i) record[2 + i] = signals_[offsets_[i]];
+    for (std::size_t i = 0; i < externals_.size(); ++i) record[2 + n + i] = *externals_[i];
     if (!samples_->try_push(record)) samples_dropped_.fetch_add(1, std::memory_order_relaxed);
   }
   // Between ticks: this tick's outputs are out, the next tick has not begun. A record is

@@ -62,6 +62,10 @@ class MonitorChannel : public realtime::TickObserver {
   void after_tick(std::int64_t tick, double time, std::int64_t lateness_nanoseconds,
                   std::int64_t compute_nanoseconds, bool overrun) override;
 
+  // A column read from outside the workspace (rt --twin's residuals): `source` is read on the
+  // loop thread at each sample and must live as long as the channel. Before the run.
+  void add_external_column(const std::string& label, const double* source);
+
   // --- monitor side (one consumer thread) ---
   const std::vector<std::string>& columns() const { return labels_; }
   const std::vector<TunableSlot>& tunables() const { return slots_; }
@@ -87,6 +91,7 @@ class MonitorChannel : public realtime::TickObserver {
   ChannelOptions options_;
   std::vector<std::string> labels_;
   std::vector<int> offsets_;  // into the workspace's signals, per column
+  std::vector<const double*> externals_;  // the columns after those, read from elsewhere
   std::vector<TunableSlot> slots_;
   std::vector<SupervisorView> supervisors_;
   const double* signals_ = nullptr;

@@ -18,7 +18,9 @@
 #include "hwio/in_memory_rig.h"
 #include "hwio/register.h"
 #include "hwio/rig_file.h"
+#include "hwio/rig_binding.h"
 #include "hwio/rig_link.h"
+#include "hwio/rig_twin.h"
 #include "tests/realtime/test_blocks.h"
 #include "tests/support/test_support.h"
 
@@ -303,6 +305,44 @@ TEST(RealtimeExecutor, InterlockStopsOnTheRigLoopAllocateNothing) {
   rig.arm_when.disarm_when_lost = true;  // the wobble leaves the window it armed in
   EXPECT_EQ(run_interlocked_rig_loop(rig, -1, &message), StopReason::kIoFailure);
   EXPECT_NE(message.find("no longer holds at tick "), std::string::npos) << message;
+  EXPECT_EQ(allocations_on_watched.load(), 0);
+  EXPECT_EQ(mutex_locks_on_watched.load(), 0);
+}
+
+// `rt --twin` on the same loop: the twin (hwio/rig_twin.h) steps its own executor on the loop
+// thread every tick, resynchronises every 10 ms and checks a warning alarm and a stopping one.
+// The in-memory rig's wobble is no pendulum, so the residuals are large: the warning is raised
+// and the stopping alarm then ends the run, all without allocating or locking.
+TEST(RealtimeExecutor, RigLoopWithATwinAllocatesNothingAndLocksNoMutex) {
+  const std::string path = "diagrams/rigs/tlip_udp.yaml";
+  hwio::RigSpec rig = hwio::load_rig_text(file_text(source_path(path)) +
+                                              "twin:\n  resync: 10 ms\n  alarms:\n"
+                                              "    - {channel: theta2_rate, above: 1e-4, for: 5 ms}\n"
+                                              "    - {channel: theta2_rate, above: 1e-4, for: 100 ms, stop: true}\n",
+                                          path);
+  rig.sensor_timeout = 1.0;
+  rig.arm_when.dwell = 0.005;
+  const std::string controller = "diagrams/tlip_momentum.yaml";
+  auto build = [&] { return build_diagram(load_diagram_file(source_path(controller)), hwio::standard_and_hwio_registry()); };
+  Diagram diagram = build();
+  CompileOptions compile;
+  compile.replaced_blocks = hwio::replaced_block_indices(rig, diagram, controller);
+  const CompiledDiagram compiled(std::move(diagram), compile);
+  Diagram model = build();
+  CompileOptions model_compile;
+  model_compile.replaced_blocks = hwio::twin_replaced_blocks(rig, model, controller);
+  hwio::RigTwin twin(rig, std::make_unique<CompiledDiagram>(std::move(model), model_compile), 0.001);
+  hwio::InMemoryRig transport(rig);
+  hwio::HostLink link(rig, compiled, transport);
+  link.attach_twin(&twin);
+  CollectingLog log;
+  RealtimeExecutor executor(compiled, quiet_options(0.001, 2.0), &link, &log);
+  ASSERT_TRUE(link.wait_for_rig(1.0));
+  executor.start({[] { watched = true; }, [] { watched = false; }});
+  EXPECT_EQ(executor.wait(), StopReason::kIoFailure);
+  EXPECT_STREQ(link.failure_message(),
+               "twin alarm: the residual of theta2_rate (plant.x[3]) stayed above 0.0001 for 100 ms");
+  EXPECT_NE(twin.take_warning(), nullptr);
   EXPECT_EQ(allocations_on_watched.load(), 0);
   EXPECT_EQ(mutex_locks_on_watched.load(), 0);
 }
