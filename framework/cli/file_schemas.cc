@@ -94,6 +94,29 @@ Json arm_when_schema() {
   return arm.set("required", Json::strings({"condition", "dwell"}));
 }
 
+// `twin:` (rt --twin, hwio/rig_twin.h).
+Json twin_schema() {
+  Json alarm = schema::closed_object("a residual |measured - modelled| above a bound for a time");
+  alarm["properties"]
+      .set("channel", text("the sensor's name"))
+      .set("above", quantity("the bound, in the channel's unit"))
+      .set("for", quantity("how long the residual must stay above; a time (s). Default: 0"))
+      .set("stop", Json::object()
+                       .set("type", Json::strings({"boolean"}))
+                       .set("description", "true: safe values and stop; false (default): a warning"));
+  alarm.set("required", Json::strings({"channel", "above"}));
+  Json twin = schema::closed_object("the model beside the rig: when it is put back on the measured state, and its alarms");
+  twin["properties"]
+      .set("resync", Json::object()
+                         .set("type", Json::strings({"number", "string"}))
+                         .set("description", "a time (s) between resets to the measured state, or 'never' (default)"))
+      .set("alarms", Json::object()
+                         .set("type", Json::strings({"array"}))
+                         .set("items", alarm)
+                         .set("description", "checked on armed ticks"));
+  return twin;
+}
+
 Json list_of(const std::string& definition, const std::string& description) {
   return Json::object().set("type", Json::strings({"array"})).set("items", ref(definition)).set("description", description);
 }
@@ -124,7 +147,8 @@ Json rig_schema() {
                                            .set("description", "control periods in a row that may overrun"))
       .set("arm_when", ref("arm_when"))
       .set("max_saturated", quantity("an actuator clipped by its envelope longer than this is a safety stop; "
-                                     "a time (s). Default: no limit"));
+                                     "a time (s). Default: no limit"))
+      .set("twin", twin_schema());
   root.set("additionalProperties", false);
   root.set("required", Json::strings({"rigflow_rig", "transport"}));
   root.set("definitions", Json::object()

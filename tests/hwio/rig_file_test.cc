@@ -147,6 +147,51 @@ TEST(RigFileInterlocks, BadInputIsPlaced) {
   }
 }
 
+// `twin:` (rt --twin): every key read, and its bad input placed (line 11 replaced).
+TEST(RigFileTwin, EveryKeyIsRead) {
+  const RigSpec rig = load_rig_text(
+      text_with(11, "twin: {resync: 250 ms, alarms: [{channel: theta1_rate, above: 0.2, for: 30 ms, stop: true}, "
+                    "{channel: theta1, above: 1 deg}]}"),
+      "twin.rig.yaml");
+  EXPECT_DOUBLE_EQ(rig.twin.resync, 0.25);
+  ASSERT_EQ(rig.twin.alarms.size(), 2u);
+  EXPECT_EQ(rig.twin.alarms[0].sensor, 1);
+  EXPECT_DOUBLE_EQ(rig.twin.alarms[0].above, 0.2);
+  EXPECT_DOUBLE_EQ(rig.twin.alarms[0].duration, 0.03);
+  EXPECT_TRUE(rig.twin.alarms[0].stop);
+  EXPECT_EQ(rig.twin.alarms[1].sensor, 0);
+  EXPECT_DOUBLE_EQ(rig.twin.alarms[1].above, M_PI / 180);
+  EXPECT_EQ(rig.twin.alarms[1].duration, 0.0);
+  EXPECT_FALSE(rig.twin.alarms[1].stop);
+  EXPECT_EQ(load_rig_text(text_with(11, "twin: {resync: never}"), "t.yaml").twin.resync, 0.0);
+  EXPECT_EQ(load_rig_text(text_with(11, "max_saturated: 1 s"), "t.yaml").twin.alarms.size(), 0u);
+}
+
+TEST(RigFileTwin, BadInputIsPlaced) {
+  const std::string alarm = "twin: {alarms: [{channel: ";
+  const std::vector<BadInput> catalogue = {
+      {11, "twin: {resync: -1 s}", "-1 s", "'resync' must be a positive time or 'never'"},
+      {11, "twin: {resync: 0}", "0}", "'resync' must be a positive time or 'never'"},
+      {11, "twin: {resync: 5 V}", "5 V", "'resync' is a time, but '5 V' is a voltage"},
+      {11, "twin: {resink: 1 s}", "resink", "unknown key 'resink' in twin"},
+      {11, "twin: never", "never", "'twin' must be {resync: ..., alarms: [...]}"},
+      {11, alarm + "theta3, above: 0.1}]}", "theta3", "a twin alarm's channel 'theta3' is not the name of a sensor"},
+      {11, alarm + "theta1, above: -0.1}]}", "-0.1", "'above' must be positive"},
+      {11, alarm + "theta1}]}", "{channel", "missing 'above'"},
+      {11, alarm + "theta1, above: 0.1, for: -1 ms}]}", "-1 ms", "'for' must be a time >= 0"},
+      {11, alarm + "theta1, above: 0.1, stop: yes please}]}", "yes please", "'stop' must be true or false"},
+      {11, alarm + "theta1, above: 0.1, when: 1}]}", "when", "unknown key 'when' in a twin alarm"},
+      {11, "twin: {alarms: {channel: theta1}}", "{channel", "'alarms' must be a list of {channel, above, for, stop}"},
+  };
+  for (const BadInput& bad : catalogue) {
+    const std::string error = error_of(text_with(bad.line, bad.replacement));
+    const std::string place = "interlocks.rig.yaml:" + std::to_string(bad.line) + ":" +
+                              std::to_string(bad.replacement.find(bad.at) + 1) + ": error: ";
+    EXPECT_EQ(error.rfind(place + bad.message, 0), 0u) << bad.replacement << "\n  expected " << place << bad.message
+                                                      << "\n  got      " << error;
+  }
+}
+
 // A condition muParser cannot read is placed at the condition, with muParser's reason.
 TEST(RigFileInterlocks, AnUnreadableConditionIsPlacedWithMuParsersReason) {
   const std::string line = "arm_when: {condition: \"abs(theta1) < 0.05 * * 2\", dwell: 20 ms}";
