@@ -1,10 +1,12 @@
 #include "blocks/control/estimator_plant.h"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
 #include "framework/control/c2d.h"
 #include "framework/control/linearize.h"
+#include "framework/control/steady_turn.h"
 #include "framework/control/trim.h"
 
 namespace rigflow {
@@ -28,9 +30,80 @@ void augment_bias_states(const std::vector<int>& rows, EstimatorModel& model, Ei
   x_op.tail(nb).setZero();
 }
 
+// The steady-turn route (estimator_plant.h): `fix` names only kTurnRadius and kTurnSpeed.
+constexpr const char* kTurnRadius = "turn_radius";
+constexpr const char* kTurnSpeed = "forward_speed";
+
+bool asks_for_a_turn(const EstimatorModelSettings& s) {
+  for (const auto& [name, value] : s.fix)
+    if (name == kTurnRadius || name == kTurnSpeed) return true;
+  return false;
+}
+
+// The lean-steer subsystem linearised at the optimal-posture turn, as bicycle_turn_lqr designs
+// on it: x = [lean, steer, lean rate, steer rate], u = [lean torque, steer torque].
+OperatingModel linearise_at_turn(const Block& plant, const EstimatorModelSettings& s, int input_width) {
+  const std::string name = "plant '" + s.plant + "'";
+  double radius = NAN, speed = NAN;
+  for (const auto& [key, value] : s.fix) {
+    if (key == kTurnRadius) radius = value;
+    else if (key == kTurnSpeed) speed = value;
+    else
+      throw std::invalid_argument("'fix': '" + key + "' cannot be fixed with '" + kTurnRadius + "' and '" +
+                                  kTurnSpeed + "' (a turn fixes the whole posture)");
+  }
+  if (std::isnan(radius) || std::isnan(speed))
+    throw std::invalid_argument(std::string("'fix': a turn needs both '") + kTurnRadius + "' and '" + kTurnSpeed + "'");
+  if (!(std::abs(radius) > 0) || !std::isfinite(radius))
+    throw std::invalid_argument(std::string("'fix': '") + kTurnRadius + "' must be non-zero and finite");
+  if (!(speed > 0) || !std::isfinite(speed))
+    throw std::invalid_argument(std::string("'fix': '") + kTurnSpeed + "' must be positive");
+  if (s.x_op.size() > 0 || s.u_op.size() > 0)
+    throw std::invalid_argument(std::string(s.x_op.size() > 0 ? "'x_op'" : "'u_op'") +
+                                ": a turn's operating point is its optimal posture, not given");
+  control::steady_turn_plant(plant);  // throws, naming the block, if it has no steady turns
+  if (s.C.cols() != 4)
+    throw std::invalid_argument("'C' has " + std::to_string(s.C.cols()) + " columns but the turn model of " + name +
+                                " has 4 states [lean, steer, lean rate, steer rate]");
+  if (input_width != 2)
+    throw std::invalid_argument("input 'u' has width " + std::to_string(input_width) + " but the turn model of " +
+                                name + " has 2 inputs [lean torque, steer torque]");
+  control::SteadyTurn turn;
+  try {
+    turn = control::optimal_posture_turn(plant, radius, speed);
+  } catch (const std::runtime_error& e) {
+    throw std::invalid_argument("no steady turn of " + name + ": " + e.what());
+  }
+  OperatingModel result;
+  result.x_op = Eigen::Vector4d(turn.posture.lean, turn.posture.steer, 0, 0);
+  result.u_op = Eigen::Vector2d(turn.posture.lean_torque, turn.posture.steer_torque);
+  result.model.A = turn.a;
+  result.model.B = turn.b;
+  return result;
+}
+
+// C, D, the bias states and the discretisation, for either route.
+void complete_model(const EstimatorModelSettings& s, OperatingModel& result) {
+  EstimatorModel& model = result.model;
+  model.C = s.C;
+  model.D = s.D.size() > 0 ? s.D : Eigen::MatrixXd::Zero(s.C.rows(), model.B.cols());
+  model.sample_period = s.sample_period;
+  augment_bias_states(s.bias_on, model, result.x_op);
+  if (s.sample_period > 0) {
+    const control::StateSpaceModel zoh = control::c2d({model.A, model.B, {}, {}}, s.sample_period);
+    model.A = zoh.A;
+    model.B = zoh.B;
+  }
+}
+
 }  // namespace
 
 OperatingModel linearise_plant_for_estimator(const Block& plant, const EstimatorModelSettings& s, int input_width) {
+  if (asks_for_a_turn(s)) {
+    OperatingModel result = linearise_at_turn(plant, s, input_width);
+    complete_model(s, result);
+    return result;
+  }
   const std::string name = "plant '" + s.plant + "'";
   const int n = plant.num_states();
   if (n == 0) throw std::invalid_argument("'plant': block '" + s.plant + "' has no continuous state");
@@ -55,18 +128,9 @@ OperatingModel linearise_plant_for_estimator(const Block& plant, const Estimator
     }
   }
   const control::LinearModel linear = control::linearize_block(plant, result.x_op, result.u_op);
-  EstimatorModel& model = result.model;
-  model.A = linear.A;
-  model.B = linear.B;
-  model.C = s.C;
-  model.D = s.D.size() > 0 ? s.D : Eigen::MatrixXd::Zero(s.C.rows(), plant_inputs);
-  model.sample_period = s.sample_period;
-  augment_bias_states(s.bias_on, model, result.x_op);
-  if (s.sample_period > 0) {
-    const control::StateSpaceModel zoh = control::c2d({model.A, model.B, {}, {}}, s.sample_period);
-    model.A = zoh.A;
-    model.B = zoh.B;
-  }
+  result.model.A = linear.A;
+  result.model.B = linear.B;
+  complete_model(s, result);
   return result;
 }
 

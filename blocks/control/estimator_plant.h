@@ -4,6 +4,14 @@
 // discrete. The measurement is y = C x + D u with the given C (and D), so the widths are known
 // when the estimator is built; here they are checked against the plant.
 //
+// A steady turn instead of a trim: for a plant with steady turns (control::SteadyTurnPlant, e.g.
+// bicycle_whipple), `fix: {turn_radius: R, forward_speed: v}` takes the model from
+// control::optimal_posture_turn, as bicycle_turn_lqr's design "turn" does: the lean-steer
+// subsystem x = [lean, steer, lean rate, steer rate] (C is p x 4), u = [lean torque, steer
+// torque], linearised at the optimal posture (x_op) and its holding torques (u_op), with the
+// rear wheel rate held. A trim cannot give it: position, heading and the wheel angles of a
+// turning bicycle are never at rest, and they would make the model undetectable.
+//
 // The estimator then runs on deviations from the operating point: its state is x_hat - x_op, it
 // subtracts u_op and y_op = C x_op + D u_op from what it reads, and adds x_op to what it outputs.
 // With a given model the operating point is zero.

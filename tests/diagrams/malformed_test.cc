@@ -65,6 +65,15 @@ const std::vector<Fault>& catalogue() {
       {"kalman_plant_unknown.yaml", 4, 3, {"block 'estimator'", "'plant'", "no block named 'pendulum'"}},
       {"kalman_plant_size_mismatch.yaml", 4, 3,
        {"block 'estimator'", "'C' has 3 columns but plant 'plant' has 2 states"}},
+      // the plant route at a steady turn (blocks/control/estimator_plant.h)
+      {"kalman_turn_without_speed.yaml", 4, 3,
+       {"block 'estimator'", "'fix': a turn needs both 'turn_radius' and 'forward_speed'"}},
+      {"kalman_turn_of_a_plant_without_turns.yaml", 4, 3,
+       {"block 'estimator'", "block 'plant' (state_space) has no steady turns"}},
+      {"kalman_turn_with_the_whole_state.yaml", 4, 3,
+       {"block 'estimator'", "'C' has 10 columns but the turn model of plant 'bike' has 4 states"}},
+      {"kalman_turn_with_an_operating_point.yaml", 4, 3,
+       {"block 'estimator'", "'x_op': a turn's operating point is its optimal posture, not given"}},
       // --- hard stops of the plants ---
       {"tlip_tilt_stops_outside_range.yaml", 4, 35, {"block 'plant'", "'tilt_stops' lies outside the range of theta1"}},
       {"tlip_initial_beyond_stop.yaml", 4, 58,
