@@ -44,9 +44,12 @@ blocks:
   trim_reading: {type: constant, value: [steer_turn, 0, 6]}
   reading: {type: switch, criterion: ">", threshold: 0.5}
   # x_hat = [lean, steer, lean rate, steer rate, gyro bias]; y = [steer, lean rate + bias].
-  # Rn: the encoder's quantisation q^2/12; the gyro's quantisation plus its white noise
-  # density^2 / h. Qn per step: docs/bicycle.md (the rates' rows stand for the torque the model
-  # does not know, the propeller's 50 ms lag first; the bias row is 10 x the drift's drift^2 h).
+  # Rn from the sensor models: the encoder's quantisation q^2/12; the gyro's quantisation plus
+  # its white noise density^2 / h. Qn per step: no sensor model gives the plant rows. They stand
+  # for the torque the model does not know (the propeller's 50 ms lag first), which goes mostly
+  # into the steer rate (B: a lean torque accelerates the steer 5.6 times more than the lean);
+  # the steer-rate and bias rows were picked from a grid (docs/bicycle.md), the bias row being
+  # 100 x the drift's drift^2 h.
   filter:
     type: kalman_filter
     period: 1 ms
@@ -54,7 +57,7 @@ blocks:
     fix: {turn_radius: 5 m, forward_speed: 6 m/s}
     C: [[0, 1, 0, 0], [0, 0, 1, 0]]
     bias_on: [1]
-    Qn: [1e-12, 1e-12, 1e-7, 1e-6, 1e-10]
+    Qn: [1e-14, 1e-14, 1e-12, 1e-8, 1e-9]
     Rn: [steer_q^2/12, gyro_scale^2/12 + gyro_density^2/h]
   lq: {type: bicycle_turn_lqr, plant: bike, speed: 6, radius: 5, design: turn,
        Q: [100, 100, 1, 1], R: [0.001, 1]}

@@ -63,16 +63,16 @@ TurnFigures turn_figures(const ResultTable& table) {
   f.settled_steer /= settled;
   for (double& rms : f.rms) rms = std::sqrt(rms / converged);
   f.last_bias = table.value(table.rows() - 1, table.column("filter.x_hat[4]"));
-  f.last_speed = table.value(table.rows() - 1, table.column("bike.forward_speed"));
+  f.last_speed = table.value(table.rows() - 1, table.column("bike.forward_speed[0]"));
   return f;
 }
 
-// Bounds, about 1.5-2 times the worst of the runs measured (docs/bicycle.md, printed below).
-// The posture: the regulator without sensors (bicycle_turn_lq.yaml) settles on it within 1e-4
-// rad; 0.01 rad allows the gyro noise and the bias estimate's error, and is a tenth of the 5
-// degree start. The RMS errors, rad and rad/s.
-constexpr double kPostureBound = 0.01;
-constexpr double kRmsBound[4] = {5e-3, 1e-3, 1.5e-2, 3e-2};
+// Bounds, about twice the worst of the five runs measured (docs/bicycle.md, printed below). The
+// posture: with its true state (bicycle_turn_lq.yaml) the regulator settles on it within 5e-6
+// rad; from the sensors the bias estimate's error and the linear model leave about 1.3e-3 rad
+// of lean. 3e-3 rad is a thirtieth of the 5 degree start. The RMS errors, rad and rad/s.
+constexpr double kPostureBound = 3e-3;
+constexpr double kRmsBound[4] = {2.5e-3, 4e-4, 2.5e-3, 3e-3};
 constexpr int kSeeds = 5;
 
 TEST(BicycleEstimated, HoldsTheTurnFromTheSensorsWithFiveNoiseSeeds) {

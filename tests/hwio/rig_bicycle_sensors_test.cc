@@ -100,7 +100,7 @@ TEST_F(RigLoopback, BicycleHoldsTheTurnFromItsRealSensors) {
     worst_lean = std::max(worst_lean, std::abs(x[0] - kLeanTurn));
     last_lean = x[0];
     last_steer = x[1];
-    last_speed = row[truth.column("bike.forward_speed")];
+    last_speed = row[truth.column("bike.forward_speed[0]")];
   }
   EXPECT_LT(worst_lean, 0.2) << "the bicycle fell";  // it starts 0.087 rad off
   EXPECT_NEAR(last_lean, kLeanTurn, 0.02);
