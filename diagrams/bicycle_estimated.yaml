@@ -8,7 +8,7 @@ description: >
   count 2048, +-100 deg/s, white noise 2e-4 (rad/s)/sqrt(Hz), a bias of 0.005 rad/s drifting at
   1e-4 (rad/s^2)/sqrt(Hz)), a steering encoder (1000 lines, 4000 counts per revolution of the
   steering motor, 4:1 to the steer axis: 3.93e-4 rad per count) and the rear hub's wheel speed
-  (12-bit ADC, 0.005 m/s per count, white noise 1e-3 (m/s)/sqrt(Hz)). Nothing measures the
+  (12-bit ADC, 0.005 m/s per count, white noise 1e-4 (m/s)/sqrt(Hz)). Nothing measures the
   lean or the steer rate. A 1 kHz steady-state Kalman filter on the lean-steer model linearised
   at the optimal-posture turn (the model bicycle_turn_lqr designs on, from the plant route's
   `fix: {turn_radius, forward_speed}`), with the gyro bias as a fifth state, estimates
@@ -35,7 +35,7 @@ blocks:
   lean_gyro: {type: rate_gyro_input, scale: gyro_scale, zero: 2048, range: 100 deg/s, period: 1 ms,
               noise_density: gyro_density, bias: gyro_bias, bias_drift: gyro_drift, seed: seed}
   steer_encoder: {type: encoder_input, counts_per_revolution: 4000, gear_ratio: 4, period: 1 ms}
-  wheel_speed: {type: analog_input, scale: 0.005, bits: 12, period: 1 ms, noise_density: 1e-3, seed: seed + 1000}
+  wheel_speed: {type: analog_input, scale: 0.005, bits: 12, period: 1 ms, noise_density: 1e-4, seed: seed + 1000}
   measured: {type: mux, inputs: 3}
   # Offline the sensor blocks output count 0 until their first sample arrives one period late
   # (the gyro then reads -2.048 rad/s, the wheel speed 0); a rig's first frame is already a

@@ -21,7 +21,7 @@ blocks:
   lean_gyro: {type: rate_gyro_input, scale: 1e-3, zero: 2048, range: 100 deg/s, period: 1 ms,
               noise_density: 2e-4, bias: 0.005, bias_drift: 1e-4, seed: seed}
   steer_encoder: {type: encoder_input, counts_per_revolution: 4000, gear_ratio: 4, period: 1 ms}
-  wheel_speed: {type: analog_input, scale: 0.005, bits: 12, period: 1 ms, noise_density: 1e-3, seed: seed + 1000}
+  wheel_speed: {type: analog_input, scale: 0.005, bits: 12, period: 1 ms, noise_density: 1e-4, seed: seed + 1000}
   lean_command: {type: constant, value: 0}
   steer_command: {type: constant, value: 0}
   drive_command: {type: constant, value: 0}

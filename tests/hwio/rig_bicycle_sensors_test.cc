@@ -46,10 +46,13 @@ std::string at_period(const std::string& text, int period_ms) {
 
 constexpr double kLeanTurn = 0.5839217482, kSteerTurn = 0.1772256135;  // rad
 constexpr double kBias = 0.005;                                        // rad/s, the plant's gyro bias
-// Bounds on the RMS of x_hat - x from 1 s after arming to the end (rad, rad/s): twice the offline
-// test's (bicycle_estimated_test.cc), for the link's extra period of latency and the
-// commands' quantisation and rate limits, which the offline runs do not have.
-constexpr double kRmsBound[4] = {1e-2, 2e-3, 3e-2, 6e-2};
+// Bounds on the RMS of x_hat - x from 1 s after arming to the end (rad, rad/s), about 2.5 times
+// those measured (docs/bicycle.md, printed below). They are larger than the offline test's in
+// the lean rate: the start's transient, whose tail is inside the window, decays more slowly
+// over the link (from 2 s on the two runs agree). The posture within 5e-3 rad: the offline
+// bound and the last tick's noise.
+constexpr double kRmsBound[4] = {2.5e-3, 6e-4, 7.5e-3, 5e-3};
+constexpr double kPostureBound = 5e-3;
 
 TEST_F(RigLoopback, BicycleHoldsTheTurnFromItsRealSensors) {
   const std::string rig = private_rig("diagrams/rigs/bicycle_real_sensors.yaml");
@@ -103,8 +106,8 @@ TEST_F(RigLoopback, BicycleHoldsTheTurnFromItsRealSensors) {
     last_speed = row[truth.column("bike.forward_speed[0]")];
   }
   EXPECT_LT(worst_lean, 0.2) << "the bicycle fell";  // it starts 0.087 rad off
-  EXPECT_NEAR(last_lean, kLeanTurn, 0.02);
-  EXPECT_NEAR(last_steer, kSteerTurn, 0.02);
+  EXPECT_NEAR(last_lean, kLeanTurn, kPostureBound);
+  EXPECT_NEAR(last_steer, kSteerTurn, kPostureBound);
   EXPECT_NEAR(last_speed, 6.0, 0.05);
 
   // The estimate on each rt tick against the true state when its frame was sent.
