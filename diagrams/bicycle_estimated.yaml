@@ -7,11 +7,12 @@ description: >
   lean-rate gyro on the rear frame (the pendulum's MEMS gyro: 1e-3 rad/s per ADC count, zero at
   count 2048, +-100 deg/s, white noise 2e-4 (rad/s)/sqrt(Hz), a bias of 0.005 rad/s drifting at
   1e-4 (rad/s^2)/sqrt(Hz)), a steering encoder (1000 lines, 4000 counts per revolution of the
-  steering motor, 4:1 to the steer axis: 3.93e-4 rad per count) and the rear hub's wheel speed
-  (12-bit ADC, 0.005 m/s per count, white noise 1e-4 (m/s)/sqrt(Hz)). Nothing measures the
-  lean or the steer rate. A 1 kHz steady-state Kalman filter on the lean-steer model linearised
-  at the optimal-posture turn (the model bicycle_turn_lqr designs on, from the plant route's
-  `fix: {turn_radius, forward_speed}`), with the gyro bias as a fifth state, estimates
+  steering motor, 4:1 to the steer axis: 3.93e-4 rad per count) and the wheel speed (the rear
+  hub motor controller's low-passed speed estimate through a 12-bit ADC, 0.005 m/s per count,
+  white noise 1e-4 (m/s)/sqrt(Hz)). Nothing measures the lean or the steer rate. A 1 kHz
+  steady-state Kalman filter on the lean-steer model linearised at the optimal-posture turn (the
+  model bicycle_turn_lqr designs on, from the plant route's `fix: {turn_radius,
+  forward_speed}`), with the gyro bias as a fifth state, estimates
   [lean, steer, lean rate, steer rate, bias]; the LQ regulator feeds back the first four, the
   speed loop the wheel speed. Sensors and covariances: docs/bicycle.md. The rig file
   diagrams/rigs/bicycle_real_sensors.yaml streams the three sensors' counts.

@@ -74,6 +74,9 @@ const std::vector<Fault>& catalogue() {
        {"block 'estimator'", "'C' has 10 columns but the turn model of plant 'bike' has 4 states"}},
       {"kalman_turn_with_an_operating_point.yaml", 4, 3,
        {"block 'estimator'", "'x_op': a turn's operating point is its optimal posture, not given"}},
+      {"kalman_turn_with_a_state_fixed.yaml", 4, 3,
+       {"block 'estimator'", "'fix': 'lean' cannot be fixed with 'turn_radius' and 'forward_speed'"}},
+      {"kalman_turn_backwards.yaml", 4, 3, {"block 'estimator'", "'fix': 'forward_speed' must be positive"}},
       // --- hard stops of the plants ---
       {"tlip_tilt_stops_outside_range.yaml", 4, 35, {"block 'plant'", "'tilt_stops' lies outside the range of theta1"}},
       {"tlip_initial_beyond_stop.yaml", 4, 58,

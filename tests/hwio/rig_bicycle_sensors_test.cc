@@ -6,7 +6,9 @@
 // (lean 0.5839 rad, steer 0.1772 rad at 6 m/s: paper 002's Fig. 2, bicycle_turn_lq.yaml), it
 // must settle on that posture, and the estimate must track the emulator's true state.
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <regex>
