@@ -8,10 +8,12 @@
 // bias estimate is compared with the configured 0.005 rad/s. docs/bicycle.md quotes the figures
 // this test prints.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <string>
 
+#include "hwio/register.h"
 #include "tests/support/test_support.h"
 
 namespace rigflow::testing {
@@ -104,6 +106,47 @@ TEST(BicycleEstimated, HoldsTheTurnFromTheSensorsWithFiveNoiseSeeds) {
   std::printf("  worst RMS estimation error after %.0f s: lean %.3e rad, steer %.3e rad, lean rate %.3e rad/s, "
               "steer rate %.3e rad/s\n",
               kConverged, worst.rms[0], worst.rms[1], worst.rms[2], worst.rms[3]);
+}
+
+// The mean of x_hat - x for the lean rate and the steer rate from 2 s to the end.
+std::array<double, 2> mean_rate_errors(const ResultTable& table) {
+  std::array<double, 2> sum{};
+  int n = 0;
+  for (int r = 0; r < table.rows(); ++r) {
+    if (table.times()[r] < 2.0) continue;
+    for (int j = 0; j < 2; ++j)
+      sum[j] += table.value(r, table.column("filter.x_hat[" + std::to_string(j + 2) + "]")) -
+                table.value(r, table.column("bike.state[" + std::to_string(j + 2) + "]"));
+    ++n;
+  }
+  return {sum[0] / n, sum[1] / n};
+}
+
+// Without the bias state (the diagram with `bias_on` and Qn's bias row taken out) the filter
+// reads part of the 0.005 rad/s bias as lean rate, and its model then needs a steer rate too:
+// both rate estimates are off on average by more than a fifth of the bias. With the bias state
+// neither mean error reaches a tenth of it. (The posture is held either way: the regulator's
+// lean-rate gain is small; docs/bicycle.md.)
+TEST(BicycleEstimated, TheBiasStateTakesTheGyroBiasOutOfTheRateEstimates) {
+  std::string text = file_text(source_path("diagrams/bicycle_estimated.yaml"));
+  const auto cut = [&text](const std::string& from, const std::string& to) {
+    const std::size_t at = text.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    text.replace(at, from.size(), to);
+  };
+  cut("    bias_on: [1]\n", "");
+  cut("Qn: [1e-14, 1e-14, 1e-12, 1e-8, 1e-9]", "Qn: [1e-14, 1e-14, 1e-12, 1e-8]");
+  cut("{filter.x_hat: [rad, rad, rad/s, rad/s, rad/s]}", "{filter.x_hat: [rad, rad, rad/s, rad/s]}");
+  const CompiledDiagram without(build_diagram(load_diagram_text(text, "bicycle_estimated_no_bias.yaml"),
+                                              hwio::standard_and_hwio_registry()));
+  const std::array<double, 2> biased = mean_rate_errors(simulate(without));
+  const std::array<double, 2> corrected = mean_rate_errors(run(1));
+  std::printf("mean rate errors from 2 s, seed 1: without the bias state lean rate %.2e, steer rate %.2e rad/s; "
+              "with it %.2e, %.2e rad/s\n", biased[0], biased[1], corrected[0], corrected[1]);
+  for (int j = 0; j < 2; ++j) {
+    EXPECT_GT(std::abs(biased[j]), kBias / 5) << "rate " << j;
+    EXPECT_LT(std::abs(corrected[j]), kBias / 10) << "rate " << j;
+  }
 }
 
 }  // namespace bicycle_estimated
