@@ -40,24 +40,34 @@ bool asks_for_a_turn(const EstimatorModelSettings& s) {
   return false;
 }
 
-// The lean-steer subsystem linearised at the optimal-posture turn, as bicycle_turn_lqr designs
-// on it: x = [lean, steer, lean rate, steer rate], u = [lean torque, steer torque].
-OperatingModel linearise_at_turn(const Block& plant, const EstimatorModelSettings& s, int input_width) {
-  const std::string name = "plant '" + s.plant + "'";
+struct TurnRequest {
   double radius = NAN, speed = NAN;
+};
+
+// The radius and speed `fix` names; throws when anything else is fixed or either is bad.
+TurnRequest read_turn(const EstimatorModelSettings& s) {
+  TurnRequest turn;
   for (const auto& [key, value] : s.fix) {
-    if (key == kTurnRadius) radius = value;
-    else if (key == kTurnSpeed) speed = value;
+    if (key == kTurnRadius) turn.radius = value;
+    else if (key == kTurnSpeed) turn.speed = value;
     else
       throw std::invalid_argument("'fix': '" + key + "' cannot be fixed with '" + kTurnRadius + "' and '" +
                                   kTurnSpeed + "' (a turn fixes the whole posture)");
   }
-  if (std::isnan(radius) || std::isnan(speed))
+  if (std::isnan(turn.radius) || std::isnan(turn.speed))
     throw std::invalid_argument(std::string("'fix': a turn needs both '") + kTurnRadius + "' and '" + kTurnSpeed + "'");
-  if (!(std::abs(radius) > 0) || !std::isfinite(radius))
+  if (!(std::abs(turn.radius) > 0) || !std::isfinite(turn.radius))
     throw std::invalid_argument(std::string("'fix': '") + kTurnRadius + "' must be non-zero and finite");
-  if (!(speed > 0) || !std::isfinite(speed))
+  if (!(turn.speed > 0) || !std::isfinite(turn.speed))
     throw std::invalid_argument(std::string("'fix': '") + kTurnSpeed + "' must be positive");
+  return turn;
+}
+
+// The lean-steer subsystem linearised at the optimal-posture turn, as bicycle_turn_lqr designs
+// on it: x = [lean, steer, lean rate, steer rate], u = [lean torque, steer torque].
+OperatingModel linearise_at_turn(const Block& plant, const EstimatorModelSettings& s, int input_width) {
+  const std::string name = "plant '" + s.plant + "'";
+  const TurnRequest request = read_turn(s);
   if (s.x_op.size() > 0 || s.u_op.size() > 0)
     throw std::invalid_argument(std::string(s.x_op.size() > 0 ? "'x_op'" : "'u_op'") +
                                 ": a turn's operating point is its optimal posture, not given");
@@ -70,7 +80,7 @@ OperatingModel linearise_at_turn(const Block& plant, const EstimatorModelSetting
                                 name + " has 2 inputs [lean torque, steer torque]");
   control::SteadyTurn turn;
   try {
-    turn = control::optimal_posture_turn(plant, radius, speed);
+    turn = control::optimal_posture_turn(plant, request.radius, request.speed);
   } catch (const std::runtime_error& e) {
     throw std::invalid_argument("no steady turn of " + name + ": " + e.what());
   }
