@@ -1,6 +1,7 @@
 // Counts calls to the global operator new in the test binary that includes this header, so a
 // test can check that a block's evaluation functions do not allocate. Include it from exactly
-// one .cc file per test binary (it replaces the global operator new and delete).
+// one .cc file per test binary (it replaces the global operator new and delete); other files of
+// that binary include allocation_count.h.
 // Eigen's dynamic matrices allocate with malloc, not operator new, and are not counted.
 #pragma once
 
@@ -8,19 +9,7 @@
 #include <cstdlib>
 #include <new>
 
-namespace rigflow::testing {
-
-inline std::atomic<long> allocation_count{0};
-
-// The number of operator new calls made while running `function`.
-template <class Function>
-long allocations_during(Function&& function) {
-  const long before = allocation_count.load();
-  function();
-  return allocation_count.load() - before;
-}
-
-}  // namespace rigflow::testing
+#include "tests/blocks/allocation_count.h"
 
 // GCC cannot see that every allocation here comes from malloc and warns about free().
 #pragma GCC diagnostic push

@@ -39,9 +39,9 @@ TEST(Layering, TheFrameworkOutsideTheCommandIncludesNoBlockOrHwioHeader) {
 }
 
 TEST(Layering, TheCommandIncludesOnlyEntryPoints) {
-  // Registration entry points and hwio's rig link, rig file and rig binding; no block's header.
+  // Registration entry points and hwio's rig link, rig file, rig binding and rig twin (rt --twin); no block's header.
   const std::set<std::string> allowed = {"blocks/standard_blocks.h", "hwio/register.h", "hwio/rig_link.h",
-                                         "hwio/rig_file.h", "hwio/rig_binding.h"};
+                                         "hwio/rig_file.h", "hwio/rig_binding.h", "hwio/rig_twin.h"};
   for (const auto& [file, header] : library_includes("framework/cli"))
     EXPECT_TRUE(allowed.count(header)) << file << " includes " << header;
 }
