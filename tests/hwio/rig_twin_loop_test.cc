@@ -1,0 +1,102 @@
+// `rigflow rt --twin` with real processes on 127.0.0.1: the pendulum's controller
+// (diagrams/tlip_momentum.yaml) against the rig emulator, with the twin simulating the plant
+// beside the rig. Against the same plant the residuals stay small; against a plant whose rotor
+// is 20 % heavier than the diagram's (Jm 0.018 instead of tlip's 0.015) they grow. A stopping
+// alarm puts the rig in its safe state and ends rt with status 1. (The twin's arithmetic against
+// the offline simulator, and its alarms tick by tick: rig_twin_test.cc.)
+#include <cmath>
+#include <string>
+
+#include "tests/hwio/loopback_support.h"
+
+namespace rigflow::testing {
+namespace rig_twin_loop_test {
+
+struct TwinRun {
+  CommandResult rt;
+  Csv log;
+  double rms[4] = {0, 0, 0, 0};
+};
+
+class RigTwinLoop : public RigLoopback {
+ protected:
+  // A copy of tlip_udp.yaml with `twin_section` appended, time-outs widened for the shared
+  // machine's stalls (rig_bicycle_test.cc).
+  std::string twin_rig(const std::string& twin_section) {
+    std::string text = file_text(private_rig("diagrams/rigs/tlip_udp.yaml"));
+    text.replace(text.find("sensor_timeout: 10 ms"), 21, "sensor_timeout: 200 ms");
+    text.replace(text.find("watchdog: 50 ms"), 15, "watchdog: 250 ms");
+    const std::string rig = path("twin.yaml");
+    std::ofstream(rig) << text << twin_section;
+    return rig;
+  }
+  std::string plant_with_rotor(double jm) {
+    std::string plant = file_text(source_path("diagrams/rigs/tlip_plant.yaml"));
+    const std::string initial = "initial: [0.1370, -0.0015, -0.3517, 0.0]";
+    plant.replace(plant.find(initial), initial.size(), initial + "\n    Jm: " + std::to_string(jm));
+    const std::string file = path("plant_" + std::to_string(jm) + ".yaml");
+    std::ofstream(file) << plant;
+    return file;
+  }
+  TwinRun run(const std::string& rig, const std::string& plant, double seconds) {
+    const pid_t rt = start_rt_first(source_path("diagrams/tlip_momentum.yaml"), rig, seconds, {"--twin"});
+    const pid_t emulator = spawn_rigflow(
+        {"rig-emulator", "--rig", rig, "--plant", plant, "--duration", std::to_string(seconds + 1.5)},
+        path("emulator.out"));
+    TwinRun result;
+    result.rt = finished_rt(rt);
+    EXPECT_EQ(wait_exit(emulator), 0) << file_text(path("emulator.out.err"));
+    result.log = read_csv(path("rt.csv"));
+    std::vector<double> squares(4, 0.0);
+    for (const auto& row : result.log.rows)
+      for (int i = 0; i < 4; ++i) {
+        const int column = result.log.column("twin.residual.plant.x[" + std::to_string(i) + "]");
+        if (column >= 0) squares[i] += row[column] * row[column];
+      }
+    for (int i = 0; i < 4; ++i) result.rms[i] = std::sqrt(squares[i] / std::max<double>(1, result.log.rows.size()));
+    return result;
+  }
+};
+
+TEST_F(RigTwinLoop, TheTwinLogsModelledAndResidualAndSeesAHeavierRotor) {
+  const std::string rig = twin_rig("twin: {resync: 0.5 s}\n");
+  const TwinRun same = run(rig, plant_with_rotor(0.015), 3);
+  ASSERT_EQ(same.rt.exit_code, 0) << same.rt.err << same.rt.out;
+  EXPECT_NE(same.rt.err.find(", the twin "), std::string::npos) << same.rt.err;  // its pre-flight
+  EXPECT_NE(same.rt.out.find("twin: plant.x[2]: residual RMS "), std::string::npos) << same.rt.out;
+  // Each tick's three values: measured (rig.sensor), modelled, and their difference.
+  for (int i = 0; i < 4; ++i) {
+    const std::string channel = "plant.x[" + std::to_string(i) + "]";
+    const int measured = same.log.column("rig.sensor." + channel), modelled = same.log.column("twin.modelled." + channel),
+              residual = same.log.column("twin.residual." + channel);
+    ASSERT_GE(measured, 0);
+    ASSERT_GE(modelled, 0);
+    ASSERT_GE(residual, 0);
+    for (const auto& row : same.log.rows) ASSERT_NEAR(row[residual], row[measured] - row[modelled], 1e-12);
+  }
+  const TwinRun heavier = run(rig, plant_with_rotor(0.018), 3);
+  ASSERT_EQ(heavier.rt.exit_code, 0) << heavier.rt.err << heavier.rt.out;
+  // Three times larger in unloaded runs (docs/rig.md, "The twin"); the link's latency is in both.
+  for (int angle : {0, 2}) {
+    std::cout << "theta" << (angle / 2 + 1) << " residual RMS: the same rotor " << same.rms[angle]
+              << ", 20 % heavier " << heavier.rms[angle] << std::endl;
+    EXPECT_GT(heavier.rms[angle], 1.8 * same.rms[angle]) << "state " << angle;
+  }
+}
+
+TEST_F(RigTwinLoop, AStoppingAlarmPutsTheRigSafeAndExitsOne) {
+  // A bound no real residual stays under: the first armed tick's residual raises it.
+  const std::string rig =
+      twin_rig("twin:\n  resync: never\n  alarms:\n    - {channel: theta1, above: 1e-12, for: 0 s, stop: true}\n");
+  const TwinRun stopped = run(rig, plant_with_rotor(0.015), 3);
+  EXPECT_EQ(stopped.rt.exit_code, 1) << stopped.rt.err;
+  EXPECT_NE(stopped.rt.err.find("error: twin alarm: the residual of theta1 (plant.x[0]) stayed above 1e-12 for 0 ms; "
+                                "actuators set to their safe values"),
+            std::string::npos)
+      << stopped.rt.err;
+  ASSERT_FALSE(stopped.log.rows.empty());
+  EXPECT_LT(stopped.log.rows.back()[stopped.log.column("tick")], 1000);  // long before the 3 s
+}
+
+}  // namespace rig_twin_loop_test
+}  // namespace rigflow::testing
