@@ -5,6 +5,7 @@
 // alarm puts the rig in its safe state and ends rt with status 1. (The twin's arithmetic against
 // the offline simulator, and its alarms tick by tick: rig_twin_test.cc.)
 #include <cmath>
+#include <regex>
 #include <string>
 
 #include "tests/hwio/loopback_support.h"
@@ -96,6 +97,55 @@ TEST_F(RigTwinLoop, AStoppingAlarmPutsTheRigSafeAndExitsOne) {
       << stopped.rt.err;
   ASSERT_FALSE(stopped.log.rows.empty());
   EXPECT_LT(stopped.log.rows.back()[stopped.log.column("tick")], 1000);  // long before the 3 s
+}
+
+// A plant too expensive for the period: a 200-state state_space (RK4: four 200 x 200 products a
+// tick) behind a gain. The period is chosen from rt's own pre-flight figures so that the
+// controller alone fits and the controller and the twin together do not; both times are printed.
+TEST_F(RigTwinLoop, ThePreflightRefusesATwinTooSlowForThePeriod) {
+  constexpr int kStates = 200;
+  std::string a = "[", b = "[", c = "[[";
+  for (int i = 0; i < kStates; ++i) {
+    a += std::string(i ? ", " : "") + "[";
+    for (int j = 0; j < kStates; ++j) a += std::string(j ? ", " : "") + (i == j ? "-1" : j == i + 1 ? "0.5" : "0");
+    a += "]";
+    b += std::string(i ? ", " : "") + "[1]";
+    c += std::string(i ? ", " : "") + (i == 0 ? "1" : "0");
+  }
+  a += "]";
+  b += "]";
+  c += "]]";
+  const std::string diagram = path("heavy.yaml");
+  std::ofstream(diagram) << "rigflow: 1\nname: heavy_plant\nblocks:\n  plant: {type: state_space, A: " << a
+                         << ", B: " << b << ", C: " << c
+                         << "}\n  controller: {type: gain, k: -1}\nwires: [plant.out -> controller.in, "
+                            "controller.out -> plant.in]\n";
+  const int port = 20000 + static_cast<int>(getpid() % 20000) * 2;  // private_rig's: this process's own
+  const std::string rig = path("heavy.rig.yaml");
+  std::ofstream(rig) << "rigflow_rig: 1\ntransport: {type: udp, address: 127.0.0.1, port: " << port
+                     << ", host_port: " << port + 1
+                     << "}\nperiod: 1 s\nreplaces: [plant]\nsensors:\n  - {channel: 0, port: \"plant.out[0]\", "
+                        "scale: 1e-6}\nactuators:\n  - {channel: 0, port: plant.in, scale: 1e-4, limits: [-1, 1], "
+                        "safe: 0}\nwatchdog: 2 s\n";
+  // No emulator: rt reports its pre-flight, then gives up waiting for the rig.
+  const CommandResult probe = run_rigflow("rt " + diagram + " --rig " + rig + " --twin --connect-timeout 0.01");
+  std::smatch times;
+  ASSERT_TRUE(std::regex_search(probe.err, times, std::regex("worst compute ([0-9.]+) us at a period of [0-9.e+]+ us, "
+                                                             "the twin ([0-9.]+) us more")))
+      << probe.err;
+  const double controller = std::stod(times[1].str()), twin = std::stod(times[2].str());
+  ASSERT_GT(twin, 4 * controller) << probe.err;
+  const double period_us = (controller + twin / 2) / 0.8;  // the budget is 80 % of the period
+  const CommandResult refused = run_rigflow("rt " + diagram + " --rig " + rig + " --twin --connect-timeout 0.01 --period " +
+                                            std::to_string(period_us * 1e-6));
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_NE(refused.err.find("error: --twin: the controller's worst tick takes "), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find(" us and the twin's "), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("Run without --twin, or with a longer --period"), std::string::npos) << refused.err;
+  // Without the twin the same period is accepted (and rt then waits for the rig, in vain).
+  const CommandResult alone =
+      run_rigflow("rt " + diagram + " --rig " + rig + " --connect-timeout 0.01 --period " + std::to_string(period_us * 1e-6));
+  EXPECT_NE(alone.err.find("waiting for the rig"), std::string::npos) << alone.err;
 }
 
 }  // namespace rig_twin_loop_test
