@@ -48,7 +48,9 @@
 #include "hwio/in_memory_rig.h"
 #include "hwio/register.h"
 #include "hwio/rig_file.h"
+#include "hwio/rig_binding.h"
 #include "hwio/rig_link.h"
+#include "hwio/rig_twin.h"
 
 namespace {
 
@@ -112,7 +114,18 @@ struct Setup {
   rigflow::hwio::RigSpec rig;
   std::unique_ptr<rigflow::CompiledDiagram> compiled;
   bool realtime = true;
+  std::string diagram_path;
 };
+
+// `rigflow rt --twin`'s model of the rig (hwio/rig_twin.h), put back on the measured state every 0.5 s.
+std::unique_ptr<rigflow::hwio::RigTwin> make_twin(const rigflow::hwio::RigSpec& rig, const std::string& path,
+                                                  double period) {
+  rigflow::Diagram diagram = rigflow::build_diagram(rigflow::load_diagram_file(path), rigflow::hwio::standard_and_hwio_registry());
+  rigflow::CompileOptions compile;
+  compile.replaced_blocks = rigflow::hwio::twin_replaced_blocks(rig, diagram, path);
+  return std::make_unique<rigflow::hwio::RigTwin>(
+      rig, std::make_unique<rigflow::CompiledDiagram>(std::move(diagram), compile), period);
+}
 
 Setup load(const std::string& root, bool realtime) {
   Setup setup;
@@ -126,6 +139,8 @@ Setup load(const std::string& root, bool realtime) {
   for (const std::string& name : setup.rig.replaces) compile.replaced_blocks.push_back(diagram.block_index(name));
   setup.compiled = std::make_unique<rigflow::CompiledDiagram>(std::move(diagram), compile);
   setup.realtime = realtime;
+  setup.diagram_path = root + "/diagrams/tlip_momentum.yaml";
+  setup.rig.twin.resync = 0.5;  // used only by the runs with the twin
   return setup;
 }
 
@@ -138,9 +153,9 @@ struct RunResult {
 // One run of the executor as `rigflow rt` runs it (per-block timing on, as rt's default, unless
 // `time_blocks` is false); timings go to `log` when given.
 // The executor's histogram of diagram time per tick (compute without the rig link's I/O) is
-// added to `diagram` when given.
+// added to `diagram` when given. `twin`: as `rigflow rt --twin`.
 RunResult run_executor(const Setup& setup, double period, double seconds, rigflow::realtime::LogConsumer* log,
-                       bool time_blocks = true, DurationHistogram* diagram = nullptr) {
+                       bool time_blocks = true, DurationHistogram* diagram = nullptr, bool twin = false) {
   rigflow::realtime::RealtimeOptions options;
   options.time_blocks = time_blocks;
   options.period = period;
@@ -151,6 +166,11 @@ RunResult run_executor(const Setup& setup, double period, double seconds, rigflo
   options.warn = [](const std::string&) {};  // the policy in effect is printed instead
   rigflow::hwio::InMemoryRig transport(setup.rig);
   rigflow::hwio::HostLink link(setup.rig, *setup.compiled, transport);
+  std::unique_ptr<rigflow::hwio::RigTwin> model;
+  if (twin) {
+    model = make_twin(setup.rig, setup.diagram_path, period);
+    link.attach_twin(model.get());
+  }
   RunResult result;
   std::string policy;
   try {
@@ -215,7 +235,8 @@ double microseconds(std::int64_t nanoseconds) { return static_cast<double>(nanos
 void latency_at(const Setup& setup, double rate, double seconds) {
   const double period = 1.0 / rate;
   DurationHistogram bare, rigflow, compute, untimed_lateness, untimed_compute, diagram, untimed_diagram;
-  TimingLog log(rigflow, compute), untimed_log(untimed_lateness, untimed_compute);
+  DurationHistogram twin_lateness, twin_compute;
+  TimingLog log(rigflow, compute), untimed_log(untimed_lateness, untimed_compute), twin_log(twin_lateness, twin_compute);
   std::int64_t bare_overruns = 0, rigflow_overruns = 0;
   std::string bare_policy, rigflow_policy;
   const int slices = std::max(1, static_cast<int>(std::lround(seconds)));
@@ -225,7 +246,9 @@ void latency_at(const Setup& setup, double rate, double seconds) {
     const RunResult r = run_executor(setup, period, slice, &log, true, &diagram);
     // A third slice without per-block timing: what the timing itself costs a tick.
     const RunResult u = run_executor(setup, period, slice, &untimed_log, false, &untimed_diagram);
-    if (r.refused || u.refused) {
+    // A fourth with the twin beside the rig (rt --twin).
+    const RunResult t = run_executor(setup, period, slice, &twin_log, true, nullptr, /*twin=*/true);
+    if (r.refused || u.refused || t.refused) {
       std::printf("%g Hz: the pre-flight refused the period\n", rate);
       return;
     }
@@ -259,6 +282,17 @@ void latency_at(const Setup& setup, double rate, double seconds) {
   std::printf("compute per tick of the diagram (the same without the rig link's I/O):\n");
   print_compute("  per-block timing on (rt's default)        ", diagram, true);
   print_compute("  per-block timing off (rt --no-block-timing)", untimed_diagram, true);
+  print_compute("compute per tick with the twin (rt --twin), wake-up to commands sent and the twin stepped", twin_compute,
+                false);
+  const auto ratio_of = [](const DurationHistogram& a, const DurationHistogram& b, double q) {
+    return b.percentile(q) > 0 ? static_cast<double>(a.percentile(q)) / static_cast<double>(b.percentile(q)) : INFINITY;
+  };
+  std::printf("  twin / without: p50 %.2f, p99 %.2f; difference p50 %+.1f us, p99 %+.1f us; lateness p99 %.1f us "
+              "(without: %.1f us)\n",
+              ratio_of(twin_compute, compute, 0.5), ratio_of(twin_compute, compute, 0.99),
+              microseconds(twin_compute.percentile(0.5) - compute.percentile(0.5)),
+              microseconds(twin_compute.percentile(0.99) - compute.percentile(0.99)),
+              microseconds(twin_lateness.percentile(0.99)), microseconds(p99_rigflow));
 }
 
 double fraction_overrun(const RunResult& r) {
