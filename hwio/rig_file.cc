@@ -181,7 +181,7 @@ RigArmCondition read_arm_condition(const Reader& reader, const YAML::Node& node,
 
 RigTwinSpec read_twin(const Reader& reader, const YAML::Node& node, const std::vector<RigChannelSpec>& sensors) {
   if (!node.IsMap()) reader.fail(node, "'twin' must be {resync: ..., alarms: [...]}");
-  reader.check_keys(node, {"resync", "alarms"}, "twin");
+  reader.check_keys(node, {"resync", "command_delay", "alarms"}, "twin");
   RigTwinSpec twin;
   if (const YAML::Node resync = node["resync"]) {
     twin.resync_where = location_of(resync, reader.file);
@@ -191,6 +191,9 @@ RigTwinSpec read_twin(const Reader& reader, const YAML::Node& node, const std::v
         reader.fail(resync, "'resync' must be a positive time or 'never'");
     }
   }
+  twin.command_delay = reader.integer(node, "command_delay", 0);
+  if (twin.command_delay < 0 || twin.command_delay > 1000)
+    reader.fail(node["command_delay"], "'command_delay' must be a whole number of ticks in 0..1000");
   const YAML::Node alarms = node["alarms"];
   if (!alarms) return twin;
   if (!alarms.IsSequence()) reader.fail(alarms, "'alarms' must be a list of {channel, above, for, stop}");

@@ -71,6 +71,9 @@ struct RigTwinAlarm {
 struct RigTwinSpec {
   double resync = 0.0;  // s between resets of the model to the measured state; 0: never
   SourceLocation resync_where;
+  // Ticks between a command leaving the host and acting on the rig (a firmware applies what
+  // arrived during its last period at its next tick): the model acts on commands this much later.
+  int command_delay = 0;
   std::vector<RigTwinAlarm> alarms;
 };
 

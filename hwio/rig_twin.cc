@@ -69,6 +69,10 @@ RigTwin::RigTwin(const RigSpec& rig, std::unique_ptr<CompiledDiagram> model, dou
             << alarm.above << " for " << alarm.duration * 1e3 << " ms";
     alarm_messages_.push_back(message.str());
   }
+  const std::size_t actuators = rig.actuators.size(), slots = static_cast<std::size_t>(rig.twin.command_delay) + 1;
+  sent_.resize(slots * actuators);
+  for (std::size_t slot = 0; slot < slots; ++slot)
+    for (std::size_t a = 0; a < actuators; ++a) sent_[slot * actuators + a] = rig.actuators[a].safe;
   alarm_since_.assign(rig.twin.alarms.size(), -1);
   alarm_raised_.assign(rig.twin.alarms.size(), 0);
   if (rig.twin.resync <= 0) return;
@@ -134,8 +138,12 @@ bool RigTwin::step(std::int64_t tick, const double* measured, const double* appl
     next_resync_ = resync_ticks_;
   }
   // offline_tick advances to this tick under the last tick's commands (in the signals since its
-  // read), then its read writes these.
-  std::copy(applied, applied + io_->commands.size(), io_->commands.begin());
+  // read), then its read writes these: the ones sent command_delay ticks ago.
+  const std::size_t actuators = io_->commands.size(), slots = sent_.size() / std::max<std::size_t>(actuators, 1);
+  std::copy(applied, applied + actuators, sent_.begin() + static_cast<std::ptrdiff_t>(sent_next_ * actuators));
+  sent_next_ = (sent_next_ + 1) % std::max<std::size_t>(slots, 1);
+  const double* acting = sent_.data() + sent_next_ * actuators;  // the oldest: command_delay ticks ago
+  std::copy(acting, acting + actuators, io_->commands.begin());
   executor_->offline_tick(tick);
   // The outputs offline_tick computed are this tick's, before the new commands act.
   for (std::size_t s = 0; s < residual_.size(); ++s) {

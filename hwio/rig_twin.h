@@ -6,6 +6,7 @@
 // loop's own integrator and step, through its offline ticks, which the loop thread calls (they
 // allocate nothing). Per sensor channel the twin keeps the modelled value and the residual
 // measured - modelled, their RMS and worst, and raises the rig file's alarms (`twin.alarms`).
+// `twin.command_delay` makes the model act on each command that many ticks after it was sent.
 #pragma once
 
 #include <atomic>
@@ -63,6 +64,9 @@ class RigTwin {
   // Resynchronising: state element -> sensor, for every replaced block's state.
   std::vector<int> state_offsets_, state_sensors_;
   std::int64_t resync_ticks_ = 0, next_resync_ = 0;
+  // The last command_delay + 1 ticks' commands, oldest first from `sent_next_` (twin.command_delay).
+  std::vector<double> sent_;
+  std::size_t sent_next_ = 0;
   std::vector<double> residual_, squares_, worst_;
   std::vector<std::int64_t> worst_tick_, counted_;
   std::vector<std::int64_t> alarm_since_;  // per alarm: tick it went above, or -1

@@ -175,6 +175,8 @@ TEST(RigFileTwin, BadInputIsPlaced) {
       {11, "twin: {resync: 5 V}", "5 V", "'resync' is a time, but '5 V' is a voltage"},
       {11, "twin: {resink: 1 s}", "resink", "unknown key 'resink' in twin"},
       {11, "twin: never", "never", "'twin' must be {resync: ..., alarms: [...]}"},
+      {11, "twin: {command_delay: -1}", "-1", "'command_delay' must be a whole number of ticks in 0..1000"},
+      {11, "twin: {command_delay: 1.5}", "1.5", "'command_delay' must be an integer"},
       {11, alarm + "theta3, above: 0.1}]}", "theta3", "a twin alarm's channel 'theta3' is not the name of a sensor"},
       {11, alarm + "theta1, above: -0.1}]}", "-0.1", "'above' must be positive"},
       {11, alarm + "theta1}]}", "{channel", "missing 'above'"},

@@ -1,7 +1,8 @@
 // `rigflow rt --twin` with real processes on 127.0.0.1: the pendulum's controller
 // (diagrams/tlip_momentum.yaml) against the rig emulator, with the twin simulating the plant
 // beside the rig. Against the same plant the residuals stay small; against a plant whose rotor
-// is 20 % heavier than the diagram's (Jm 0.018 instead of tlip's 0.015) they grow. A stopping
+// is 20 % heavier than the diagram's (Jm 0.018 instead of tlip's 0.015) they are more than ten
+// times larger. A stopping
 // alarm puts the rig in its safe state and ends rt with status 1. (The twin's arithmetic against
 // the offline simulator, and its alarms tick by tick: rig_twin_test.cc.)
 #include <cmath>
@@ -60,7 +61,8 @@ class RigTwinLoop : public RigLoopback {
 };
 
 TEST_F(RigTwinLoop, TheTwinLogsModelledAndResidualAndSeesAHeavierRotor) {
-  const std::string rig = twin_rig("twin: {resync: 0.5 s}\n");
+  // The emulated firmware applies a command at its tick after the one it arrived in: one tick.
+  const std::string rig = twin_rig("twin: {resync: 0.5 s, command_delay: 1}\n");
   const TwinRun same = run(rig, plant_with_rotor(0.015), 3);
   ASSERT_EQ(same.rt.exit_code, 0) << same.rt.err << same.rt.out;
   EXPECT_NE(same.rt.err.find(", the twin "), std::string::npos) << same.rt.err;  // its pre-flight
@@ -77,11 +79,11 @@ TEST_F(RigTwinLoop, TheTwinLogsModelledAndResidualAndSeesAHeavierRotor) {
   }
   const TwinRun heavier = run(rig, plant_with_rotor(0.018), 3);
   ASSERT_EQ(heavier.rt.exit_code, 0) << heavier.rt.err << heavier.rt.out;
-  // Three times larger in unloaded runs (docs/rig.md, "The twin"); the link's latency is in both.
+  // About a hundred times larger in unloaded runs (docs/rig.md, "The twin").
   for (int angle : {0, 2}) {
     std::cout << "theta" << (angle / 2 + 1) << " residual RMS: the same rotor " << same.rms[angle]
               << ", 20 % heavier " << heavier.rms[angle] << std::endl;
-    EXPECT_GT(heavier.rms[angle], 1.8 * same.rms[angle]) << "state " << angle;
+    EXPECT_GT(heavier.rms[angle], 10 * same.rms[angle]) << "state " << angle;
   }
 }
 

@@ -101,6 +101,23 @@ TEST(RigTwin, ReproducesTheOfflineFixedStepRunOfItsPlant) {
   EXPECT_EQ(columns[7], "twin.residual.plant.x[3]");
 }
 
+TEST(RigTwin, ACommandDelayActsOnEachCommandThatManyTicksLater) {
+  // Sent one tick ahead of when the reference run held it: with command_delay 1 the model acts on
+  // each at the reference's tick, and reproduces the run; without it, it is a tick early.
+  auto rows = reference_run(1.0, 0.5);
+  std::vector<std::vector<double>> early = rows;
+  for (std::size_t k = 0; k + 1 < rows.size(); ++k) early[k][5] = rows[k + 1][5];
+  const RigSpec delayed_rig = rig_with_twin("twin: {command_delay: 1}\n");
+  EXPECT_EQ(delayed_rig.twin.command_delay, 1);
+  const Residuals delayed = run_twin(*make_twin(delayed_rig), early);
+  const RigSpec prompt_rig = rig_with_twin("twin: {command_delay: 0}\n");
+  const Residuals prompt = run_twin(*make_twin(prompt_rig), early);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_LT(delayed.rms[i], 1e-10) << "state " << i;
+    EXPECT_GT(prompt.rms[i], 1e-6) << "state " << i;
+  }
+}
+
 TEST(RigTwin, AHeavierRotorShowsInTheResidualsAndResynchronisingBoundsThem) {
   const auto heavier = reference_run(1.2, 1.0);
   const RigSpec free_rig = rig_with_twin("twin: {resync: never}\n");
