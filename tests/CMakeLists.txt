@@ -44,9 +44,14 @@ target_precompile_headers(rigflow_test_pch PRIVATE <gtest/gtest.h> <Eigen/Core>
 
 # A few test files are binaries of their own: the allocation test replaces malloc for its whole
 # process, the hostile-input test races wall-clock time (it carries the `timing` label, which
-# belongs to a binary), and the two that link Qt outside the Qt folders.
-set(TESTS_ALONE "/framework/(allocation|hostile_yaml)_test\\.cc$|/cli/draw_test\\.cc$|/examples/figures_test\\.cc$")
-set(TESTS_ON_WALL_CLOCK_TIME "^(realtime|hwio|monitor)_tests$|^hostile_yaml_test$")
+# belongs to a binary), the two that link Qt outside the Qt folders, and the estimated pendulum
+# in the loop, which runs alone (below).
+set(TESTS_ALONE "/framework/(allocation|hostile_yaml)_test\\.cc$|/cli/draw_test\\.cc$|/examples/figures_test\\.cc$|/hwio/rig_estimated_pendulum_test\\.cc$")
+set(TESTS_ON_WALL_CLOCK_TIME "^(realtime|hwio|monitor)_tests$|^hostile_yaml_test$|^rig_estimated_pendulum_test$")
+# 30 s of a 1 kHz discrete filter and dlqr balancing the emulated pendulum: every period the
+# machine makes either process skip is a step its design does not take, and beside a compile
+# (load 2.5 on the 2 cores) it fell within seconds. So nothing runs beside it (docs/pendulum.md).
+set(TESTS_RUN_SERIAL "^rig_estimated_pendulum_test$")
 set(TESTS_LINKING_QT "^(plot|monitor)_tests$|^(draw|figures)_test$")
 
 set(TEST_BINARIES)
@@ -80,7 +85,10 @@ foreach(name ${TEST_BINARIES})
   # They also share the lock `wall_clock`, so that `ctest -j2` runs one of them at a time beside
   # the other tests: two real-time pairs (rt and an emulator each) on two cores overran each
   # other's periods.
-  if(name MATCHES "${TESTS_ON_WALL_CLOCK_TIME}")
+  if(name MATCHES "${TESTS_RUN_SERIAL}")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                         PROPERTIES LABELS timing RUN_SERIAL TRUE)
+  elseif(name MATCHES "${TESTS_ON_WALL_CLOCK_TIME}")
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                          PROPERTIES LABELS timing RESOURCE_LOCK wall_clock)
   else()

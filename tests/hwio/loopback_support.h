@@ -50,6 +50,21 @@ inline int wait_exit(pid_t pid) {
 }
 
 
+// The rig's period in this build and on this machine, from the emulator's own pre-flight
+// (issue 21): three times its worst plant step, and the rig file's 1 ms where that fits. Under
+// AddressSanitizer at -O1 a bicycle step costs about 0.9-1.1 ms, so the period becomes 3-4 ms.
+inline int period_for_this_build(const std::string& rig, const std::string& plant) {
+  const CommandResult probe = run_rigflow("rig-emulator --rig " + rig + " --plant " + plant + " --duration 0.05");
+  // Accepted: the summary's "(pre-flight worst 412.3 us)"; refused: "... ticks is 1055.68 us".
+  std::smatch match;
+  const std::string said = probe.out + probe.err;
+  if (!std::regex_search(said, match, std::regex("(pre-flight worst|ticks is) ([0-9.]+) us"))) {
+    ADD_FAILURE() << "the emulator's pre-flight reported no compute time:\n" << said;
+    return 1;
+  }
+  return std::max(1, static_cast<int>(std::ceil(3 * std::stod(match[2].str()) / 1000)));
+}
+
 class RigLoopback : public ::testing::Test {
  protected:
   void SetUp() override {

@@ -19,19 +19,6 @@
 namespace rigflow::testing {
 namespace rig_bicycle_sensors {
 
-// The rig's period in this build and on this machine, from the emulator's own pre-flight, as
-// rig_bicycle_test.cc takes it: three times its worst plant step, and 1 ms where that fits.
-int period_from_preflight(const std::string& rig, const std::string& plant) {
-  const CommandResult probe = run_rigflow("rig-emulator --rig " + rig + " --plant " + plant + " --duration 0.05");
-  std::smatch match;
-  const std::string said = probe.out + probe.err;
-  if (!std::regex_search(said, match, std::regex("(pre-flight worst|ticks is) ([0-9.]+) us"))) {
-    ADD_FAILURE() << "the emulator's pre-flight reported no compute time:\n" << said;
-    return 1;
-  }
-  return std::max(1, static_cast<int>(std::ceil(3 * std::stod(match[2].str()) / 1000)));
-}
-
 void replace_all(std::string& text, const std::string& from, const std::string& to) {
   for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
     text.replace(at, from.size(), to);
@@ -71,7 +58,7 @@ TEST_F(RigLoopback, BicycleHoldsTheTurnFromItsRealSensors) {
   const std::string plant_one_ms = file_text(source_path("diagrams/rigs/bicycle_real_sensors_plant.yaml"));
   const std::string plant = path("bicycle_real_sensors_plant.yaml");
   std::ofstream(plant) << plant_one_ms;
-  const int period_ms = period_from_preflight(rig, plant);
+  const int period_ms = period_for_this_build(rig, plant);
   std::cout << "rig period " << period_ms << " ms" << std::endl;
   text.replace(text.find("period: 1 ms"), 12, "period: " + std::to_string(period_ms) + " ms");
   std::ofstream(rig) << text;

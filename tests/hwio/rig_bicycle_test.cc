@@ -13,23 +13,6 @@
 namespace rigflow::testing {
 namespace {
 
-// The rig's period in this build and on this machine, from the emulator's own pre-flight
-// (issue 21): three times its worst bicycle step, and the rig file's 1 ms where that fits.
-// Under AddressSanitizer at -O1 the step costs about 0.9-1.1 ms, so the period becomes 3-4 ms
-// there; the checks below count rows per period, so they hold at any period.
-int period_for_this_build(const std::string& rig, const std::string& plant) {
-  const CommandResult probe = run_rigflow("rig-emulator --rig " + rig + " --plant " + plant + " --duration 0.05");
-  // Accepted: the summary's "(pre-flight worst 412.3 us)"; refused: "... ticks is 1055.68 us".
-  std::smatch match;
-  const std::string said = probe.out + probe.err;
-  if (!std::regex_search(said, match, std::regex("(pre-flight worst|ticks is) ([0-9.]+) us"))) {
-    ADD_FAILURE() << "the emulator's pre-flight reported no compute time:\n" << said;
-    return 1;
-  }
-  const double worst_milliseconds = std::stod(match[2].str()) / 1000;
-  return std::max(1, static_cast<int>(std::ceil(3 * worst_milliseconds)));
-}
-
 TEST_F(RigLoopback, BicycleStaysUpInTheTurn) {
   const std::string rig = private_rig("diagrams/rigs/bicycle_udp.yaml");
   const std::string plant_diagram = source_path("diagrams/rigs/bicycle_plant.yaml");
@@ -44,7 +27,7 @@ TEST_F(RigLoopback, BicycleStaysUpInTheTurn) {
   // each skip restarts the 20 ms dwell, and the free bicycle would leave the window meanwhile.
   text.replace(text.find("dwell: 20 ms"), 12, "dwell: 0 s");
   std::ofstream(rig) << text;
-  const int period_ms = period_for_this_build(rig, plant_diagram);
+  const int period_ms = period_for_this_build(rig, plant_diagram);  // the checks count rows per period
   std::cout << "rig period " << period_ms << " ms" << std::endl;
   text.replace(text.find("period: 1 ms"), 12, "period: " + std::to_string(period_ms) + " ms");
   std::ofstream(rig) << text;

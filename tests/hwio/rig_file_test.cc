@@ -94,6 +94,20 @@ TEST(RigFileInterlocks, LimitsAndDwellTakeUnits) {
   EXPECT_FALSE(dwell.arm_when.disarm_when_lost);
 }
 
+// The file with `bad`'s line replaced is refused at the token `bad.at`, with `bad.message`
+// ("(accepted)": not refused).
+void expect_placed(const BadInput& bad) {
+  const std::string error = error_of(text_with(bad.line, bad.replacement));
+  if (bad.message == "(accepted)") {
+    EXPECT_EQ(error, "(accepted)") << bad.replacement;
+    return;
+  }
+  const std::string place = "interlocks.rig.yaml:" + std::to_string(bad.line) + ":" +
+                            std::to_string(bad.replacement.find(bad.at) + 1) + ": error: ";
+  EXPECT_EQ(error.rfind(place + bad.message, 0), 0u) << bad.replacement << "\n  expected " << place << bad.message
+                                                    << "\n  got      " << error;
+}
+
 // The rig-file catalogue of the interlocks' bad input.
 TEST(RigFileInterlocks, BadInputIsPlaced) {
   const std::string sensor = "  - {channel: 0, port: \"plant.x[0]\", name: theta1, limits: ";
@@ -134,17 +148,7 @@ TEST(RigFileInterlocks, BadInputIsPlaced) {
       {11, "max_saturated: -1", "-1", "'max_saturated' must be positive"},
       {11, "max_saturated: 200 V", "200 V", "'max_saturated' is a time, but '200 V' is a voltage"},
   };
-  for (const BadInput& bad : catalogue) {
-    const std::string error = error_of(text_with(bad.line, bad.replacement));
-    if (bad.message == "(accepted)") {
-      EXPECT_EQ(error, "(accepted)") << bad.replacement;
-      continue;
-    }
-    const std::string place = "interlocks.rig.yaml:" + std::to_string(bad.line) + ":" +
-                              std::to_string(bad.replacement.find(bad.at) + 1) + ": error: ";
-    EXPECT_EQ(error.rfind(place + bad.message, 0), 0u) << bad.replacement << "\n  expected " << place << bad.message
-                                                      << "\n  got      " << error;
-  }
+  for (const BadInput& bad : catalogue) expect_placed(bad);
 }
 
 // `twin:` (rt --twin): every key read, and its bad input placed (line 11 replaced).
@@ -185,13 +189,7 @@ TEST(RigFileTwin, BadInputIsPlaced) {
       {11, alarm + "theta1, above: 0.1, when: 1}]}", "when", "unknown key 'when' in a twin alarm"},
       {11, "twin: {alarms: {channel: theta1}}", "{channel", "'alarms' must be a list of {channel, above, for, stop}"},
   };
-  for (const BadInput& bad : catalogue) {
-    const std::string error = error_of(text_with(bad.line, bad.replacement));
-    const std::string place = "interlocks.rig.yaml:" + std::to_string(bad.line) + ":" +
-                              std::to_string(bad.replacement.find(bad.at) + 1) + ": error: ";
-    EXPECT_EQ(error.rfind(place + bad.message, 0), 0u) << bad.replacement << "\n  expected " << place << bad.message
-                                                      << "\n  got      " << error;
-  }
+  for (const BadInput& bad : catalogue) expect_placed(bad);
 }
 
 // A condition muParser cannot read is placed at the condition, with muParser's reason.
