@@ -2,7 +2,8 @@
 file(GLOB FRAMEWORK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc
      ${CMAKE_CURRENT_SOURCE_DIR}/control/*.cc    # control mathematics (trim, linearise, LQR)
      ${CMAKE_CURRENT_SOURCE_DIR}/realtime/*.cc   # fixed-rate executor core
-     ${CMAKE_CURRENT_SOURCE_DIR}/sweep/*.cc)     # parameter and initial-condition sweeps
+     ${CMAKE_CURRENT_SOURCE_DIR}/sweep/*.cc      # parameter and initial-condition sweeps
+     ${CMAKE_CURRENT_SOURCE_DIR}/fit/*.cc)       # rigflow fit: parameter estimation from logs
 list(FILTER FRAMEWORK_SOURCES EXCLUDE REGEX ".*/cli_main\\.cc$")
 add_library(rigflow_framework SHARED ${FRAMEWORK_SOURCES})
 target_include_directories(rigflow_framework PUBLIC ${PROJECT_SOURCE_DIR})

@@ -32,6 +32,7 @@
 #include "framework/design.h"
 #include "framework/error.h"
 #include "framework/loader.h"
+#include "framework/overlay.h"
 
 namespace rigflow::cli {
 namespace {
@@ -83,9 +84,11 @@ Action add_analyze_command(CLI::App& app) {
       "coefficients, and the gain, phase and delay margins of loops opened at a signal or at a pid");
   auto file = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
+  auto overlays = std::make_shared<std::vector<std::string>>();
   auto nyquist_csv = std::make_shared<std::string>();
   cmd->add_option("FILE", *file, "diagram file")->required();
   cmd->add_flag("--json", *json, "machine-readable output (flat keys lqr.<block>.K, ...)");
+  cmd->add_option("--overlay", *overlays, "a YAML file of BLOCK.PARAM: VALUE entries applied like --set, e.g. rigflow fit --out (repeatable)");
   cmd->add_option("--nyquist-csv", *nyquist_csv, "write the Nyquist locus of equation (9) for every saturated loop");
   auto open_at = std::make_shared<std::vector<std::string>>();
   auto at = std::make_shared<std::string>("end");
@@ -95,8 +98,8 @@ Action add_analyze_command(CLI::App& app) {
   cmd->add_option("--at", *at,
                   "operating point of the loops: end (the state the run reaches at t_end) or initial")
       ->check(CLI::IsMember({"end", "initial"}));
-  return [file, json, nyquist_csv, open_at, at]() {
-    CompiledDiagram compiled(build_diagram(load_diagram_file(*file), standard_registry()));
+  return [file, json, overlays, nyquist_csv, open_at, at]() {
+    CompiledDiagram compiled(build_diagram(load_diagram_with_overlays(*file, *overlays, {}, standard_registry()), standard_registry()));
     const Diagram& d = compiled.diagram();
     std::vector<std::pair<std::string, std::string>> keys;  // JSON key, value
     std::ostringstream text;

@@ -21,6 +21,7 @@ Action add_rt_command(CLI::App& app);            // real time against a rig (rt_
 Action add_rig_emulator_command(CLI::App& app);  // rig_emulator_command.cc
 Action add_plot_command(CLI::App& app);  // result files drawn as PNG/SVG (plot_command.cc)
 Action add_replay_command(CLI::App& app);  // a rt log re-run offline (replay_command.cc)
+Action add_fit_command(CLI::App& app);  // parameter estimation from logs (fit_command.cc)
 Action add_draw_command(CLI::App& app);  // diagram pictures (draw_command.cc)
 Action add_schema_command(CLI::App& app);  // JSON Schemas for editors (schema_command.cc)
 Action add_help_command(CLI::App& app);  // a command's help, docs/cli.md (help_command.cc)

@@ -32,7 +32,7 @@ Action add_linearize_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("linearize", "Linearise a block (or a diagram between named signals)");
   struct Options {
     std::string file, block, at;
-    std::vector<std::string> fixes, inputs, outputs;
+    std::vector<std::string> fixes, inputs, outputs, overlays;
     bool json = false;
     double period = 0.0, prewarp = 0.0;
     std::string method = "zoh";
@@ -40,6 +40,7 @@ Action add_linearize_command(CLI::App& app) {
   auto o = std::make_shared<Options>();
   cmd->add_option("FILE", o->file, "diagram file")->required();
   cmd->add_option("--block", o->block, "the block to linearise");
+  cmd->add_option("--overlay", o->overlays, "a YAML file of BLOCK.PARAM: VALUE entries applied like --set, e.g. rigflow fit --out (repeatable)");
   cmd->add_option("--at", o->at, "operating point: trim (with --fix) or initial; default trim if --fix is given")
       ->check(CLI::IsMember({"trim", "initial"}));
   cmd->add_option("--fix", o->fixes, "for --at trim: STATE=VALUE or INPUT=VALUE with units (repeatable)");
@@ -55,7 +56,7 @@ Action add_linearize_command(CLI::App& app) {
   cmd->add_option("--prewarp", o->prewarp, "Tustin only: frequency (rad/s) at which the response is kept exactly")
       ->needs(discrete);
   return [o, discrete]() {
-    LoadedDiagram loaded = load_for_analysis(o->file);
+    LoadedDiagram loaded = load_for_analysis(o->file, o->overlays);
     const CompiledDiagram& compiled = *loaded.compiled;
     control::LinearModel model;
     std::vector<std::string> state_names, input_names, output_names;

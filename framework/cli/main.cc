@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
                      rigflow::cli::add_linearize_command, rigflow::cli::add_analyze_command,
                      rigflow::cli::add_sweep_command,
                      rigflow::cli::add_rt_command, rigflow::cli::add_rig_emulator_command, rigflow::cli::add_plot_command,
-                     rigflow::cli::add_draw_command, rigflow::cli::add_replay_command,
+                     rigflow::cli::add_draw_command, rigflow::cli::add_replay_command, rigflow::cli::add_fit_command,
                      rigflow::cli::add_schema_command, rigflow::cli::add_help_command}) {
     rigflow::cli::Action action = adder(app);
     actions.emplace_back(app.get_subcommands([](CLI::App*) { return true; }).back(), action);

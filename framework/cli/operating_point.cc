@@ -6,12 +6,13 @@
 #include "framework/cli/commands.h"
 #include "framework/error.h"
 #include "framework/loader.h"
+#include "framework/overlay.h"
 #include "framework/values.h"
 
 namespace rigflow::cli {
 
-LoadedDiagram load_for_analysis(const std::string& file) {
-  DiagramSpec spec = load_diagram_file(file);
+LoadedDiagram load_for_analysis(const std::string& file, const std::vector<std::string>& overlays) {
+  DiagramSpec spec = load_diagram_with_overlays(file, overlays, {}, standard_registry());
   LoadedDiagram loaded;
   loaded.scope = spec.scope ? spec.scope : std::make_shared<Scope>();
   loaded.compiled = std::make_unique<CompiledDiagram>(build_diagram(spec, standard_registry()));

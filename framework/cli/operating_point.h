@@ -17,7 +17,8 @@ struct LoadedDiagram {
   std::shared_ptr<const Scope> scope;  // the diagram's parameters, for --fix expressions
   std::unique_ptr<CompiledDiagram> compiled;
 };
-LoadedDiagram load_for_analysis(const std::string& file);
+// With the overlays applied (framework/overlay.h).
+LoadedDiagram load_for_analysis(const std::string& file, const std::vector<std::string>& overlays = {});
 
 // Index of block `name` or a UserError (with a did-you-mean).
 int find_block(const CompiledDiagram& compiled, const std::string& name);

@@ -4,15 +4,18 @@
 #include <time.h>
 
 #include "framework/loader.h"
+#include "framework/overlay.h"
 #include "hwio/rig_binding.h"
 #include "hwio/register.h"
 
 namespace rigflow::cli {
 
-std::unique_ptr<CompiledDiagram> compile_for_rig(const std::string& path, const hwio::RigSpec& rig) {
+std::unique_ptr<CompiledDiagram> compile_for_rig(const std::string& path, const hwio::RigSpec& rig,
+                                                 const std::vector<std::string>& overlays) {
   BuildOptions build;
   build.on_rig = true;
-  Diagram diagram = build_diagram(load_diagram_file(path), hwio::standard_and_hwio_registry(), build);
+  Diagram diagram = build_diagram(load_diagram_with_overlays(path, overlays, {}, hwio::standard_and_hwio_registry()),
+                                  hwio::standard_and_hwio_registry(), build);
   CompileOptions compile;
   compile.replaced_blocks = hwio::bind_rig(rig, diagram, path);
   return std::make_unique<CompiledDiagram>(std::move(diagram), compile);

@@ -5,6 +5,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "framework/compiled_diagram.h"
 #include "framework/realtime/realtime_executor.h"
@@ -16,7 +17,9 @@ namespace rigflow::cli {
 // rig (standard + hwio blocks, BuildOptions::on_rig: hwio blocks pass through), binds it to
 // the rig file (hwio::bind_rig: the replaced blocks, every boundary signal on a channel) and
 // compiles it with the replaced blocks known.
-std::unique_ptr<CompiledDiagram> compile_for_rig(const std::string& path, const hwio::RigSpec& rig);
+// `overlays`: framework/overlay.h.
+std::unique_ptr<CompiledDiagram> compile_for_rig(const std::string& path, const hwio::RigSpec& rig,
+                                                 const std::vector<std::string>& overlays = {});
 // The emulator's plant: built as offline (hwio blocks model their devices) and compiled with the
 // blocks that feed the actuator ports replaced by the commands from the host.
 std::unique_ptr<CompiledDiagram> compile_for_emulator(const std::string& path, const hwio::RigSpec& rig);

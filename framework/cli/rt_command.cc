@@ -20,6 +20,7 @@ namespace {
 
 struct RtOptions {
   std::string diagram, rig, log;
+  std::vector<std::string> overlays;
   double duration = 0, period = 0, connect_timeout = 2.0, arm_timeout = -1;
   int cpu = -1;
   bool no_realtime = false, no_block_timing = false;
@@ -29,7 +30,7 @@ struct RtOptions {
 int run_rt(const RtOptions& o) {
   block_stop_signals();  // first: every thread started from here on (monitor, links, log writer) inherits the mask
   const hwio::RigSpec rig = hwio::load_rig_file(o.rig);
-  auto compiled = compile_for_rig(o.diagram, rig);
+  auto compiled = compile_for_rig(o.diagram, rig, o.overlays);
   realtime::RealtimeOptions options = realtime_options(rig, o.period, o.duration, o.cpu, o.no_realtime);
   options.time_blocks = !o.no_block_timing;
   auto monitor = RtMonitor::create(o.monitor, *compiled, options);  // null without --monitor
@@ -100,6 +101,7 @@ Action add_rt_command(CLI::App& app) {
   cmd->add_option("--rig", o->rig, "rig file")->required();
   cmd->add_option("--duration", o->duration, "seconds to run (default: until Ctrl-C)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--log", o->log, "CSV log of every tick");
+  cmd->add_option("--overlay", o->overlays, "a YAML file of BLOCK.PARAM: VALUE entries applied like --set, e.g. rigflow fit --out (repeatable)");
   cmd->add_option("--period", o->period, "period in seconds (default: the rig file's)")->check(CLI::PositiveNumber);
   cmd->add_option("--cpu", o->cpu, "pin the loop thread to this CPU");
   cmd->add_option("--connect-timeout", o->connect_timeout, "seconds to wait for the rig's first frame");

@@ -12,6 +12,7 @@
 #include "framework/compiled_diagram.h"
 #include "framework/csv_writer.h"
 #include "framework/loader.h"
+#include "framework/overlay.h"
 #include "framework/mat_writer.h"
 #include "framework/plot/result_file.h"
 #include "framework/progress.h"
@@ -25,7 +26,7 @@ struct RunOptions {
   std::string file;
   double t_end = 0, rtol = 0, atol = 0, step = 0, dt_out = 0;
   std::string solver;
-  std::vector<std::string> sets;
+  std::vector<std::string> sets, overlays;
   std::string out = "results.csv";
   std::string plot;
   bool stats = false, json = false;
@@ -114,14 +115,15 @@ Action add_run_command(CLI::App& app) {
   cmd->add_option("--step", o->step, "fixed step for rk4/euler, in seconds")->check(CLI::PositiveNumber);
   cmd->add_option("--dt-out", o->dt_out, "output interval in seconds")->check(CLI::PositiveNumber);
   cmd->add_option("--set", o->sets, "BLOCK.PARAM=VALUE or PARAMETER=VALUE (repeatable)");
+  cmd->add_option("--overlay", o->overlays, "a YAML file of BLOCK.PARAM: VALUE entries applied like --set, e.g. rigflow fit --out (repeatable)");
   cmd->add_option("--out", o->out, "results file: .csv or .mat (default results.csv)");
   cmd->add_option("--plot", o->plot, "also draw every logged port into this .png or .svg (one subplot each)");
   cmd->add_flag("--stats", o->stats, "print solver statistics");
   cmd->add_flag("--json", o->json, "print statistics and the result path as JSON");
   return [o]() {
-    LoadOptions load;
-    load.overrides = parse_sets(o->sets);
-    Diagram diagram = build_diagram(load_diagram_file(o->file, load), hwio::standard_and_hwio_registry());
+    Diagram diagram = build_diagram(load_diagram_with_overlays(o->file, o->overlays, parse_sets(o->sets),
+                                                               hwio::standard_and_hwio_registry()),
+                                    hwio::standard_and_hwio_registry());
     SimulationSpec& sim = diagram.simulation;
     if (o->t_end > 0) sim.t_end = o->t_end;
     if (!(sim.t_end > sim.t_start)) throw UserError("--t-end must be later than t_start");

@@ -18,13 +18,14 @@ Action add_trim_command(CLI::App& app) {
                                  "optimal-posture steady turn (--turn-radius)");
   struct Options {
     std::string file, block;
-    std::vector<std::string> fixes;
+    std::vector<std::string> fixes, overlays;
     bool json = false;
   };
   auto o = std::make_shared<Options>();
   cmd->add_option("FILE", o->file, "diagram file")->required();
   cmd->add_option("--block", o->block, "the block to trim")->required();
   auto* fix = cmd->add_option("--fix", o->fixes, "STATE=VALUE, INPUT=VALUE or INPUT[i]=VALUE, with units, e.g. theta2='-20 deg' (repeatable)");
+  cmd->add_option("--overlay", o->overlays, "a YAML file of BLOCK.PARAM: VALUE entries applied like --set, e.g. rigflow fit --out (repeatable)");
   cmd->add_flag("--json", o->json, "machine-readable result");
   auto turn = std::make_shared<TurnTrimOptions>();
   auto* radius = cmd->add_option("--turn-radius", turn->radius,
@@ -49,7 +50,7 @@ Action add_trim_command(CLI::App& app) {
       turn->json = o->json;
       return run_turn_trim(*turn);
     }
-    LoadedDiagram loaded = load_for_analysis(o->file);
+    LoadedDiagram loaded = load_for_analysis(o->file, o->overlays);
     const int index = find_block(*loaded.compiled, o->block);
     const Block& block = loaded.compiled->diagram().block(index);
     const control::TrimResult result = trim_in_diagram(*loaded.compiled, index, parse_fixes(o->fixes, *loaded.scope));

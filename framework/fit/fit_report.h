@@ -1,0 +1,21 @@
+// What `rigflow fit` prints and writes: the report (estimates, standard errors, 95 % intervals,
+// correlations, residual RMS per signal before and after) and the overlay of fitted values.
+#pragma once
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "framework/fit/fit.h"
+
+namespace rigflow::fit {
+
+// Lines of the report; `labels[e][o]` names output o of experiment e.
+void print_report(std::ostream& out, const FitProblem& problem, const FitOutcome& outcome);
+// "plant.Jm and plant.Kt cannot be told apart from this data (correlation -1.000)"; "" if none.
+std::string indistinct_message(const FitProblem& problem, const FitStatistics& statistics);
+// A YAML overlay: `block.param: value` per fitted parameter (%.17g), with a comment header.
+void write_overlay(const std::string& path, const FitProblem& problem, const FitOutcome& outcome,
+                   const std::vector<std::string>& comment);
+
+}  // namespace rigflow::fit
