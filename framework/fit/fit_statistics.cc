@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <limits>
 
 namespace rigflow::fit {
 
@@ -30,7 +31,7 @@ FitStatistics fit_statistics(const FitProblem& problem, const Eigen::VectorXd& z
   const Eigen::MatrixXd N = d.cwiseInverse().asDiagonal() * S * d.cwiseInverse().asDiagonal();
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(N);
   const Eigen::VectorXd lambda = eigen.eigenvalues();
-  s.condition = lambda[np - 1] / std::max(lambda[0], 1e-300);
+  s.condition = lambda[0] > 0 ? lambda[np - 1] / lambda[0] : std::numeric_limits<double>::infinity();
   // The inverse of N, regularised just enough that a singular N gives correlations of +-1.
   const Eigen::MatrixXd Ninv =
       eigen.eigenvectors() * (lambda.array().max(1e-14 * lambda[np - 1])).inverse().matrix().asDiagonal() *
