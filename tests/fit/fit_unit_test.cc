@@ -143,3 +143,33 @@ TEST(FitUnit, LowPassCutoffInsideItsIntervalAndItsErrorMatchesTheSpreadOverSeeds
 
 }  // namespace fit_unit_test
 }  // namespace rigflow::testing
+
+namespace rigflow::testing {
+namespace fit_unit_test {
+
+// A gain's output is linear in k: the exact sensitivity d y / d k is the input itself.
+TEST(FitUnit, TheFiniteDifferenceSensitivityOfAGainIsItsInput) {
+  const std::string yaml = gain_diagram(2.5, 1), path = temp("gain.csv");
+  simulate_to_csv(yaml, path);
+  const fit::FitData data = fit::read_fit_data(path);
+  const fit::ModelBlock model(load_diagram_text(yaml, "unit.yaml"), "plant", standard_registry());
+  fit::Experiment x;
+  x.data = &data;
+  x.inputs = {{model.inputs("plant.in")[0], column(data, "u.out")}};
+  x.outputs = {{model.outputs("plant.out")[0], column(data, "meas.out"), -1}};
+  const fit::FitProblem problem(model, {model.parameter("plant.k")}, {x}, {});
+  Eigen::MatrixXd J;
+  problem.jacobian(problem.start(), J);
+  const auto& u = data.columns[x.inputs[0].column];
+  double worst = 0, largest = 0;
+  for (std::size_t i = 0; i < u.size(); ++i) {
+    // J is d r / d z with k = scale * z: d y / d k * scale.
+    worst = std::max(worst, std::abs(J(static_cast<int>(i), 0) / problem.scale(0) - u[i]));
+    largest = std::max(largest, std::abs(u[i]));
+  }
+  EXPECT_LT(worst, 1e-9 * largest);
+  std::filesystem::remove(path);
+}
+
+}  // namespace fit_unit_test
+}  // namespace rigflow::testing
