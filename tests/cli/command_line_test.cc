@@ -31,12 +31,12 @@ TEST(CommandLine, AMisspeltCommandIsNamedWithTheClosest) {
             std::string::npos);
 }
 
-// "fitt" is three edits from every command (plot, trim, rt, ...), too far for a guess: then
+// "qqzx" is four edits from every command (plot, trim, rt, fit, ...), too far for a guess: then
 // every command is listed.
 TEST(CommandLine, AnUnknownCommandFarFromAllListsThem) {
-  const CommandResult result = run_rigflow("fitt x.yaml");
+  const CommandResult result = run_rigflow("qqzx x.yaml");
   EXPECT_EQ(result.exit_code, 2);
-  EXPECT_EQ(result.err.rfind("error: unknown command 'fitt' (the commands are ", 0), 0) << result.err;
+  EXPECT_EQ(result.err.rfind("error: unknown command 'qqzx' (the commands are ", 0), 0) << result.err;
   const std::vector<std::string> commands = listed_commands();
   EXPECT_GE(commands.size(), 12u);
   for (const auto& name : commands)
