@@ -1,6 +1,9 @@
 // rigflow fit DIAGRAM --data LOG.csv [--data ...] --param BLOCK.PARAM ...: estimates a block's
 // numeric parameters so that, driven by the logged inputs, it reproduces the logged signals
 // (framework/fit/, docs/fit.md).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <limits>
@@ -107,7 +110,11 @@ int run_fit_command(const FitOptions& o) {
     std::string last;
     const Eigen::VectorXd values = problem.values(outcome.solve.z);
     for (int i = 0; i < problem.num_parameters(); ++i)
-      last += (i ? ", " : "") + params[i].key + " = " + std::to_string(values[i]);
+    {
+      char text[40];
+      std::snprintf(text, sizeof(text), "%.10g", values[i]);
+      last += (i ? ", " : "") + params[i].key + " = " + text;
+    }
     throw UserError("the fit did not converge: " + outcome.solve.reason + "; its last iterate: " + last);
   }
   const std::string indistinct = fit::indistinct_message(problem, outcome.statistics);
