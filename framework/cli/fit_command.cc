@@ -11,6 +11,7 @@
 
 #include "framework/cli/commands.h"
 #include "framework/cli/fit_experiments.h"
+#include "framework/cli/fit_replay.h"
 #include "framework/error.h"
 #include "framework/fit/fit.h"
 #include "framework/fit/fit_report.h"
@@ -22,7 +23,7 @@ namespace rigflow::cli {
 namespace {
 
 struct FitOptions {
-  std::string diagram, out;
+  std::string diagram, out, inputs = "log";
   std::vector<std::string> data, params, bounds, sets, overlays;
   ExperimentOptions experiments;
   fit::FitSettings settings;
@@ -83,6 +84,8 @@ int run_fit_command(const FitOptions& o) {
   }
   std::vector<fit::FitData> data;
   for (const auto& path : o.data) data.push_back(fit::read_fit_data(path));
+  if (o.inputs == "replay")
+    for (auto& d : data) replay_commands(o.diagram, o.experiments.rig, d);
   const std::string replaced = rig_model_block(data, o.experiments);
   if (!replaced.empty() && replaced != block)
     throw UserError("--param " + o.params.front() + ": the rt logs' rig replaces '" + replaced +
@@ -137,6 +140,10 @@ Action add_fit_command(CLI::App& app) {
   cmd->add_option("--data", o->data, "rt log (rigflow rt --log) or results CSV (rigflow run) to fit (repeatable)")->required();
   cmd->add_option("--param", o->params, "BLOCK.PARAM to estimate, a number (repeatable)")->required();
   cmd->add_option("--bounds", o->bounds, "BLOCK.PARAM=LOWER:UPPER, SI (repeatable)");
+  cmd->add_option("--inputs", o->inputs,
+                  "rt logs: log (the logged applied commands, the default) or replay (the commands recomputed by "
+                  "replaying DIAGRAM's controller on the logged sensors)")
+      ->check(CLI::IsMember({"log", "replay"}));
   cmd->add_option("--input", o->experiments.inputs,
                   "BLOCK.PORT=COLUMN: the column that drives an input (default: the logged signal wired to it; rt "
                   "logs: the applied commands)");
