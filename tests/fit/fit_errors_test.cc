@@ -146,8 +146,24 @@ TEST(FitErrors, ABadKeyInAnOverlayIsPlacedInTheOverlay) {
   write(overlay, "gyro_rang: 90 deg/s\n");
   expect_error(run_rigflow("trim " + kDiagram + " --block plant --fix theta2=-20deg --overlay " + overlay),
                overlay + ":1:1: error: the diagram " + kDiagram + " has no parameter 'gyro_rang' (did you mean 'gyro_range'?)");
+  write(overlay, "plant.Jx: 1\n");
+  expect_error(run_rigflow("rt " + kDiagram + " --rig " + source_path("diagrams/rigs/tlip_udp.yaml") +
+                           " --duration 0.1 --overlay " + overlay),
+               overlay + ":1:1: error: block 'plant' of type 'tlip' has no parameter 'Jx'");
   std::filesystem::remove(overlay);
   std::filesystem::remove(temp("o.csv"));
+}
+
+TEST(FitErrors, AnOverlayIsTheSameAsItsSets) {
+  const std::string overlay = temp("good.yaml"), a = temp("a.csv"), b = temp("b.csv");
+  write(overlay, "gyro_range: 90 deg/s\nplant.Jm: 0.018\n");
+  ASSERT_EQ(run_rigflow("run " + kDiagram + " --t-end 0.2 --overlay " + overlay + " --out " + a).exit_code, 0);
+  ASSERT_EQ(run_rigflow("run " + kDiagram + " --t-end 0.2 --set 'gyro_range=90 deg/s' --set plant.Jm=0.018 --out " + b).exit_code, 0);
+  EXPECT_EQ(file_text(a), file_text(b));
+  EXPECT_FALSE(file_text(a).empty());
+  ASSERT_EQ(run_rigflow("run " + kDiagram + " --t-end 0.2 --out " + b).exit_code, 0);
+  EXPECT_NE(file_text(a), file_text(b));  // the overlay changed the run
+  for (const auto& f : {overlay, a, b}) std::filesystem::remove(f);
 }
 
 }  // namespace fit_errors_test
