@@ -157,6 +157,9 @@ Action add_fit_command(CLI::App& app) {
                   "fit on segments of this many seconds, each from its own estimated initial state (needs the state "
                   "measured; for unstable plants)")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--delay", o->settings.delay,
+                  "seconds from a logged input to its effect on the block (a link's delay), rounded to whole rows")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--max-step", o->settings.max_step, "RK4 step limit in seconds (default 0.001)")->check(CLI::PositiveNumber);
   cmd->add_option("--decimate", o->settings.decimate, "compare every N-th row (default 1)")->check(CLI::PositiveNumber);
   cmd->add_option("--max-evaluations", o->solve.max_evaluations, "Levenberg-Marquardt evaluation limit per pass (default 200)")

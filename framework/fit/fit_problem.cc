@@ -87,13 +87,25 @@ Eigen::VectorXd FitProblem::values(const Eigen::VectorXd& z) const {
   return v;
 }
 
+Eigen::VectorXd FitProblem::clamped(const Eigen::VectorXd& z) const {
+  Eigen::VectorXd out = z;
+  const Eigen::VectorXd v = values(z);
+  for (int i = 0; i < num_parameters(); ++i) out[i] = v[i] / scales_[i];
+  return out;
+}
+
 void FitProblem::simulate(const Block& block, const Segment& s, const Eigen::VectorXd& z, double* r) const {
   const Experiment& x = experiments_[s.experiment];
   const FitData& data = *x.data;
   BlockEvaluator ev(block);
   const std::vector<int> in_offsets = port_offsets(block.inputs()), out_offsets = port_offsets(block.outputs());
   Eigen::VectorXd u = Eigen::VectorXd::Zero(ev.total_input_width());
-  const auto set_inputs = [&](int row, double fraction) {
+  const int delay_rows = settings_.delay > 0
+                             ? static_cast<int>(std::lround(settings_.delay * (data.rows() - 1) /
+                                                            std::max(1e-300, data.time.back() - data.time.front())))
+                             : 0;
+  const auto set_inputs = [&](int at, double fraction) {
+    const int row = std::max(0, at - delay_rows);  // before the first logged input: the first
     for (const auto& in : x.inputs) {
       const auto& column = data.columns[in.column];
       double value = column[row];
@@ -161,7 +173,8 @@ bool FitProblem::valid(const Eigen::VectorXd& z) const {
   return true;
 }
 
-void FitProblem::jacobian(const Eigen::VectorXd& z, Eigen::MatrixXd& J) const {
+void FitProblem::jacobian(const Eigen::VectorXd& unclamped, Eigen::MatrixXd& J) const {
+  const Eigen::VectorXd z = clamped(unclamped);
   J.setZero(num_residuals_, num_unknowns_);
   Eigen::VectorXd plus, minus;
   for (int i = 0; i < num_parameters(); ++i) {

@@ -39,6 +39,7 @@ struct FitSettings {
   double segment = 0;    // s; 0: one segment per experiment
   double max_step = 1e-3;  // s, RK4
   int decimate = 1;      // compare every n-th row
+  double delay = 0;      // s: an input logged at row k acts from row k + delay / dt on (a link's delay)
 };
 
 class FitProblem {
@@ -58,6 +59,9 @@ class FitProblem {
   Eigen::VectorXd start() const;
   // The physical parameter values of unknowns `z`, within their bounds.
   Eigen::VectorXd values(const Eigen::VectorXd& z) const;
+  // z with its parameters moved into their bounds (LM's iterates may leave them; the model sees
+  // the clamped values, and differences must be taken there).
+  Eigen::VectorXd clamped(const Eigen::VectorXd& z) const;
   // The scale of parameter i: value = scale * z.
   double scale(int i) const { return scales_[i]; }
 

@@ -59,6 +59,7 @@ SolveResult solve(const FitProblem& problem, const Eigen::VectorXd& start, const
   SolveResult result;
   result.z = start;
   const auto status = lm.minimize(result.z);
+  result.z = problem.clamped(result.z);
   using namespace Eigen::LevenbergMarquardtSpace;
   result.converged = status == RelativeReductionTooSmall || status == RelativeErrorTooSmall ||
                      status == RelativeErrorAndReductionTooSmall || status == CosinusTooSmall ||

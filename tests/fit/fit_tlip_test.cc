@@ -76,7 +76,10 @@ TEST(FitTlip, RecoversThePerturbedPlantFromAResultsFileForThreeSeeds) {
 
 // The same data as `rigflow rt --log` writes it for diagrams/rigs/tlip_udp.yaml: the sensors are
 // the sampled noisy measurements, the applied commands the held voltage.
-std::string as_rt_log(const std::string& results, const std::string& diagram, bool zero_commands = false) {
+// `lead_rows`: the command column logged that many rows early (the command of row k+lead in row
+// k), as if the plant felt each logged command that much later (a link's delay).
+std::string as_rt_log(const std::string& results, const std::string& diagram, bool zero_commands = false,
+                      int lead_rows = 0) {
   std::ifstream in(results);
   const std::string out = temp("rt.csv");
   std::ofstream log(out);
@@ -86,12 +89,17 @@ std::string as_rt_log(const std::string& results, const std::string& diagram, bo
          "rig.sensor.plant.x[3],rig.command.plant.V[0],rig.armed\n";
   std::string line;
   std::getline(in, line);  // t,drive.out[0],sample.out[0..3],plant.x[0..3]
-  for (int tick = 0; std::getline(in, line); ++tick) {
+  std::vector<std::vector<std::string>> rows;
+  while (std::getline(in, line)) {
     std::vector<std::string> cells;
     std::stringstream fields(line);
     for (std::string cell; std::getline(fields, cell, ',');) cells.push_back(cell);
+    rows.push_back(cells);
+  }
+  for (std::size_t tick = 0; tick + lead_rows < rows.size(); ++tick) {
+    const auto& cells = rows[tick];
     log << tick << "," << cells[0] << ",0,0,0," << cells[2] << "," << cells[3] << "," << cells[4] << "," << cells[5]
-        << "," << (zero_commands ? "0" : cells[1]) << ",1\n";
+        << "," << (zero_commands ? "0" : rows[tick + lead_rows][1]) << ",1\n";
   }
   return out;
 }
@@ -125,6 +133,23 @@ TEST(FitTlip, RecoversThePerturbedPlantWithTheCommandsReplayed) {
   EXPECT_TRUE(logged.exit_code != 0 || found.empty() || !(found.at("plant.Jm").lower < 0.018 && found.at("plant.Jm").upper > 0.018 &&
                                                             found.at("plant.Jm").upper - found.at("plant.Jm").lower < 0.009))
       << logged.out;
+  std::filesystem::remove(data);
+  std::filesystem::remove(rt);
+}
+
+// --delay: the commands logged one row (10 ms) before they act.
+TEST(FitTlip, ADelayedCommandNeedsTheDelay) {
+  const std::string data = log_for_seed(4);
+  const std::string rt = as_rt_log(data, source_path("diagrams/tlip_momentum.yaml"), false, /*lead_rows=*/1);
+  const CommandResult delayed = run_rigflow(kFit + " --data " + rt + " --delay 0.01");
+  ASSERT_EQ(delayed.exit_code, 0) << delayed.out << delayed.err;
+  expect_truth_inside(delayed.out, "--delay 0.01");
+  const CommandResult undelayed = run_rigflow(kFit + " --data " + rt + " --bounds plant.B=0:1");
+  const auto found = intervals(undelayed.out);
+  bool all_inside = undelayed.exit_code == 0 && found.size() == 3;
+  for (const auto& [key, truth] : kTruth)
+    all_inside = all_inside && found.count(key) && found.at(key).lower < truth && found.at(key).upper > truth;
+  EXPECT_FALSE(all_inside) << "without --delay the fit should miss the truth:\n" << undelayed.out;
   std::filesystem::remove(data);
   std::filesystem::remove(rt);
 }
