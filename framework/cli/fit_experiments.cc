@@ -24,7 +24,7 @@ std::string element_column(const std::string& column, int k, int count) {
 }
 
 // A column of one element may be logged as NAME or NAME[0].
-std::string present(const fit::FitData& data, const std::string& name) {
+std::string present_column(const fit::FitData& data, const std::string& name) {
   if (data.column(name) >= 0 || name.back() == ']' || data.column(name + "[0]") < 0) return name;
   return name + "[0]";
 }
@@ -82,11 +82,11 @@ fit::Experiment make_experiment(const fit::FitData& data, const fit::ModelBlock&
   x.hold = options.hold.empty() ? data.is_rt_log() : options.hold == "zoh";
   std::set<std::string> driven;
   const auto add_input = [&](const fit::PortElement& e, const std::string& column, const std::string& why) {
-    x.inputs.push_back({e, data.required_column(present(data, column), why)});
+    x.inputs.push_back({e, data.required_column(present_column(data, column), why)});
     driven.insert(e.label);
   };
   const auto add_output = [&](const fit::PortElement& e, const std::string& column, const std::string& why) {
-    x.outputs.push_back({e, data.required_column(present(data, column), why), -1});
+    x.outputs.push_back({e, data.required_column(present_column(data, column), why), -1});
   };
   for (const auto& text : options.inputs) {
     const auto [port, column] = split_mapping(text, "--input");
@@ -131,7 +131,7 @@ fit::Experiment make_experiment(const fit::FitData& data, const fit::ModelBlock&
     }
     if (options.outputs.empty())
       for (const auto& e : model.all_outputs())
-        if (data.column(present(data, e.label)) >= 0) add_output(e, e.label, "");
+        if (data.column(present_column(data, e.label)) >= 0) add_output(e, e.label, "");
   }
   for (const auto& e : model.all_inputs())
     if (!driven.count(e.label))

@@ -11,7 +11,7 @@ namespace rigflow::fit {
 
 namespace {
 
-std::string exact(double value) {
+std::string overlay_number_text(double value) {
   char text[40];
   std::snprintf(text, sizeof(text), "%.17g", value);
   return text;
@@ -74,7 +74,7 @@ FitParameter ModelBlock::parameter(const std::string& key) const {
 std::unique_ptr<Block> ModelBlock::make(const std::vector<FitParameter>& parameters, const Eigen::VectorXd& values) const {
   const BlockSpec& b = spec_.blocks[spec_index_];
   YAML::Node node = YAML::Clone(b.node);
-  for (std::size_t i = 0; i < parameters.size(); ++i) node[parameters[i].name] = exact(values[static_cast<int>(i)]);
+  for (std::size_t i = 0; i < parameters.size(); ++i) node[parameters[i].name] = overlay_number_text(values[static_cast<int>(i)]);
   const BlockParameters params(node, b.file, *b.scope, registry_.doc(b.type), b.name);
   std::unique_ptr<Block> block;
   try {

@@ -11,7 +11,7 @@ namespace rigflow::fit {
 namespace {
 
 // The offset of each port in the stacked inputs or outputs.
-std::vector<int> port_offsets(const std::vector<PortDeclaration>& ports) {
+std::vector<int> stacked_port_offsets(const std::vector<PortDeclaration>& ports) {
   std::vector<int> offsets;
   int offset = 0;
   for (const auto& port : ports) {
@@ -98,7 +98,7 @@ void FitProblem::simulate(const Block& block, const Segment& s, const Eigen::Vec
   const Experiment& x = experiments_[s.experiment];
   const FitData& data = *x.data;
   BlockEvaluator ev(block);
-  const std::vector<int> in_offsets = port_offsets(block.inputs()), out_offsets = port_offsets(block.outputs());
+  const std::vector<int> in_offsets = stacked_port_offsets(block.inputs()), out_offsets = stacked_port_offsets(block.outputs());
   Eigen::VectorXd u = Eigen::VectorXd::Zero(ev.total_input_width());
   const int delay_rows = settings_.delay > 0
                              ? static_cast<int>(std::lround(settings_.delay * (data.rows() - 1) /

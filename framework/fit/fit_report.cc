@@ -11,13 +11,13 @@ namespace rigflow::fit {
 
 namespace {
 
-std::string g(double value, int digits = 6) {
+std::string report_number(double value, int digits = 6) {
   char text[40];
   std::snprintf(text, sizeof(text), "%.*g", digits, value);
   return text;
 }
 
-std::string pad(const std::string& s, std::size_t width) {
+std::string report_pad(const std::string& s, std::size_t width) {
   return s.size() >= width ? s + " " : s + std::string(width - s.size(), ' ');
 }
 
@@ -32,50 +32,50 @@ void print_report(std::ostream& out, const FitProblem& problem, const FitOutcome
       << (problem.num_segments() == 1 ? "" : "s")
       << (problem.states_estimated() ? " (each segment's initial state estimated too)" : "") << "\n";
   out << "fit: " << (solve.converged ? "converged" : "did not converge") << " after " << solve.iterations
-      << " iterations (" << solve.evaluations << " evaluations, " << solve.jacobians << " Jacobians, " << g(outcome.seconds, 3)
+      << " iterations (" << solve.evaluations << " evaluations, " << solve.jacobians << " Jacobians, " << report_number(outcome.seconds, 3)
       << " s): " << solve.reason << "\n";
   std::size_t width = 10;
   for (const auto& p : params) width = std::max(width, p.key.size() + 2);
   const Eigen::VectorXd values = problem.values(solve.z);
   if (!solve.converged) {
-    out << pad("parameter", width) << pad("start", 14) << "last iterate\n";
+    out << report_pad("parameter", width) << report_pad("start", 14) << "last iterate\n";
     for (std::size_t i = 0; i < params.size(); ++i)
-      out << pad(params[i].key, width) << pad(g(params[i].start), 14) << g(values[static_cast<int>(i)], 10) << "\n";
+      out << report_pad(params[i].key, width) << report_pad(report_number(params[i].start), 14) << report_number(values[static_cast<int>(i)], 10) << "\n";
   } else {
     const FitStatistics& s = outcome.statistics;
-    out << pad("parameter", width) << pad("start", 14) << pad("estimate", 14) << pad("std error", 12)
+    out << report_pad("parameter", width) << report_pad("start", 14) << report_pad("estimate", 14) << report_pad("std error", 12)
         << "95 % interval\n";
     for (std::size_t i = 0; i < params.size(); ++i) {
       const int k = static_cast<int>(i);
       const bool at_bound = values[k] <= params[i].lower || values[k] >= params[i].upper;
-      out << pad(params[i].key, width) << pad(g(params[i].start), 14) << pad(g(s.values[k], 8), 14)
-          << pad(g(s.standard_errors[k], 3), 12) << "[" << g(s.lower95[k], 7) << ", " << g(s.upper95[k], 7) << "]"
+      out << report_pad(params[i].key, width) << report_pad(report_number(params[i].start), 14) << report_pad(report_number(s.values[k], 8), 14)
+          << report_pad(report_number(s.standard_errors[k], 3), 12) << "[" << report_number(s.lower95[k], 7) << ", " << report_number(s.upper95[k], 7) << "]"
           << (at_bound ? "  (at its bound)" : "") << "\n";
     }
     if (params.size() > 1) {
-      out << "correlation:\n" << pad("", width);
-      for (const auto& p : params) out << pad(p.key, 12);
+      out << "correlation:\n" << report_pad("", width);
+      for (const auto& p : params) out << report_pad(p.key, 12);
       out << "\n";
       for (std::size_t i = 0; i < params.size(); ++i) {
-        out << pad(params[i].key, width);
+        out << report_pad(params[i].key, width);
         for (std::size_t j = 0; j < params.size(); ++j) {
           std::ostringstream c;
           c << std::fixed << std::setprecision(3) << s.correlation(static_cast<int>(i), static_cast<int>(j));
-          out << pad(c.str(), 12);
+          out << report_pad(c.str(), 12);
         }
         out << "\n";
       }
     }
-    out << "residual standard deviation (weighted): " << g(std::sqrt(s.sigma2), 4) << " on " << s.degrees_of_freedom
-        << " degrees of freedom; information condition number " << g(s.condition, 3) << "\n";
+    out << "residual standard deviation (weighted): " << report_number(std::sqrt(s.sigma2), 4) << " on " << s.degrees_of_freedom
+        << " degrees of freedom; information condition number " << report_number(s.condition, 3) << "\n";
   }
   out << "residual RMS per signal, before -> after:\n";
   for (std::size_t e = 0; e < problem.experiments().size(); ++e) {
     const Experiment& x = problem.experiments()[e];
     for (std::size_t o = 0; o < x.outputs.size(); ++o) {
       const std::string name = x.data->names[x.outputs[o].column];
-      out << "  " << x.data->path << ": " << pad(name + (name == x.outputs[o].source.label ? "" : " (" + x.outputs[o].source.label + ")"), 32)
-          << pad(g(outcome.rms_before[e][o], 4), 12) << "-> " << g(outcome.rms_after[e][o], 4) << "\n";
+      out << "  " << x.data->path << ": " << report_pad(name + (name == x.outputs[o].source.label ? "" : " (" + x.outputs[o].source.label + ")"), 32)
+          << report_pad(report_number(outcome.rms_before[e][o], 4), 12) << "-> " << report_number(outcome.rms_after[e][o], 4) << "\n";
     }
   }
 }
@@ -94,7 +94,7 @@ std::string indistinct_message(const FitProblem& problem, const FitStatistics& s
     std::ostringstream c;
     c << std::fixed << std::setprecision(4) << group.correlation;
     message += names + " cannot be told apart from this data (correlation " + c.str() +
-               "; the sensitivity matrix is near-singular, condition number " + g(statistics.condition, 3) +
+               "; the sensitivity matrix is near-singular, condition number " + report_number(statistics.condition, 3) +
                "): fix one of them, or fit on data that moves them differently";
   }
   return message;
@@ -111,7 +111,7 @@ void write_overlay(const std::string& path, const FitProblem& problem, const Fit
     std::snprintf(text, sizeof(text), "%.17g", values[static_cast<int>(i)]);
     out << problem.parameters()[i].key << ": " << text;
     if (outcome.solve.converged)
-      out << "  # +- " << g(outcome.statistics.standard_errors[static_cast<int>(i)], 3) << " (1 standard error)";
+      out << "  # +- " << report_number(outcome.statistics.standard_errors[static_cast<int>(i)], 3) << " (1 standard error)";
     out << "\n";
   }
   if (!out) throw UserError(SourceLocation{path, 0, 0}, "cannot write the overlay");
