@@ -10,7 +10,8 @@
 
 namespace rigflow::fit {
 
-// Lines of the report; `labels[e][o]` names output o of experiment e.
+// The report: what was fitted, how the solve ended, the estimates (or the last iterate), the
+// correlations and the residual RMS of each compared signal before and after.
 void print_report(std::ostream& out, const FitProblem& problem, const FitOutcome& outcome);
 // "plant.Jm and plant.Kt cannot be told apart from this data (correlation -1.000)"; "" if none.
 std::string indistinct_message(const FitProblem& problem, const FitStatistics& statistics);
