@@ -1,5 +1,6 @@
 #include "framework/fit/fit_report.h"
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
@@ -66,6 +67,13 @@ void print_report(std::ostream& out, const FitProblem& problem, const FitOutcome
         out << "\n";
       }
     }
+    for (std::size_t i = 0; i < params.size(); ++i)
+      for (std::size_t j = i + 1; j < params.size(); ++j) {
+        const double c = s.correlation(static_cast<int>(i), static_cast<int>(j));
+        if (std::abs(c) >= kStrongCorrelation && s.indistinct.empty())
+          out << "note: " << params[i].key << " and " << params[j].key << " are strongly correlated (" << report_number(c, 4)
+              << "): this data tells them apart poorly\n";
+      }
     out << "residual standard deviation (weighted): " << report_number(std::sqrt(s.sigma2), 4) << " on " << s.degrees_of_freedom
         << " degrees of freedom; information condition number " << report_number(s.condition, 3) << "\n";
   }

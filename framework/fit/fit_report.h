@@ -10,6 +10,9 @@
 
 namespace rigflow::fit {
 
+// Above this |correlation| the report notes that two estimates are hard to tell apart.
+inline constexpr double kStrongCorrelation = 0.95;
+
 // The report: what was fitted, how the solve ended, the estimates (or the last iterate), the
 // correlations and the residual RMS of each compared signal before and after.
 void print_report(std::ostream& out, const FitProblem& problem, const FitOutcome& outcome);

@@ -55,6 +55,23 @@ TEST(FitErrors, DefaultsDriveTheWiredInputAndCompareTheLoggedOutputs) {
   EXPECT_NEAR(value("plant.Kt"), 2.986, 2.986 * 1e-3) << r.out;
 }
 
+// Bounds hold: B = 0 (the nominal data) below a lower bound of 0.01 ends at that bound, marked.
+TEST(FitErrors, AnEstimateHeldAtItsBoundIsMarked) {
+  const CommandResult r = fit("--data " + results() + " --param plant.Jm --param plant.B --bounds plant.B=0.01:1 "
+                              "--segment 0.25 --max-step 0.005");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const auto at = r.out.find("\nplant.B ");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  const std::string row = r.out.substr(at + 1, r.out.find('\n', at + 1) - at - 1);
+  std::istringstream fields(row);
+  std::string name;
+  double start, estimate;
+  fields >> name >> start >> estimate;
+  EXPECT_EQ(start, 0.01) << row;  // the start moved into the bounds
+  EXPECT_EQ(estimate, 0.01) << row;
+  EXPECT_NE(row.find("(at its bound)"), std::string::npos) << row;
+}
+
 TEST(FitErrors, AParameterThatDoesNotExist) {
   expect_error(fit("--data " + results() + " --param plant.Jmm"),
                "error: --param plant.Jmm: block 'plant' of type 'tlip' has no parameter 'Jmm' (did you mean 'Jm'?)");
