@@ -20,6 +20,10 @@ namespace rigflow::cli {
 // `overlays`: framework/overlay.h.
 std::unique_ptr<CompiledDiagram> compile_for_rig(const std::string& path, const hwio::RigSpec& rig,
                                                  const std::vector<std::string>& overlays = {});
+// `rt --twin`'s model (hwio/rig_twin.h): the same diagram built as offline (the sensor blocks
+// model their sensors) and compiled with every block replaced but those the rig replaces.
+std::unique_ptr<CompiledDiagram> compile_twin(const std::string& path, const hwio::RigSpec& rig,
+                                              const std::vector<std::string>& overlays = {});
 // The emulator's plant: built as offline (hwio blocks model their devices) and compiled with the
 // blocks that feed the actuator ports replaced by the commands from the host.
 std::unique_ptr<CompiledDiagram> compile_for_emulator(const std::string& path, const hwio::RigSpec& rig);

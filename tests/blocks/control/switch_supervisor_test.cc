@@ -8,7 +8,7 @@
 #include <cmath>
 
 #include "framework/block_evaluator.h"
-#include "tests/blocks/allocation_counter.h"
+#include "tests/blocks/allocation_count.h"  // the counting operator new: bumpless_transfer_test.cc
 #include "tests/support/test_support.h"
 
 namespace rigflow::testing {
