@@ -65,6 +65,15 @@ inline int period_for_this_build(const std::string& rig, const std::string& plan
   return std::max(1, static_cast<int>(std::ceil(3 * std::stod(match[2].str()) / 1000)));
 }
 
+// The shared test machine stalls for longer than a real rig's time-outs: its virtual CPUs pause
+// for about 0.1 s at times (an emulator tick woke 99.7 ms late beside two nice-19 busy loops, and
+// rt timed out at 100 ms). A rig file's text with twice that: a 200 ms sensor time-out and a
+// 250 ms watchdog (docs/hardening.md). The rig file must have the shipped 10 ms and 50 ms.
+inline void widen_time_outs(std::string& rig_text) {
+  rig_text.replace(rig_text.find("sensor_timeout: 10 ms"), 21, "sensor_timeout: 200 ms");
+  rig_text.replace(rig_text.find("watchdog: 50 ms"), 15, "watchdog: 250 ms");
+}
+
 class RigLoopback : public ::testing::Test {
  protected:
   void SetUp() override {

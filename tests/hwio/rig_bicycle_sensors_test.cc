@@ -48,8 +48,7 @@ TEST_F(RigLoopback, BicycleHoldsTheTurnFromItsRealSensors) {
   std::string text = file_text(rig);
   // As rig_bicycle_test.cc: the shared machine stalls for about 0.1 s at times, longer than the
   // real rig's 10 ms sensor time-out, so twice that; the bicycle rides through a 0.2 s hold.
-  text.replace(text.find("sensor_timeout: 10 ms"), 21, "sensor_timeout: 200 ms");
-  text.replace(text.find("watchdog: 50 ms"), 15, "watchdog: 250 ms");
+  widen_time_outs(text);
   // Armed on the first tick: while unarmed the motors get the safe 0 but the diagram's filter
   // is fed the regulator's commands, so every unarmed tick misleads the estimate, and the free
   // bicycle leaves the posture meanwhile (under ASan each skipped period restarts a dwell).

@@ -16,13 +16,10 @@ namespace {
 TEST_F(RigLoopback, BicycleStaysUpInTheTurn) {
   const std::string rig = private_rig("diagrams/rigs/bicycle_udp.yaml");
   const std::string plant_diagram = source_path("diagrams/rigs/bicycle_plant.yaml");
-  // The shared test machine stalls for longer than the real rig's 10 ms time-out: its virtual
-  // CPUs pause for about 0.1 s at times (an emulator tick woke 99.7 ms late beside two nice-19
-  // busy loops, and rt timed out at 100 ms). Twice that, as the other rig tests
-  // (docs/hardening.md); the bicycle rides through a 0.2 s hold of its last command.
+  // The shared machine's stalls (widen_time_outs); the bicycle rides through a 0.2 s hold of its
+  // last command.
   std::string text = file_text(rig);
-  text.replace(text.find("sensor_timeout: 10 ms"), 21, "sensor_timeout: 200 ms");
-  text.replace(text.find("watchdog: 50 ms"), 15, "watchdog: 250 ms");
+  widen_time_outs(text);
   // Armed on the first tick inside arm_when: under ASan a third of the periods may be skipped,
   // each skip restarts the 20 ms dwell, and the free bicycle would leave the window meanwhile.
   text.replace(text.find("dwell: 20 ms"), 12, "dwell: 0 s");

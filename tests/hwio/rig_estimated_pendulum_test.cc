@@ -56,8 +56,7 @@ TEST_F(RigLoopback, EstimatedPendulumStaysUpAndTheEstimateTracksTheTrueState) {
   if (RIGFLOW_UNDER_ASAN) GTEST_SKIP() << "a 1 kHz discrete design needs the periods AddressSanitizer skips";
   std::string text = file_text(private_rig("diagrams/rigs/tlip_real_sensors.yaml"));
   // The shared machine stalls for longer than the real rig's time-outs (rig_bicycle_test.cc).
-  text.replace(text.find("sensor_timeout: 10 ms"), 21, "sensor_timeout: 200 ms");
-  text.replace(text.find("watchdog: 50 ms"), 15, "watchdog: 250 ms");
+  widen_time_outs(text);
   // On the bench a hand holds the pendulum at the trim for the 200 ms dwell; the emulated one is
   // free from its first tick and would fall meanwhile, so rt arms on the first frame inside arm_when.
   text.replace(text.find("dwell: 200 ms"), 13, "dwell: 0 s");

@@ -17,8 +17,7 @@ TEST_F(RigLoopback, AFallenPendulumIsNeverArmedAndTheArmTimeOutEndsTheRun) {
   std::string rig = file_text(private_rig("diagrams/rigs/tlip_udp.yaml"));
   // The shared test machine stalls for longer than the real rig's time-outs (see
   // rig_bicycle_test.cc); the interlocks are what this test is about.
-  rig.replace(rig.find("sensor_timeout: 10 ms"), 21, "sensor_timeout: 200 ms");
-  rig.replace(rig.find("watchdog: 50 ms"), 15, "watchdog: 250 ms");
+  widen_time_outs(rig);
   std::ofstream(path("tlip_udp.yaml")) << rig;
   std::string plant = file_text(source_path("diagrams/rigs/tlip_plant.yaml"));
   const std::string upright = "initial: [0.1370, -0.0015, -0.3517, 0.0]";
@@ -82,8 +81,7 @@ TEST_F(RigLoopback, AFallenPendulumIsNeverArmedAndTheArmTimeOutEndsTheRun) {
 // the tick whose sensor frame first lies outside a limit: the log's last row.
 TEST_F(RigLoopback, ALimitCrossedWhileArmedStopsOnTheTickOfTheCrossing) {
   std::string rig = file_text(private_rig("diagrams/rigs/tlip_udp.yaml"));
-  rig.replace(rig.find("sensor_timeout: 10 ms"), 21, "sensor_timeout: 200 ms");
-  rig.replace(rig.find("watchdog: 50 ms"), 15, "watchdog: 250 ms");
+  widen_time_outs(rig);
   const std::string theta2_limits = "limits: [-1.2, 1.2]";
   ASSERT_NE(rig.find(theta2_limits), std::string::npos);
   rig.replace(rig.find(theta2_limits), theta2_limits.size(), "limits: [-1.2, -0.3505]");

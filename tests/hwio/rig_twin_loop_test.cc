@@ -26,8 +26,7 @@ class RigTwinLoop : public RigLoopback {
   // machine's stalls (rig_bicycle_test.cc).
   std::string twin_rig(const std::string& twin_section) {
     std::string text = file_text(private_rig("diagrams/rigs/tlip_udp.yaml"));
-    text.replace(text.find("sensor_timeout: 10 ms"), 21, "sensor_timeout: 200 ms");
-    text.replace(text.find("watchdog: 50 ms"), 15, "watchdog: 250 ms");
+    widen_time_outs(text);
     const std::string rig = path("twin.yaml");
     std::ofstream(rig) << text << twin_section;
     return rig;
