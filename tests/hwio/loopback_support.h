@@ -140,6 +140,20 @@ class RigLoopback : public ::testing::Test {
   pid_t start_pendulum_rt_first(const std::string& rig, double seconds, const std::vector<std::string>& extra = {}) {
     return start_rt_first(source_path("diagrams/tlip_momentum.yaml"), rig, seconds, extra);
   }
+  // `rt DIAGRAM --rig RIG` for `seconds`, started first (start_rt_first), against `rig-emulator
+  // --plant PLANT` for `emulator_seconds` with its log in plant.csv here; expects the emulator to
+  // end well. rt's exit status and what it printed.
+  CommandResult run_against_emulator(const std::string& diagram, const std::string& rig, const std::string& plant,
+                                     double seconds, double emulator_seconds,
+                                     const std::vector<std::string>& rt_extra = {}) {
+    const pid_t rt = start_rt_first(diagram, rig, seconds, rt_extra);
+    const pid_t emulator = spawn_rigflow({"rig-emulator", "--rig", rig, "--plant", plant, "--duration",
+                                          std::to_string(emulator_seconds), "--log", path("plant.csv")},
+                                         path("emulator.out"));
+    const CommandResult run = finished_rt(rt);
+    EXPECT_EQ(wait_exit(emulator), 0) << file_text(path("emulator.out.err"));
+    return run;
+  }
   // Waits for an rt started in the background; its exit status and what it printed.
   CommandResult finished_rt(pid_t rt) {
     const int exit_code = wait_exit(rt);

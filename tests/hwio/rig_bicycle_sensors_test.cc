@@ -65,12 +65,7 @@ TEST_F(RigLoopback, BicycleHoldsTheTurnFromItsRealSensors) {
   const std::string diagram = path("bicycle_estimated.yaml");
   std::ofstream(diagram) << at_period(file_text(source_path("diagrams/bicycle_estimated.yaml")), period_ms);
 
-  const pid_t rt = start_rt_first(diagram, rig, 4.5);
-  const pid_t emulator = spawn_rigflow(
-      {"rig-emulator", "--rig", rig, "--plant", plant, "--duration", "6", "--log", path("plant.csv")},
-      path("emulator.out"));
-  const CommandResult run = finished_rt(rt);
-  EXPECT_EQ(wait_exit(emulator), 0) << file_text(path("emulator.out.err"));
+  const CommandResult run = run_against_emulator(diagram, rig, plant, 4.5, 6);
   ASSERT_EQ(run.exit_code, 0) << run.err << run.out << "the emulator said:\n" << file_text(path("emulator.out"));
   const Csv log = read_csv(path("rt.csv"));
   expect_complete_log(run.out, log);

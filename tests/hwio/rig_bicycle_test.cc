@@ -28,12 +28,7 @@ TEST_F(RigLoopback, BicycleStaysUpInTheTurn) {
   std::cout << "rig period " << period_ms << " ms" << std::endl;
   text.replace(text.find("period: 1 ms"), 12, "period: " + std::to_string(period_ms) + " ms");
   std::ofstream(rig) << text;
-  const pid_t rt = start_rt_first(source_path("diagrams/bicycle_turn_lq.yaml"), rig, 3.5);
-  const pid_t emulator = spawn_rigflow({"rig-emulator", "--rig", rig, "--plant", plant_diagram,
-                                        "--duration", "5", "--log", path("plant.csv")},
-                                       path("emulator.out"));
-  const CommandResult run = finished_rt(rt);
-  EXPECT_EQ(wait_exit(emulator), 0) << file_text(path("emulator.out.err"));
+  const CommandResult run = run_against_emulator(source_path("diagrams/bicycle_turn_lq.yaml"), rig, plant_diagram, 3.5, 5);
   ASSERT_EQ(run.exit_code, 0) << run.err << run.out << "the emulator said:\n" << file_text(path("emulator.out"));
   const Csv log = read_csv(path("rt.csv"));
   // 3.5 s of ticks, less the arming. Counted by tick number, not rows: a stall of the machine

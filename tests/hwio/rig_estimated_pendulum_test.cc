@@ -62,13 +62,8 @@ TEST_F(RigLoopback, EstimatedPendulumStaysUpAndTheEstimateTracksTheTrueState) {
   text.replace(text.find("dwell: 200 ms"), 13, "dwell: 0 s");
   const std::string rig = path("tlip_real_sensors.yaml");
   std::ofstream(rig) << text;
-  const pid_t rt = start_rt_first(source_path("diagrams/tlip_estimated.yaml"), rig, 30);
-  const pid_t emulator = spawn_rigflow({"rig-emulator", "--rig", rig, "--plant",
-                                        source_path("diagrams/rigs/tlip_real_sensors_plant.yaml"), "--duration",
-                                        "31.5", "--log", path("plant.csv")},
-                                       path("emulator.out"));
-  const CommandResult run = finished_rt(rt);
-  EXPECT_EQ(wait_exit(emulator), 0) << file_text(path("emulator.out.err"));
+  const CommandResult run = run_against_emulator(source_path("diagrams/tlip_estimated.yaml"), rig,
+                                                  source_path("diagrams/rigs/tlip_real_sensors_plant.yaml"), 30, 31.5);
   ASSERT_EQ(run.exit_code, 0) << run.err << run.out << "the emulator said:\n" << file_text(path("emulator.out"));
   const Csv host = read_csv(path("rt.csv")), plant = read_csv(path("plant.csv"));
   expect_complete_log(run.out, host);

@@ -40,13 +40,9 @@ class RigTwinLoop : public RigLoopback {
     return file;
   }
   TwinRun run(const std::string& rig, const std::string& plant, double seconds) {
-    const pid_t rt = start_rt_first(source_path("diagrams/tlip_momentum.yaml"), rig, seconds, {"--twin"});
-    const pid_t emulator = spawn_rigflow(
-        {"rig-emulator", "--rig", rig, "--plant", plant, "--duration", std::to_string(seconds + 1.5)},
-        path("emulator.out"));
     TwinRun result;
-    result.rt = finished_rt(rt);
-    EXPECT_EQ(wait_exit(emulator), 0) << file_text(path("emulator.out.err"));
+    result.rt = run_against_emulator(source_path("diagrams/tlip_momentum.yaml"), rig, plant, seconds, seconds + 1.5,
+                                     {"--twin"});
     result.log = read_csv(path("rt.csv"));
     std::vector<double> squares(4, 0.0);
     for (const auto& row : result.log.rows)
