@@ -88,7 +88,7 @@ Action add_analyze_command(CLI::App& app) {
   auto nyquist_csv = std::make_shared<std::string>();
   cmd->add_option("FILE", *file, "diagram file")->required();
   cmd->add_flag("--json", *json, "machine-readable output (flat keys lqr.<block>.K, ...)");
-  cmd->add_option("--overlay", *overlays, "a YAML file of BLOCK.PARAM: VALUE entries applied like --set, e.g. rigflow fit --out (repeatable)");
+  add_overlay_option(cmd, *overlays);
   cmd->add_option("--nyquist-csv", *nyquist_csv, "write the Nyquist locus of equation (9) for every saturated loop");
   auto open_at = std::make_shared<std::vector<std::string>>();
   auto at = std::make_shared<std::string>("end");

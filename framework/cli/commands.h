@@ -4,7 +4,9 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <map>
 #include <string>
+#include <vector>
 
 namespace rigflow::cli {
 
@@ -32,6 +34,11 @@ std::string cli_markdown(const CLI::App& app);
 std::string unknown_command_message(const CLI::App& app, const std::string& word);
 // Under mpirun, `rigflow sweep` becomes rigflow-mpi (beside this binary); elsewhere a no-op.
 void hand_sweep_to_mpi_if_under_mpirun(int argc, char** argv);
+
+// `--set BLOCK.PARAM=VALUE` / `PARAMETER=VALUE` options as loader overrides (run_command.cc).
+std::map<std::string, std::string> parse_sets(const std::vector<std::string>& sets);
+// `--overlay FILE` (repeatable): YAML files of BLOCK.PARAM: VALUE, applied like --set (framework/overlay.h).
+void add_overlay_option(CLI::App* command, std::vector<std::string>& overlays);
 
 // Prints a value as JSON (numbers with full precision).
 std::string json_number(double value);

@@ -59,19 +59,9 @@ void apply_bounds(const std::vector<std::string>& bounds, std::vector<fit::FitPa
   }
 }
 
-std::map<std::string, std::string> sets_map(const std::vector<std::string>& sets) {
-  std::map<std::string, std::string> out;
-  for (const auto& s : sets) {
-    const auto eq = s.find('=');
-    if (eq == std::string::npos || eq == 0) throw UserError("--set " + s + ": expected BLOCK.PARAM=VALUE or PARAMETER=VALUE");
-    out[s.substr(0, eq)] = s.substr(eq + 1);
-  }
-  return out;
-}
-
 int run_fit_command(const FitOptions& o) {
   const BlockRegistry& registry = hwio::standard_and_hwio_registry();
-  const DiagramSpec spec = load_diagram_with_overlays(o.diagram, o.overlays, sets_map(o.sets), registry);
+  const DiagramSpec spec = load_diagram_with_overlays(o.diagram, o.overlays, parse_sets(o.sets), registry);
   std::string block;
   for (const auto& key : o.params) {
     const auto dot = key.rfind('.');
@@ -166,8 +156,7 @@ Action add_fit_command(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--rig", o->experiments.rig, "rig file for rt logs (default: the one each log names)");
   cmd->add_option("--set", o->sets, "BLOCK.PARAM=VALUE or PARAMETER=VALUE for the diagram (repeatable)");
-  cmd->add_option("--overlay", o->overlays,
-                  "a YAML file of BLOCK.PARAM: VALUE entries applied like --set, e.g. rigflow fit --out (repeatable)");
+  add_overlay_option(cmd, o->overlays);
   cmd->add_option("--out", o->out, "write the fitted values as an overlay (YAML) for --overlay");
   return [o]() { return run_fit_command(*o); };
 }

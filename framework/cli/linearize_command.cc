@@ -40,7 +40,7 @@ Action add_linearize_command(CLI::App& app) {
   auto o = std::make_shared<Options>();
   cmd->add_option("FILE", o->file, "diagram file")->required();
   cmd->add_option("--block", o->block, "the block to linearise");
-  cmd->add_option("--overlay", o->overlays, "a YAML file of BLOCK.PARAM: VALUE entries applied like --set, e.g. rigflow fit --out (repeatable)");
+  add_overlay_option(cmd, o->overlays);
   cmd->add_option("--at", o->at, "operating point: trim (with --fix) or initial; default trim if --fix is given")
       ->check(CLI::IsMember({"trim", "initial"}));
   cmd->add_option("--fix", o->fixes, "for --at trim: STATE=VALUE or INPUT=VALUE with units (repeatable)");

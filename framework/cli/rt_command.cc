@@ -120,7 +120,7 @@ Action add_rt_command(CLI::App& app) {
   cmd->add_option("--rig", o->rig, "rig file")->required();
   cmd->add_option("--duration", o->duration, "seconds to run (default: until Ctrl-C)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--log", o->log, "CSV log of every tick");
-  cmd->add_option("--overlay", o->overlays, "a YAML file of BLOCK.PARAM: VALUE entries applied like --set, e.g. rigflow fit --out (repeatable)");
+  add_overlay_option(cmd, o->overlays);
   cmd->add_option("--period", o->period, "period in seconds (default: the rig file's)")->check(CLI::PositiveNumber);
   cmd->add_option("--cpu", o->cpu, "pin the loop thread to this CPU");
   cmd->add_option("--connect-timeout", o->connect_timeout, "seconds to wait for the rig's first frame");

@@ -32,16 +32,6 @@ struct RunOptions {
   bool stats = false, json = false;
 };
 
-std::map<std::string, std::string> parse_sets(const std::vector<std::string>& sets) {
-  std::map<std::string, std::string> overrides;
-  for (const auto& s : sets) {
-    const size_t eq = s.find('=');
-    if (eq == std::string::npos || eq == 0)
-      throw UserError("--set " + s + ": expected BLOCK.PARAM=VALUE or PARAMETER=VALUE");
-    overrides[s.substr(0, eq)] = s.substr(eq + 1);
-  }
-  return overrides;
-}
 
 class NullSink : public ResultSink {
  public:
@@ -103,6 +93,22 @@ void print_statistics(const SolverStatistics& s, bool json, double wall_seconds)
 
 }  // namespace
 
+std::map<std::string, std::string> parse_sets(const std::vector<std::string>& sets) {
+  std::map<std::string, std::string> overrides;
+  for (const auto& s : sets) {
+    const size_t eq = s.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw UserError("--set " + s + ": expected BLOCK.PARAM=VALUE or PARAMETER=VALUE");
+    overrides[s.substr(0, eq)] = s.substr(eq + 1);
+  }
+  return overrides;
+}
+
+void add_overlay_option(CLI::App* command, std::vector<std::string>& overlays) {
+  command->add_option("--overlay", overlays,
+                      "a YAML file of BLOCK.PARAM: VALUE entries applied like --set, e.g. rigflow fit --out (repeatable)");
+}
+
 Action add_run_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("run", "Simulate a diagram offline and write its logged signals");
   auto o = std::make_shared<RunOptions>();
@@ -115,7 +121,7 @@ Action add_run_command(CLI::App& app) {
   cmd->add_option("--step", o->step, "fixed step for rk4/euler, in seconds")->check(CLI::PositiveNumber);
   cmd->add_option("--dt-out", o->dt_out, "output interval in seconds")->check(CLI::PositiveNumber);
   cmd->add_option("--set", o->sets, "BLOCK.PARAM=VALUE or PARAMETER=VALUE (repeatable)");
-  cmd->add_option("--overlay", o->overlays, "a YAML file of BLOCK.PARAM: VALUE entries applied like --set, e.g. rigflow fit --out (repeatable)");
+  add_overlay_option(cmd, o->overlays);
   cmd->add_option("--out", o->out, "results file: .csv or .mat (default results.csv)");
   cmd->add_option("--plot", o->plot, "also draw every logged port into this .png or .svg (one subplot each)");
   cmd->add_flag("--stats", o->stats, "print solver statistics");

@@ -25,7 +25,7 @@ Action add_trim_command(CLI::App& app) {
   cmd->add_option("FILE", o->file, "diagram file")->required();
   cmd->add_option("--block", o->block, "the block to trim")->required();
   auto* fix = cmd->add_option("--fix", o->fixes, "STATE=VALUE, INPUT=VALUE or INPUT[i]=VALUE, with units, e.g. theta2='-20 deg' (repeatable)");
-  cmd->add_option("--overlay", o->overlays, "a YAML file of BLOCK.PARAM: VALUE entries applied like --set, e.g. rigflow fit --out (repeatable)");
+  add_overlay_option(cmd, o->overlays);
   cmd->add_flag("--json", o->json, "machine-readable result");
   auto turn = std::make_shared<TurnTrimOptions>();
   auto* radius = cmd->add_option("--turn-radius", turn->radius,
