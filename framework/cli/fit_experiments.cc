@@ -29,15 +29,15 @@ std::string present_column(const fit::FitData& data, const std::string& name) {
   return name + "[0]";
 }
 
-std::string rig_path(const fit::FitData& data, const ExperimentOptions& options) {
-  if (!options.rig.empty()) return options.rig;
+}  // namespace
+
+std::string rt_log_rig(const fit::FitData& data, const std::string& rig_option) {
+  if (!rig_option.empty()) return rig_option;
   const auto found = data.meta.find("rig");
   if (found == data.meta.end())
     throw UserError(SourceLocation{data.path, 1, 1}, "the rt log has no '# rig:' line; name the rig file with --rig");
   return found->second;
 }
-
-}  // namespace
 
 std::string rig_model_block(const std::vector<fit::FitData>& data, const ExperimentOptions& options) {
   const fit::FitData& first = data.front();
@@ -68,7 +68,7 @@ std::string rig_model_block(const std::vector<fit::FitData>& data, const Experim
     }
   }
   if (!first.is_rt_log()) return "";
-  const hwio::RigSpec rig = hwio::load_rig_file(rig_path(first, options));
+  const hwio::RigSpec rig = hwio::load_rig_file(rt_log_rig(first, options.rig));
   if (rig.replaces.size() != 1)
     throw UserError(SourceLocation{rig.file, 0, 0}, "the rig replaces " + std::to_string(rig.replaces.size()) +
                                                         " blocks; rigflow fit models one replaced block");
@@ -103,7 +103,7 @@ fit::Experiment make_experiment(const fit::FitData& data, const fit::ModelBlock&
                  "--output " + text);
   }
   if (data.is_rt_log()) {
-    const hwio::RigSpec rig = hwio::load_rig_file(rig_path(data, options));
+    const hwio::RigSpec rig = hwio::load_rig_file(rt_log_rig(data, options.rig));
     for (const auto& a : rig.actuators) {
       if (a.block != model.name()) continue;
       for (const auto& e : model.inputs(a.block + "." + a.port))

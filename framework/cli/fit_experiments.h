@@ -21,6 +21,10 @@ struct ExperimentOptions {
   std::string rig;                           // overrides the rt logs' `# rig:`
 };
 
+// The rig file of an rt log: `rig_option` (--rig) if given, else the one its `# rig:` line names.
+// UserError when it names none.
+std::string rt_log_rig(const fit::FitData& data, const std::string& rig_option);
+
 // The block the rig file of the rt logs replaces (its only one), or "" for results files.
 // Checks that every file is of the same kind and the same diagram.
 std::string rig_model_block(const std::vector<fit::FitData>& data, const ExperimentOptions& options);

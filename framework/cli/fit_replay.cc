@@ -2,6 +2,7 @@
 
 #include <cstdlib>
 
+#include "framework/cli/fit_experiments.h"
 #include "framework/cli/replay_io.h"
 #include "framework/cli/rig_common.h"
 
@@ -23,10 +24,7 @@ void replay_commands(const std::string& diagram, const std::string& rig_file, fi
   const auto period_line = data.meta.find("period");
   const double period = period_line == data.meta.end() ? 0 : std::strtod(period_line->second.c_str(), nullptr);
   if (!(period > 0)) throw UserError(SourceLocation{data.path, 1, 1}, "the rt log has no positive '# period:' line");
-  const auto named = data.meta.find("rig");
-  if (rig_file.empty() && named == data.meta.end())
-    throw UserError(SourceLocation{data.path, 1, 1}, "the rt log has no '# rig:' line; name the rig file with --rig");
-  const hwio::RigSpec rig = hwio::load_rig_file(rig_file.empty() ? named->second : rig_file);
+  const hwio::RigSpec rig = hwio::load_rig_file(rt_log_rig(data, rig_file));
   auto compiled = compile_for_rig(diagram, rig);
   realtime::RealtimeOptions options = realtime_options(rig, period, 0, -1, /*no_realtime=*/true);
   options.time_blocks = false;
