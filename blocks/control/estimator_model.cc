@@ -130,7 +130,10 @@ std::vector<ParameterDoc> estimator_model_docs(bool discrete_only) {
            "instead of the model matrices: the block trimmed and linearised at its operating point in the design stage" +
                std::string(discrete_only ? ", then discretised by zero-order hold at the period" : ""),
            "none"},
-          {"fix", "mapping name: value", "", "trim conditions of the plant: its state names or inputs 'port[i]'; for a plant with steady turns (bicycle_whipple), {turn_radius, forward_speed}: the turn's optimal posture", "any"},
+          {"fix", "mapping name: value", "",
+           "trim conditions of the plant: its state names or inputs 'port[i]'; for a plant with steady turns "
+           "(bicycle_whipple), {turn_radius, forward_speed}: the turn's optimal posture",
+           "any"},
           {"x_op", "vector (n)", "zeros", "plant only: the operating-point state (the trim's starting guess)", "inherited"},
           {"u_op", "vector (m)", "zeros", "plant only: the operating-point input (the trim's starting guess); sets m",
            "inherited"},
