@@ -21,6 +21,12 @@ std::vector<int> stacked_port_offsets(const std::vector<PortDeclaration>& ports)
   return offsets;
 }
 
+// --delay in whole rows of `data` (its mean spacing).
+int delay_in_rows(const FitData& data, double delay) {
+  if (!(delay > 0) || data.rows() < 2) return 0;
+  return static_cast<int>(std::lround(delay * (data.rows() - 1) / std::max(1e-300, data.time.back() - data.time.front())));
+}
+
 constexpr double kDiverged = 1e6;  // the weighted residual of a model value that is not finite
 
 }  // namespace
@@ -49,12 +55,18 @@ FitProblem::FitProblem(const ModelBlock& model, std::vector<FitParameter> parame
                       (n == 0 ? "it has no state" : "no compared output equals state(s) " + missing));
     }
     const int rows = x.data->rows();
+    delay_rows_.push_back(delay_in_rows(*x.data, settings_.delay));
+    // The first rows' inputs were logged before the log began: they are not fitted.
+    const int unknown_inputs = delay_rows_.back();
+    if (rows - unknown_inputs < 3)
+      throw UserError("--delay " + std::to_string(settings_.delay) + " s is " + std::to_string(unknown_inputs) +
+                      " rows, and the log " + x.data->path + " has only " + std::to_string(rows) + ": nothing is left to fit");
     int per_segment = rows;
     if (settings_.segment > 0) {
       const double dt = (x.data->time.back() - x.data->time.front()) / std::max(1, rows - 1);
       per_segment = std::max(3, static_cast<int>(std::lround(settings_.segment / dt)) + 1);
     }
-    for (int first = 0; first < rows;) {
+    for (int first = unknown_inputs; first < rows;) {
       int last = std::min(rows - 1, first + per_segment - 1);
       if (rows - 1 - last < per_segment / 2) last = rows - 1;  // no short tail
       Segment s{static_cast<int>(e), first, last, num_residuals_, all_measured ? num_unknowns_ : -1};
@@ -100,12 +112,9 @@ void FitProblem::simulate(const Block& block, const Segment& s, const Eigen::Vec
   BlockEvaluator ev(block);
   const std::vector<int> in_offsets = stacked_port_offsets(block.inputs()), out_offsets = stacked_port_offsets(block.outputs());
   Eigen::VectorXd u = Eigen::VectorXd::Zero(ev.total_input_width());
-  const int delay_rows = settings_.delay > 0
-                             ? static_cast<int>(std::lround(settings_.delay * (data.rows() - 1) /
-                                                            std::max(1e-300, data.time.back() - data.time.front())))
-                             : 0;
+  const int delay_rows = delay_rows_[s.experiment];
   const auto set_inputs = [&](int at, double fraction) {
-    const int row = std::max(0, at - delay_rows);  // before the first logged input: the first
+    const int row = std::max(0, at - delay_rows);  // never below 0: segments start at delay_rows
     for (const auto& in : x.inputs) {
       const auto& column = data.columns[in.column];
       double value = column[row];

@@ -39,7 +39,9 @@ struct FitSettings {
   double segment = 0;    // s; 0: one segment per experiment
   double max_step = 1e-3;  // s, RK4
   int decimate = 1;      // compare every n-th row
-  double delay = 0;      // s: an input logged at row k acts from row k + delay / dt on (a link's delay)
+  // s: an input logged at row k acts from row k + delay / dt on (a link's delay); the first
+  // delay / dt rows, whose inputs were logged before the log began, are not fitted
+  double delay = 0;
 };
 
 class FitProblem {
@@ -88,6 +90,7 @@ class FitProblem {
   std::vector<Experiment> experiments_;
   FitSettings settings_;
   std::vector<Segment> segments_;
+  std::vector<int> delay_rows_;  // per experiment: --delay in rows
   std::vector<double> scales_;
   std::vector<std::vector<double>> weights_;
   int num_unknowns_ = 0, num_residuals_ = 0;

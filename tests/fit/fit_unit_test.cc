@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <unistd.h>
 
@@ -168,6 +169,44 @@ TEST(FitUnit, TheFiniteDifferenceSensitivityOfAGainIsItsInput) {
     largest = std::max(largest, std::abs(u[i]));
   }
   EXPECT_LT(worst, 1e-9 * largest);
+  std::filesystem::remove(path);
+}
+
+}  // namespace fit_unit_test
+}  // namespace rigflow::testing
+
+namespace rigflow::testing {
+namespace fit_unit_test {
+
+// --delay: the first rows' outputs answer inputs logged before the log began, so they cannot be
+// fitted. Here y[i] = k u[i - 2], and the two rows before the log had inputs (-3) unlike the first
+// logged one: a fit that drove those rows with the first logged input would be biased. The data
+// is exact, so the estimate must be k itself.
+TEST(FitUnit, TheRowsBeforeADelayedInputIsKnownAreNotFitted) {
+  const double k = 2.5, dt = 0.01;
+  const std::string path = temp("delayed-gain.csv");
+  {
+    std::ofstream file(path);
+    file.precision(17);
+    file << "t,u.out,meas.out\n";
+    const auto u = [](int i) { return i < 0 ? -3.0 : 1.0 + std::sin(0.3 * i); };
+    for (int i = 0; i < 200; ++i) file << i * dt << "," << u(i) << "," << k * u(i - 2) << "\n";
+  }
+  const std::string yaml = gain_diagram(1.0, 1);
+  const fit::FitData data = fit::read_fit_data(path);
+  const fit::ModelBlock model(load_diagram_text(yaml, "unit.yaml"), "plant", standard_registry());
+  fit::Experiment x;
+  x.data = &data;
+  x.hold = true;
+  x.inputs = {{model.inputs("plant.in")[0], column(data, "u.out")}};
+  x.outputs = {{model.outputs("plant.out")[0], column(data, "meas.out"), -1}};
+  fit::FitSettings settings;
+  settings.delay = 2 * dt;
+  fit::FitProblem problem(model, {model.parameter("plant.k")}, {x}, settings);
+  EXPECT_EQ(problem.num_residuals(), 198);
+  const fit::FitOutcome outcome = fit::run_fit(problem, {});
+  ASSERT_TRUE(outcome.solve.converged) << outcome.solve.reason;
+  EXPECT_NEAR(outcome.statistics.values[0], k, 1e-9 * k);
   std::filesystem::remove(path);
 }
 
