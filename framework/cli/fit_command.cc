@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <deque>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -15,6 +16,7 @@
 #include "framework/error.h"
 #include "framework/fit/fit.h"
 #include "framework/fit/fit_report.h"
+#include "framework/fit/rig_clock.h"
 #include "framework/overlay.h"
 #include "hwio/register.h"
 
@@ -24,6 +26,7 @@ namespace {
 
 struct FitOptions {
   std::string diagram, out, inputs = "log";
+  std::string clock;  // "rig", "host", or "": rig where an rt log has rig.sequence
   std::vector<std::string> data, params, bounds, sets, overlays;
   ExperimentOptions experiments;
   fit::FitSettings settings;
@@ -59,6 +62,23 @@ void apply_bounds(const std::vector<std::string>& bounds, std::vector<fit::FitPa
   }
 }
 
+// Each rt log re-timed on the rig's ticks (fit/rig_clock.h), unless --clock host; by default
+// only a log with the column rig.sequence. The experiments then point into `retimed`.
+void use_rig_clock(const std::string& clock, const std::vector<fit::FitData>& data,
+                   std::vector<fit::Experiment>& experiments, std::deque<fit::RigClockLog>& retimed) {
+  for (std::size_t e = 0; e < data.size(); ++e) {
+    if (!data[e].is_rt_log() || clock == "host") continue;
+    if (clock.empty() && data[e].column("rig.sequence") < 0) continue;
+    std::vector<int> sensor_columns;
+    for (const auto& out : experiments[e].outputs) sensor_columns.push_back(out.column);
+    retimed.push_back(fit::on_rig_clock(data[e], sensor_columns));
+    experiments[e].data = &retimed.back().data;
+    experiments[e].compared = retimed.back().received;
+    std::cout << "fit: " << data[e].path << " on the rig's clock: " << retimed.back().repeated
+              << " host ticks re-read a frame, " << retimed.back().missed << " frames were never read (not compared)\n";
+  }
+}
+
 int run_fit_command(const FitOptions& o) {
   const BlockRegistry& registry = hwio::standard_and_hwio_registry();
   const DiagramSpec spec = load_diagram_with_overlays(o.diagram, o.overlays, parse_sets(o.sets), registry);
@@ -91,6 +111,8 @@ int run_fit_command(const FitOptions& o) {
   const Diagram diagram = build_diagram(spec, registry);
   std::vector<fit::Experiment> experiments;
   for (const auto& d : data) experiments.push_back(make_experiment(d, model, diagram, o.experiments));
+  std::deque<fit::RigClockLog> on_rig_clock;  // a deque: the experiments point into it
+  use_rig_clock(o.clock, data, experiments, on_rig_clock);
   fit::FitProblem problem(model, params, experiments, o.settings);
   constexpr double kMaxJacobianEntries = 4e7;  // 320 MB of doubles
   if (static_cast<double>(problem.num_residuals()) * problem.num_unknowns() > kMaxJacobianEntries)
@@ -150,6 +172,10 @@ Action add_fit_command(CLI::App& app) {
   cmd->add_option("--delay", o->settings.delay,
                   "seconds from a logged input to its effect on the block (a link's delay), rounded to whole rows")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--clock", o->clock,
+                  "rt logs: rig (re-time the rows on the rig's ticks by the sensor frames' sequence numbers; the "
+                  "default where the log has rig.sequence) or host (the host's rows as logged)")
+      ->check(CLI::IsMember({"rig", "host"}));
   cmd->add_option("--max-step", o->settings.max_step, "RK4 step limit in seconds (default 0.001)")->check(CLI::PositiveNumber);
   cmd->add_option("--decimate", o->settings.decimate, "compare every N-th row (default 1)")->check(CLI::PositiveNumber);
   cmd->add_option("--max-evaluations", o->solve.max_evaluations, "Levenberg-Marquardt evaluation limit per pass (default 200)")

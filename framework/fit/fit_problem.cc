@@ -72,6 +72,8 @@ FitProblem::FitProblem(const ModelBlock& model, std::vector<FitParameter> parame
       Segment s{static_cast<int>(e), first, last, num_residuals_, all_measured ? num_unknowns_ : -1};
       if (all_measured) num_unknowns_ += n;
       num_residuals_ += ((last - first) / settings_.decimate + 1) * static_cast<int>(x.outputs.size());
+      for (int row = first; row <= last && !x.compared.empty(); row += settings_.decimate)
+        if (!x.compared[row]) num_ignored_ += static_cast<int>(x.outputs.size());
       segments_.push_back(s);
       first = last + 1;
     }
@@ -149,6 +151,10 @@ void FitProblem::simulate(const Block& block, const Segment& s, const Eigen::Vec
     set_inputs(row, 0.0);
     ev.set_state(state);
     const Eigen::VectorXd y = ev.outputs();
+    if (!x.compared.empty() && !x.compared[row]) {
+      for (std::size_t o = 0; o < x.outputs.size(); ++o) r[k++] = 0.0;
+      continue;
+    }
     for (std::size_t o = 0; o < x.outputs.size(); ++o) {
       const OutputChannel& c = x.outputs[o];
       const double model = y[out_offsets[c.source.port] + c.source.element];
@@ -227,8 +233,9 @@ std::vector<std::vector<double>> FitProblem::rms(const Eigen::VectorXd& z) const
   for (const Segment& s : segments_) {
     const std::size_t outputs = experiments_[s.experiment].outputs.size();
     const int rows = (s.last - s.first) / settings_.decimate + 1;
+    const auto& compared = experiments_[s.experiment].compared;
     for (int k = 0; k < rows; ++k)
-      for (std::size_t o = 0; o < outputs; ++o) {
+      for (std::size_t o = 0; o < outputs && (compared.empty() || compared[s.first + k * settings_.decimate]); ++o) {
         const double value = r[s.residual_offset + k * static_cast<int>(outputs) + static_cast<int>(o)] / weights_[s.experiment][o];
         sums[s.experiment][o] += value * value;
         counts[s.experiment][o] += 1;

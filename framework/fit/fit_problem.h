@@ -33,6 +33,9 @@ struct Experiment {
   std::vector<InputChannel> inputs;
   std::vector<OutputChannel> outputs;
   bool hold = true;
+  // Per row: 0 where the outputs were not measured (an rt log's frame the host never read,
+  // rig_clock.h); empty: every row is compared.
+  std::vector<char> compared;
 };
 
 struct FitSettings {
@@ -53,6 +56,8 @@ class FitProblem {
   int num_parameters() const { return static_cast<int>(parameters_.size()); }
   int num_unknowns() const { return num_unknowns_; }
   int num_residuals() const { return num_residuals_; }
+  // The residuals of rows that are compared (the others are 0): what the degrees of freedom count.
+  int num_compared_residuals() const { return num_residuals_ - num_ignored_; }
   int num_segments() const { return static_cast<int>(segments_.size()); }
   bool states_estimated() const { return num_unknowns_ > num_parameters(); }
   const std::vector<FitParameter>& parameters() const { return parameters_; }
@@ -93,7 +98,7 @@ class FitProblem {
   std::vector<int> delay_rows_;  // per experiment: --delay in rows
   std::vector<double> scales_;
   std::vector<std::vector<double>> weights_;
-  int num_unknowns_ = 0, num_residuals_ = 0;
+  int num_unknowns_ = 0, num_residuals_ = 0, num_ignored_ = 0;
 };
 
 }  // namespace rigflow::fit

@@ -24,7 +24,7 @@ FitStatistics fit_statistics(const FitProblem& problem, const Eigen::VectorXd& z
   }
   FitStatistics s;
   s.values = problem.values(z);
-  s.degrees_of_freedom = std::max(1, problem.num_residuals() - nu);
+  s.degrees_of_freedom = std::max(1, problem.num_compared_residuals() - nu);
   s.sigma2 = r.squaredNorm() / s.degrees_of_freedom;
   // Normalised information: unit diagonal, so the eigenvalues compare the parameters' directions.
   Eigen::VectorXd d = S.diagonal().cwiseMax(1e-300).cwiseSqrt();

@@ -8,6 +8,7 @@
 #include <time.h>
 
 #include <cerrno>
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <iostream>
@@ -143,7 +144,12 @@ void RealtimeExecutor::compute_outputs(double t, bool timed) {
 
 // The offline fixed-step run's step (framework/simulator.cc, run_fixed_step), from the same parts.
 void RealtimeExecutor::advance(double t, double t_next) {
-  integrator_.step(ws_, t, t_next - t);
+  // After an overrun the gap spans skipped periods: it is integrated in steps of at most one
+  // period, as if the ticks had run (the emulator's plant stays on its trajectory; one long
+  // step would leave it, and the continuous states of a diagram with fast poles would blow up).
+  const int steps = std::max(1, static_cast<int>(std::ceil((t_next - t) / options_.period - 1e-9)));
+  const double h = (t_next - t) / steps;
+  for (int i = 0; i < steps; ++i) integrator_.step(ws_, t + i * h, h);
   compiled_.calc_outputs(ws_, t_next);
   crossings_.fire(ws_, t_next);
 }

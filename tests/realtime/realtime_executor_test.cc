@@ -412,6 +412,33 @@ TEST(RealtimeExecutor, OverrunsSkipWholePeriods) {
   EXPECT_EQ(static_cast<long>(log.rows.size()), statistics.ticks);
 }
 
+// After an overrun the states cross the skipped periods in steps of one period, as if the ticks
+// had run: for y' = -a y, RK4 with step h multiplies y by R(-a h) = 1 - ah + (ah)^2/2 - (ah)^3/6
+// + (ah)^4/24 per period, so at tick k, y = R(-a h)^k exactly, gaps or not. One RK4 step across
+// a gap of 6 periods (a h = 3 there) would multiply by R(-3) = 1.375 instead: y would grow.
+TEST(RealtimeExecutor, SkippedPeriodsAreIntegratedPeriodByPeriod) {
+  const double period = 0.005, a = 100.0;
+  auto compiled = compile("rigflow: 1\nname: decay\nblocks:\n  y: {type: integrator, x0: 1}\n"
+                          "  k: {type: gain, k: -100}\nwires: [y.out -> k.in, k.out -> y.in]\nlog: [y.out]\n");
+  CollectingLog log;
+  FakeIo io;
+  io.stall_every = 20;  // every 20th tick takes 5.5 periods: 5 skipped
+  io.stall_phase = 3;
+  io.stall_seconds = 5.5 * period;
+  RealtimeExecutor executor(*compiled, quiet_options(period, 0.3), &io, &log);
+  executor.start();
+  EXPECT_EQ(executor.wait(), StopReason::kDuration);
+  ASSERT_GE(executor.statistics().skipped_periods, 5);
+  const double ah = a * period;
+  const double R = 1 - ah + ah * ah / 2 - ah * ah * ah / 6 + ah * ah * ah * ah / 24;
+  const int y = log.column("y.out[0]");
+  ASSERT_GE(y, 0);
+  for (const auto& row : log.rows) {
+    const double expected = std::pow(R, row[0]);
+    EXPECT_NEAR(row[y], expected, 1e-12 + 1e-9 * expected) << "tick " << row[0];
+  }
+}
+
 TEST(RealtimeExecutor, ConsecutiveOverrunsPutSafeStateAndStop) {
   const double period = 0.001;
   auto compiled = compile(lag_diagram(period));

@@ -1,0 +1,73 @@
+#include "framework/fit/rig_clock.h"
+
+#include <algorithm>
+
+#include "framework/error.h"
+
+namespace rigflow::fit {
+
+namespace {
+
+// The sequence numbers unwrapped from 16 bits: each step is taken modulo 2^16 into -2^15..2^15-1.
+std::vector<long> unwrapped_sequence(const std::vector<double>& sequence) {
+  std::vector<long> out(sequence.size());
+  for (std::size_t k = 0; k < sequence.size(); ++k) {
+    if (k == 0) {
+      out[k] = static_cast<long>(sequence[k]);
+      continue;
+    }
+    long step = (static_cast<long>(sequence[k]) - static_cast<long>(sequence[k - 1])) & 0xFFFF;
+    if (step >= 0x8000) step -= 0x10000;
+    out[k] = out[k - 1] + step;
+  }
+  return out;
+}
+
+}  // namespace
+
+RigClockLog on_rig_clock(const FitData& log, const std::vector<int>& sensor_columns) {
+  const int sequence_column = log.required_column("rig.sequence", "the rig's clock (the sensor frames' sequence numbers)");
+  const std::vector<long> tick = unwrapped_sequence(log.columns[sequence_column]);
+  const int rows = log.rows();
+  if (rows < 2) throw UserError(SourceLocation{log.path, log.header_line, 1}, "the rt log has fewer than two rows");
+  const double period = (log.time.back() - log.time.front()) / (rows - 1);
+  const long first = tick.front(), last = *std::max_element(tick.begin(), tick.end());
+
+  RigClockLog out;
+  out.data.path = log.path;
+  out.data.meta = log.meta;
+  out.data.meta_lines = log.meta_lines;
+  out.data.names = log.names;
+  out.data.header_line = log.header_line;
+  const int ticks = static_cast<int>(last - first) + 1;
+  out.data.columns.assign(log.columns.size(), std::vector<double>(ticks));
+  out.received.assign(ticks, 0);
+  std::vector<char> is_sensor(log.columns.size(), 0);
+  for (const int c : sensor_columns) is_sensor[c] = 1;
+
+  int row = 0;  // the last host row whose frame is at or before tick m
+  for (int m = 0; m < ticks; ++m) {
+    const long wanted = first + m;
+    int first_reading = -1;
+    while (row + 1 < rows && tick[row + 1] <= wanted) {
+      ++row;
+      if (tick[row] == wanted && first_reading < 0 && tick[row - 1] != wanted) first_reading = row;
+    }
+    if (m == 0) first_reading = 0;
+    out.received[m] = first_reading >= 0;
+    out.data.time.push_back(log.time.front() + m * period);
+    out.data.lines.push_back(log.lines[first_reading >= 0 ? first_reading : row]);
+    for (std::size_t c = 0; c < log.columns.size(); ++c) {
+      // A frame never read: its sensor values are not compared; the row before's stand in.
+      const int from = is_sensor[c] ? (first_reading >= 0 ? first_reading : -1) : row;
+      out.data.columns[c][m] = from >= 0 ? log.columns[c][from] : (m > 0 ? out.data.columns[c][m - 1] : 0.0);
+    }
+    if (!out.received[m]) ++out.missed;
+  }
+  for (int k = 1; k < rows; ++k)
+    if (tick[k] == tick[k - 1]) ++out.repeated;
+  if (out.data.column("t") >= 0) out.data.columns[out.data.column("t")] = out.data.time;
+  return out;
+}
+
+}  // namespace rigflow::fit

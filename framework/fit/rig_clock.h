@@ -1,0 +1,32 @@
+// An rt log seen on the rig's clock. The host and the rig tick with separate clocks of the same
+// nominal period, so now and then the host reads a sensor frame twice (it ticked before the next
+// frame arrived) or misses one (two arrived between its ticks). On the host's rows the sensor
+// samples then slip by a period, a timing error the fit's model does not have. The sensor
+// frames carry the rig's sequence number (`rig.sequence`, one per rig tick), which restores the
+// rig's time base:
+//   - row m of the result is rig tick m: its sensor values are those of frame m as the host
+//     first read it, or, for a frame the host never read, not compared (`received` 0);
+//   - its other columns (the applied commands) are those of the last host row that had read a
+//     frame up to m: the command the rig holds after tick m (the rig applies the latest command
+//     it has at its tick), so a command's delay in rows means the same as on the host's rows.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "framework/fit/fit_data.h"
+
+namespace rigflow::fit {
+
+struct RigClockLog {
+  FitData data;                // one row per rig tick, times t0 + (m - m0) period
+  std::vector<char> received;  // per row: 1 if the host read that tick's frame
+  int repeated = 0;            // host rows that re-read the frame of the row before
+  int missed = 0;              // rig ticks whose frame the host never used
+};
+
+// `sensor_columns` are the indices of the columns read from the frame; the column
+// `rig.sequence` (16 bits, wrapping) must exist. The period is the log's mean row spacing.
+RigClockLog on_rig_clock(const FitData& log, const std::vector<int>& sensor_columns);
+
+}  // namespace rigflow::fit
