@@ -46,12 +46,13 @@ target_precompile_headers(rigflow_test_pch PRIVATE <gtest/gtest.h> <Eigen/Core>
 # process, the hostile-input test races wall-clock time (it carries the `timing` label, which
 # belongs to a binary), the two that link Qt outside the Qt folders, and the estimated pendulum
 # in the loop, which runs alone (below).
-set(TESTS_ALONE "/framework/(allocation|hostile_yaml)_test\\.cc$|/cli/draw_test\\.cc$|/examples/figures_test\\.cc$|/hwio/rig_estimated_pendulum_test\\.cc$")
-set(TESTS_ON_WALL_CLOCK_TIME "^(realtime|hwio|monitor)_tests$|^hostile_yaml_test$|^rig_estimated_pendulum_test$")
+set(TESTS_ALONE "/framework/(allocation|hostile_yaml)_test\\.cc$|/cli/draw_test\\.cc$|/examples/figures_test\\.cc$|/hwio/rig_(estimated_pendulum|fit_loop)_test\\.cc$")
+set(TESTS_ON_WALL_CLOCK_TIME "^(realtime|hwio|monitor)_tests$|^hostile_yaml_test$|^rig_(estimated_pendulum|fit_loop)_test$")
 # 30 s of a 1 kHz discrete filter and dlqr balancing the emulated pendulum: every period the
 # machine makes either process skip is a step its design does not take, and beside a compile
 # (load 2.5 on the 2 cores) it fell within seconds. So nothing runs beside it (docs/pendulum.md).
-set(TESTS_RUN_SERIAL "^rig_estimated_pendulum_test$")
+# The fit through HIL (issue 17) likewise: a late command is a model error its fit does not carry.
+set(TESTS_RUN_SERIAL "^rig_(estimated_pendulum|fit_loop)_test$")
 set(TESTS_LINKING_QT "^(plot|monitor)_tests$|^(draw|figures)_test$")
 
 set(TEST_BINARIES)

@@ -21,4 +21,4 @@ sensor_timeout: 200 ms
 max_consecutive_overruns: 50
 # The emulated firmware samples at its tick and sends the sample a tick later (the sensor
 # blocks' delay 1), and applies a command at its tick after it arrived: two ticks in all.
-twin: {resync: 0.5 s, command_delay: 2}
+twin: {resync: 0.25 s, command_delay: 2}

@@ -1,0 +1,119 @@
+// Issue 17, part 3, in the loop: the fit's validation against a known truth through HIL.
+// The rig emulator runs a pendulum whose parameters differ from the diagram's (Jm +20 %, Kt
+// -10 %, a joint damping B that the nominal tlip lacks; tests/hwio/rigs/tlip_fit_plant.yaml),
+// read by noisy 24-bit sensors. For each of three noise seeds:
+//   1. `rigflow rt diagrams/tlip_momentum.yaml --twin` (the nominal diagram) runs 5 s against it
+//      over loopback UDP (tests/hwio/rigs/tlip_fit_rig.yaml) and logs;
+//   2. `rigflow fit` of Jm, Kt and B on that log must find the truth inside each 95 % interval;
+//   3. rt runs again with `--overlay` of the fit, and the twin's residual RMS of every sensor
+//      channel must fall at least tenfold.
+// The emulator is an ordinary process on a shared machine: when the machine makes it skip
+// periods its plant still follows the ODE (the gap is integrated period by period), but it sends
+// one frame for the gap and applies commands late, which no firmware does and the fit does not
+// model. A run whose emulator skipped more than kSkipsAllowed periods is run again (at most
+// kAttempts times), and the test says so.
+#include <cmath>
+#include <regex>
+#include <string>
+
+#include "tests/hwio/loopback_support.h"
+#include "tests/support/sanitizers.h"
+
+namespace rigflow::testing {
+namespace rig_fit_loop_test {
+
+constexpr double kJm = 0.018, kKt = 2.6874, kB = 0.02;  // tlip_fit_plant.yaml
+constexpr int kSkipsAllowed = 5, kAttempts = 3;
+
+struct Interval {
+  double estimate = NAN, lower = NAN, upper = NAN;
+};
+
+// "plant.Jm  0.015  0.0180110  1.18e-05  [0.01798796, 0.01803416]" from the fit's report.
+Interval fitted(const std::string& report, const std::string& key) {
+  const std::regex line("(^|\\n)" + std::regex_replace(key, std::regex("\\."), "\\.") +
+                        " +\\S+ +(\\S+) +\\S+ +\\[(\\S+), (\\S+)\\]");
+  std::smatch m;
+  if (!std::regex_search(report, m, line)) return {};
+  return {std::stod(m[2]), std::stod(m[3]), std::stod(m[4])};
+}
+
+// The twin's residual RMS of plant.x[i] from rt's report, NaN if absent.
+double twin_rms(const std::string& report, int i) {
+  std::smatch m;
+  const std::regex line("twin: plant\\.x\\[" + std::to_string(i) + "\\]: residual RMS (\\S+),");
+  return std::regex_search(report, m, line) ? std::stod(m[1]) : NAN;
+}
+
+int skipped_periods(const std::string& emulator_output) {
+  std::smatch m;
+  return std::regex_search(emulator_output, m, std::regex("skipped periods (\\d+)")) ? std::stoi(m[1]) : -1;
+}
+
+class RigFitLoop : public RigLoopback {
+ protected:
+  std::string plant_for_seed(int seed) {
+    std::string text = file_text(source_path("tests/hwio/rigs/tlip_fit_plant.yaml"));
+    text = std::regex_replace(text, std::regex("\\n  seed: 1\\n"), "\n  seed: " + std::to_string(seed) + "\n");
+    const std::string file = path("plant_" + std::to_string(seed) + ".yaml");
+    std::ofstream(file) << text;
+    return file;
+  }
+  // rt for 5 s against the emulator, again until the emulator kept its periods; rt's report.
+  CommandResult run_rt(const std::string& rig, const std::string& plant, const std::vector<std::string>& extra,
+                       const std::string& log) {
+    std::vector<std::string> arguments = {"--twin"};
+    arguments.insert(arguments.end(), extra.begin(), extra.end());
+    CommandResult run;
+    for (int attempt = 1; attempt <= kAttempts; ++attempt) {
+      run = run_against_emulator(source_path("diagrams/tlip_momentum.yaml"), rig, plant, 5, 6.5, arguments);
+      const int skipped = skipped_periods(file_text(path("emulator.out")));
+      if (run.exit_code == 0 && skipped >= 0 && skipped <= kSkipsAllowed) break;
+      std::cout << "attempt " << attempt << ": rt exit " << run.exit_code << ", the emulator skipped " << skipped
+                << " periods; again" << std::endl;
+    }
+    std::filesystem::rename(path("rt.csv"), path(log));
+    return run;
+  }
+};
+
+TEST_F(RigFitLoop, TheFitFindsThePerturbedPlantAndTheTwinResidualFallsTenfold) {
+  if (RIGFLOW_UNDER_ASAN) GTEST_SKIP() << "a 1 kHz loop needs the periods AddressSanitizer skips";
+  const std::string rig = private_rig("tests/hwio/rigs/tlip_fit_rig.yaml");  // its time-outs widened already
+  for (const int seed : {2, 3, 4}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const std::string plant = plant_for_seed(seed);
+    const CommandResult before = run_rt(rig, plant, {}, "before.csv");
+    ASSERT_EQ(before.exit_code, 0) << before.err << before.out;
+    ASSERT_LE(skipped_periods(file_text(path("emulator.out"))), kSkipsAllowed) << "the machine is too busy";
+    // Two ticks from a logged command to its effect: the firmware applies it at its next tick,
+    // and the sensor frames carry the sample of the tick before (tlip_fit_rig.yaml).
+    const CommandResult fit = run_rigflow("fit " + source_path("diagrams/tlip_momentum.yaml") + " --data " +
+                                          path("before.csv") + " --rig " + rig +
+                                          " --param plant.Jm --param plant.Kt --param plant.B --segment 0.5 --delay 0.002 --decimate 4"
+                                          " --out " + path("fitted.yaml"));
+    ASSERT_EQ(fit.exit_code, 0) << fit.err << fit.out;
+    std::cout << fit.out;
+    const struct {
+      const char* key;
+      double truth;
+    } truths[] = {{"plant.Jm", kJm}, {"plant.Kt", kKt}, {"plant.B", kB}};
+    for (const auto& t : truths) {
+      const Interval i = fitted(fit.out, t.key);
+      ASSERT_FALSE(std::isnan(i.estimate)) << t.key << " not in\n" << fit.out;
+      EXPECT_LT(i.lower, t.truth) << t.key << " = " << i.estimate;
+      EXPECT_GT(i.upper, t.truth) << t.key << " = " << i.estimate;
+    }
+    const CommandResult after = run_rt(rig, plant, {"--overlay", path("fitted.yaml")}, "after.csv");
+    ASSERT_EQ(after.exit_code, 0) << after.err << after.out;
+    for (int i = 0; i < 4; ++i) {
+      const double was = twin_rms(before.out, i), is = twin_rms(after.out, i);
+      std::cout << "seed " << seed << ": twin residual RMS of plant.x[" << i << "] " << was << " -> " << is << " ("
+                << was / is << " times smaller)" << std::endl;
+      EXPECT_GT(was, 10 * is) << "plant.x[" << i << "]";
+    }
+  }
+}
+
+}  // namespace rig_fit_loop_test
+}  // namespace rigflow::testing
