@@ -12,6 +12,7 @@
 //   figure_maker trajectory      OUT turn_run.csv               paper 002 Fig. 6
 //   figure_maker lean_response   OUT turn_run.csv straight_run.csv   paper 002 Fig. 7
 //   figure_maker steer_response  OUT turn_run.csv straight_run.csv   paper 002 Fig. 8
+//   figure_maker fit             OUT comparison.csv (rigflow fit --compare) issue 17's validation
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -209,6 +210,29 @@ void response(const std::string& out, const std::vector<std::string>& in, bool s
   save(figure, out, 900, 600);
 }
 
+// The fit's validation (docs/fit.md): the pendulum's measured angle and rate against the model's,
+// with the nominal parameters (before) and the fitted ones (after), each segment simulated from
+// its own estimated state.
+void fit_comparison(const std::string& out, const std::vector<std::string>& in) {
+  const Table table = read_table(in.at(0));
+  Figure figure;
+  figure.title("rigflow fit: the pendulum measured and modelled, before and after the fit (0.5 s segments)");
+  const struct {
+    const char* element;
+    const char* label;
+  } panels[] = {{"plant.x[0]", "θ1 [rad]"}, {"plant.x[1]", "θ1' [rad/s]"}};
+  for (int p = 0; p < 2; ++p) {
+    auto& ax = p == 0 ? figure.axes(0) : figure.add_axes();
+    const std::string e = panels[p].element;
+    ax.x_label("time [s]").y_label(panels[p].label);
+    ax.line("measured", table.numbers("t"), table.numbers(e + ".measured"),
+            style(LineStyle::kNone, MarkerShape::kCircle, 1.0));
+    ax.line("model with the nominal parameters", table.numbers("t"), table.numbers(e + ".before"), style(LineStyle::kDashed));
+    ax.line("model with the fitted parameters", table.numbers("t"), table.numbers(e + ".after"), style(LineStyle::kSolid));
+  }
+  save(figure, out, 1000, 800);
+}
+
 int run(int argc, char** argv) {
   using Maker = std::function<void(const std::string&, const std::vector<std::string>&)>;
   const std::map<std::string, std::pair<int, Maker>> makers = {
@@ -220,6 +244,7 @@ int run(int argc, char** argv) {
       {"trajectory", {1, trajectory}},
       {"lean_response", {2, [](auto& o, auto& i) { response(o, i, false); }}},
       {"steer_response", {2, [](auto& o, auto& i) { response(o, i, true); }}},
+      {"fit", {1, fit_comparison}},
   };
   if (argc < 3 || !makers.count(argv[1])) {
     std::cerr << "usage: figure_maker FIGURE OUT INPUTS... (see the head of examples/figures/figure_maker.cc); FIGURE:";

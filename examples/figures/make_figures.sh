@@ -57,3 +57,11 @@ fi
 "$maker" trajectory "$out/paper002_fig6_trajectory" "$data/bicycle_turn_lq.csv"
 "$maker" lean_response "$out/paper002_fig7_lean" "$data/bicycle_turn_lq.csv" "$data/bicycle_straight_lq.csv"
 "$maker" steer_response "$out/paper002_fig8_steer" "$data/bicycle_turn_lq.csv" "$data/bicycle_straight_lq.csv"
+
+# Issue 17: the fit's validation offline. The "true" pendulum (Jm +20 %, Kt -10 %, B > 0) under
+# the nominal controller, sampled with noise; fitted from the nominal values (docs/fit.md).
+"$rigflow" run tests/fit/data/tlip_fit_truth.yaml --set seed=3 --out "$data/fit_truth.csv" >/dev/null
+"$rigflow" fit diagrams/tlip_momentum.yaml --data "$data/fit_truth.csv" --param plant.Jm --param plant.Kt \
+  --param plant.B --input plant.V=drive.out --output plant.x=sample.out --hold zoh --segment 0.5 --max-step 0.005 \
+  --compare "$data/fit_comparison.csv" >/dev/null
+"$maker" fit "$out/issue17_fit_before_after" "$data/fit_comparison.csv"

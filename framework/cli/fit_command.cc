@@ -25,7 +25,7 @@ namespace rigflow::cli {
 namespace {
 
 struct FitOptions {
-  std::string diagram, out, inputs = "log";
+  std::string diagram, out, compare, inputs = "log";
   std::string clock;  // "rig", "host", or "": rig where an rt log has rig.sequence
   std::vector<std::string> data, params, bounds, sets, overlays;
   ExperimentOptions experiments;
@@ -74,8 +74,10 @@ void use_rig_clock(const std::string& clock, const std::vector<fit::FitData>& da
     retimed.push_back(fit::on_rig_clock(data[e], sensor_columns));
     experiments[e].data = &retimed.back().data;
     experiments[e].compared = retimed.back().received;
+    experiments[e].breaks = retimed.back().breaks;
     std::cout << "fit: " << data[e].path << " on the rig's clock: " << retimed.back().repeated
-              << " host ticks re-read a frame, " << retimed.back().missed << " frames were never read (not compared)\n";
+              << " host ticks re-read a frame, " << retimed.back().missed << " frames were never read (not compared), "
+              << retimed.back().breaks.size() << " stall(s) of two periods or more (a segment ends at each)\n";
   }
 }
 
@@ -134,6 +136,10 @@ int run_fit_command(const FitOptions& o) {
   }
   const std::string indistinct = fit::indistinct_message(problem, outcome.statistics);
   if (!indistinct.empty()) throw UserError(indistinct);
+  if (!o.compare.empty()) {
+    fit::write_comparison(o.compare, problem, problem.start(), outcome.solve.z);
+    std::cout << "wrote " << o.compare << "\n";
+  }
   if (!o.out.empty()) {
     std::vector<std::string> comment = {"rigflow fit of " + o.diagram + ", for --overlay"};
     for (const auto& path : o.data) comment.push_back("data: " + path);
@@ -183,6 +189,8 @@ Action add_fit_command(CLI::App& app) {
   cmd->add_option("--rig", o->experiments.rig, "rig file for rt logs (default: the one each log names)");
   cmd->add_option("--set", o->sets, "BLOCK.PARAM=VALUE or PARAMETER=VALUE for the diagram (repeatable)");
   add_overlay_option(cmd, o->overlays);
+  cmd->add_option("--compare", o->compare,
+                  "write a CSV of each compared signal, measured and modelled before and after the fit");
   cmd->add_option("--out", o->out, "write the fitted values as an overlay (YAML) for --overlay");
   return [o]() { return run_fit_command(*o); };
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "framework/block_evaluator.h"
 #include "framework/error.h"
@@ -66,20 +67,35 @@ FitProblem::FitProblem(const ModelBlock& model, std::vector<FitParameter> parame
       const double dt = (x.data->time.back() - x.data->time.front()) / std::max(1, rows - 1);
       per_segment = std::max(3, static_cast<int>(std::lround(settings_.segment / dt)) + 1);
     }
-    for (int first = unknown_inputs; first < rows;) {
-      int last = std::min(rows - 1, first + per_segment - 1);
-      if (rows - 1 - last < per_segment / 2) last = rows - 1;  // no short tail
-      Segment s{static_cast<int>(e), first, last, num_residuals_, all_measured ? num_unknowns_ : -1};
-      if (all_measured) num_unknowns_ += n;
-      num_residuals_ += ((last - first) / settings_.decimate + 1) * static_cast<int>(x.outputs.size());
-      for (int row = first; row <= last && !x.compared.empty(); row += settings_.decimate)
-        if (!x.compared[row]) num_ignored_ += static_cast<int>(x.outputs.size());
-      segments_.push_back(s);
-      first = last + 1;
-    }
+    // Pieces between the breaks (stalls) each get their own segments: a segment's model cannot
+    // cross a stretch of unknown length. Without measured states a segment cannot start from
+    // the data, and the breaks are not honoured.
+    std::vector<int> starts = {unknown_inputs};
+    if (all_measured)
+      for (const int b : x.breaks)
+        if (b > starts.back()) starts.push_back(b);
+    starts.push_back(rows);
+    for (std::size_t p = 0; p + 1 < starts.size(); ++p)
+      if (starts[p + 1] - starts[p] >= 3) add_segments(static_cast<int>(e), starts[p], starts[p + 1], per_segment, all_measured);
   }
   weights_.resize(experiments_.size());
   for (std::size_t e = 0; e < experiments_.size(); ++e) weights_[e].assign(experiments_[e].outputs.size(), 1.0);
+}
+
+void FitProblem::add_segments(int e, int first_row, int end_row, int per_segment, bool states_estimated) {
+  const Experiment& x = experiments_[e];
+  const int n = model_.nominal().num_states();
+  for (int first = first_row; first < end_row;) {
+    int last = std::min(end_row - 1, first + per_segment - 1);
+    if (end_row - 1 - last < per_segment / 2) last = end_row - 1;  // no short tail
+    Segment s{e, first, last, num_residuals_, states_estimated ? num_unknowns_ : -1};
+    if (states_estimated) num_unknowns_ += n;
+    num_residuals_ += ((last - first) / settings_.decimate + 1) * static_cast<int>(x.outputs.size());
+    for (int row = first; row <= last && !x.compared.empty(); row += settings_.decimate)
+      if (!x.compared[row]) num_ignored_ += static_cast<int>(x.outputs.size());
+    segments_.push_back(s);
+    first = last + 1;
+  }
 }
 
 Eigen::VectorXd FitProblem::start() const {
@@ -244,6 +260,26 @@ std::vector<std::vector<double>> FitProblem::rms(const Eigen::VectorXd& z) const
   for (std::size_t e = 0; e < experiments_.size(); ++e)
     for (std::size_t o = 0; o < sums[e].size(); ++o) sums[e][o] = std::sqrt(sums[e][o] / std::max(1.0, counts[e][o]));
   return sums;
+}
+
+std::vector<Eigen::MatrixXd> FitProblem::modelled(const Eigen::VectorXd& z) const {
+  Eigen::VectorXd r;
+  residuals(z, r);
+  std::vector<Eigen::MatrixXd> out;
+  for (const Experiment& x : experiments_)
+    out.push_back(Eigen::MatrixXd::Constant(x.data->rows(), static_cast<int>(x.outputs.size()),
+                                            std::numeric_limits<double>::quiet_NaN()));
+  for (const Segment& s : segments_) {
+    const Experiment& x = experiments_[s.experiment];
+    const int outputs = static_cast<int>(x.outputs.size());
+    for (int k = 0, row = s.first; row <= s.last; ++k, row += settings_.decimate) {
+      if (!x.compared.empty() && !x.compared[row]) continue;
+      for (int o = 0; o < outputs; ++o)  // residual = weight (model - data)
+        out[s.experiment](row, o) = x.data->columns[x.outputs[o].column][row] +
+                                    r[s.residual_offset + k * outputs + o] / weights_[s.experiment][o];
+    }
+  }
+  return out;
 }
 
 void FitProblem::set_weights(const std::vector<std::vector<double>>& rms) {

@@ -36,6 +36,8 @@ struct Experiment {
   // Per row: 0 where the outputs were not measured (an rt log's frame the host never read,
   // rig_clock.h); empty: every row is compared.
   std::vector<char> compared;
+  // Rows where a new segment must start (after a stall, rig_clock.h), in increasing order.
+  std::vector<int> breaks;
 };
 
 struct FitSettings {
@@ -78,10 +80,15 @@ class FitProblem {
 
   // Per experiment and output: the unweighted RMS of the residuals at z.
   std::vector<std::vector<double>> rms(const Eigen::VectorXd& z) const;
+  // The model's values of each compared output at each row, per experiment (rows x outputs), at
+  // z; NaN where a row is not compared or lies in no segment.
+  std::vector<Eigen::MatrixXd> modelled(const Eigen::VectorXd& z) const;
   // Weights each output by 1 / its RMS (per experiment), so each signal counts by its noise.
   void set_weights(const std::vector<std::vector<double>>& rms);
 
  private:
+  // Segments of at most per_segment rows over rows [first_row, end_row) of experiment e.
+  void add_segments(int e, int first_row, int end_row, int per_segment, bool states_estimated);
   struct Segment {
     int experiment, first, last;  // rows, inclusive
     int residual_offset;          // first residual

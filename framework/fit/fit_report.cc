@@ -126,3 +126,40 @@ void write_overlay(const std::string& path, const FitProblem& problem, const Fit
 }
 
 }  // namespace rigflow::fit
+
+namespace rigflow::fit {
+
+void write_comparison(const std::string& path, const FitProblem& problem, const Eigen::VectorXd& start,
+                      const Eigen::VectorXd& estimate) {
+  std::ofstream out(path);
+  if (!out) throw UserError(SourceLocation{path, 0, 0}, "cannot write the comparison");
+  const std::vector<Eigen::MatrixXd> before = problem.modelled(start), after = problem.modelled(estimate);
+  const auto& experiments = problem.experiments();
+  // The columns: the outputs of the first experiment (every experiment of a fit compares the
+  // same model outputs; one that lacks one leaves it empty).
+  std::vector<std::string> labels;
+  for (const auto& o : experiments.front().outputs) labels.push_back(o.source.label);
+  out << "experiment,t";
+  for (const auto& label : labels) out << "," << label << ".measured," << label << ".before," << label << ".after";
+  out << "\n" << std::setprecision(10);
+  for (std::size_t e = 0; e < experiments.size(); ++e) {
+    const Experiment& x = experiments[e];
+    for (int row = 0; row < x.data->rows(); ++row) {
+      out << e << "," << x.data->time[row];
+      for (const auto& label : labels) {
+        int o = 0;
+        while (o < static_cast<int>(x.outputs.size()) && x.outputs[o].source.label != label) ++o;
+        const bool present = o < static_cast<int>(x.outputs.size()) && !std::isnan(after[e](row, o));
+        if (!present) {
+          out << ",,,";
+          continue;
+        }
+        out << "," << x.data->columns[x.outputs[o].column][row] << "," << before[e](row, o) << "," << after[e](row, o);
+      }
+      out << "\n";
+    }
+  }
+  if (!out) throw UserError(SourceLocation{path, 0, 0}, "cannot write the comparison");
+}
+
+}  // namespace rigflow::fit

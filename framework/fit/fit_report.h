@@ -22,4 +22,9 @@ std::string indistinct_message(const FitProblem& problem, const FitStatistics& s
 void write_overlay(const std::string& path, const FitProblem& problem, const FitOutcome& outcome,
                    const std::vector<std::string>& comment);
 
+// A CSV of measured against modelled, before and after: per experiment and row, each compared
+// output's logged value and the model's at `start` and at `estimate` (empty where not compared).
+void write_comparison(const std::string& path, const FitProblem& problem, const Eigen::VectorXd& start,
+                      const Eigen::VectorXd& estimate);
+
 }  // namespace rigflow::fit

@@ -23,6 +23,10 @@ std::vector<long> unwrapped_sequence(const std::vector<double>& sequence) {
   return out;
 }
 
+// A frame read this many times more than once: no new frame for two periods, more than the
+// clocks' slipping past each other (one re-read) explains.
+constexpr int kStallRereads = 2;
+
 }  // namespace
 
 RigClockLog on_rig_clock(const FitData& log, const std::vector<int>& sensor_columns) {
@@ -64,8 +68,16 @@ RigClockLog on_rig_clock(const FitData& log, const std::vector<int>& sensor_colu
     }
     if (!out.received[m]) ++out.missed;
   }
-  for (int k = 1; k < rows; ++k)
-    if (tick[k] == tick[k - 1]) ++out.repeated;
+  int run = 0;  // consecutive re-reads of one frame
+  for (int k = 1; k < rows; ++k) {
+    if (tick[k] == tick[k - 1]) {
+      ++out.repeated;
+      ++run;
+      continue;
+    }
+    if (run >= kStallRereads && tick[k] > first) out.breaks.push_back(static_cast<int>(tick[k] - first));
+    run = 0;
+  }
   if (out.data.column("t") >= 0) out.data.columns[out.data.column("t")] = out.data.time;
   return out;
 }

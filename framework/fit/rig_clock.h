@@ -8,7 +8,10 @@
 //     first read it, or, for a frame the host never read, not compared (`received` 0);
 //   - its other columns (the applied commands) are those of the last host row that had read a
 //     frame up to m: the command the rig holds after tick m (the rig applies the latest command
-//     it has at its tick), so a command's delay in rows means the same as on the host's rows.
+//     it has at its tick), so a command's delay in rows means the same as on the host's rows;
+//   - where the host read one frame three times or more (no frame for two periods or longer:
+//     the rig, or the link, stalled), the time between that frame and the next is not known:
+//     a segment of the fit ends there and the next starts at the next frame (`breaks`).
 #pragma once
 
 #include <string>
@@ -23,6 +26,7 @@ struct RigClockLog {
   std::vector<char> received;  // per row: 1 if the host read that tick's frame
   int repeated = 0;            // host rows that re-read the frame of the row before
   int missed = 0;              // rig ticks whose frame the host never used
+  std::vector<int> breaks;     // rows that start a new segment: the first frame after a stall
 };
 
 // `sensor_columns` are the indices of the columns read from the frame; the column

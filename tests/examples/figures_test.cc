@@ -327,6 +327,35 @@ void TrajectoryAndResponsesAreTheTwoLqRuns() {
   check_picture("paper002_fig8_steer", 900, 600);
 }
 
+// Issue 17's figure: the measured series are the sampled, noisy measurements of the truth run
+// (tests/fit/data/tlip_fit_truth.yaml, seed 3, simulated again here); the model with the fitted
+// parameters follows the true state to well within the noise (1e-3 rad, 1e-2 rad/s), the model
+// with the nominal ones does not.
+void FitComparisonIsTheTruthRunAndTheFittedModelFollowsTheTrueState() {
+  std::string truth = file_text(source_path("tests/fit/data/tlip_fit_truth.yaml"));
+  truth.replace(truth.find("  seed: 1\n"), 10, "  seed: 3\n");
+  const ResultTable run = simulate(*compile_text(truth));
+  const Exported fig = read_exported("issue17_fit_before_after");
+  const double noise[] = {1e-3, 1e-2};
+  for (int p = 0; p < 2; ++p) {
+    const std::string element = "[" + std::to_string(p) + "]";
+    expect_series(run, "sample.out" + element, fig.at(p, "measured"));
+    const std::vector<double> state = run.series("plant.x" + element);
+    const Points& after = fig.at(p, "model with the fitted parameters");
+    const Points& before = fig.at(p, "model with the nominal parameters");
+    ASSERT_EQ(after.y.size(), state.size());
+    ASSERT_EQ(before.y.size(), state.size());
+    double a = 0, b = 0;
+    for (size_t i = 0; i < state.size(); ++i) {
+      a += std::pow(after.y[i] - state[i], 2) / state.size();
+      b += std::pow(before.y[i] - state[i], 2) / state.size();
+    }
+    EXPECT_LT(std::sqrt(a), 0.3 * noise[p]) << "state " << p;
+    EXPECT_GT(std::sqrt(b), 3 * noise[p]) << "state " << p;
+  }
+  check_picture("issue17_fit_before_after", 1000, 800);
+}
+
 // One test, so that the script runs once (ctest runs every TEST of a binary as its own process).
 TEST(Figures, EachFigureMatchesAnIndependentComputationAndIsDrawnWhereItsDataSays) {
   ASSERT_TRUE(make_figures()) << "make_figures.sh failed; see " << out_dir() << ".log";
@@ -349,6 +378,10 @@ TEST(Figures, EachFigureMatchesAnIndependentComputationAndIsDrawnWhereItsDataSay
   {
     SCOPED_TRACE("TrajectoryAndResponsesAreTheTwoLqRuns");
     TrajectoryAndResponsesAreTheTwoLqRuns();
+  }
+  {
+    SCOPED_TRACE("FitComparisonIsTheTruthRunAndTheFittedModelFollowsTheTrueState");
+    FitComparisonIsTheTruthRunAndTheFittedModelFollowsTheTrueState();
   }
   fs::remove_all(out_dir());
   fs::remove(out_dir() + ".log");
