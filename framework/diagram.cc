@@ -60,6 +60,23 @@ void Diagram::log(const std::string& block, const std::string& port) {
   logged_.push_back({block + "." + port, {b, p, 0, -1}, {}});
 }
 
+// A block refused the widths of its inputs. Where they differ, the error is placed at the wire of
+// the first input whose width differs from input 0's, naming both wires' sources and widths.
+UserError Diagram::width_refusal(int b, const std::vector<int>& widths, const std::string& why) const {
+  const Block& block = *blocks_[b];
+  const std::string prefix = "block '" + block.name() + "': ";
+  for (size_t i = 1; i < widths.size(); ++i) {
+    if (widths[i] == widths[0] || input_locations_[b][i].line <= 0) continue;
+    const auto source = [&](size_t k) {
+      const SignalSource& s = sources_[b][k];
+      return port_label(*blocks_[s.block], s.port, true) + " (width " + std::to_string(widths[k]) + ") -> " +
+             port_label(block, static_cast<int>(k), false);
+    };
+    return UserError(input_locations_[b][i], prefix + why + "; the wires: " + source(i) + ", " + source(0));
+  }
+  return UserError(block_locations_[b], prefix + why);
+}
+
 void Diagram::validate() {
   // 1. Every input fed. Checked first, so that an unfed input is reported as such rather than
   // as a width that cannot be inferred.
@@ -132,7 +149,7 @@ void Diagram::validate() {
       try {
         blocks_[b]->resolve_widths(widths);
       } catch (const std::invalid_argument& e) {
-        throw UserError(block_locations_[b], "block '" + blocks_[b]->name() + "': " + e.what());
+        throw width_refusal(static_cast<int>(b), widths, e.what());
       }
       resolved[b] = true;
       progress = true;
@@ -212,6 +229,19 @@ int Diagram::find_block(int from, const std::string& wanted) const {
   }
 }
 
+// " (did you mean 'k'?)", or without a close spelling the keys the block takes: its parameters
+// (the keys every block takes, such as `initial`, are in docs/yaml.md).
+std::string key_hint(const std::string& key, const BlockDoc& doc) {
+  std::vector<std::string> allowed;
+  for (const auto& p : doc.parameters) allowed.push_back(p.name);
+  for (const auto& p : common_block_keys()) allowed.push_back(p.name);
+  const std::string close = did_you_mean(key, allowed);
+  if (!close.empty() || doc.parameters.empty()) return close;
+  std::string list;
+  for (const auto& p : doc.parameters) list += (list.empty() ? "" : ", ") + p.name;
+  return " (its parameters: " + list + ")";
+}
+
 class DiagramBuilder {
  public:
   DiagramBuilder(const DiagramSpec& spec, const BlockRegistry& registry, const BuildOptions& options)
@@ -221,9 +251,29 @@ class DiagramBuilder {
     diagram_.file = spec_.file;
     diagram_.name = spec_.name;
     diagram_.simulation = spec_.simulation;
-    for (const auto& b : spec_.blocks) create_block(b);
+    // Every block and every wire is checked before reporting, so that a file with several
+    // mistakes gets them all at once; a wire to a block that failed is not checked (its error
+    // would only follow from the block's).
+    ErrorList errors;
+    std::set<std::string> failed;
+    for (const auto& b : spec_.blocks) {
+      try {
+        create_block(b);
+      } catch (const UserError& e) {
+        failed.insert(b.name);
+        if (!errors.add(e)) errors.throw_if_any();
+      }
+    }
     for (const auto& p : spec_.pass_throughs) pass_throughs_[p.block + "." + p.port] = &p;
-    for (const auto& w : spec_.wires) add_wire(w);
+    for (const auto& w : spec_.wires) {
+      if (failed.count(w.from.block) || failed.count(w.to.block)) continue;
+      try {
+        add_wire(w);
+      } catch (const UserError& e) {
+        if (!errors.add(e)) errors.throw_if_any();
+      }
+    }
+    errors.throw_if_any();
     for (size_t b = 0; b < diagram_.blocks_.size(); ++b) {
       for (size_t i = 0; i < diagram_.sources_[b].size(); ++i) {
         const Block& block = *diagram_.blocks_[b];
@@ -280,7 +330,7 @@ class DiagramBuilder {
           throw UserError("--set " + b.name + "." + key + ": block '" + b.name + "' of type '" + b.type +
                           "' has no parameter '" + key + "'" + did_you_mean(key, allowed));
         throw UserError(location_of(it->first, b.file), "unknown key '" + key + "' for block '" + b.name +
-                                                            "' of type '" + b.type + "'" + did_you_mean(key, allowed));
+                                                            "' of type '" + b.type + "'" + key_hint(key, doc));
       }
     }
     BlockParameters params(b.node, b.file, *b.scope, doc, b.name, options_);

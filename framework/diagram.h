@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "framework/block.h"
+#include "framework/error.h"
 #include "framework/design.h"
 #include "framework/diagram_spec.h"
 #include "framework/registry.h"
@@ -91,6 +92,7 @@ class Diagram {
 
  private:
   friend class DiagramBuilder;
+  UserError width_refusal(int block, const std::vector<int>& widths, const std::string& why) const;
   std::vector<std::unique_ptr<Block>> blocks_;
   std::vector<std::string> types_;
   std::vector<SourceLocation> block_locations_;

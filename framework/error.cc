@@ -20,6 +20,17 @@ UserError::UserError(SourceLocation where, const std::string& message)
 UserError::UserError(const std::string& message)
     : std::runtime_error("error: " + message), message_(message) {}
 
+static std::string joined(const std::vector<UserError>& errors) {
+  std::string text;
+  const size_t shown = std::min<size_t>(errors.size(), kMaxErrorsReported);
+  for (size_t i = 0; i < shown; ++i) text += (i ? "\n" : "") + std::string(errors[i].what());
+  if (errors.size() > shown) text += "\nerror: " + std::to_string(errors.size() - shown) + " more errors not shown";
+  return text;
+}
+
+UserError::UserError(const std::vector<UserError>& errors)
+    : std::runtime_error(joined(errors)), where_(errors.front().where()), message_(errors.front().message()) {}
+
 static size_t edit_distance(const std::string& a, const std::string& b) {
   std::vector<size_t> row(b.size() + 1);
   for (size_t j = 0; j <= b.size(); ++j) row[j] = j;

@@ -22,6 +22,10 @@ class UserError : public std::runtime_error {
  public:
   UserError(SourceLocation where, const std::string& message);
   explicit UserError(const std::string& message);  // no location (e.g. a command-line flag)
+  // Several independent errors found in one pass, reported together like a compiler's: what()
+  // has one line per error (up to kMaxErrorsReported, then how many more); where() and
+  // message() are the first one's. `errors` must not be empty.
+  explicit UserError(const std::vector<UserError>& errors);
 
   const SourceLocation& where() const { return where_; }
   const std::string& message() const { return message_; }
@@ -29,6 +33,26 @@ class UserError : public std::runtime_error {
  private:
   SourceLocation where_;
   std::string message_;
+};
+
+inline constexpr int kMaxErrorsReported = 20;
+
+// Collects the independent errors of one pass (a diagram's blocks, its wires) so that they are
+// reported at once. add() returns false once kMaxErrorsReported are held (stop looking).
+class ErrorList {
+ public:
+  bool add(const UserError& error) {
+    errors_.push_back(error);
+    return static_cast<int>(errors_.size()) < kMaxErrorsReported;
+  }
+  bool empty() const { return errors_.empty(); }
+  // Throws every error held as one UserError, if there is any.
+  void throw_if_any() const {
+    if (!errors_.empty()) throw errors_.size() == 1 ? errors_.front() : UserError(errors_);
+  }
+
+ private:
+  std::vector<UserError> errors_;
 };
 
 // A failure while running (solver failure, NaN in a signal). Not tied to a file position.

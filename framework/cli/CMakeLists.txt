@@ -11,3 +11,15 @@ set_target_properties(rigflow PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINA
 # that cost is paid a few times.
 set_target_properties(rigflow PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 9)
 add_subdirectory(mpi)
+
+# `rigflow --version`: the project version and the git revision of the tree it was built from,
+# refreshed at every build (the target always runs; the header changes only with the revision).
+set(RIGFLOW_REVISION_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/git_revision.h)
+add_custom_target(rigflow_git_revision
+                  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${RIGFLOW_REVISION_HEADER}
+                          -P ${CMAKE_CURRENT_SOURCE_DIR}/git_revision.cmake
+                  BYPRODUCTS ${RIGFLOW_REVISION_HEADER}
+                  COMMENT "git revision for rigflow --version")
+add_dependencies(rigflow rigflow_git_revision)
+target_include_directories(rigflow PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_compile_definitions(rigflow PRIVATE RIGFLOW_VERSION="${PROJECT_VERSION}")

@@ -69,6 +69,7 @@ void command_markdown(const CLI::App& command, std::ostream& out) {
   for (const CLI::Option* o : options) has_named = has_named || o->nonpositional();
   if (has_named) usage += " [OPTIONS]";
   out << "\n## `rigflow " << name << "`\n\n" << command.get_description() << "\n\n```\n" << usage << "\n```\n";
+  for (const auto& alias : command.get_aliases()) out << "\nAlso `rigflow " << alias << "`.\n";
   if (options.empty()) return;
   out << "\n| argument | takes | when | meaning |\n|---|---|---|---|\n";
   for (const CLI::Option* o : options) {
@@ -127,7 +128,7 @@ Action add_help_command(CLI::App& app) {
       return 0;
     }
     for (const CLI::App* sub : commands_of(app))
-      if (sub->get_name() == *command) {
+      if (sub->check_name(*command)) {  // its name or an alias (linearise)
         std::cout << sub->help(app.get_name());  // as `rigflow COMMAND --help` prints it
         return 0;
       }

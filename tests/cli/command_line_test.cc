@@ -16,10 +16,30 @@ std::vector<std::string> listed_commands() {
   bool in_list = false;
   for (std::string line; std::getline(lines, line);) {
     if (line.rfind("Subcommands:", 0) == 0) in_list = true;
-    else if (in_list && line.rfind("  ", 0) == 0 && line[2] != ' ') names.push_back(line.substr(2, line.find(' ', 2) - 2));
+    else if (in_list && line.rfind("  ", 0) == 0 && line[2] != ' ')  // "  linearize, linearise   Linearise ..."
+      names.push_back(line.substr(2, line.find_first_of(", ", 2) - 2));
     else if (in_list && !line.empty()) in_list = false;
   }
   return names;
+}
+
+// Issue 20: the version with the git revision, the British alias, help for a command.
+TEST(CommandLine, VersionAliasAndHelpAnswer) {
+  const CommandResult version = run_rigflow("--version");
+  EXPECT_EQ(version.exit_code, 0);
+  EXPECT_EQ(version.out.rfind("rigflow 0.", 0), 0u) << version.out;
+  EXPECT_NE(version.out.find("(git "), std::string::npos) << version.out;
+  const CommandResult alias = run_rigflow("linearise " + source_path("diagrams/tlip_momentum.yaml") + " --block plant");
+  EXPECT_EQ(alias.exit_code, 0) << alias.err;
+  EXPECT_EQ(alias.out, run_rigflow("linearize " + source_path("diagrams/tlip_momentum.yaml") + " --block plant").out);
+  const CommandResult help = run_rigflow("help linearise");
+  EXPECT_EQ(help.exit_code, 0) << help.err;
+  EXPECT_NE(help.out.find("Usage: "), std::string::npos);
+  EXPECT_NE(help.out.find("--block"), std::string::npos) << help.out;
+  EXPECT_EQ(run_rigflow("help").exit_code, 0);
+  const CommandResult run_help = run_rigflow("help run");
+  EXPECT_EQ(run_help.exit_code, 0);
+  EXPECT_NE(run_help.out.find("--out"), std::string::npos) << run_help.out;
 }
 
 TEST(CommandLine, AMisspeltCommandIsNamedWithTheClosest) {

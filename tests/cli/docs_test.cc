@@ -54,7 +54,7 @@ TEST(Docs, CommandLineReferenceIsUpToDate) {
   std::getline(lines, line);
   int commands = 0;
   while (std::getline(lines, line) && line.rfind("  ", 0) == 0) {
-    const std::string name = line.substr(2, line.find(' ', 2) - 2);
+    const std::string name = line.substr(2, line.find_first_of(", ", 2) - 2);  // "  linearize, linearise  ..."
     ++commands;
     const size_t begin = doc.find("\n## `rigflow " + name + "`\n");
     ASSERT_NE(begin, std::string::npos) << name;
