@@ -24,6 +24,7 @@
 
 #include "blocks/standard_blocks.h"
 #include "framework/block_evaluator.h"
+#include "framework/cli/command_registry.h"
 #include "framework/cli/commands.h"
 #include "framework/cli/loop_analysis.h"
 #include "framework/cli/operating_point.h"
@@ -99,7 +100,7 @@ Action add_analyze_command(CLI::App& app) {
                   "operating point of the loops: end (the state the run reaches at t_end) or initial")
       ->check(CLI::IsMember({"end", "initial"}));
   return [file, json, overlays, nyquist_csv, open_at, at]() {
-    CompiledDiagram compiled(build_diagram(load_diagram_with_overlays(*file, *overlays, {}, standard_registry()), standard_registry()));
+    CompiledDiagram compiled(build_diagram(load_diagram_with_overlays(*file, *overlays, {}, command_registry()), command_registry()));
     const Diagram& d = compiled.diagram();
     std::vector<std::pair<std::string, std::string>> keys;  // JSON key, value
     std::ostringstream text;

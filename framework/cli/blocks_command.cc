@@ -2,7 +2,7 @@
 #include <iostream>
 
 #include "blocks/standard_blocks.h"
-#include "hwio/register.h"  // the hwio blocks belong to every command's registry
+#include "framework/cli/command_registry.h"
 #include "framework/cli/commands.h"
 
 namespace rigflow::cli {
@@ -71,9 +71,9 @@ Action add_blocks_command(CLI::App& app) {
   cmd->add_flag("--markdown", *markdown, "print docs/blocks.md");
   return [markdown]() {
     if (*markdown) {
-      print_markdown(hwio::standard_and_hwio_registry());
+      print_markdown(command_registry());
     } else {
-      print_text(hwio::standard_and_hwio_registry());
+      print_text(command_registry());
     }
     return 0;
   };

@@ -2,7 +2,7 @@
 #include <iostream>
 
 #include "blocks/standard_blocks.h"
-#include "hwio/register.h"  // the hwio blocks belong to every command's registry
+#include "framework/cli/command_registry.h"
 #include "framework/cli/commands.h"
 #include "framework/compiled_diagram.h"
 #include "framework/loader.h"
@@ -33,7 +33,7 @@ Action add_check_command(CLI::App& app) {
   cmd->add_option("FILE", *file, "diagram file")->required();
   cmd->add_flag("--json", *json, "machine-readable summary");
   return [file, json]() {
-    CompiledDiagram compiled(build_diagram(load_diagram_file(*file), hwio::standard_and_hwio_registry()));
+    CompiledDiagram compiled(build_diagram(load_diagram_file(*file), command_registry()));
     const Diagram& d = compiled.diagram();
     if (*json) {
       std::cout << "{\"name\": " << json_string(d.name) << ", \"blocks\": " << d.num_blocks()

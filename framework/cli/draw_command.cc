@@ -5,12 +5,12 @@
 #include <memory>
 
 #include "blocks/standard_blocks.h"
+#include "framework/cli/command_registry.h"
 #include "framework/cli/commands.h"
 #include "framework/draw/picture.h"
 #include "framework/draw/render.h"
 #include "framework/error.h"
 #include "framework/loader.h"
-#include "hwio/register.h"  // the hwio blocks belong to every command's registry
 
 namespace rigflow::cli {
 
@@ -40,7 +40,7 @@ Action add_draw_command(CLI::App& app) {
     options.format = draw::picture_format_for_path(o->out);  // before the work: a typo fails fast
     options.dpi = o->dpi;
     const DiagramSpec spec = load_diagram_file(o->file);
-    const Diagram diagram = build_diagram(spec, hwio::standard_and_hwio_registry());
+    const Diagram diagram = build_diagram(spec, command_registry());
     const draw::RenderedPicture picture = draw::render_picture(draw::describe_picture(spec, diagram), options);
     if (!picture.warnings.empty()) std::cerr << "rigflow draw: Graphviz: " << picture.warnings;
     std::ofstream out(o->out, std::ios::binary);

@@ -9,6 +9,7 @@
 #include <limits>
 #include <memory>
 
+#include "framework/cli/command_registry.h"
 #include "framework/cli/commands.h"
 #include "framework/cli/fit_experiments.h"
 #include "framework/cli/fit_replay.h"
@@ -60,7 +61,7 @@ void apply_bounds(const std::vector<std::string>& bounds, std::vector<fit::FitPa
 }
 
 int run_fit_command(const FitOptions& o) {
-  const BlockRegistry& registry = hwio::standard_and_hwio_registry();
+  const BlockRegistry& registry = command_registry();
   const DiagramSpec spec = load_diagram_with_overlays(o.diagram, o.overlays, parse_sets(o.sets), registry);
   std::string block;
   for (const auto& key : o.params) {

@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "blocks/standard_blocks.h"
+#include "framework/cli/command_registry.h"
 #include "framework/cli/commands.h"
 #include "framework/error.h"
 #include "framework/loader.h"
@@ -12,10 +13,10 @@
 namespace rigflow::cli {
 
 LoadedDiagram load_for_analysis(const std::string& file, const std::vector<std::string>& overlays) {
-  DiagramSpec spec = load_diagram_with_overlays(file, overlays, {}, standard_registry());
+  DiagramSpec spec = load_diagram_with_overlays(file, overlays, {}, command_registry());
   LoadedDiagram loaded;
   loaded.scope = spec.scope ? spec.scope : std::make_shared<Scope>();
-  loaded.compiled = std::make_unique<CompiledDiagram>(build_diagram(spec, standard_registry()));
+  loaded.compiled = std::make_unique<CompiledDiagram>(build_diagram(spec, command_registry()));
   return loaded;
 }
 

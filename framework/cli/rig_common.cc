@@ -1,5 +1,7 @@
 #include "framework/cli/rig_common.h"
 
+#include "framework/cli/command_registry.h"
+
 #include <signal.h>
 #include <time.h>
 
@@ -14,8 +16,8 @@ std::unique_ptr<CompiledDiagram> compile_for_rig(const std::string& path, const 
                                                  const std::vector<std::string>& overlays) {
   BuildOptions build;
   build.on_rig = true;
-  Diagram diagram = build_diagram(load_diagram_with_overlays(path, overlays, {}, hwio::standard_and_hwio_registry()),
-                                  hwio::standard_and_hwio_registry(), build);
+  Diagram diagram = build_diagram(load_diagram_with_overlays(path, overlays, {}, command_registry()),
+                                  command_registry(), build);
   CompileOptions compile;
   compile.replaced_blocks = hwio::bind_rig(rig, diagram, path);
   return std::make_unique<CompiledDiagram>(std::move(diagram), compile);
@@ -23,15 +25,15 @@ std::unique_ptr<CompiledDiagram> compile_for_rig(const std::string& path, const 
 
 std::unique_ptr<CompiledDiagram> compile_twin(const std::string& path, const hwio::RigSpec& rig,
                                               const std::vector<std::string>& overlays) {
-  Diagram diagram = build_diagram(load_diagram_with_overlays(path, overlays, {}, hwio::standard_and_hwio_registry()),
-                                  hwio::standard_and_hwio_registry());
+  Diagram diagram = build_diagram(load_diagram_with_overlays(path, overlays, {}, command_registry()),
+                                  command_registry());
   CompileOptions compile;
   compile.replaced_blocks = hwio::twin_replaced_blocks(rig, diagram, path);
   return std::make_unique<CompiledDiagram>(std::move(diagram), compile);
 }
 
 std::unique_ptr<CompiledDiagram> compile_for_emulator(const std::string& path, const hwio::RigSpec& rig) {
-  Diagram diagram = build_diagram(load_diagram_file(path), hwio::standard_and_hwio_registry());
+  Diagram diagram = build_diagram(load_diagram_file(path), command_registry());
   CompileOptions compile;
   compile.replaced_blocks = hwio::command_source_blocks(rig, diagram);
   hwio::check_rig_units(rig, diagram);

@@ -6,7 +6,7 @@
 #include <memory>
 
 #include "blocks/standard_blocks.h"
-#include "hwio/register.h"  // the hwio blocks belong to every command's registry
+#include "framework/cli/command_registry.h"
 #include "framework/cli/commands.h"
 #include "framework/cli/scope_pictures.h"
 #include "framework/compiled_diagram.h"
@@ -128,8 +128,8 @@ Action add_run_command(CLI::App& app) {
   cmd->add_flag("--json", o->json, "print statistics and the result path as JSON");
   return [o]() {
     Diagram diagram = build_diagram(load_diagram_with_overlays(o->file, o->overlays, parse_sets(o->sets),
-                                                               hwio::standard_and_hwio_registry()),
-                                    hwio::standard_and_hwio_registry());
+                                                               command_registry()),
+                                    command_registry());
     SimulationSpec& sim = diagram.simulation;
     if (o->t_end > 0) sim.t_end = o->t_end;
     if (!(sim.t_end > sim.t_start)) throw UserError("--t-end must be later than t_start");

@@ -2,9 +2,9 @@
 // (docs/yaml.md, "Editor support"); docs/schema/KIND.schema.json is this output.
 #include <iostream>
 
+#include "framework/cli/command_registry.h"
 #include "framework/cli/commands.h"
 #include "framework/cli/json_schema.h"
-#include "hwio/register.h"  // the hwio blocks belong to every command's registry
 
 namespace rigflow::cli {
 
@@ -17,7 +17,7 @@ Action add_schema_command(CLI::App& app) {
   return [kind]() {
     const Json schema = *kind == "rig"     ? rig_schema()
                         : *kind == "sweep" ? sweep_schema()
-                                           : diagram_schema(hwio::standard_and_hwio_registry());
+                                           : diagram_schema(command_registry());
     std::cout << schema.dump() << "\n";
     return 0;
   };

@@ -9,6 +9,7 @@
 #include <iostream>
 
 #include "blocks/standard_blocks.h"
+#include "framework/cli/command_registry.h"
 #include "framework/cli/commands.h"
 #include "framework/progress.h"
 #include "framework/sweep/sweep_runner.h"
@@ -43,7 +44,7 @@ Action add_sweep_command(CLI::App& app) {
   cmd->add_option("--out", options->out, "results CSV (default sweep.csv)");
   cmd->add_flag("--resume", options->resume, "keep the runs already in OUT.partial and do the rest");
   return [file, options]() {
-    const sweep::SweepSpec spec = sweep::load_sweep_file(*file, &standard_registry());
+    const sweep::SweepSpec spec = sweep::load_sweep_file(*file, &command_registry());
     std::signal(SIGINT, request_interrupt);
     std::signal(SIGTERM, request_interrupt);
     options->stop = &interrupt_requested;
@@ -56,7 +57,7 @@ Action add_sweep_command(CLI::App& app) {
       progress->update(static_cast<double>(done));
     };
     const auto started = std::chrono::steady_clock::now();
-    const sweep::SweepSummary summary = sweep::run_sweep(spec, standard_registry(), *options);
+    const sweep::SweepSummary summary = sweep::run_sweep(spec, command_registry(), *options);
     const std::chrono::duration<double> took = std::chrono::steady_clock::now() - started;
     progress->finish();
     if (summary.interrupted) {

@@ -24,7 +24,7 @@
 #include <mutex>
 #include <thread>
 
-#include "blocks/standard_blocks.h"
+#include "hwio/register.h"  // the registry of every command (framework/cli/command_registry.h)
 #include "framework/sweep/sweep_runner.h"
 
 namespace {
@@ -47,7 +47,7 @@ void serve(const rigflow::sweep::SweepSpec& spec, const std::vector<RunPoint>& r
   int open_requests = kRequestsInFlight;
   bool failed = false;
   std::vector<long> batch(kLargestBatch);
-  rigflow::sweep::SweepWorker worker(spec, rigflow::standard_registry());  // reused across batches
+  rigflow::sweep::SweepWorker worker(spec, rigflow::hwio::standard_and_hwio_registry());  // reused across batches
   while (open_requests > 0) {
     MPI_Status status;
     MPI_Recv(batch.data(), kLargestBatch, MPI_LONG, 0, kWork, MPI_COMM_WORLD, &status);
@@ -124,7 +124,7 @@ int coordinate(const rigflow::sweep::SweepSpec& spec, const std::vector<RunPoint
   };
   // Rank 0's own simulations, in a thread beside the coordinating loop (no MPI calls in it).
   auto simulate_here = [&]() {
-    rigflow::sweep::SweepWorker worker(spec, rigflow::standard_registry());
+    rigflow::sweep::SweepWorker worker(spec, rigflow::hwio::standard_and_hwio_registry());
     for (std::vector<long> one = take(1); !one.empty(); one = take(1)) {
       const long index = one.front();
       std::string row, error;
@@ -214,7 +214,7 @@ int main(int argc, char** argv) {
   int code = 0;
   try {
     app.parse(argc, argv);
-    const auto spec = rigflow::sweep::load_sweep_file(file, &rigflow::standard_registry());
+    const auto spec = rigflow::sweep::load_sweep_file(file, &rigflow::hwio::standard_and_hwio_registry());
     const auto runs = rigflow::sweep::expand_runs(spec);
     if (rank == 0) {
       code = coordinate(spec, runs, out, resume, ranks);
