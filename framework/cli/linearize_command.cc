@@ -9,6 +9,7 @@
 
 #include "framework/cli/commands.h"
 #include "framework/cli/operating_point.h"
+#include "framework/cli/pole_report.h"
 #include "framework/control/c2d.h"
 #include "framework/control/linearize.h"
 #include "framework/error.h"
@@ -47,8 +48,9 @@ Action add_linearize_command(CLI::App& app) {
   cmd->add_option("--input", o->inputs, "whole diagram: signal where an input is added, block[.port[i]] (repeatable)");
   cmd->add_option("--output", o->outputs, "whole diagram: signal read, block.port[i] (repeatable)");
   cmd->add_flag("--json", o->json,
-                "machine-readable result (keys A, B, C, D, x0, u0, y0; with --discrete also sample_period, method, "
-                "Ad, Bd, Cd, Dd)");
+                "machine-readable result (keys A, B, C, D, x0, u0, y0, poles, damping, natural_frequency, "
+                "time_constant, zeros, stability, verdict, unstable_poles; with --discrete also sample_period, method, "
+                "Ad, Bd, Cd, Dd and the discrete_ pole keys)");
   auto* discrete = cmd->add_option("--discrete", o->period, "also print the model discretised at this period (s)");
   cmd->add_option("--method", o->method, "discretisation for --discrete: zoh (default), tustin, or matched (pole-zero; one input, one output)")
       ->check(CLI::IsMember({"zoh", "tustin", "matched"}))
@@ -119,6 +121,10 @@ Action add_linearize_command(CLI::App& app) {
                   << "\", \"prewarp\": " << json_number(o->prewarp) << ", \"Ad\": " << json_matrix(discrete_model.A)
                   << ", \"Bd\": " << json_matrix(discrete_model.B) << ", \"Cd\": " << json_matrix(discrete_model.C)
                   << ", \"Dd\": " << json_matrix(discrete_model.D);
+      std::cout << pole_report_json({model.A, model.B, model.C, model.D});
+      if (discretise)
+        std::cout << pole_report_json(
+            {discrete_model.A, discrete_model.B, discrete_model.C, discrete_model.D, o->period}, "discrete_");
       std::cout << "}\n";
       return 0;
     }
@@ -132,6 +138,7 @@ Action add_linearize_command(CLI::App& app) {
     print_matrix("B", model.B);
     print_matrix("C", model.C);
     print_matrix("D", model.D);
+    print_pole_report(std::cout, {model.A, model.B, model.C, model.D});
     if (discretise) {
       std::cout << "discrete model, sample period " << o->period << " s, "
                 << (o->method == "zoh" ? std::string("zero-order hold") : o->method == "tustin" ? "Tustin" : "matched pole-zero")
@@ -141,6 +148,7 @@ Action add_linearize_command(CLI::App& app) {
       print_matrix("Bd", discrete_model.B);
       print_matrix("Cd", discrete_model.C);
       print_matrix("Dd", discrete_model.D);
+      print_pole_report(std::cout, {discrete_model.A, discrete_model.B, discrete_model.C, discrete_model.D, o->period});
     }
     return 0;
   };
