@@ -14,8 +14,12 @@
 //   - the loops opened at each --open-at SIGNAL, or without it at every continuous pid's output:
 //     gain, phase and delay margins with their crossovers, Ms, Mt and the bandwidth
 //     (framework/cli/loop_analysis.h), from the diagram linearised at the state it reaches at
-//     t_end (--at end) or at its initial state (--at initial).
+//     t_end (--at end) or at its initial state (--at initial); --bode, --nyquist and --nichols
+//     draw them (framework/cli/loop_pictures.h);
+//   - with none of these, the feedback wires rigflow draw finds, as places to --open-at.
 #include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <map>
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -27,10 +31,12 @@
 #include "framework/cli/command_registry.h"
 #include "framework/cli/commands.h"
 #include "framework/cli/loop_analysis.h"
+#include "framework/cli/loop_pictures.h"
 #include "framework/cli/operating_point.h"
 #include "framework/compiled_diagram.h"
 #include "framework/control/describing_function.h"
 #include "framework/design.h"
+#include "framework/draw/picture.h"
 #include "framework/error.h"
 #include "framework/loader.h"
 #include "framework/overlay.h"
@@ -76,6 +82,31 @@ std::pair<double, double> saturation_limits(const Block& saturation, int element
   return {drive(-std::numeric_limits<double>::max()), drive(std::numeric_limits<double>::max())};
 }
 
+// With nothing else to report: the wires that close a loop (as rigflow draw marks them), each
+// source a signal to give --open-at.
+void name_feedback_loops(const DiagramSpec& spec, const Diagram& d, std::ostream& text,
+                         std::vector<std::pair<std::string, std::string>>& keys) {
+  std::vector<std::string> wires, signals;
+  for (const auto& wire : draw::describe_picture(spec, d).wires) {
+    if (!wire.feedback) continue;
+    wires.push_back(wire.text);
+    const std::string source = wire.text.substr(0, wire.text.find(" -> "));
+    if (std::find(signals.begin(), signals.end(), source) == signals.end()) signals.push_back(source);
+  }
+  text << "nothing to analyse: no lqr, estimator, switching design or continuous pid, and no --open-at.\n";
+  if (wires.empty()) {
+    text << "no feedback loop found: no wire closes a loop.\n";
+  } else {
+    text << "feedback loops found (the wires rigflow draw marks as feedback):\n";
+    for (const auto& wire : wires) text << "  " << wire << "\n";
+    text << "analyse one with";
+    for (const auto& signal : signals) text << (signal == signals.front() ? " " : ", or ") << "--open-at " << signal;
+    text << "\n";
+  }
+  keys.emplace_back("feedback_wires", json_strings(wires));
+  keys.emplace_back("open_at_candidates", json_strings(signals));
+}
+
 }  // namespace
 
 Action add_analyze_command(CLI::App& app) {
@@ -99,8 +130,19 @@ Action add_analyze_command(CLI::App& app) {
   cmd->add_option("--at", *at,
                   "operating point of the loops: end (the state the run reaches at t_end) or initial")
       ->check(CLI::IsMember({"end", "initial"}));
-  return [file, json, overlays, nyquist_csv, open_at, at]() {
-    CompiledDiagram compiled(build_diagram(load_diagram_with_overlays(*file, *overlays, {}, command_registry()), command_registry()));
+  auto pictures = std::make_shared<std::map<LoopPicture, std::string>>();
+  cmd->add_option_function<std::string>(
+      "--bode", [pictures](const std::string& f) { (*pictures)[LoopPicture::kBode] = f; },
+      "draw the Bode diagram of the loops analysed, margins marked (.png or .svg; .csv for the points)");
+  cmd->add_option_function<std::string>(
+      "--nyquist", [pictures](const std::string& f) { (*pictures)[LoopPicture::kNyquist] = f; },
+      "draw the Nyquist diagram of the loops analysed, with the unit circle and -1 (.png, .svg or .csv)");
+  cmd->add_option_function<std::string>(
+      "--nichols", [pictures](const std::string& f) { (*pictures)[LoopPicture::kNichols] = f; },
+      "draw the Nichols chart of the loops analysed (.png, .svg or .csv)");
+  return [file, json, overlays, nyquist_csv, open_at, at, pictures]() {
+    const DiagramSpec spec = load_diagram_with_overlays(*file, *overlays, {}, command_registry());
+    CompiledDiagram compiled(build_diagram(spec, command_registry()));
     const Diagram& d = compiled.diagram();
     std::vector<std::pair<std::string, std::string>> keys;  // JSON key, value
     std::ostringstream text;
@@ -243,7 +285,9 @@ Action add_analyze_command(CLI::App& app) {
                         supervisor->has_threshold ? json_number(supervisor->threshold) : "null");
       if (supervisor->has_threshold) text << "  threshold = " << supervisor->threshold << "\n";
     }
-    analyze_loops(compiled, *open_at, *at == "end", text, keys);
+    const std::vector<AnalysedLoop> loops = analyze_loops(compiled, *open_at, *at == "end", text, keys);
+    for (const auto& [kind, picture] : *pictures) write_loop_picture(kind, loops, picture);
+    if (keys.empty()) name_feedback_loops(spec, d, text, keys);
     if (*json) {
       std::cout << "{";
       for (size_t i = 0; i < keys.size(); ++i)

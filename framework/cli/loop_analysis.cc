@@ -55,21 +55,27 @@ void check_signal(const Diagram& d, const std::string& signal) {
                     did_you_mean(name.substr(dot + 1), ports));
 }
 
-// The sensitivity at SIGNAL: linearize_diagram adds the perturbation d to the value the block
-// computes and reads the signal after it, so the transfer d -> signal is S = 1 / (1 + L).
-control::SensitivityModel sensitivity_at(const CompiledDiagram& compiled, const Eigen::VectorXd& x0,
-                                         const std::string& signal) {
+// The sensitivity at SIGNAL, every element: linearize_diagram adds the perturbation d to the
+// value the block computes and reads the signal after it, so the transfer d -> signal is
+// S = (I + L)^-1.
+control::LinearModel linearised_at(const CompiledDiagram& compiled, const Eigen::VectorXd& x0, const std::string& signal) {
   check_signal(compiled.diagram(), signal);
   control::LinearModel model;
   try {
     model = control::linearize_diagram(compiled, x0, {signal}, {signal}, compiled.diagram().simulation.t_start);
-  } catch (const std::invalid_argument& e) {
-    throw UserError(std::string("--open-at ") + signal + ": " + e.what());
+  } catch (const std::exception& e) {
+    throw UserError("--open-at " + signal + ": the linearisation failed: " + e.what());
   }
-  if (model.B.cols() != 1)
-    throw UserError("--open-at " + signal + ": the signal has " + std::to_string(model.B.cols()) +
-                    " elements; open the loop at one of them, " + signal + "[i] (MIMO loops are not analysed)");
-  return {model.A, model.B, model.C, model.D};
+  if (!model.A.allFinite() || !model.B.allFinite() || !model.C.allFinite() || !model.D.allFinite())
+    throw UserError("--open-at " + signal + ": the linearisation is not finite (a block's derivative or output is "
+                    "infinite or NaN near the operating point; try --at initial or --at end)");
+  return model;
+}
+
+// The diagonal element `element` of that model: the loop opened at one element with the others
+// closed, whose S is 1 / (1 + L_element).
+control::SensitivityModel element_of(const control::LinearModel& model, int element) {
+  return {model.A, model.B.col(element), model.C.row(element), model.D.block(element, element, 1, 1)};
 }
 
 // Six significant digits, for the text report.
@@ -83,18 +89,21 @@ std::string short_number(double value) {
 std::string frequency_text(double w) { return std::isfinite(w) ? " at " + short_number(w) + " rad/s" : ""; }
 
 // The margins of the loop opened at SIGNAL, as text and JSON keys loops.<signal>.*.
-void report_loop(const control::LoopMargins& m, const std::string& signal, std::ostream& text,
-                 std::vector<std::pair<std::string, std::string>>& keys) {
+void report_loop(const control::LoopMargins& m, const std::vector<double>& grid, const std::string& signal,
+                 std::ostream& text, std::vector<std::pair<std::string, std::string>>& keys) {
+  const std::string band = " on " + short_number(grid.front()) + " .. " + short_number(grid.back()) + " rad/s";
+  const std::string no_phase_crossover = "no gain margin: the phase of L never reaches -180 deg" + band;
+  const std::string no_gain_crossover = "no phase or delay margin: |L| never crosses 1" + band;
   if (std::isfinite(m.gain_margin))
     text << "  gain margin " << short_number(m.gain_margin) << " (" << short_number(m.gain_margin_db) << " dB)"
          << frequency_text(m.phase_crossover) << "\n";
   else
-    text << "  gain margin infinite (the phase never reaches -180 deg)\n";
+    text << "  " << no_phase_crossover << " (an infinite gain margin)\n";
   if (std::isfinite(m.phase_margin))
     text << "  phase margin " << short_number(m.phase_margin) << " deg" << frequency_text(m.gain_crossover)
          << "; delay margin " << short_number(m.delay_margin) << " s\n";
   else
-    text << "  phase margin infinite (|L| never crosses 1)\n";
+    text << "  " << no_gain_crossover << " (infinite margins)\n";
   text << "  Ms = " << short_number(m.sensitivity_peak) << frequency_text(m.sensitivity_peak_frequency)
        << ", Mt = " << short_number(m.complementary_sensitivity_peak)
        << frequency_text(m.complementary_sensitivity_peak_frequency) << "; bandwidth "
@@ -112,6 +121,9 @@ void report_loop(const control::LoopMargins& m, const std::string& signal, std::
   keys.emplace_back(key + "complementary_sensitivity_peak_frequency",
                     json_number(m.complementary_sensitivity_peak_frequency));
   keys.emplace_back(key + "bandwidth", json_number(m.bandwidth));
+  if (!std::isfinite(m.gain_margin)) keys.emplace_back(key + "gain_margin_note", json_string(no_phase_crossover));
+  if (!std::isfinite(m.phase_margin)) keys.emplace_back(key + "phase_margin_note", json_string(no_gain_crossover));
+  keys.emplace_back(key + "frequency_band", json_vector(Eigen::Vector2d(grid.front(), grid.back())));
   keys.emplace_back(key + "gain_crossovers", json_vector(Eigen::Map<const Eigen::VectorXd>(
                                                  m.gain_crossovers.data(), m.gain_crossovers.size())));
   keys.emplace_back(key + "phase_crossovers", json_vector(Eigen::Map<const Eigen::VectorXd>(
@@ -122,8 +134,9 @@ void report_loop(const control::LoopMargins& m, const std::string& signal, std::
 
 // The loops: every --open-at signal (errors for a signal on no loop), or else the output of
 // every continuous pid (a note for one whose loop is open at the operating point).
-void analyze_loops(const CompiledDiagram& compiled, const std::vector<std::string>& open_at, bool at_end,
-                   std::ostream& text, std::vector<std::pair<std::string, std::string>>& keys) {
+std::vector<AnalysedLoop> analyze_loops(const CompiledDiagram& compiled, const std::vector<std::string>& open_at,
+                                        bool at_end, std::ostream& text,
+                                        std::vector<std::pair<std::string, std::string>>& keys) {
   const Diagram& d = compiled.diagram();
   std::vector<std::string> signals = open_at;
   const bool automatic = open_at.empty();
@@ -137,24 +150,39 @@ void analyze_loops(const CompiledDiagram& compiled, const std::vector<std::strin
     }
     signals.push_back(d.block(b).name() + ".u");
   }
-  if (signals.empty()) return;
+  std::vector<AnalysedLoop> analysed;
+  if (signals.empty()) return analysed;
   const Eigen::VectorXd x0 = operating_state(compiled, at_end);
   const std::string where = at_end ? "the state at t_end = " + short_number(d.simulation.t_end) + " s"
                                    : "the initial state";
-  for (const auto& signal : signals) {
-    const control::SensitivityModel S = sensitivity_at(compiled, x0, signal);
-    if (control::loop_is_open(S)) {
-      const std::string why = "the loop gain is zero at the operating point: the signal is on no feedback loop, "
-                              "or a block on the loop has zero slope there (a pid or saturation at its limit, a "
-                              "quantizer) or holds a sampled value (a discrete block)";
-      if (!automatic) throw UserError("--open-at " + signal + ": " + why + "; at " + where);
-      text << "loop at " << signal << ": not analysed; " << why << "\n";
-      keys.emplace_back("loops." + signal + ".not_analysed", json_string(why));
-      continue;
+  for (const auto& requested : signals) {
+    const control::LinearModel model = linearised_at(compiled, x0, requested);
+    const int width = static_cast<int>(model.B.cols());
+    if (width > 1) {
+      text << "signal " << requested << " has " << width << " elements: loop-at-a-time margins, each element "
+           << "opened with the others closed\n";
+      keys.emplace_back("loops." + requested + ".loop_at_a_time", json_number(width));
     }
-    text << "loop opened at " << signal << " (L = 1/S - 1, linearised at " << where << "):\n";
-    report_loop(control::margins_from_sensitivity(S), signal, text, keys);
+    for (int element = 0; element < width; ++element) {
+      const std::string signal = width > 1 ? requested + "[" + std::to_string(element) + "]" : requested;
+      const control::SensitivityModel S = element_of(model, element);
+      if (control::loop_is_open(S)) {
+        const std::string why =
+            "the loop gain is zero at the operating point: the signal is on no feedback loop, or a block on the loop "
+            "has zero slope there (a pid or saturation at its limit, a quantizer) or holds a sampled value (a "
+            "discrete block)";
+        if (!automatic && width == 1) throw UserError("--open-at " + signal + ": " + why + "; at " + where);
+        text << "loop at " << signal << ": not analysed; " << why << "\n";
+        keys.emplace_back("loops." + signal + ".not_analysed", json_string(why));
+        continue;
+      }
+      text << "loop opened at " << signal << " (L = 1/S - 1, linearised at " << where << "):\n";
+      AnalysedLoop loop{signal, S, control::margins_from_sensitivity(S)};
+      report_loop(loop.margins, control::loop_grid(S), signal, text, keys);
+      analysed.push_back(std::move(loop));
+    }
   }
+  return analysed;
 }
 
 }  // namespace rigflow::cli

@@ -1,7 +1,9 @@
 #include "framework/control/loop_margins.h"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
@@ -73,15 +75,41 @@ int grid_points(double w_min, double w_max) {
   return std::max(1000, static_cast<int>(std::ceil(200.0 * std::log10(w_max / w_min))) + 1);
 }
 
+std::vector<double> adaptive_grid(const Eigen::VectorXcd& roots) {
+  const auto [w_min, w_max] = frequency_band(roots);
+  const int points = grid_points(w_min, w_max);
+  std::vector<double> grid(points);
+  for (int i = 0; i < points; ++i) grid[i] = w_min * std::pow(w_max / w_min, static_cast<double>(i) / (points - 1));
+  for (Eigen::Index r = 0; r < roots.size(); ++r) {
+    const double wn = std::abs(roots[r]);
+    if (!(wn > w_min && wn < w_max)) continue;
+    const double zeta = std::abs(roots[r].real()) / wn;
+    if (zeta >= 0.05) continue;
+    const double step = std::max(zeta, 4e-6) * wn / 4;
+    for (int k = -20; k <= 20; ++k)
+      if (wn + k * step > 0) grid.push_back(wn + k * step);
+  }
+  std::sort(grid.begin(), grid.end());
+  grid.erase(std::unique(grid.begin(), grid.end()), grid.end());
+  return grid;
+}
+
 LoopMargins loop_margins(const FrequencyResponse& loop, double w_min, double w_max, int points) {
   if (!(w_min > 0 && w_max > w_min && std::isfinite(w_max)) || points < 2)
     throw std::invalid_argument("loop margins: need 0 < w_min < w_max < inf and at least 2 frequencies");
-  std::vector<double> w(points);
+  std::vector<double> grid(points);
+  for (int i = 0; i < points; ++i) grid[i] = w_min * std::pow(w_max / w_min, static_cast<double>(i) / (points - 1));
+  return loop_margins(loop, grid);
+}
+
+LoopMargins loop_margins(const FrequencyResponse& loop, const std::vector<double>& grid) {
+  const int points = static_cast<int>(grid.size());
+  if (points < 2 || !(grid.front() > 0) || !std::isfinite(grid.back()) ||
+      !std::is_sorted(grid.begin(), grid.end(), std::less_equal<double>()))
+    throw std::invalid_argument("loop margins: need at least 2 ascending positive finite frequencies");
+  const std::vector<double>& w = grid;
   std::vector<std::complex<double>> L(points);
-  for (int i = 0; i < points; ++i) {
-    w[i] = w_min * std::pow(w_max / w_min, static_cast<double>(i) / (points - 1));
-    L[i] = loop(w[i]);
-  }
+  for (int i = 0; i < points; ++i) L[i] = loop(w[i]);
   LoopMargins m{};
   m.gain_margin = kInf, m.gain_margin_db = kInf, m.phase_crossover = kNaN;
   m.phase_margin = kInf, m.gain_crossover = kNaN, m.delay_margin = kInf;
@@ -165,13 +193,19 @@ void check_siso(const SensitivityModel& S) {
 
 }  // namespace
 
+std::complex<double> loop_response(const SensitivityModel& S, double w) {
+  return 1.0 / siso_response(S.A, S.B, S.C, S.D, {0.0, w}) - 1.0;
+}
+
+std::vector<double> loop_grid(const SensitivityModel& S) {
+  check_siso(S);
+  return adaptive_grid(model_roots(S));
+}
+
 LoopMargins margins_from_sensitivity(const SensitivityModel& S) {
   check_siso(S);
-  const auto [w_min, w_max] = frequency_band(model_roots(S));
-  const FrequencyResponse loop = [&](double w) {
-    return 1.0 / siso_response(S.A, S.B, S.C, S.D, {0.0, w}) - 1.0;
-  };
-  return loop_margins(loop, w_min, w_max, grid_points(w_min, w_max));
+  const FrequencyResponse loop = [&](double w) { return loop_response(S, w); };
+  return loop_margins(loop, loop_grid(S));
 }
 
 bool loop_is_open(const SensitivityModel& S) {

@@ -41,6 +41,8 @@ struct LoopMargins {
 // integrator, L(0) infinite, gives T(0) = 1). Throws std::invalid_argument for a bad band or
 // fewer than 2 points.
 LoopMargins loop_margins(const FrequencyResponse& loop, double w_min, double w_max, int points);
+// The same on a grid of ascending positive frequencies (at least 2).
+LoopMargins loop_margins(const FrequencyResponse& loop, const std::vector<double>& grid);
 
 // The band that adapts to a model: [0.01 x the smallest, 100 x the largest] nonzero magnitude of
 // `roots` (poles and zeros); [0.01, 100] rad/s if there is none.
@@ -48,6 +50,12 @@ std::pair<double, double> frequency_band(const Eigen::VectorXcd& roots);
 
 // Grid size for a band: 200 points a decade, at least 1000.
 int grid_points(double w_min, double w_max);
+
+// The grid for a model with these poles and zeros: grid_points log-spaced over frequency_band,
+// and around every lightly damped root (damping |zeta| < 0.05, natural frequency wn in the band)
+// 41 more points spaced zeta wn / 4 apart (at least 1e-6 wn), so that a resonance narrower than
+// the log spacing (1.2 %) has its peak and both of its crossings of |L| = 1 between grid points.
+std::vector<double> adaptive_grid(const Eigen::VectorXcd& roots);
 
 // The loop seen from a signal of a closed loop, given the linear model of the sensitivity
 // S(s) = C (sI - A)^-1 B + D from an additive perturbation d at the signal to the signal itself
@@ -58,6 +66,11 @@ struct SensitivityModel {
   Eigen::MatrixXd A, B, C, D;  // SISO
 };
 LoopMargins margins_from_sensitivity(const SensitivityModel& S);
+
+// L(jw) = 1 / S(jw) - 1 of that model, and the grid margins_from_sensitivity evaluates it on
+// (adaptive_grid of the closed-loop poles and the zeros of S), for pictures of the loop.
+std::complex<double> loop_response(const SensitivityModel& S, double w);
+std::vector<double> loop_grid(const SensitivityModel& S);
 
 // True if the model's L is zero at every frequency of its band (the signal is on no loop, or a
 // limited block holds the loop open at the operating point): |S(jw) - 1| <= 1e-9 everywhere.

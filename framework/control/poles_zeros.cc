@@ -74,8 +74,10 @@ std::vector<std::complex<double>> defective(const Eigen::MatrixXd& A, const std:
 std::string pole_text(std::complex<double> p) {
   std::ostringstream out;
   out.precision(6);
-  if (p.real() >= 0) out << "+";
-  out << p.real();
+  // A part below 1e-12 of the whole is rounding (a pole on the imaginary axis): written as 0.
+  const double real = std::abs(p.real()) <= 1e-12 * std::abs(p) ? 0.0 : p.real();
+  if (real >= 0) out << "+";
+  out << real;
   if (p.imag() != 0) out << " ± " << std::abs(p.imag()) << "i";
   return out.str();
 }

@@ -11,7 +11,7 @@
 #include "tests/support/test_support.h"
 
 namespace rigflow::testing {
-namespace {
+namespace every_command_test {
 
 // A block of each group, wired into one loop: ref -> controller -> lag -> motor -> encoder ->
 // controller, with the other blocks hanging off the motor's angle.
@@ -100,5 +100,5 @@ TEST(EveryCommand, CheckRunLinearizeTrimAnalyzeDrawAndSweepAcceptEveryGroup) {
   EXPECT_TRUE(std::filesystem::exists(dir / "every_group.png"));  // the scope drew at the end of the run
 }
 
-}  // namespace
+}  // namespace every_command_test
 }  // namespace rigflow::testing

@@ -2,6 +2,8 @@
 // margins"). Each loop is given as its frequency response L(jw), written out directly.
 #include "framework/control/loop_margins.h"
 
+#include <Eigen/Eigenvalues>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -157,6 +159,39 @@ TEST(LoopMargins, BandAdaptsToPolesAndZeros) {
   EXPECT_DOUBLE_EQ(low, 0.005);
   EXPECT_DOUBLE_EQ(high, 500.0);
   EXPECT_EQ(frequency_band(Eigen::VectorXcd::Zero(2)), std::make_pair(0.01, 100.0));
+}
+
+// A lightly damped resonance poking above |L| = 1 for 0.11 % of its frequency, less than the
+// 1.2 % spacing of the log grid: L = k w0^2 / (s^2 + 2 zeta w0 s + w0^2), zeta = 5e-4, w0 = 10,
+// k = 0.0015 (peak k / 2 zeta = 1.5). |L| = 1 where, with x = w^2,
+//   x^2 - 2 w0^2 (1 - 2 zeta^2) x + w0^4 (1 - k^2) = 0,
+// two roots 0.11 % apart; arg L = -atan2(2 zeta w0 w, w0^2 - w^2), PM = 180 + arg L. The model is
+// S = 1 / (1 + L) = 1 - k w0^2 / (s^2 + 2 zeta w0 s + w0^2 (1 + k)), in controllable form.
+TEST(LoopMargins, GridRefinedAroundALightlyDampedResonanceFindsBothCrossings) {
+  const double zeta = 5e-4, w0 = 10, k = 0.0015;
+  SensitivityModel S;
+  S.A = (Eigen::MatrixXd(2, 2) << 0, 1, -w0 * w0 * (1 + k), -2 * zeta * w0).finished();
+  S.B = (Eigen::MatrixXd(2, 1) << 0, 1).finished();
+  S.C = (Eigen::MatrixXd(1, 2) << -k * w0 * w0, 0).finished();
+  S.D = Eigen::MatrixXd::Ones(1, 1);
+  const double a = 1 - 2 * zeta * zeta, root = std::sqrt(a * a - (1 - k * k));
+  const double w_low = w0 * std::sqrt(a - root), w_high = w0 * std::sqrt(a + root);
+  const LoopMargins m = margins_from_sensitivity(S);
+  ASSERT_EQ(m.gain_crossovers.size(), 2u);
+  EXPECT_NEAR(m.gain_crossovers[0], w_low, 1e-9);
+  EXPECT_NEAR(m.gain_crossovers[1], w_high, 1e-9);
+  const double pm_high = 180 - std::atan2(2 * zeta * w0 * w_high, w0 * w0 - w_high * w_high) * kDegrees;
+  EXPECT_NEAR(m.gain_crossover, w_high, 1e-9);
+  EXPECT_NEAR(m.phase_margin, pm_high, 1e-6);
+  // The refinement is what finds them: the plain log grid has no point between the crossings.
+  // (Its band: the closed-loop poles and the poles of L, as margins_from_sensitivity takes them.)
+  const std::complex<double> pole_of_L(-zeta * w0, w0 * std::sqrt(1 - zeta * zeta));
+  Eigen::VectorXcd roots(4);
+  roots << S.A.eigenvalues(), pole_of_L, std::conj(pole_of_L);
+  const auto band = frequency_band(roots);
+  const LoopMargins plain = loop_margins([&](double w) { return loop_response(S, w); }, band.first, band.second,
+                                         grid_points(band.first, band.second));
+  EXPECT_TRUE(plain.gain_crossovers.empty());
 }
 
 }  // namespace
