@@ -4,11 +4,13 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <sstream>
 
 #include "blocks/standard_blocks.h"
 #include "framework/cli/command_registry.h"
 #include "framework/cli/commands.h"
 #include "framework/cli/scope_pictures.h"
+#include "framework/cli/step_metrics_report.h"
 #include "framework/compiled_diagram.h"
 #include "framework/csv_writer.h"
 #include "framework/loader.h"
@@ -30,6 +32,7 @@ struct RunOptions {
   std::string out = "results.csv";
   std::string plot;
   bool stats = false, json = false;
+  MetricsRequest metrics;
 };
 
 
@@ -126,6 +129,20 @@ Action add_run_command(CLI::App& app) {
   cmd->add_option("--plot", o->plot, "also draw every logged port into this .png or .svg (one subplot each)");
   cmd->add_flag("--stats", o->stats, "print solver statistics");
   cmd->add_flag("--json", o->json, "print statistics and the result path as JSON");
+  auto* metrics = cmd->add_option("--metrics", o->metrics.signal,
+                                  "step metrics of SIGNAL (block.port[i], one element): rise time, settling time, "
+                                  "overshoot, undershoot, peak (MATLAB stepinfo's definitions, docs/control.md)");
+  cmd->add_option("--metrics-reference", o->metrics.reference,
+                  "the reference SIGNAL: the step is where it first changes; the steady-state error is its last "
+                  "value less the signal's")
+      ->needs(metrics);
+  cmd->add_option("--settling-band", o->metrics.settling_band, "settling band as a fraction of the step (default 0.02)")
+      ->check(CLI::Range(1e-9, 1.0))
+      ->needs(metrics);
+  cmd->add_option_function<double>(
+         "--step-time", [o](double t) { o->metrics.step_time = t; },
+         "time of the step (s; default: where the reference changes, or the start)")
+      ->needs(metrics);
   return [o]() {
     Diagram diagram = build_diagram(load_diagram_with_overlays(o->file, o->overlays, parse_sets(o->sets),
                                                                command_registry()),
@@ -141,6 +158,8 @@ Action add_run_command(CLI::App& app) {
     const SimulationSpec settings = sim;
     if (!o->plot.empty() && !ends_with(o->plot, ".png") && !ends_with(o->plot, ".svg"))
       throw UserError("--plot " + o->plot + ": the picture's name must end in .png or .svg");
+    const bool want_metrics = !o->metrics.signal.empty();
+    const MetricsColumns metric_columns = want_metrics ? log_metrics_signals(diagram, o->metrics) : MetricsColumns{};
     const bool scopes = log_scope_inputs(diagram);
     CompiledDiagram compiled(std::move(diagram));
     Simulator simulator(compiled, settings);
@@ -160,7 +179,7 @@ Action add_run_command(CLI::App& app) {
       write_mat_file(o->out, table);
     } else {
       CsvWriter writer(o->out);
-      RunSink sink(writer, pictures ? &table : nullptr, progress, settings.t_start);
+      RunSink sink(writer, pictures || want_metrics ? &table : nullptr, progress, settings.t_start);
       simulator.run(sink);
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -178,6 +197,9 @@ Action add_run_command(CLI::App& app) {
       std::filesystem::remove(units_path);
     std::vector<std::string> drawn;
     if (pictures) drawn = draw_run_pictures(compiled, simulator, table, o->out, o->plot);
+    std::ostringstream metrics_text;
+    std::string metrics_json;
+    if (want_metrics) report_step_metrics(table, metric_columns, o->metrics, metrics_text, metrics_json);
     if (o->json) {
       std::cout << "{\"results\": " << json_string(o->out) << ", \"statistics\": ";
       print_statistics(simulator.statistics(), true, wall);
@@ -186,11 +208,13 @@ Action add_run_command(CLI::App& app) {
         for (size_t i = 0; i < drawn.size(); ++i) std::cout << (i ? ", " : "") << json_string(drawn[i]);
         std::cout << "]";
       }
+      if (want_metrics) std::cout << ", \"metrics\": " << metrics_json;
       std::cout << "}\n";
     } else {
       std::cout << "wrote " << o->out << "\n";
       for (const auto& picture : drawn) std::cout << "wrote " << picture << "\n";
       if (o->stats) print_statistics(simulator.statistics(), false, wall);
+      std::cout << metrics_text.str();
     }
     return 0;
   };
