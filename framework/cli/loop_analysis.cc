@@ -92,18 +92,18 @@ std::string frequency_text(double w) { return std::isfinite(w) ? " at " + short_
 void report_loop(const control::LoopMargins& m, const std::vector<double>& grid, const std::string& signal,
                  std::ostream& text, std::vector<std::pair<std::string, std::string>>& keys) {
   const std::string band = " on " + short_number(grid.front()) + " .. " + short_number(grid.back()) + " rad/s";
-  const std::string no_phase_crossover = "no gain margin: the phase of L never reaches -180 deg" + band;
-  const std::string no_gain_crossover = "no phase or delay margin: |L| never crosses 1" + band;
+  const std::string no_phase_crossover = "the phase of L never reaches -180 deg" + band + " (no phase crossover)";
+  const std::string no_gain_crossover = "|L| never crosses 1" + band + " (no gain crossover)";
   if (std::isfinite(m.gain_margin))
     text << "  gain margin " << short_number(m.gain_margin) << " (" << short_number(m.gain_margin_db) << " dB)"
          << frequency_text(m.phase_crossover) << "\n";
   else
-    text << "  " << no_phase_crossover << " (an infinite gain margin)\n";
+    text << "  gain margin infinite: " << no_phase_crossover << "\n";
   if (std::isfinite(m.phase_margin))
     text << "  phase margin " << short_number(m.phase_margin) << " deg" << frequency_text(m.gain_crossover)
          << "; delay margin " << short_number(m.delay_margin) << " s\n";
   else
-    text << "  " << no_gain_crossover << " (infinite margins)\n";
+    text << "  phase and delay margins infinite: " << no_gain_crossover << "\n";
   text << "  Ms = " << short_number(m.sensitivity_peak) << frequency_text(m.sensitivity_peak_frequency)
        << ", Mt = " << short_number(m.complementary_sensitivity_peak)
        << frequency_text(m.complementary_sensitivity_peak_frequency) << "; bandwidth "

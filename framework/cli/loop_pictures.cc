@@ -13,7 +13,7 @@
 #include "framework/plot/figure.h"
 
 namespace rigflow::cli {
-namespace {
+namespace loop_pictures_detail {
 
 constexpr double kDegrees = 180.0 / std::numbers::pi;
 constexpr double kNyquistView = 5.5;  // |L| shown on the Nyquist plot
@@ -153,12 +153,12 @@ void write_points(const std::vector<AnalysedLoop>& loops, const std::vector<Loop
   if (!out) throw UserError("analyze: cannot write '" + file + "'");
 }
 
-}  // namespace
+}  // namespace loop_pictures_detail
 
 std::vector<double> unwrapped_phase_degrees(const std::vector<std::complex<double>>& values) {
   std::vector<double> phase;
   for (const auto& v : values) {
-    double p = std::arg(v) * kDegrees;
+    double p = std::arg(v) * loop_pictures_detail::kDegrees;
     if (phase.empty()) {
       if (p > 90) p -= 360;
     } else {
@@ -171,18 +171,18 @@ std::vector<double> unwrapped_phase_degrees(const std::vector<std::complex<doubl
 }
 
 void write_loop_picture(LoopPicture kind, const std::vector<AnalysedLoop>& loops, const std::string& file) {
-  const std::string ext = extension_of(file);
+  const std::string ext = loop_pictures_detail::extension_of(file);
   const char* option = kind == LoopPicture::kBode ? "--bode" : kind == LoopPicture::kNyquist ? "--nyquist" : "--nichols";
   if (ext != ".png" && ext != ".svg" && ext != ".csv")
     throw UserError(std::string("analyze ") + option + " " + file + ": the picture must be .png or .svg (or .csv for the points)");
   if (loops.empty())
     throw UserError(std::string("analyze ") + option + ": no loop was analysed to draw (give --open-at SIGNAL)");
-  std::vector<LoopCurve> curves;
-  for (const auto& loop : loops) curves.push_back(curve_of(loop));
-  if (ext == ".csv") return write_points(loops, curves, file);
-  const plot::Figure figure = kind == LoopPicture::kBode      ? bode(loops, curves)
-                              : kind == LoopPicture::kNyquist ? nyquist(loops, curves)
-                                                              : nichols(loops, curves);
+  std::vector<loop_pictures_detail::LoopCurve> curves;
+  for (const auto& loop : loops) curves.push_back(loop_pictures_detail::curve_of(loop));
+  if (ext == ".csv") return loop_pictures_detail::write_points(loops, curves, file);
+  const plot::Figure figure = kind == LoopPicture::kBode      ? loop_pictures_detail::bode(loops, curves)
+                              : kind == LoopPicture::kNyquist ? loop_pictures_detail::nyquist(loops, curves)
+                                                              : loop_pictures_detail::nichols(loops, curves);
   figure.save(file, kind == LoopPicture::kBode ? 1000 : 800, kind == LoopPicture::kBode ? 700 : 700);
 }
 

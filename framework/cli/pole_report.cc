@@ -9,7 +9,7 @@
 #include "framework/control/poles_zeros.h"
 
 namespace rigflow::cli {
-namespace {
+namespace pole_report_detail {
 
 std::string complex_list_json(const std::vector<std::complex<double>>& values) {
   std::string text = "[";
@@ -50,7 +50,7 @@ const char* stability_word(control::Stability s) {
   return s == control::Stability::kStable ? "stable" : s == control::Stability::kMarginal ? "marginal" : "unstable";
 }
 
-}  // namespace
+}  // namespace pole_report_detail
 
 void print_pole_report(std::ostream& out, const ModelMatrices& model) {
   const control::PoleReport report = control::describe_poles(model.A, model.sample_period);
@@ -64,12 +64,12 @@ void print_pole_report(std::ostream& out, const ModelMatrices& model) {
     pole.precision(6);
     pole << p.pole.real();
     if (p.pole.imag() != 0) pole << (p.pole.imag() > 0 ? " + " : " - ") << std::abs(p.pole.imag()) << "i";
-    out << "  " << std::setw(30) << pole.str() << std::setw(14) << cell(p.damping) << std::setw(16)
-        << cell(p.natural_frequency) << std::setw(14) << cell(p.time_constant) << (discrete ? cell(p.magnitude) : "")
+    out << "  " << std::setw(30) << pole.str() << std::setw(14) << pole_report_detail::cell(p.damping) << std::setw(16)
+        << pole_report_detail::cell(p.natural_frequency) << std::setw(14) << pole_report_detail::cell(p.time_constant) << (discrete ? pole_report_detail::cell(p.magnitude) : "")
         << "\n";
   }
   out << std::right;
-  const Zeros zeros = zeros_of(model);
+  const pole_report_detail::Zeros zeros = pole_report_detail::zeros_of(model);
   out << "transmission zeros (between the chosen inputs and outputs): ";
   if (!zeros.note.empty()) {
     out << zeros.note << "\n";
@@ -92,15 +92,15 @@ std::string pole_report_json(const ModelMatrices& model, const std::string& pref
   std::vector<std::complex<double>> poles;
   for (const auto& p : report.poles) poles.push_back(p.pole);
   const auto key = [&](const std::string& name) { return ", " + json_string(prefix + name) + ": "; };
-  std::string text = key("poles") + complex_list_json(poles) +
-                     key("damping") + numbers_json(report.poles, &control::PoleDescription::damping) +
-                     key("natural_frequency") + numbers_json(report.poles, &control::PoleDescription::natural_frequency) +
-                     key("time_constant") + numbers_json(report.poles, &control::PoleDescription::time_constant);
-  const Zeros zeros = zeros_of(model);
-  text += key("zeros") + (zeros.note.empty() ? complex_list_json(zeros.values) : "null");
+  std::string text = key("poles") + pole_report_detail::complex_list_json(poles) +
+                     key("damping") + pole_report_detail::numbers_json(report.poles, &control::PoleDescription::damping) +
+                     key("natural_frequency") + pole_report_detail::numbers_json(report.poles, &control::PoleDescription::natural_frequency) +
+                     key("time_constant") + pole_report_detail::numbers_json(report.poles, &control::PoleDescription::time_constant);
+  const pole_report_detail::Zeros zeros = pole_report_detail::zeros_of(model);
+  text += key("zeros") + (zeros.note.empty() ? pole_report_detail::complex_list_json(zeros.values) : "null");
   if (!zeros.note.empty()) text += key("zeros_note") + json_string(zeros.note);
-  text += key("stability") + json_string(stability_word(report.stability)) + key("verdict") +
-          json_string(report.verdict) + key("unstable_poles") + complex_list_json(report.unstable_poles);
+  text += key("stability") + json_string(pole_report_detail::stability_word(report.stability)) + key("verdict") +
+          json_string(report.verdict) + key("unstable_poles") + pole_report_detail::complex_list_json(report.unstable_poles);
   return text;
 }
 

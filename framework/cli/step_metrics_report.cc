@@ -10,7 +10,7 @@
 #include "framework/error.h"
 
 namespace rigflow::cli {
-namespace {
+namespace step_metrics_report_detail {
 
 // The one element SIGNAL names, as a source of the built diagram.
 SignalSource resolve(const Diagram& d, const std::string& option, const std::string& signal) {
@@ -85,12 +85,12 @@ std::string number(double value) {
   return out.str();
 }
 
-}  // namespace
+}  // namespace step_metrics_report_detail
 
 MetricsColumns log_metrics_signals(Diagram& diagram, const MetricsRequest& request) {
   MetricsColumns columns;
-  columns.signal = append_logged(diagram, "--metrics", request.signal);
-  if (!request.reference.empty()) columns.reference = append_logged(diagram, "--metrics-reference", request.reference);
+  columns.signal = step_metrics_report_detail::append_logged(diagram, "--metrics", request.signal);
+  if (!request.reference.empty()) columns.reference = step_metrics_report_detail::append_logged(diagram, "--metrics-reference", request.reference);
   return columns;
 }
 
@@ -122,18 +122,18 @@ void report_step_metrics(const ResultTable& table, const MetricsColumns& columns
   } catch (const std::invalid_argument& e) {
     throw UserError("--metrics " + request.signal + ": " + e.what());
   }
-  text << "step metrics of " << request.signal << " (step at " << number(m.step_time) << " s, " << when << "; from "
-       << number(m.initial_value) << " to " << number(m.final_value) << ", the last sample):\n"
-       << "  rise time (10-90 %): " << number(m.rise_time) << " s\n"
-       << "  settling time (" << number(100 * request.settling_band) << " % band): " << number(m.settling_time)
+  text << "step metrics of " << request.signal << " (step at " << step_metrics_report_detail::number(m.step_time) << " s, " << when << "; from "
+       << step_metrics_report_detail::number(m.initial_value) << " to " << step_metrics_report_detail::number(m.final_value) << ", the last sample):\n"
+       << "  rise time (10-90 %): " << step_metrics_report_detail::number(m.rise_time) << " s\n"
+       << "  settling time (" << step_metrics_report_detail::number(100 * request.settling_band) << " % band): " << step_metrics_report_detail::number(m.settling_time)
        << " s\n"
-       << "  overshoot: " << number(m.overshoot) << " %, undershoot: " << number(m.undershoot) << " %\n"
-       << "  peak: " << number(m.peak) << " at " << number(m.peak_time) << " s after the step\n"
-       << "  settling min, max (from the rise on): " << number(m.settling_min) << ", " << number(m.settling_max)
+       << "  overshoot: " << step_metrics_report_detail::number(m.overshoot) << " %, undershoot: " << step_metrics_report_detail::number(m.undershoot) << " %\n"
+       << "  peak: " << step_metrics_report_detail::number(m.peak) << " at " << step_metrics_report_detail::number(m.peak_time) << " s after the step\n"
+       << "  settling min, max (from the rise on): " << step_metrics_report_detail::number(m.settling_min) << ", " << step_metrics_report_detail::number(m.settling_max)
        << "\n";
   if (m.steady_state_error)
     text << "  steady-state error (" << request.reference << " - " << request.signal
-         << ", last sample): " << number(*m.steady_state_error) << "\n";
+         << ", last sample): " << step_metrics_report_detail::number(*m.steady_state_error) << "\n";
   json = "{\"signal\": " + json_string(request.signal) + ", \"step_time\": " + json_number(m.step_time) +
          ", \"initial_value\": " + json_number(m.initial_value) + ", \"final_value\": " + json_number(m.final_value) +
          ", \"rise_time\": " + json_number(m.rise_time) + ", \"settling_time\": " + json_number(m.settling_time) +

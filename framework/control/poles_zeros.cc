@@ -9,7 +9,7 @@
 #include <stdexcept>
 
 namespace rigflow::control {
-namespace {
+namespace poles_zeros_detail {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -69,7 +69,7 @@ std::vector<std::complex<double>> defective(const Eigen::MatrixXd& A, const std:
   return growing;
 }
 
-}  // namespace
+}  // namespace poles_zeros_detail
 
 std::string pole_text(std::complex<double> p) {
   std::ostringstream out;
@@ -96,10 +96,10 @@ PoleReport describe_poles(const Eigen::MatrixXd& A, double sample_period) {
   const Eigen::VectorXcd eigenvalues = A.eigenvalues();
   double scale = 1;
   for (Eigen::Index i = 0; i < eigenvalues.size(); ++i) scale = std::max(scale, std::abs(eigenvalues[i]));
-  const double tolerance = kBoundaryTolerance * (discrete ? 1.0 : scale);
+  const double tolerance = poles_zeros_detail::kBoundaryTolerance * (discrete ? 1.0 : scale);
   for (Eigen::Index i = 0; i < eigenvalues.size(); ++i) {
-    report.poles.push_back(describe(eigenvalues[i], sample_period));
-    const double distance = outside(eigenvalues[i], sample_period);
+    report.poles.push_back(poles_zeros_detail::describe(eigenvalues[i], sample_period));
+    const double distance = poles_zeros_detail::outside(eigenvalues[i], sample_period);
     if (distance > tolerance) report.unstable_poles.push_back(eigenvalues[i]);
     else if (distance >= -tolerance) report.boundary_poles.push_back(eigenvalues[i]);
   }
@@ -107,21 +107,21 @@ PoleReport describe_poles(const Eigen::MatrixXd& A, double sample_period) {
     if (a.natural_frequency != b.natural_frequency) return a.natural_frequency < b.natural_frequency;
     return a.pole.imag() > b.pole.imag();
   });
-  const auto growing = defective(A, report.boundary_poles, tolerance);
+  const auto growing = poles_zeros_detail::defective(A, report.boundary_poles, tolerance);
   if (!report.unstable_poles.empty() || !growing.empty()) {
     report.stability = Stability::kUnstable;
     report.verdict = "unstable: ";
     if (!report.unstable_poles.empty())
-      report.verdict += count_text(report.unstable_poles.size(), region) + " (" + pole_list(report.unstable_poles) + ")";
+      report.verdict += poles_zeros_detail::count_text(report.unstable_poles.size(), region) + " (" + poles_zeros_detail::pole_list(report.unstable_poles) + ")";
     if (!growing.empty())
       report.verdict += std::string(report.unstable_poles.empty() ? "" : "; ") + "a repeated pole " + boundary +
                         " without as many eigenvectors, a mode growing like a power of t (" +
-                        pole_list(growing) + ", " + std::to_string(growing.size()) + " times)";
+                        poles_zeros_detail::pole_list(growing) + ", " + std::to_string(growing.size()) + " times)";
     report.unstable_poles.insert(report.unstable_poles.end(), growing.begin(), growing.end());
   } else if (!report.boundary_poles.empty()) {
     report.stability = Stability::kMarginal;
-    report.verdict = "marginal: " + count_text(report.boundary_poles.size(), boundary) + " (" +
-                     pole_list(report.boundary_poles) + "), none " + region;
+    report.verdict = "marginal: " + poles_zeros_detail::count_text(report.boundary_poles.size(), boundary) + " (" +
+                     poles_zeros_detail::pole_list(report.boundary_poles) + "), none " + region;
   } else {
     report.verdict = discrete ? "stable: every pole inside the unit circle" : "stable: every pole in the left half-plane";
   }

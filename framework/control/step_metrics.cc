@@ -6,7 +6,7 @@
 #include <stdexcept>
 
 namespace rigflow::control {
-namespace {
+namespace step_metrics_detail {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
@@ -24,7 +24,7 @@ size_t first_reaching(const std::vector<double>& y, size_t start, double level, 
   return y.size();
 }
 
-}  // namespace
+}  // namespace step_metrics_detail
 
 std::optional<double> first_change_time(const std::vector<double>& t, const std::vector<double>& reference) {
   for (size_t k = 1; k < reference.size() && k < t.size(); ++k)
@@ -51,10 +51,10 @@ StepMetrics step_metrics(const std::vector<double>& t, const std::vector<double>
 
   // Rise: the first passages of the two levels.
   const double low = m.initial_value + options.rise_low * size, high = m.initial_value + options.rise_high * size;
-  const size_t k_low = first_reaching(y, start, low, sign);
-  const size_t k_high = first_reaching(y, k_low, high, sign);
-  auto passage = [&](size_t k, double level) { return k == start ? t[k] : crossing(t, y, k, level); };
-  m.rise_time = m.settling_min = m.settling_max = kNaN;
+  const size_t k_low = step_metrics_detail::first_reaching(y, start, low, sign);
+  const size_t k_high = step_metrics_detail::first_reaching(y, k_low, high, sign);
+  auto passage = [&](size_t k, double level) { return k == start ? t[k] : step_metrics_detail::crossing(t, y, k, level); };
+  m.rise_time = m.settling_min = m.settling_max = step_metrics_detail::kNaN;
   if (k_high < y.size()) {
     m.rise_time = passage(k_high, high) - passage(k_low, low);
     const auto [lo, hi] = std::minmax_element(y.begin() + k_high, y.end());
@@ -72,8 +72,8 @@ StepMetrics step_metrics(const std::vector<double>& t, const std::vector<double>
       break;
     }
   if (last_outside == y.size()) m.settling_time = 0;
-  else if (last_outside + 1 == y.size()) m.settling_time = kNaN;
-  else m.settling_time = crossing(t, error, last_outside + 1, band) - step_time;
+  else if (last_outside + 1 == y.size()) m.settling_time = step_metrics_detail::kNaN;
+  else m.settling_time = step_metrics_detail::crossing(t, error, last_outside + 1, band) - step_time;
 
   // Peak in the step's direction, refined by a parabola through its neighbours.
   size_t k_peak = start;

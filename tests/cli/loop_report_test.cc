@@ -144,7 +144,7 @@ TEST(LoopReport, ServoMarginsAndBodePointsMatchSciPy) {
   const auto ref = servo_reference();
   const std::string csv = ::testing::TempDir() + "servo_bode.csv";
   const CommandResult result =
-      run_rigflow("analyze --json --at initial --open-at drive " + source_path(kStable) + " --bode " + csv);
+      run_rigflow("analyze " + source_path(kStable) + " --json --at initial --open-at drive --bode " + csv);
   ASSERT_EQ(result.exit_code, 0) << result.err;
   const auto& m = ref.at("margins/stable");
   const char* keys[] = {"gain_margin", "phase_crossover", "phase_margin", "gain_crossover", "delay_margin",
@@ -179,7 +179,7 @@ TEST(LoopReport, ServoMarginsAndBodePointsMatchSciPy) {
 
 TEST(LoopReport, DrawsBodeNyquistAndNicholsWithTheMarginsMarked) {
   const std::string dir = ::testing::TempDir();
-  const CommandResult result = run_rigflow("analyze --at initial --open-at drive " + source_path(kStable) + " --bode " +
+  const CommandResult result = run_rigflow("analyze " + source_path(kStable) + " --at initial --open-at drive --bode " +
                                            dir + "servo_bode.svg --nyquist " + dir + "servo_nyquist.svg --nichols " +
                                            dir + "servo_nichols.png");
   ASSERT_EQ(result.exit_code, 0) << result.err;
@@ -188,7 +188,7 @@ TEST(LoopReport, DrawsBodeNyquistAndNicholsWithTheMarginsMarked) {
   EXPECT_NE(bode.find("GM 35.8 dB at 101 rad/s"), std::string::npos);    // 20 log10 61.826 at 100.998
   EXPECT_NE(file_text(dir + "servo_nyquist.svg").find("critical point -1"), std::string::npos);
   EXPECT_EQ(file_text(dir + "servo_nichols.png").substr(1, 3), "PNG");
-  const CommandResult jpg = run_rigflow("analyze --at initial --open-at drive " + source_path(kStable) + " --bode " +
+  const CommandResult jpg = run_rigflow("analyze " + source_path(kStable) + " --at initial --open-at drive --bode " +
                                         dir + "servo.jpg");
   EXPECT_NE(jpg.exit_code, 0);
   EXPECT_NE(jpg.err.find("must be .png or .svg"), std::string::npos) << jpg.err;
@@ -232,7 +232,7 @@ TEST(LoopReport, LoopAtATimeMarginsOfATwoElementSignal) {
   EXPECT_NEAR(json_only(result.out, "loops.plant.out[1].phase_margin"),
               90 + (std::atan(5 * w1 / 9) - std::atan(w1 / 2)) * kDegreesPerRadian, 1e-5);
   EXPECT_EQ(json_only(result.out, "loops.plant.out.loop_at_a_time"), 2);
-  EXPECT_NE(result.out.find("\"loops.plant.out[0].gain_margin_note\": \"no gain margin"), std::string::npos)
+  EXPECT_NE(result.out.find("\"loops.plant.out[0].gain_margin_note\": \"the phase of L never reaches -180 deg"), std::string::npos)
       << result.out;
 }
 
