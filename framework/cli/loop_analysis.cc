@@ -58,7 +58,8 @@ void check_signal(const Diagram& d, const std::string& signal) {
 // The sensitivity at SIGNAL, every element: linearize_diagram adds the perturbation d to the
 // value the block computes and reads the signal after it, so the transfer d -> signal is
 // S = (I + L)^-1.
-control::LinearModel linearised_at(const CompiledDiagram& compiled, const Eigen::VectorXd& x0, const std::string& signal) {
+control::LinearModel linearised_at(const CompiledDiagram& compiled, const Eigen::VectorXd& x0,
+                                   const std::string& signal) {
   check_signal(compiled.diagram(), signal);
   control::LinearModel model;
   try {

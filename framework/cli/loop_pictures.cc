@@ -16,7 +16,7 @@ namespace rigflow::cli {
 namespace loop_pictures_detail {
 
 constexpr double kDegrees = 180.0 / std::numbers::pi;
-constexpr double kNyquistView = 5.5;  // |L| shown on the Nyquist plot
+constexpr double kNyquistView = 5.5;    // |L| shown on the Nyquist plot
 const plot::Rgb kGuide{150, 150, 150};  // the 0 dB, -180 deg lines, the unit circle
 const plot::Rgb kMarker{213, 94, 0};    // margins and the critical point (Okabe & Ito vermilion)
 
@@ -74,7 +74,8 @@ plot::Figure bode(const std::vector<AnalysedLoop>& loops, const std::vector<Loop
   auto& phase = figure.axes(1).y_label("phase of L [deg]").x_label("log10 of the frequency [rad/s]");
   const double lo = std::log10(curves.front().w.front()), hi = std::log10(curves.front().w.back());
   double w_lo = lo, w_hi = hi;
-  for (const auto& c : curves) w_lo = std::min(w_lo, std::log10(c.w.front())), w_hi = std::max(w_hi, std::log10(c.w.back()));
+  for (const auto& c : curves)
+    w_lo = std::min(w_lo, std::log10(c.w.front())), w_hi = std::max(w_hi, std::log10(c.w.back()));
   for (size_t k = 0; k < loops.size(); ++k) {
     std::vector<double> x;
     for (double w : curves[k].w) x.push_back(std::log10(w));
@@ -95,7 +96,8 @@ plot::Figure bode(const std::vector<AnalysedLoop>& loops, const std::vector<Loop
     if (std::isfinite(m.phase_crossover)) {  // the gain margin: from |L| up to 0 dB
       const double x = std::log10(m.phase_crossover);
       magnitude.line("", {x, x}, {-m.gain_margin_db, 0.0}, marker(plot::MarkerShape::kSquare, plot::LineStyle::kSolid));
-      magnitude.event(x, "GM " + short_number(m.gain_margin_db) + " dB at " + short_number(m.phase_crossover) + " rad/s");
+      magnitude.event(x,
+                      "GM " + short_number(m.gain_margin_db) + " dB at " + short_number(m.phase_crossover) + " rad/s");
     }
   }
   return figure;
@@ -114,8 +116,9 @@ plot::Figure nyquist(const std::vector<AnalysedLoop>& loops, const std::vector<L
       mirror.push_back(shown ? -L.imag() : NAN);
     }
     ax.line("L(jw) at " + loops[k].signal + ", w > 0", re, im);
-    ax.line("w < 0", re, mirror, {.color = plot::palette()[k % plot::palette().size()],
-                                  .style = plot::LineStyle::kDashed, .in_legend = k == 0});
+    ax.line(
+        "w < 0", re, mirror,
+        {.color = plot::palette()[k % plot::palette().size()], .style = plot::LineStyle::kDashed, .in_legend = k == 0});
   }
   std::vector<double> cx, cy;
   for (int i = 0; i <= 360; ++i) cx.push_back(std::cos(i / kDegrees)), cy.push_back(std::sin(i / kDegrees));
@@ -141,7 +144,8 @@ plot::Figure nichols(const std::vector<AnalysedLoop>& loops, const std::vector<L
   return figure;
 }
 
-void write_points(const std::vector<AnalysedLoop>& loops, const std::vector<LoopCurve>& curves, const std::string& file) {
+void write_points(const std::vector<AnalysedLoop>& loops, const std::vector<LoopCurve>& curves,
+                  const std::string& file) {
   std::ofstream out(file);
   if (!out) throw UserError("analyze: cannot write '" + file + "'");
   out.precision(17);
@@ -172,9 +176,12 @@ std::vector<double> unwrapped_phase_degrees(const std::vector<std::complex<doubl
 
 void write_loop_picture(LoopPicture kind, const std::vector<AnalysedLoop>& loops, const std::string& file) {
   const std::string ext = loop_pictures_detail::extension_of(file);
-  const char* option = kind == LoopPicture::kBode ? "--bode" : kind == LoopPicture::kNyquist ? "--nyquist" : "--nichols";
+  const char* option = kind == LoopPicture::kBode      ? "--bode"
+                       : kind == LoopPicture::kNyquist ? "--nyquist"
+                                                       : "--nichols";
   if (ext != ".png" && ext != ".svg" && ext != ".csv")
-    throw UserError(std::string("analyze ") + option + " " + file + ": the picture must be .png or .svg (or .csv for the points)");
+    throw UserError(std::string("analyze ") + option + " " + file +
+                    ": the picture must be .png or .svg (or .csv for the points)");
   if (loops.empty())
     throw UserError(std::string("analyze ") + option + ": no loop was analysed to draw (give --open-at SIGNAL)");
   std::vector<loop_pictures_detail::LoopCurve> curves;

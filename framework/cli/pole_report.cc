@@ -4,6 +4,7 @@
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include "framework/cli/commands.h"
 #include "framework/control/poles_zeros.h"
@@ -41,8 +42,9 @@ struct Zeros {
 };
 Zeros zeros_of(const ModelMatrices& m) {
   if (m.B.cols() != m.C.rows())
-    return {{}, "not computed: transmission zeros are computed for as many outputs as inputs (here " +
-                    std::to_string(m.C.rows()) + " outputs, " + std::to_string(m.B.cols()) + " inputs)"};
+    return {{},
+            "not computed: transmission zeros are computed for as many outputs as inputs (here " +
+                std::to_string(m.C.rows()) + " outputs, " + std::to_string(m.B.cols()) + " inputs)"};
   return {control::transmission_zeros(m.A, m.B, m.C, m.D), ""};
 }
 
@@ -57,18 +59,25 @@ void print_pole_report(std::ostream& out, const ModelMatrices& model) {
   const bool discrete = model.sample_period > 0;
   out << (discrete ? "poles of Ad (z; damping, natural frequency and time constant of s = ln(z)/T):\n"
                    : "poles of A (damping, natural frequency, time constant):\n");
-  out << "  " << std::left << std::setw(30) << "pole" << std::setw(14) << "damping" << std::setw(16)
-      << "wn (rad/s)" << std::setw(14) << "tau (s)" << (discrete ? "|z|" : "") << "\n";
+  // One row: the columns padded to their widths, no trailing blanks.
+  const auto row = [&](const std::vector<std::string>& cells) {
+    std::ostringstream line;
+    line << "  " << std::left;
+    const int widths[] = {30, 14, 16, 14};
+    for (size_t i = 0; i < cells.size(); ++i) line << std::setw(i < 4 ? widths[i] : 0) << cells[i];
+    std::string text = line.str();
+    text.erase(text.find_last_not_of(' ') + 1);
+    out << text << "\n";
+  };
+  row({"pole", "damping", "wn (rad/s)", "tau (s)", discrete ? "|z|" : ""});
   for (const auto& p : report.poles) {
     std::ostringstream pole;
     pole.precision(6);
     pole << p.pole.real();
     if (p.pole.imag() != 0) pole << (p.pole.imag() > 0 ? " + " : " - ") << std::abs(p.pole.imag()) << "i";
-    out << "  " << std::setw(30) << pole.str() << std::setw(14) << pole_report_detail::cell(p.damping) << std::setw(16)
-        << pole_report_detail::cell(p.natural_frequency) << std::setw(14) << pole_report_detail::cell(p.time_constant) << (discrete ? pole_report_detail::cell(p.magnitude) : "")
-        << "\n";
+    row({pole.str(), pole_report_detail::cell(p.damping), pole_report_detail::cell(p.natural_frequency),
+         pole_report_detail::cell(p.time_constant), discrete ? pole_report_detail::cell(p.magnitude) : ""});
   }
-  out << std::right;
   const pole_report_detail::Zeros zeros = pole_report_detail::zeros_of(model);
   out << "transmission zeros (between the chosen inputs and outputs): ";
   if (!zeros.note.empty()) {
@@ -92,15 +101,17 @@ std::string pole_report_json(const ModelMatrices& model, const std::string& pref
   std::vector<std::complex<double>> poles;
   for (const auto& p : report.poles) poles.push_back(p.pole);
   const auto key = [&](const std::string& name) { return ", " + json_string(prefix + name) + ": "; };
-  std::string text = key("poles") + pole_report_detail::complex_list_json(poles) +
-                     key("damping") + pole_report_detail::numbers_json(report.poles, &control::PoleDescription::damping) +
-                     key("natural_frequency") + pole_report_detail::numbers_json(report.poles, &control::PoleDescription::natural_frequency) +
-                     key("time_constant") + pole_report_detail::numbers_json(report.poles, &control::PoleDescription::time_constant);
+  std::string text =
+      key("poles") + pole_report_detail::complex_list_json(poles) + key("damping") +
+      pole_report_detail::numbers_json(report.poles, &control::PoleDescription::damping) + key("natural_frequency") +
+      pole_report_detail::numbers_json(report.poles, &control::PoleDescription::natural_frequency) +
+      key("time_constant") + pole_report_detail::numbers_json(report.poles, &control::PoleDescription::time_constant);
   const pole_report_detail::Zeros zeros = pole_report_detail::zeros_of(model);
   text += key("zeros") + (zeros.note.empty() ? pole_report_detail::complex_list_json(zeros.values) : "null");
   if (!zeros.note.empty()) text += key("zeros_note") + json_string(zeros.note);
   text += key("stability") + json_string(pole_report_detail::stability_word(report.stability)) + key("verdict") +
-          json_string(report.verdict) + key("unstable_poles") + pole_report_detail::complex_list_json(report.unstable_poles);
+          json_string(report.verdict) + key("unstable_poles") +
+          pole_report_detail::complex_list_json(report.unstable_poles);
   return text;
 }
 

@@ -90,7 +90,8 @@ std::string number(double value) {
 MetricsColumns log_metrics_signals(Diagram& diagram, const MetricsRequest& request) {
   MetricsColumns columns;
   columns.signal = step_metrics_report_detail::append_logged(diagram, "--metrics", request.signal);
-  if (!request.reference.empty()) columns.reference = step_metrics_report_detail::append_logged(diagram, "--metrics-reference", request.reference);
+  if (!request.reference.empty())
+    columns.reference = step_metrics_report_detail::append_logged(diagram, "--metrics-reference", request.reference);
   return columns;
 }
 
@@ -110,8 +111,10 @@ void report_step_metrics(const ResultTable& table, const MetricsColumns& columns
     step_time = *request.step_time, when = "--step-time";
   } else if (!r.empty()) {
     const auto change = control::first_change_time(t, r);
-    if (!change) throw UserError("--metrics-reference " + request.reference + ": the reference never changes, so "
-                                 "it holds no step; give --step-time");
+    if (!change)
+      throw UserError("--metrics-reference " + request.reference +
+                      ": the reference never changes, so "
+                      "it holds no step; give --step-time");
     step_time = *change, when = "where " + request.reference + " changes";
   }
   control::StepMetricsOptions options;
@@ -122,15 +125,18 @@ void report_step_metrics(const ResultTable& table, const MetricsColumns& columns
   } catch (const std::invalid_argument& e) {
     throw UserError("--metrics " + request.signal + ": " + e.what());
   }
-  text << "step metrics of " << request.signal << " (step at " << step_metrics_report_detail::number(m.step_time) << " s, " << when << "; from "
-       << step_metrics_report_detail::number(m.initial_value) << " to " << step_metrics_report_detail::number(m.final_value) << ", the last sample):\n"
+  text << "step metrics of " << request.signal << " (step at " << step_metrics_report_detail::number(m.step_time)
+       << " s, " << when << "; from " << step_metrics_report_detail::number(m.initial_value) << " to "
+       << step_metrics_report_detail::number(m.final_value) << ", the last sample):\n"
        << "  rise time (10-90 %): " << step_metrics_report_detail::number(m.rise_time) << " s\n"
-       << "  settling time (" << step_metrics_report_detail::number(100 * request.settling_band) << " % band): " << step_metrics_report_detail::number(m.settling_time)
-       << " s\n"
-       << "  overshoot: " << step_metrics_report_detail::number(m.overshoot) << " %, undershoot: " << step_metrics_report_detail::number(m.undershoot) << " %\n"
-       << "  peak: " << step_metrics_report_detail::number(m.peak) << " at " << step_metrics_report_detail::number(m.peak_time) << " s after the step\n"
-       << "  settling min, max (from the rise on): " << step_metrics_report_detail::number(m.settling_min) << ", " << step_metrics_report_detail::number(m.settling_max)
-       << "\n";
+       << "  settling time (" << step_metrics_report_detail::number(100 * request.settling_band)
+       << " % band): " << step_metrics_report_detail::number(m.settling_time) << " s\n"
+       << "  overshoot: " << step_metrics_report_detail::number(m.overshoot)
+       << " %, undershoot: " << step_metrics_report_detail::number(m.undershoot) << " %\n"
+       << "  peak: " << step_metrics_report_detail::number(m.peak) << " at "
+       << step_metrics_report_detail::number(m.peak_time) << " s after the step\n"
+       << "  settling min, max (from the rise on): " << step_metrics_report_detail::number(m.settling_min) << ", "
+       << step_metrics_report_detail::number(m.settling_max) << "\n";
   if (m.steady_state_error)
     text << "  steady-state error (" << request.reference << " - " << request.signal
          << ", last sample): " << step_metrics_report_detail::number(*m.steady_state_error) << "\n";

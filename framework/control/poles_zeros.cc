@@ -58,8 +58,7 @@ std::vector<std::complex<double>> defective(const Eigen::MatrixXd& A, const std:
     for (size_t j = i; j < boundary.size(); ++j)
       if (!done[j] && std::abs(boundary[j] - boundary[i]) <= 1e3 * tolerance) done[j] = true, ++multiplicity;
     if (multiplicity < 2) continue;
-    const Eigen::MatrixXcd shifted =
-        A.cast<std::complex<double>>() - boundary[i] * Eigen::MatrixXcd::Identity(n, n);
+    const Eigen::MatrixXcd shifted = A.cast<std::complex<double>>() - boundary[i] * Eigen::MatrixXcd::Identity(n, n);
     const Eigen::VectorXd sigma = Eigen::JacobiSVD<Eigen::MatrixXcd>(shifted).singularValues();
     const double floor = 1e-6 * std::max(1.0, sigma[0]);
     const int eigenvectors = static_cast<int>((sigma.array() <= floor).count());
@@ -100,8 +99,10 @@ PoleReport describe_poles(const Eigen::MatrixXd& A, double sample_period) {
   for (Eigen::Index i = 0; i < eigenvalues.size(); ++i) {
     report.poles.push_back(poles_zeros_detail::describe(eigenvalues[i], sample_period));
     const double distance = poles_zeros_detail::outside(eigenvalues[i], sample_period);
-    if (distance > tolerance) report.unstable_poles.push_back(eigenvalues[i]);
-    else if (distance >= -tolerance) report.boundary_poles.push_back(eigenvalues[i]);
+    if (distance > tolerance)
+      report.unstable_poles.push_back(eigenvalues[i]);
+    else if (distance >= -tolerance)
+      report.boundary_poles.push_back(eigenvalues[i]);
   }
   std::sort(report.poles.begin(), report.poles.end(), [](const PoleDescription& a, const PoleDescription& b) {
     if (a.natural_frequency != b.natural_frequency) return a.natural_frequency < b.natural_frequency;
@@ -112,7 +113,8 @@ PoleReport describe_poles(const Eigen::MatrixXd& A, double sample_period) {
     report.stability = Stability::kUnstable;
     report.verdict = "unstable: ";
     if (!report.unstable_poles.empty())
-      report.verdict += poles_zeros_detail::count_text(report.unstable_poles.size(), region) + " (" + poles_zeros_detail::pole_list(report.unstable_poles) + ")";
+      report.verdict += poles_zeros_detail::count_text(report.unstable_poles.size(), region) + " (" +
+                        poles_zeros_detail::pole_list(report.unstable_poles) + ")";
     if (!growing.empty())
       report.verdict += std::string(report.unstable_poles.empty() ? "" : "; ") + "a repeated pole " + boundary +
                         " without as many eigenvectors, a mode growing like a power of t (" +
@@ -123,7 +125,8 @@ PoleReport describe_poles(const Eigen::MatrixXd& A, double sample_period) {
     report.verdict = "marginal: " + poles_zeros_detail::count_text(report.boundary_poles.size(), boundary) + " (" +
                      poles_zeros_detail::pole_list(report.boundary_poles) + "), none " + region;
   } else {
-    report.verdict = discrete ? "stable: every pole inside the unit circle" : "stable: every pole in the left half-plane";
+    report.verdict =
+        discrete ? "stable: every pole inside the unit circle" : "stable: every pole in the left half-plane";
   }
   return report;
 }

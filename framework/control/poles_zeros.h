@@ -33,12 +33,12 @@ struct PoleDescription {
 enum class Stability { kStable, kMarginal, kUnstable };
 
 struct PoleReport {
-  double sample_period = 0;  // 0: continuous
+  double sample_period = 0;            // 0: continuous
   std::vector<PoleDescription> poles;  // ascending natural frequency, a conjugate pair together
   Stability stability = Stability::kStable;
-  std::string verdict;        // "stable", "unstable: 2 poles in the right half-plane (+0.05 ± 4.4i)", ...
-  std::vector<std::complex<double>> unstable_poles;   // the ones the verdict names
-  std::vector<std::complex<double>> boundary_poles;   // on the imaginary axis / the unit circle
+  std::string verdict;  // "stable", "unstable: 2 poles in the right half-plane (+0.05 ± 4.4i)", ...
+  std::vector<std::complex<double>> unstable_poles;  // the ones the verdict names
+  std::vector<std::complex<double>> boundary_poles;  // on the imaginary axis / the unit circle
 };
 
 // The poles of A (sample_period 0) or of Ad (sample_period > 0) described and judged.

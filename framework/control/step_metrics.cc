@@ -53,7 +53,9 @@ StepMetrics step_metrics(const std::vector<double>& t, const std::vector<double>
   const double low = m.initial_value + options.rise_low * size, high = m.initial_value + options.rise_high * size;
   const size_t k_low = step_metrics_detail::first_reaching(y, start, low, sign);
   const size_t k_high = step_metrics_detail::first_reaching(y, k_low, high, sign);
-  auto passage = [&](size_t k, double level) { return k == start ? t[k] : step_metrics_detail::crossing(t, y, k, level); };
+  auto passage = [&](size_t k, double level) {
+    return k == start ? t[k] : step_metrics_detail::crossing(t, y, k, level);
+  };
   m.rise_time = m.settling_min = m.settling_max = step_metrics_detail::kNaN;
   if (k_high < y.size()) {
     m.rise_time = passage(k_high, high) - passage(k_low, low);
@@ -71,9 +73,12 @@ StepMetrics step_metrics(const std::vector<double>& t, const std::vector<double>
       last_outside = k;
       break;
     }
-  if (last_outside == y.size()) m.settling_time = 0;
-  else if (last_outside + 1 == y.size()) m.settling_time = step_metrics_detail::kNaN;
-  else m.settling_time = step_metrics_detail::crossing(t, error, last_outside + 1, band) - step_time;
+  if (last_outside == y.size())
+    m.settling_time = 0;
+  else if (last_outside + 1 == y.size())
+    m.settling_time = step_metrics_detail::kNaN;
+  else
+    m.settling_time = step_metrics_detail::crossing(t, error, last_outside + 1, band) - step_time;
 
   // Peak in the step's direction, refined by a parabola through its neighbours.
   size_t k_peak = start;

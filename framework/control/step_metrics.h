@@ -27,8 +27,8 @@ struct StepMetricsOptions {
 
 struct StepMetrics {
   double step_time = 0, initial_value = 0, final_value = 0;
-  double rise_time = 0;      // NaN if y never reaches the upper rise level
-  double settling_time = 0;  // NaN if y is still outside the band before the last sample
+  double rise_time = 0;                       // NaN if y never reaches the upper rise level
+  double settling_time = 0;                   // NaN if y is still outside the band before the last sample
   double settling_min = 0, settling_max = 0;  // NaN with the rise time
   double overshoot = 0, undershoot = 0;       // percent
   double peak = 0, peak_time = 0;             // peak_time from the step

@@ -54,7 +54,8 @@ std::set<std::string> listed_groups() {
   EXPECT_EQ(blocks.exit_code, 0) << blocks.err;
   std::set<std::string> groups;
   static const std::regex heading(R"(^## `[a-z_0-9]+` \(([a-z_]+)\)$)", std::regex::multiline);
-  for (auto it = std::sregex_iterator(blocks.out.begin(), blocks.out.end(), heading); it != std::sregex_iterator(); ++it)
+  for (auto it = std::sregex_iterator(blocks.out.begin(), blocks.out.end(), heading); it != std::sregex_iterator();
+       ++it)
     groups.insert((*it)[1].str());
   return groups;
 }

@@ -107,9 +107,11 @@ TEST(LoopReport, LinearizeCallsTheUnstableServoUnstableAndNamesItsPolePair) {
   ASSERT_EQ(unstable.size(), 2u);
   EXPECT_NEAR(unstable[0].real(), 0.0519093, 1e-6);
   EXPECT_NEAR(std::abs(unstable[0].imag()), 4.38042, 1e-5);
-  const CommandResult text = run_rigflow("linearize " + source_path(kUnstable) + " --input reference --output motor.out");
+  const CommandResult text =
+      run_rigflow("linearize " + source_path(kUnstable) + " --input reference --output motor.out");
   ASSERT_EQ(text.exit_code, 0) << text.err;
-  EXPECT_NE(text.out.find("verdict: unstable: 2 poles in the right half-plane (+0.05190"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("verdict: unstable: 2 poles in the right half-plane (+0.05190"), std::string::npos)
+      << text.out;
   EXPECT_NE(text.out.find(" ± 4.3804"), std::string::npos) << text.out;
   EXPECT_NE(text.out.find("transmission zeros (between the chosen inputs and outputs): -10"), std::string::npos)
       << text.out;
@@ -120,8 +122,8 @@ TEST(LoopReport, LinearizeCallsTheUnstableServoUnstableAndNamesItsPolePair) {
 TEST(LoopReport, LinearizeCallsTheExampleServoStableContinuousAndDiscrete) {
   const auto ref = servo_reference();
   const double T = 0.01;
-  const CommandResult json = run_rigflow("linearize --json " + source_path(kStable) +
-                                         " --input reference --output motor.out --discrete 0.01");
+  const CommandResult json =
+      run_rigflow("linearize --json " + source_path(kStable) + " --input reference --output motor.out --discrete 0.01");
   ASSERT_EQ(json.exit_code, 0) << json.err;
   EXPECT_NE(json.out.find("\"stability\": \"stable\""), std::string::npos) << json.out;
   EXPECT_NE(json.out.find("\"discrete_stability\": \"stable\""), std::string::npos) << json.out;
@@ -133,8 +135,8 @@ TEST(LoopReport, LinearizeCallsTheExampleServoStableContinuousAndDiscrete) {
   expect_same_roots(pairs(json_numbers(json.out, "discrete_poles")), sampled, 1e-6);
   // The damping of a discrete pole is that of the continuous pole it samples: all real here, 1.
   for (double zeta : json_numbers(json.out, "discrete_damping")) EXPECT_NEAR(zeta, 1.0, 1e-6);
-  const CommandResult text = run_rigflow("linearize " + source_path(kUnstable) +
-                                         " --input reference --output motor.out --discrete 0.01");
+  const CommandResult text =
+      run_rigflow("linearize " + source_path(kUnstable) + " --input reference --output motor.out --discrete 0.01");
   EXPECT_NE(text.out.find("verdict: unstable: 2 poles outside the unit circle"), std::string::npos) << text.out;
 }
 
@@ -147,8 +149,8 @@ TEST(LoopReport, ServoMarginsAndBodePointsMatchSciPy) {
       run_rigflow("analyze " + source_path(kStable) + " --json --at initial --open-at drive --bode " + csv);
   ASSERT_EQ(result.exit_code, 0) << result.err;
   const auto& m = ref.at("margins/stable");
-  const char* keys[] = {"gain_margin", "phase_crossover", "phase_margin", "gain_crossover", "delay_margin",
-                        "sensitivity_peak"};
+  const char* keys[] = {"gain_margin",    "phase_crossover", "phase_margin",
+                        "gain_crossover", "delay_margin",    "sensitivity_peak"};
   for (int i = 0; i < 6; ++i)
     EXPECT_NEAR(json_only(result.out, std::string("loops.drive.") + keys[i]), m[i], 1e-5 * m[i]) << keys[i];
   std::ifstream in(csv);
@@ -179,17 +181,17 @@ TEST(LoopReport, ServoMarginsAndBodePointsMatchSciPy) {
 
 TEST(LoopReport, DrawsBodeNyquistAndNicholsWithTheMarginsMarked) {
   const std::string dir = ::testing::TempDir();
-  const CommandResult result = run_rigflow("analyze " + source_path(kStable) + " --at initial --open-at drive --bode " +
-                                           dir + "servo_bode.svg --nyquist " + dir + "servo_nyquist.svg --nichols " +
-                                           dir + "servo_nichols.png");
+  const CommandResult result =
+      run_rigflow("analyze " + source_path(kStable) + " --at initial --open-at drive --bode " + dir +
+                  "servo_bode.svg --nyquist " + dir + "servo_nyquist.svg --nichols " + dir + "servo_nichols.png");
   ASSERT_EQ(result.exit_code, 0) << result.err;
   const std::string bode = file_text(dir + "servo_bode.svg");
   EXPECT_NE(bode.find("PM 82.4 deg at 2.88 rad/s"), std::string::npos);  // SciPy: 82.378 deg at 2.8815
   EXPECT_NE(bode.find("GM 35.8 dB at 101 rad/s"), std::string::npos);    // 20 log10 61.826 at 100.998
   EXPECT_NE(file_text(dir + "servo_nyquist.svg").find("critical point -1"), std::string::npos);
   EXPECT_EQ(file_text(dir + "servo_nichols.png").substr(1, 3), "PNG");
-  const CommandResult jpg = run_rigflow("analyze " + source_path(kStable) + " --at initial --open-at drive --bode " +
-                                        dir + "servo.jpg");
+  const CommandResult jpg =
+      run_rigflow("analyze " + source_path(kStable) + " --at initial --open-at drive --bode " + dir + "servo.jpg");
   EXPECT_NE(jpg.exit_code, 0);
   EXPECT_NE(jpg.err.find("must be .png or .svg"), std::string::npos) << jpg.err;
 }
@@ -232,7 +234,8 @@ TEST(LoopReport, LoopAtATimeMarginsOfATwoElementSignal) {
   EXPECT_NEAR(json_only(result.out, "loops.plant.out[1].phase_margin"),
               90 + (std::atan(5 * w1 / 9) - std::atan(w1 / 2)) * kDegreesPerRadian, 1e-5);
   EXPECT_EQ(json_only(result.out, "loops.plant.out.loop_at_a_time"), 2);
-  EXPECT_NE(result.out.find("\"loops.plant.out[0].gain_margin_note\": \"the phase of L never reaches -180 deg"), std::string::npos)
+  EXPECT_NE(result.out.find("\"loops.plant.out[0].gain_margin_note\": \"the phase of L never reaches -180 deg"),
+            std::string::npos)
       << result.out;
 }
 

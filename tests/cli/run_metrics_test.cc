@@ -47,7 +47,9 @@ std::string second_order_diagram() {
 
 TEST(RunMetrics, SimulatedSecondOrderStepMatchesTheClosedForm) {
   const double zeta = 0.3, wn = 2, root = std::sqrt(1 - zeta * zeta), wd = wn * root;
-  const auto y = [&](double t) { return 1 - std::exp(-zeta * wn * t) * (std::cos(wd * t) + zeta / root * std::sin(wd * t)); };
+  const auto y = [&](double t) {
+    return 1 - std::exp(-zeta * wn * t) * (std::cos(wd * t) + zeta / root * std::sin(wd * t));
+  };
   const std::string out = ::testing::TempDir() + "run_metrics.csv";
   const CommandResult result = run_rigflow("run --json " + second_order_diagram() + " --out " + out +
                                            " --metrics plant.out --metrics-reference setpoint");
@@ -57,12 +59,13 @@ TEST(RunMetrics, SimulatedSecondOrderStepMatchesTheClosedForm) {
   EXPECT_NEAR(metric(json, "overshoot"), 100 * std::exp(-pi * zeta / root), 1e-4);
   EXPECT_NEAR(metric(json, "peak_time"), pi / wd, 1e-5);
   const double tp = pi / wd;
-  const double rise = bisect([&](double t) { return y(t) - 0.9; }, 0, tp) - bisect([&](double t) { return y(t) - 0.1; }, 0, tp);
+  const double rise =
+      bisect([&](double t) { return y(t) - 0.9; }, 0, tp) - bisect([&](double t) { return y(t) - 0.1; }, 0, tp);
   EXPECT_NEAR(metric(json, "rise_time"), rise, 1e-5);
   double last = 10;
   while (std::abs(y(last) - 1) <= 0.02) last -= 1e-4;
-  EXPECT_NEAR(metric(json, "settling_time"), bisect([&](double t) { return std::abs(y(t) - 1) - 0.02; }, last, last + 1e-4),
-              1e-5);
+  EXPECT_NEAR(metric(json, "settling_time"),
+              bisect([&](double t) { return std::abs(y(t) - 1) - 0.02; }, last, last + 1e-4), 1e-5);
   EXPECT_NEAR(metric(json, "steady_state_error"), 1 - y(30), 1e-8);
   EXPECT_NEAR(metric(json, "undershoot"), 0, 1e-6);
   const CommandResult text = run_rigflow("run " + second_order_diagram() + " --out " + out +
@@ -76,7 +79,8 @@ TEST(RunMetrics, BadSignalsGetClearErrors) {
   const std::string path = second_order_diagram(), out = " --out " + ::testing::TempDir() + "run_metrics_bad.csv";
   CommandResult r = run_rigflow("run " + path + out + " --metrics plnt.out");
   EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE(r.err.find("--metrics plnt.out: no block called 'plnt' (did you mean 'plant'?)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--metrics plnt.out: no block called 'plnt' (did you mean 'plant'?)"), std::string::npos)
+      << r.err;
   r = run_rigflow("run " + path + out + " --metrics plant.y");
   EXPECT_NE(r.err.find("has no output 'y'"), std::string::npos) << r.err;
   r = run_rigflow("run " + path + out + " --metrics setpoint --step-time 1");  // flat from t = 1 on

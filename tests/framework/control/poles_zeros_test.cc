@@ -65,7 +65,8 @@ TEST(PolesZeros, BoundaryPolesAreMarginalUnlessRepeatedWithoutEigenvectors) {
   EXPECT_TRUE(std::isinf(integrators.poles[0].time_constant));
   const PoleReport doubled = describe_poles(matrix_of(2, 2, {0, 1, 0, 0}));
   EXPECT_EQ(doubled.stability, Stability::kUnstable);
-  EXPECT_NE(doubled.verdict.find("a repeated pole on the imaginary axis without as many eigenvectors"), std::string::npos)
+  EXPECT_NE(doubled.verdict.find("a repeated pole on the imaginary axis without as many eigenvectors"),
+            std::string::npos)
       << doubled.verdict;
 }
 
@@ -75,8 +76,8 @@ TEST(PolesZeros, DiscretePolesAreJudgedAgainstTheUnitCircle) {
   const double T = 0.1, r = 0.9, theta = M_PI / 4;
   Eigen::MatrixXd Ad = Eigen::MatrixXd::Zero(3, 3);
   Ad(0, 0) = 0.5;
-  Ad.bottomRightCorner(2, 2) = matrix_of(2, 2, {r * std::cos(theta), -r * std::sin(theta), r * std::sin(theta),
-                                                r * std::cos(theta)});
+  Ad.bottomRightCorner(2, 2) =
+      matrix_of(2, 2, {r * std::cos(theta), -r * std::sin(theta), r * std::sin(theta), r * std::cos(theta)});
   const PoleReport stable = describe_poles(Ad, T);
   EXPECT_EQ(stable.verdict, "stable: every pole inside the unit circle");
   const PoleDescription* half = nullptr;
