@@ -25,7 +25,8 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 
 # Folders whose files are wrong on purpose. Unit mistakes are not schema-level errors: those
 # files may be valid or not.
-NOT_CHECKED = ["tests/diagrams/malformed", "tests/diagrams/unit_mistakes"]
+# examples/custom_block uses a block type of its own, which the schema of rigflow's registry lacks.
+NOT_CHECKED = ["tests/diagrams/malformed", "tests/diagrams/unit_mistakes", "examples/custom_block"]
 
 # The malformed catalogue (tests/diagrams/malformed_test.cc) that is wrong at the schema level:
 # a file rigflow refuses for its keys, their types or their form, which the schema must refuse too.
@@ -99,7 +100,7 @@ def errors_of(path, checkers):
 
 def repository_files():
     files = []
-    for folder in ("diagrams", "tests", "bench"):
+    for folder in ("diagrams", "tests", "bench", "examples"):
         for path in sorted((ROOT / folder).rglob("*.y*ml")):
             relative = path.relative_to(ROOT).as_posix()
             if not any(relative.startswith(skip + "/") for skip in NOT_CHECKED):
