@@ -125,8 +125,9 @@ Action add_analyze_command(CLI::App& app) {
   auto open_at = std::make_shared<std::vector<std::string>>();
   auto at = std::make_shared<std::string>("end");
   cmd->add_option("--open-at", *open_at,
-                  "open the loop at SIGNAL (block, block.port or block.port[i]; repeatable) and report its margins; "
-                  "without it, every continuous pid's output u");
+                  "open the loop at SIGNAL (block, block.port or block.port[i]; repeatable) and report its margins, "
+                  "one element at a time for a wider signal; without it, every continuous pid's output u")
+      ->allow_extra_args(false);  // one signal per --open-at: FILE may follow it
   cmd->add_option("--at", *at,
                   "operating point of the loops: end (the state the run reaches at t_end) or initial")
       ->check(CLI::IsMember({"end", "initial"}));

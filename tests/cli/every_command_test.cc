@@ -2,12 +2,14 @@
 // holds a block of each group (hwio included) and check, run, linearize, trim, analyze, draw and
 // sweep all take it. The groups come from `rigflow blocks --markdown`, so a new group fails the
 // test until it has a block here.
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <regex>
 #include <set>
 
+#include "tests/support/sanitizers.h"
 #include "tests/support/test_support.h"
 
 namespace rigflow::testing {
@@ -99,6 +101,38 @@ TEST(EveryCommand, CheckRunLinearizeTrimAnalyzeDrawAndSweepAcceptEveryGroup) {
     EXPECT_EQ(result.err.find("unknown block type"), std::string::npos) << command << "\n" << result.err;
   }
   EXPECT_TRUE(std::filesystem::exists(dir / "every_group.png"));  // the scope drew at the end of the run
+}
+
+// Under mpirun the sweep is run by rigflow-mpi, a binary of its own (framework/cli/mpi): it must
+// take the same block types. Skipped where the build found no MPI.
+TEST(EveryCommand, TheMpiSweepAcceptsEveryGroup) {
+  const std::filesystem::path mpi_binary = std::filesystem::path(RIGFLOW_BINARY).parent_path() / "rigflow-mpi";
+  if (!std::filesystem::exists(mpi_binary)) GTEST_SKIP() << "no rigflow-mpi in this build";
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "every_command_mpi";
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream out(dir / "every_group.yaml");
+    out << "rigflow: 1\nname: every_group\nblocks:\n";
+    for (const auto& [group, block] : kBlockOfGroup) out << block;
+    out << kWires;
+  }
+  std::ofstream(dir / "every_group_sweep.yaml")
+      << "rigflow_sweep: 1\ndiagram: every_group.yaml\nt_end: 0.02 s\n"
+         "variables:\n  kp: {grid: {from: 1, to: 2, count: 2}}\n"
+         "set:\n  controller.Kp: kp\nmetrics:\n  peak: {max_abs: motor.out}\n";
+  const std::string log = (dir / "mpi.log").string();
+#if RIGFLOW_UNDER_ASAN
+  const std::string no_leak_check = "ASAN_OPTIONS=detect_leaks=0 ";  // OpenMPI's own (sweep_cli_test.cc)
+#else
+  const std::string no_leak_check;
+#endif
+  const std::string command =
+      no_leak_check +
+      "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 "
+      "mpirun --oversubscribe -np 2 " + std::string(RIGFLOW_BINARY) + " sweep " +
+      (dir / "every_group_sweep.yaml").string() + " --out " + (dir / "mpi.csv").string() + " > " + log + " 2>&1";
+  EXPECT_EQ(std::system(command.c_str()), 0) << file_text(log);
+  EXPECT_EQ(file_text(log).find("unknown block type"), std::string::npos) << file_text(log);
 }
 
 }  // namespace every_command_test

@@ -146,7 +146,7 @@ TEST(LoopReport, ServoMarginsAndBodePointsMatchSciPy) {
   const auto ref = servo_reference();
   const std::string csv = ::testing::TempDir() + "servo_bode.csv";
   const CommandResult result =
-      run_rigflow("analyze " + source_path(kStable) + " --json --at initial --open-at drive --bode " + csv);
+      run_rigflow("analyze --json --at initial --open-at drive " + source_path(kStable) + " --bode " + csv);
   ASSERT_EQ(result.exit_code, 0) << result.err;
   const auto& m = ref.at("margins/stable");
   const char* keys[] = {"gain_margin",    "phase_crossover", "phase_margin",
