@@ -164,6 +164,7 @@ std::vector<AnalysedLoop> analyze_loops(const CompiledDiagram& compiled, const s
            << "opened with the others closed\n";
       keys.emplace_back("loops." + requested + ".loop_at_a_time", json_number(width));
     }
+    const size_t analysed_before = analysed.size();
     for (int element = 0; element < width; ++element) {
       const std::string signal = width > 1 ? requested + "[" + std::to_string(element) + "]" : requested;
       const control::SensitivityModel S = element_of(model, element);
@@ -182,6 +183,9 @@ std::vector<AnalysedLoop> analyze_loops(const CompiledDiagram& compiled, const s
       report_loop(loop.margins, control::loop_grid(S), signal, text, keys);
       analysed.push_back(std::move(loop));
     }
+    if (!automatic && width > 1 && analysed.size() == analysed_before)
+      throw UserError("--open-at " + requested + ": the loop gain is zero at every one of its " +
+                      std::to_string(width) + " elements at " + where + ": the signal is on no feedback loop there");
   }
   return analysed;
 }

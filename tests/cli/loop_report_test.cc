@@ -223,7 +223,9 @@ TEST(LoopReport, LoopAtATimeMarginsOfATwoElementSignal) {
   std::ofstream(path) << "rigflow: 1\nname: loop_at_a_time\nblocks:\n"
                          "  plant: {type: state_space, A: [[0, 0], [0, 0]], B: [[1, 0], [0, 1]], C: [[1, 0], [0, 1]]}\n"
                          "  feedback: {type: gain, k: [[-2, -1], [-1, -5]]}\n"
-                         "wires: [plant.out -> feedback.in, feedback.out -> plant.in]\n";
+                         "  offset: {type: constant, value: [0, 0]}\n  measured: {type: sum}\n"
+                         "wires: [plant.out -> measured.in0, offset.out -> measured.in1, measured.out -> feedback.in,\n"
+                         "        feedback.out -> plant.in]\n";
   const CommandResult result = run_rigflow("analyze --json --at initial --open-at plant.out " + path);
   ASSERT_EQ(result.exit_code, 0) << result.err;
   const double w0 = std::sqrt((-21 + std::sqrt(765.0)) / 2), w1 = std::sqrt((21 + std::sqrt(765.0)) / 2);
@@ -237,6 +239,10 @@ TEST(LoopReport, LoopAtATimeMarginsOfATwoElementSignal) {
   EXPECT_NE(result.out.find("\"loops.plant.out[0].gain_margin_note\": \"the phase of L never reaches -180 deg"),
             std::string::npos)
       << result.out;
+  // A source feeding the loop is on no loop at any element: an error, not two notes.
+  const CommandResult source = run_rigflow("analyze --at initial --open-at offset " + path);
+  EXPECT_NE(source.exit_code, 0);
+  EXPECT_NE(source.err.find("the loop gain is zero at every one of its 2 elements"), std::string::npos) << source.err;
 }
 
 }  // namespace loop_report_test
