@@ -9,6 +9,7 @@
 #include "framework/cli/operating_point.h"
 #include "framework/control/linearize.h"
 #include "framework/control/loop_margins.h"
+#include "framework/control/poles_zeros.h"
 #include "framework/error.h"
 #include "framework/simulator.h"
 
@@ -105,6 +106,10 @@ void report_loop(const control::LoopMargins& m, const std::vector<double>& grid,
          << "; delay margin " << short_number(m.delay_margin) << " s\n";
   else
     text << "  phase and delay margins infinite: " << no_gain_crossover << "\n";
+  text << "  disk margin " << short_number(m.disk_margin) << frequency_text(m.disk_margin_frequency) << ": gains "
+       << short_number(m.disk_gain_margin_low) << " .. "
+       << (std::isfinite(m.disk_gain_margin_high) ? short_number(m.disk_gain_margin_high) : std::string("inf"))
+       << ", phase +-" << short_number(m.disk_phase_margin) << " deg\n";
   text << "  Ms = " << short_number(m.sensitivity_peak) << frequency_text(m.sensitivity_peak_frequency)
        << ", Mt = " << short_number(m.complementary_sensitivity_peak)
        << frequency_text(m.complementary_sensitivity_peak_frequency) << "; bandwidth "
@@ -122,6 +127,11 @@ void report_loop(const control::LoopMargins& m, const std::vector<double>& grid,
   keys.emplace_back(key + "complementary_sensitivity_peak_frequency",
                     json_number(m.complementary_sensitivity_peak_frequency));
   keys.emplace_back(key + "bandwidth", json_number(m.bandwidth));
+  keys.emplace_back(key + "disk_margin", json_number(m.disk_margin));
+  keys.emplace_back(key + "disk_margin_frequency", json_number(m.disk_margin_frequency));
+  keys.emplace_back(key + "disk_gain_margin", "[" + json_number(m.disk_gain_margin_low) + ", " +
+                                                  json_number(m.disk_gain_margin_high) + "]");
+  keys.emplace_back(key + "disk_phase_margin", json_number(m.disk_phase_margin));
   if (!std::isfinite(m.gain_margin)) keys.emplace_back(key + "gain_margin_note", json_string(no_phase_crossover));
   if (!std::isfinite(m.phase_margin)) keys.emplace_back(key + "phase_margin_note", json_string(no_gain_crossover));
   keys.emplace_back(key + "frequency_band", json_vector(Eigen::Vector2d(grid.front(), grid.back())));
@@ -181,6 +191,11 @@ std::vector<AnalysedLoop> analyze_loops(const CompiledDiagram& compiled, const s
       text << "loop opened at " << signal << " (L = 1/S - 1, linearised at " << where << "):\n";
       AnalysedLoop loop{signal, S, control::margins_from_sensitivity(S)};
       report_loop(loop.margins, control::loop_grid(S), signal, text, keys);
+      // The poles of S are those of the closed loop: margins only guarantee anything if it is stable.
+      const control::PoleReport closed = control::describe_poles(S.A);
+      text << "  closed loop " << closed.verdict
+           << (closed.stability == control::Stability::kStable ? "\n" : "; the margins above guarantee nothing\n");
+      keys.emplace_back("loops." + signal + ".closed_loop_verdict", json_string(closed.verdict));
       analysed.push_back(std::move(loop));
     }
     if (!automatic && width > 1 && analysed.size() == analysed_before)

@@ -22,6 +22,8 @@ bool finite(std::complex<double> z) { return std::isfinite(z.real()) && std::isf
 // |S| and |T| at L; a pole of L (an infinite value) gives S = 0, T = 1.
 double sensitivity(std::complex<double> L) { return finite(L) ? 1.0 / std::abs(1.0 + L) : 0.0; }
 double complementary(std::complex<double> L) { return finite(L) ? std::abs(L / (1.0 + L)) : 1.0; }
+// |S - T| = |(1 - L) / (1 + L)|; 1 at a pole of L (S = 0, T = 1).
+double sensitivity_difference(std::complex<double> L) { return finite(L) ? std::abs((1.0 - L) / (1.0 + L)) : 1.0; }
 
 // The midpoint used by every refinement: geometric on a log grid, arithmetic from w = 0.
 double middle(double low, double high) { return low > 0 ? std::sqrt(low * high) : 0.5 * (low + high); }
@@ -151,6 +153,13 @@ LoopMargins loop_margins(const FrequencyResponse& loop, const std::vector<double
   };
   peak(sensitivity, m.sensitivity_peak, m.sensitivity_peak_frequency);
   peak(complementary, m.complementary_sensitivity_peak, m.complementary_sensitivity_peak_frequency);
+  double difference_peak = 0;
+  peak(sensitivity_difference, difference_peak, m.disk_margin_frequency);
+  m.disk_margin = difference_peak > 0 ? 2.0 / difference_peak : kInf;
+  const double half = m.disk_margin / 2;
+  m.disk_gain_margin_low = half >= 1 ? 0.0 : (1 - half) / (1 + half);
+  m.disk_gain_margin_high = half >= 1 ? kInf : (1 + half) / (1 - half);
+  m.disk_phase_margin = 2 * std::atan(half) * kDegrees;
 
   // Bandwidth: the first frequency where |T| falls below |T(0)| / sqrt 2.
   const std::complex<double> L0 = loop(0.0);

@@ -32,6 +32,16 @@ struct LoopMargins {
   double sensitivity_peak_frequency;
   double complementary_sensitivity_peak;  // Mt = max |T(jw)|
   double complementary_sensitivity_peak_frequency;
+  // The symmetric (sigma = 0) disk margin of Seiler, Packard & Gahinet, "An introduction to disk
+  // margins", IEEE Control Systems 40(5), 2020: alpha = 1 / (max_w |S - T| / 2), that is
+  // alpha = 2 / max_w |(1 - L) / (1 + L)|; the loop stays stable for every simultaneous gain and
+  // phase change in the disk, i.e. gains in [(2 - alpha)/(2 + alpha), (2 + alpha)/(2 - alpha)]
+  // (the upper +inf and the lower 0 once alpha >= 2) or phases within +-2 atan(alpha/2). A
+  // guarantee only if the loop as it is (L) is closed-loop stable.
+  double disk_margin;             // alpha
+  double disk_margin_frequency;   // rad/s where |S - T| peaks
+  double disk_gain_margin_low, disk_gain_margin_high;  // factors
+  double disk_phase_margin;       // degrees
   double bandwidth;          // rad/s; NaN when |T| stays above |T(0)|/sqrt 2 on the grid or T(0) = 0
   std::vector<double> gain_crossovers, phase_crossovers;  // every crossing found, ascending
 };

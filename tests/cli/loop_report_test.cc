@@ -140,7 +140,7 @@ TEST(LoopReport, LinearizeCallsTheExampleServoStableContinuousAndDiscrete) {
   EXPECT_NE(text.out.find("verdict: unstable: 2 poles outside the unit circle"), std::string::npos) << text.out;
 }
 
-// The loop opened at the drive, against SciPy: margins, and the Bode points (interpolated in
+// The loop opened at the drive, against SciPy: margins, the disk margin, and the Bode points (interpolated in
 // log w between rigflow's grid points, 200 a decade).
 TEST(LoopReport, ServoMarginsAndBodePointsMatchSciPy) {
   const auto ref = servo_reference();
@@ -153,6 +153,9 @@ TEST(LoopReport, ServoMarginsAndBodePointsMatchSciPy) {
                         "gain_crossover", "delay_margin",    "sensitivity_peak"};
   for (int i = 0; i < 6; ++i)
     EXPECT_NEAR(json_only(result.out, std::string("loops.drive.") + keys[i]), m[i], 1e-5 * m[i]) << keys[i];
+  const auto& disk = ref.at("disk/stable");
+  EXPECT_NEAR(json_only(result.out, "loops.drive.disk_margin"), disk[0], 1e-6 * disk[0]);
+  EXPECT_NEAR(json_only(result.out, "loops.drive.disk_margin_frequency"), disk[1], 1e-4 * disk[1]);
   std::ifstream in(csv);
   std::string line;
   std::getline(in, line);
@@ -190,6 +193,11 @@ TEST(LoopReport, DrawsBodeNyquistAndNicholsWithTheMarginsMarked) {
   EXPECT_NE(bode.find("GM 35.8 dB at 101 rad/s"), std::string::npos);    // 20 log10 61.826 at 100.998
   EXPECT_NE(file_text(dir + "servo_nyquist.svg").find("critical point -1"), std::string::npos);
   EXPECT_EQ(file_text(dir + "servo_nichols.png").substr(1, 3), "PNG");
+  EXPECT_NE(result.out.find("closed loop stable"), std::string::npos) << result.out;
+  const CommandResult unstable = run_rigflow("analyze --at initial --open-at drive " + source_path(kUnstable));
+  ASSERT_EQ(unstable.exit_code, 0) << unstable.err;
+  EXPECT_NE(unstable.out.find("closed loop unstable: 2 poles in the right half-plane (+0.05190"), std::string::npos)
+      << unstable.out;
   const CommandResult jpg =
       run_rigflow("analyze " + source_path(kStable) + " --at initial --open-at drive --bode " + dir + "servo.jpg");
   EXPECT_NE(jpg.exit_code, 0);

@@ -13,7 +13,7 @@ tests/diagrams/dc_motor_servo_unstable.yaml (the issue's unstable gains). From t
   loop opened at the drive (the saturation's output, its slope 1 inside the limits):
           L(s) = P(s) (Kp + Ki / s + Kd s / (tau s + 1)),
   evaluated by scipy.signal.freqresp; crossings by scipy.optimize.brentq on |L| - 1 and Im L;
-  Ms by minimize_scalar around the grid maximum.
+  Ms and the disk margin 2 / max |(1 - L)/(1 + L)| by minimize_scalar around the grid maximum.
 Writes dc_motor_servo.csv: '#' comments, a header 'quantity,case,values...' and one row each.
 
 Run from the repository root with Debian's python3 (python3-scipy 1.10):
@@ -109,6 +109,14 @@ res = minimize_scalar(lambda lx: -1 / abs(1 + L_at(np.exp(lx))[0]), bounds=(np.l
                       method="bounded", options={"xatol": 1e-12})
 ms = max(s_values[i], -res.fun)
 rows.append(("margins", "stable", [gm, wp, pm, wc, np.radians(pm) / wc, ms]))
+# The disk margin (Seiler, Packard & Gahinet 2020, sigma = 0): alpha = 2 / max |(1 - L) / (1 + L)|.
+d_values = np.abs((1 - Lw) / (1 + Lw))
+i = int(np.argmax(d_values))
+res = minimize_scalar(lambda lx: -abs((1 - L_at(np.exp(lx))[0]) / (1 + L_at(np.exp(lx))[0])),
+                      bounds=(np.log(w[i - 1]), np.log(w[i + 1])), method="bounded", options={"xatol": 1e-12})
+d_peak = max(d_values[i], -res.fun)
+rows.append(("disk", "stable", [2 / d_peak, np.exp(res.x)]))
+print("disk margin %.6g at %.6g rad/s" % (2 / d_peak, np.exp(res.x)))
 print("GM %.6g at %.6g rad/s, PM %.6g deg at %.6g rad/s, Ms %.6g" % (gm, wp, pm, wc, ms))
 
 # Bode points of L: magnitude (dB) and phase (degrees, unwrapped from the integrator's -90 at low w).
@@ -120,7 +128,7 @@ rows.append(("bode_phase_deg", "stable", list(np.degrees(np.unwrap(np.angle(bode
 
 with open(os.path.join(HERE, "dc_motor_servo.csv"), "w") as out:
     out.write("# written by dc_motor_servo_reference.py (numpy eigvals, scipy.signal.ss2zpk, freqresp, brentq); do not edit\n")
-    out.write("# margins: gain_margin, phase_crossover, phase_margin_deg, gain_crossover, delay_margin, Ms\n")
+    out.write("# margins: gain_margin, phase_crossover, phase_margin_deg, gain_crossover, delay_margin, Ms; disk: alpha, frequency\n")
     out.write("quantity,case,values\n")
     for quantity, case, values in rows:
         out.write(quantity + "," + case + "," + ",".join("%.17g" % v for v in values) + "\n")

@@ -137,6 +137,26 @@ TEST(LoopMargins, SensitivityModelGivesTheMarginsOfItsLoop) {
   EXPECT_TRUE(std::isinf(m.gain_margin));
 }
 
+// The disk margin of L = 1 / (s (s + 1)): S - T = (1 - L)/(1 + L) = (s^2 + s - 1)/(s^2 + s + 1);
+// with x = w^2, |S - T|^2 = (x^2 + 3x + 1)/(x^2 - x + 1), whose derivative vanishes at x = 1:
+// max |S - T| = sqrt 5 at w = 1, alpha = 2/sqrt 5, gains in [(2 - alpha)/(2 + alpha),
+// (2 + alpha)/(2 - alpha)] = [1/phi^2, phi^2] (phi the golden ratio), phase +-2 atan(1/sqrt 5).
+// A constant L = 3: |S - T| = 1/2 everywhere, alpha = 4 >= 2: gains 0 .. inf, phase 2 atan 2.
+TEST(LoopMargins, DiskMarginOfASecondOrderLoopAndOfAConstantGain) {
+  const LoopMargins m = margins([](double w) { return 1.0 / (kJ * w * (kJ * w + 1.0)); });
+  const double phi = (1 + std::sqrt(5.0)) / 2;
+  EXPECT_NEAR(m.disk_margin, 2 / std::sqrt(5.0), 1e-10);
+  EXPECT_NEAR(m.disk_margin_frequency, 1.0, 1e-5);
+  EXPECT_NEAR(m.disk_gain_margin_low, 1 / (phi * phi), 1e-10);
+  EXPECT_NEAR(m.disk_gain_margin_high, phi * phi, 1e-9);
+  EXPECT_NEAR(m.disk_phase_margin, 2 * std::atan(1 / std::sqrt(5.0)) * kDegrees, 1e-8);
+  const LoopMargins constant = margins([](double) { return std::complex<double>(3.0, 0.0); });
+  EXPECT_NEAR(constant.disk_margin, 4, 1e-12);
+  EXPECT_EQ(constant.disk_gain_margin_low, 0.0);
+  EXPECT_TRUE(std::isinf(constant.disk_gain_margin_high));
+  EXPECT_NEAR(constant.disk_phase_margin, 2 * std::atan(2.0) * kDegrees, 1e-10);
+}
+
 TEST(LoopMargins, OpenSignalAndBadInput) {
   SensitivityModel S;  // a state the signal does not reach: S = 1
   S.A = -Eigen::MatrixXd::Identity(1, 1);
