@@ -44,7 +44,8 @@ Zeros zeros_of(const ModelMatrices& m) {
   if (m.B.cols() != m.C.rows())
     return {{},
             "not computed: transmission zeros are computed for as many outputs as inputs (here " +
-                std::to_string(m.C.rows()) + " outputs, " + std::to_string(m.B.cols()) + " inputs)"};
+                std::to_string(m.C.rows()) + (m.C.rows() == 1 ? " output, " : " outputs, ") +
+                std::to_string(m.B.cols()) + (m.B.cols() == 1 ? " input)" : " inputs)")};
   return {control::transmission_zeros(m.A, m.B, m.C, m.D), ""};
 }
 
