@@ -8,8 +8,11 @@
 #include <Eigen/Core>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "framework/block_jacobian_pattern.h"
 
 namespace rigflow {
 
@@ -188,6 +191,14 @@ class Block {
   // empty. The builder checks the state `initial:` gives, or the declared one, and reports the
   // reason at the key; Simulator::set_initial_state (a sweep's runs) checks its own.
   virtual std::string initial_state_problem(const Eigen::VectorXd& /*x0*/) const { return {}; }
+
+  // Which outputs and derivatives depend on which states and inputs (element by element), for
+  // the sparse Jacobian of the whole diagram; asked once the widths are resolved. None (the
+  // default): dense within the block, every output on every state and on the inputs it feeds
+  // through from, every derivative on every state and input. A declaration must hold in every
+  // mode and for every value of a tunable parameter; tests/framework/jacobian_check_test.cc
+  // checks each block type's against finite differences.
+  virtual std::optional<BlockJacobianPattern> jacobian_pattern() const { return std::nullopt; }
 
   // The output port whose value is the continuous state itself (width num_states()), or -1.
   // `rigflow rt --twin` puts the model of such a block back on the state the rig measures.

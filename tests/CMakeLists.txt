@@ -4,7 +4,7 @@
 # compile time went to what every test file repeats (GoogleTest's and Eigen's templates). The 19
 # files of blocks/math took 87 s of CPU one by one and 18 s as one batch (docs/build.md).
 include(GoogleTest)
-add_library(rigflow_test_support STATIC support/test_support.cc)
+add_library(rigflow_test_support STATIC support/test_support.cc support/block_fixtures.cc)
 target_link_libraries(rigflow_test_support PUBLIC rigflow_blocks rigflow_hwio GTest::gtest)
 target_compile_definitions(rigflow_test_support PUBLIC RIGFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                        RIGFLOW_BINARY="$<TARGET_FILE:rigflow>")

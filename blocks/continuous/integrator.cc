@@ -82,6 +82,13 @@ void Integrator::update_modes(const Context& context) const {
   }
 }
 
+std::optional<BlockJacobianPattern> Integrator::jacobian_pattern() const {
+  BlockJacobianPattern pattern;
+  add_diagonal(pattern.output_state, width_);
+  add_diagonal(pattern.derivative_input, width_);
+  return pattern;
+}
+
 void register_integrator(BlockRegistry& registry) {
   const double inf = std::numeric_limits<double>::infinity();
   registry.add({"integrator", "continuous", "Integrates its input; optionally held between limits.",

@@ -19,6 +19,8 @@ class Integrator : public Block {
   std::string type_name() const override { return "integrator"; }
   void calc_outputs(const Context& context) const override;
   void calc_derivatives(const Context& context) const override;
+  // out[i] is x[i]; dx[i]/dt is in[i] (or 0 at a limit).
+  std::optional<BlockJacobianPattern> jacobian_pattern() const override;
   void calc_zero_crossings(const Context& context) const override;
   void update_modes(const Context& context) const override;
 

@@ -26,6 +26,14 @@ void Demux::calc_outputs(const Context& context) const {
   }
 }
 
+std::optional<BlockJacobianPattern> Demux::jacobian_pattern() const {
+  BlockJacobianPattern pattern;
+  int elements = 0;
+  for (const PortDeclaration& port : inputs()) elements += port.width;
+  add_diagonal(pattern.output_input, elements);
+  return pattern;
+}
+
 void register_demux(BlockRegistry& registry) {
   registry.add({"demux", "math", "Splits one vector into consecutive parts.",
                 {{"in", "sum of the output widths", "the vector"}},

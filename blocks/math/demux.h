@@ -17,6 +17,8 @@ class Demux : public Block {
   explicit Demux(const std::vector<int>& widths);
   std::string type_name() const override { return "demux"; }
   void calc_outputs(const Context& context) const override;
+  // Output element e is input element e (the ports one after another).
+  std::optional<BlockJacobianPattern> jacobian_pattern() const override;
 };
 
 void register_demux(BlockRegistry& registry);

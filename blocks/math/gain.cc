@@ -28,6 +28,13 @@ void Gain::calc_outputs(const Context& context) const {
   Eigen::Map<Eigen::VectorXd>(out, rows_).noalias() = k * Eigen::Map<const Eigen::VectorXd>(in, cols_);
 }
 
+std::optional<BlockJacobianPattern> Gain::jacobian_pattern() const {
+  if (!scalar_) return std::nullopt;
+  BlockJacobianPattern pattern;
+  add_diagonal(pattern.output_input, outputs()[0].width);
+  return pattern;
+}
+
 void register_gain(BlockRegistry& registry) {
   registry.add({"gain", "math", "Multiplies by a scalar or a matrix.",
                 {{"in", "inherited (scalar k) or cols(k)", "input"}},

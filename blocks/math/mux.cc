@@ -43,6 +43,14 @@ std::vector<int> read_port_widths(const BlockParameters& p, const std::string& c
   return std::vector<int>(static_cast<size_t>(count), 1);
 }
 
+std::optional<BlockJacobianPattern> Mux::jacobian_pattern() const {
+  BlockJacobianPattern pattern;
+  int elements = 0;
+  for (const PortDeclaration& port : inputs()) elements += port.width;
+  add_diagonal(pattern.output_input, elements);
+  return pattern;
+}
+
 void register_mux(BlockRegistry& registry) {
   registry.add({"mux", "math", "Stacks several inputs into one vector.",
                 {{"in0, in1, ...", "from widths (1 each with inputs: N)", "the parts"}},

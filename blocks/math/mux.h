@@ -17,6 +17,8 @@ class Mux : public Block {
   explicit Mux(const std::vector<int>& widths);
   std::string type_name() const override { return "mux"; }
   void calc_outputs(const Context& context) const override;
+  // Output element e is input element e (the ports one after another).
+  std::optional<BlockJacobianPattern> jacobian_pattern() const override;
 };
 
 void register_mux(BlockRegistry& registry);

@@ -29,6 +29,12 @@ void Selector::calc_outputs(const Context& context) const {
   for (size_t k = 0; k < indices_.size(); ++k) out[k] = in[indices_[k]];
 }
 
+std::optional<BlockJacobianPattern> Selector::jacobian_pattern() const {
+  BlockJacobianPattern pattern;
+  for (size_t k = 0; k < indices_.size(); ++k) pattern.output_input.emplace_back(static_cast<int>(k), indices_[k]);
+  return pattern;
+}
+
 void register_selector(BlockRegistry& registry) {
   registry.add({"selector", "math", "Picks elements of the input by 0-based index.",
                 {{"in", "inherited", "the vector to pick from"}},

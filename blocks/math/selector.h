@@ -16,6 +16,8 @@ class Selector : public Block {
   explicit Selector(const std::vector<int>& indices);
   std::string type_name() const override { return "selector"; }
   void calc_outputs(const Context& context) const override;
+  // out[k] on in[indices[k]].
+  std::optional<BlockJacobianPattern> jacobian_pattern() const override;
   void resolve_widths(const std::vector<int>& input_widths) override;
 
  private:

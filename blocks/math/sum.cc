@@ -32,6 +32,14 @@ void Sum::calc_outputs(const Context& context) const {
   }
 }
 
+std::optional<BlockJacobianPattern> Sum::jacobian_pattern() const {
+  BlockJacobianPattern pattern;
+  const int width = outputs()[0].width;
+  for (size_t port = 0; port < inputs().size(); ++port)
+    add_diagonal(pattern.output_input, width, 0, static_cast<int>(port) * width);
+  return pattern;
+}
+
 void register_sum(BlockRegistry& registry) {
   registry.add({"sum", "math", "Adds and subtracts inputs element by element.",
                 {{"in0, in1, ...", "inherited (all equal)", "one input per sign"}},

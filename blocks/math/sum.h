@@ -17,6 +17,8 @@ class Sum : public Block {
   explicit Sum(const std::string& signs);
   std::string type_name() const override { return "sum"; }
   void calc_outputs(const Context& context) const override;
+  // out[i] on in0[i], in1[i], ...
+  std::optional<BlockJacobianPattern> jacobian_pattern() const override;
   void resolve_widths(const std::vector<int>& input_widths) override;
 
  private:
