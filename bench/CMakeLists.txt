@@ -28,3 +28,11 @@ add_executable(sweep_reuse_bench sweep_reuse_bench.cc)
 target_compile_options(sweep_reuse_bench PRIVATE ${RIGFLOW_WARNINGS})
 target_compile_definitions(sweep_reuse_bench PRIVATE RIGFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(sweep_reuse_bench PRIVATE rigflow_blocks)
+
+# sparse_chain_bench: issue 18's targets (sparse Jacobians from the block graph) as ratios
+# measured in one run: a chain of lags sparse vs dense and N = 10,000 vs 1,000, 100 pendulum
+# loops in one diagram vs 100 runs (plain program, prints figures; docs/sparse.md)
+add_executable(sparse_chain_bench sparse_chain_bench.cc)
+target_compile_options(sparse_chain_bench PRIVATE ${RIGFLOW_WARNINGS})
+target_compile_definitions(sparse_chain_bench PRIVATE RIGFLOW_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(sparse_chain_bench PRIVATE rigflow_blocks)

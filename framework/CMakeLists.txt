@@ -12,7 +12,20 @@ target_link_libraries(rigflow_framework PUBLIC
   Eigen3::Eigen yaml-cpp muparser::muparser
   SUNDIALS::cvode_shared SUNDIALS::kinsol_shared SUNDIALS::nvecserial_shared
   SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared SUNDIALS::sunnonlinsolfixedpoint_shared
+  SUNDIALS::sunlinsolband_shared SUNDIALS::sunmatrixband_shared SUNDIALS::sunlinsolspgmr_shared
+  SUNDIALS::sunmatrixsparse_shared
   PkgConfig::MATIO)
+# SUNDIALS' KLU sparse direct solver (SuiteSparse's KLU, Debian's libsuitesparse-dev), for
+# `linear_solver: sparse` (docs/sparse.md). Without it that setting is a placed error.
+option(RIGFLOW_WITH_KLU "link SUNDIALS' KLU sparse linear solver" ON)
+if(RIGFLOW_WITH_KLU)
+  if(NOT TARGET SUNDIALS::sunlinsolklu_shared)
+    message(FATAL_ERROR "RIGFLOW_WITH_KLU is ON but this SUNDIALS has no sunlinsolklu; install libsuitesparse-dev "
+                        "and SUNDIALS built with KLU, or configure with -DRIGFLOW_WITH_KLU=OFF")
+  endif()
+  target_link_libraries(rigflow_framework PUBLIC SUNDIALS::sunlinsolklu_shared)
+  target_compile_definitions(rigflow_framework PRIVATE RIGFLOW_HAVE_KLU)
+endif()
 
 add_subdirectory(plot)  # Qt-drawn plots: a library of its own, so the rest needs no Qt
 add_subdirectory(draw)  # diagram pictures laid out by Graphviz: only the rigflow command links it

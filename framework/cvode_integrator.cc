@@ -2,8 +2,6 @@
 
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
-#include <sunlinsol/sunlinsol_dense.h>
-#include <sunmatrix/sunmatrix_dense.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include <algorithm>
@@ -13,6 +11,7 @@
 #include <sstream>
 #include <string>
 
+#include "framework/cvode_linear_solver.h"
 #include "framework/error.h"
 #include "framework/non_finite.h"
 #include "framework/simulator.h"
@@ -42,8 +41,7 @@ struct CvodeIntegrator::Solver {
   ~Solver() {
     if (memory) CVodeFree(&memory);
     if (nonlinear) SUNNonlinSolFree(nonlinear);
-    if (linear) SUNLinSolFree(linear);
-    if (matrix) SUNMatDestroy(matrix);
+    linear.reset();
     if (y) N_VDestroy(y);
     if (context) SUNContext_Free(&context);
   }
@@ -52,16 +50,18 @@ struct CvodeIntegrator::Solver {
   static void silence(int, const char*, const char*, char*, void*) {}
   static int rhs(realtype t, N_Vector y, N_Vector ydot, void* user);
   static int roots(realtype t, N_Vector y, realtype* gout, void* user);
+  static int jacobian(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void* user, N_Vector tmp1, N_Vector tmp2,
+                      N_Vector tmp3);
 
   const CompiledDiagram& compiled;
   Workspace& ws;
   SUNContext context = nullptr;
   N_Vector y = nullptr;
   void* memory = nullptr;
-  SUNMatrix matrix = nullptr;
-  SUNLinearSolver linear = nullptr;
+  std::unique_ptr<CvodeLinearSolver> linear;  // BDF only
   SUNNonlinearSolver nonlinear = nullptr;
   std::string callback_error;
+  long jacobian_rhs_collected = 0;  // of linear->own_rhs_evaluations(), already in the statistics
 };
 
 CvodeIntegrator::CvodeIntegrator(const CompiledDiagram& compiled, Workspace& ws, const SolverSpec& s,
@@ -101,10 +101,8 @@ CvodeIntegrator::CvodeIntegrator(const CompiledDiagram& compiled, Workspace& ws,
     v.nonlinear = SUNNonlinSol_FixedPoint(v.y, 0, v.context);
     check_flag(CVodeSetNonlinearSolver(v.memory, v.nonlinear), "CVodeSetNonlinearSolver", t0);
   } else {
-    const sunindextype size = N_VGetLength(v.y);
-    v.matrix = SUNDenseMatrix(size, size, v.context);
-    v.linear = SUNLinSol_Dense(v.y, v.matrix, v.context);
-    check_flag(CVodeSetLinearSolver(v.memory, v.linear, v.matrix), "CVodeSetLinearSolver", t0);
+    v.linear = std::make_unique<CvodeLinearSolver>(v.memory, v.y, v.context, compiled, s, &Solver::rhs, &v,
+                                                   &Solver::jacobian);
   }
   const int roots = compiled.num_zero_crossings();
   if (roots > 0) check_flag(CVodeRootInit(v.memory, roots, &Solver::roots), "CVodeRootInit", t0);
@@ -181,7 +179,17 @@ void CvodeIntegrator::collect(SolverStatistics& stats) {
   CVodeGetNumGEvals(memory, &value), stats.root_evaluations += value;
   CVodeGetNumErrTestFails(memory, &value), stats.error_test_failures += value;
   CVodeGetNumNonlinSolvConvFails(memory, &value), stats.nonlinear_convergence_failures += value;
-  if (solver_->linear) CVodeGetNumJacEvals(memory, &value), stats.jacobian_evaluations += value;
+  if (solver_->linear) {
+    CVodeGetNumJacEvals(memory, &value), stats.jacobian_evaluations += value;
+    CVodeGetNumLinRhsEvals(memory, &value), stats.jacobian_rhs_evaluations += value;
+    // Ours count from construction, not from the last reinitialisation: only what is new is added.
+    const CvodeLinearSolver& linear = *solver_->linear;
+    stats.linear_solver = linear.choice().reason;
+    stats.jacobian_nonzeros = linear.jacobian_nonzeros();
+    stats.jacobian_column_groups = linear.column_groups();
+    stats.jacobian_rhs_evaluations += linear.own_rhs_evaluations() - solver_->jacobian_rhs_collected;
+    solver_->jacobian_rhs_collected = linear.own_rhs_evaluations();
+  }
 }
 
 // "; states to blame (largest weighted local error): a.x = 2 (error 0.1, weight 50), ..."
@@ -251,6 +259,11 @@ int CvodeIntegrator::Solver::rhs(realtype t, N_Vector y, N_Vector ydot, void* us
   frame.derivatives = saved_derivatives;
   frame.inside_solver = false;
   return 0;
+}
+
+int CvodeIntegrator::Solver::jacobian(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void* user, N_Vector tmp1,
+                                      N_Vector tmp2, N_Vector) {
+  return static_cast<Solver*>(user)->linear->fill_jacobian(t, y, fy, J, tmp1, tmp2);
 }
 
 int CvodeIntegrator::Solver::roots(realtype t, N_Vector y, realtype* gout, void* user) {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "framework/error.h"
+#include "framework/linear_solver.h"
 #include "framework/solver_method.h"
 #include "framework/values.h"
 
@@ -59,6 +60,7 @@ struct SolverSpec {
   double initial_step = 0.0;   // 0: chosen by CVODE
   double step = 1e-3;          // fixed-step methods
   long max_steps = 500000;     // CVODE steps between outputs
+  LinearSolverKind linear_solver = LinearSolverKind::kAuto;  // BDF's Newton iteration
 };
 
 struct SimulationSpec {

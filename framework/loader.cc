@@ -22,7 +22,7 @@ const std::vector<std::string> kSubsystemBlockKeys = {"type", "file", "parameter
                                                       "blocks", "wires"};
 const std::vector<std::string> kSimulationKeys = {"t_start", "t_end", "dt_out", "solver"};
 const std::vector<std::string> kSolverKeys = {"method", "rtol", "atol", "max_step",
-                                              "initial_step", "step", "max_steps"};
+                                              "initial_step", "step", "max_steps", "linear_solver"};
 
 bool valid_name(const std::string& name) {
   if (name.empty() || !(std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_')) return false;
@@ -278,6 +278,27 @@ class Expander {
   size_t expanded_blocks_ = 0;
 };
 
+// simulation.solver.linear_solver: a name, for BDF only; sparse only where the build has KLU.
+void read_linear_solver(const YAML::Node& solver_node, const std::string& file, SolverSpec& solver) {
+  const YAML::Node node = solver_node["linear_solver"];
+  if (!node.IsDefined()) return;
+  const std::string name = node.IsScalar() ? node.Scalar() : "";
+  const std::optional<LinearSolverKind> kind = linear_solver_from_name(name);
+  if (!kind)
+    throw UserError(location_of(node, file), "unknown linear_solver '" + name +
+                                                 "' (auto, dense, sparse, banded or krylov)" +
+                                                 did_you_mean(name, linear_solver_names()));
+  if (*kind == LinearSolverKind::kSparse && !klu_available())
+    throw UserError(location_of(node, file),
+                    "linear_solver: sparse needs SUNDIALS' KLU solver, and this build has none (configured with "
+                    "RIGFLOW_WITH_KLU=OFF); use auto, dense, banded or krylov");
+  if (*kind != LinearSolverKind::kAuto && solver.method != SolverMethod::kBdf)
+    throw UserError(location_of(node, file), std::string("linear_solver applies to method bdf only (") +
+                                                 solver_method_name(solver.method) +
+                                                 " solves no linear systems); remove it or use auto");
+  solver.linear_solver = *kind;
+}
+
 void read_solver(const YAML::Node& node, const std::string& file, const Scope& scope, SolverSpec& solver) {
   if (!node.IsDefined() || node.IsNull()) return;
   if (!node.IsMap()) throw UserError(location_of(node, file), "'solver' must be a mapping");
@@ -306,6 +327,7 @@ void read_solver(const YAML::Node& node, const std::string& file, const Scope& s
     if (!(steps >= 1)) throw UserError(location_of(node["max_steps"], file), "max_steps must be at least 1");
     solver.max_steps = static_cast<long>(steps);
   }
+  read_linear_solver(node, file, solver);
 }
 
 void read_simulation(const YAML::Node& node, const std::string& file, const Scope& scope, SimulationSpec& sim) {

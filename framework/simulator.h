@@ -22,6 +22,12 @@ struct SolverStatistics {
   long reinitialisations = 0;
   long error_test_failures = 0;
   long nonlinear_convergence_failures = 0;
+  // BDF's linear solver: what ran and why (framework/linear_solver.h), the right-hand sides its
+  // Jacobians cost, and for sparse the pattern's nonzeros and column groups (0 otherwise).
+  std::string linear_solver;
+  long jacobian_rhs_evaluations = 0;
+  long jacobian_nonzeros = 0;
+  int jacobian_column_groups = 0;
 };
 
 // Receives the logged signals at every output time.

@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config
-  libeigen3-dev libsundials-dev libyaml-cpp-dev
+  libeigen3-dev libsundials-dev libsuitesparse-dev libyaml-cpp-dev
   libmuparser-dev libmatio-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin

@@ -8,6 +8,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "framework/linear_solver.h"
 #include "framework/solver_method.h"
 
 namespace rigflow::cli {
@@ -287,7 +288,11 @@ Json simulation_schema() {
       .set("max_step", quantity("largest step; a time (s)"))
       .set("initial_step", quantity("first step; a time (s)"))
       .set("step", quantity("the fixed step of rk4 and euler; a time (s)"))
-      .set("max_steps", quantity("most steps between two output times"));
+      .set("max_steps", quantity("most steps between two output times"))
+      .set("linear_solver", Json::object()
+                                .set("enum", Json::strings(linear_solver_names()))
+                                .set("description", "the linear solver of bdf's Newton iteration; auto chooses from "
+                                                    "the number of states and the Jacobian's density (docs/sparse.md)"));
   Json simulation = schema::closed_object("the run: times and solver (kSimulationKeys in framework/loader.cc)");
   simulation["type"].push("null");
   simulation["properties"]

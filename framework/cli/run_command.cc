@@ -77,6 +77,10 @@ void print_statistics(const SolverStatistics& s, bool json, double wall_seconds)
               << ", \"root_evaluations\": " << s.root_evaluations << ", \"events\": " << s.events
               << ", \"sample_hits\": " << s.sample_hits << ", \"reinitialisations\": " << s.reinitialisations
               << ", \"error_test_failures\": " << s.error_test_failures
+              << ", \"jacobian_rhs_evaluations\": " << s.jacobian_rhs_evaluations
+              << ", \"jacobian_nonzeros\": " << s.jacobian_nonzeros
+              << ", \"jacobian_column_groups\": " << s.jacobian_column_groups << ", \"linear_solver\": "
+              << json_string(s.linear_solver)
               << ", \"wall_seconds\": " << json_number(wall_seconds) << "}\n";
     return;
   }
@@ -87,8 +91,15 @@ void print_statistics(const SolverStatistics& s, bool json, double wall_seconds)
             << "  root evaluations:     " << s.root_evaluations << "\n"
             << "  events:               " << s.events << "\n"
             << "  sample hits:          " << s.sample_hits << "\n"
-            << "  error-test failures:  " << s.error_test_failures << "\n"
-            << "  wall time:            " << wall_seconds << " s\n";
+            << "  error-test failures:  " << s.error_test_failures << "\n";
+  if (!s.linear_solver.empty()) {
+    std::cout << "  linear solver:        " << s.linear_solver << "\n"
+              << "  jacobian rhs evals:   " << s.jacobian_rhs_evaluations << "\n";
+    if (s.jacobian_column_groups > 0)
+      std::cout << "  jacobian pattern:     " << s.jacobian_nonzeros << " nonzeros in " << s.jacobian_column_groups
+                << " column groups\n";
+  }
+  std::cout << "  wall time:            " << wall_seconds << " s\n";
 }
 
 }  // namespace

@@ -1,0 +1,171 @@
+// simulation.solver.linear_solver: how it is read (placed errors), what auto chooses, and that
+// every solver gives the same answers: on a chain of first-order lags against its closed form,
+// and on every diagram in diagrams/ against the dense solver.
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "framework/jacobian_pattern.h"
+#include "framework/linear_solver.h"
+#include "tests/support/test_support.h"
+
+namespace rigflow::testing {
+namespace linear_solver_test {
+
+std::string chain_yaml(int n, const std::string& linear_solver) {
+  std::ostringstream yaml;
+  yaml << "rigflow: 1\nname: chain\nsimulation:\n  t_end: 10\n  dt_out: 0.1\n  solver: {method: bdf, rtol: 1e-6, "
+          "atol: 1e-9, linear_solver: "
+       << linear_solver << "}\nblocks:\n  u: {type: step, time: 0}\n";
+  for (int i = 0; i < n; ++i) yaml << "  lag" << i << ": {type: transfer_function, num: [1], den: [0.05, 1]}\n";
+  yaml << "wires:\n  - u.out -> lag0.in\n";
+  for (int i = 1; i < n; ++i) yaml << "  - lag" << i - 1 << ".out -> lag" << i << ".in\n";
+  yaml << "log: [lag0.out, lag9.out, lag99.out, lag199.out, lag" << n - 1 << ".out]\n";
+  return yaml.str();
+}
+
+// Stage k (1-based) of a chain of identical lags tau after a unit step at 0: the Erlang
+// distribution function, 1 - exp(-s) * sum_{i<k} s^i / i!, with s = t / tau (terms in logs).
+double chain_stage(int k, double t, double tau) {
+  const double s = t / tau;
+  if (s == 0) return 0.0;
+  double sum = 0.0;
+  for (int i = 0; i < k; ++i) sum += std::exp(-s + i * std::log(s) - std::lgamma(i + 1.0));
+  return 1.0 - sum;
+}
+
+TEST(LinearSolverSetting, UnknownNameIsAPlacedError) {
+  const std::string error = load_error(
+      "rigflow: 1\nname: x\nsimulation:\n  solver:\n    linear_solver: sprase\nblocks: {}\nwires: []\n", "x.yaml");
+  EXPECT_NE(error.find("x.yaml:5:20: error: unknown linear_solver 'sprase'"), std::string::npos) << error;
+  EXPECT_NE(error.find("sparse"), std::string::npos) << error;
+}
+
+TEST(LinearSolverSetting, NonBdfMethodRefusesALinearSolver) {
+  const std::string error = load_error(
+      "rigflow: 1\nname: x\nsimulation:\n  solver: {method: adams, linear_solver: dense}\nblocks: {}\nwires: []\n",
+      "x.yaml");
+  EXPECT_NE(error.find("x.yaml:4:"), std::string::npos) << error;
+  EXPECT_NE(error.find("linear_solver applies to method bdf only"), std::string::npos) << error;
+}
+
+// The build's RIGFLOW_WITH_KLU decides which of the two holds; both are checked, one per build.
+TEST(LinearSolverSetting, SparseWithoutKluIsAPlacedErrorElseAccepted) {
+  const std::string yaml = "rigflow: 1\nname: x\nsimulation:\n  solver:\n    linear_solver: sparse\nblocks: {}\nwires: []\n";
+  const std::string error = load_error(yaml, "x.yaml");
+  if (klu_available()) {
+    EXPECT_EQ(error, "");
+  } else {
+    EXPECT_NE(error.find("x.yaml:5:20: error: linear_solver: sparse needs SUNDIALS' KLU solver"), std::string::npos)
+        << error;
+  }
+}
+
+TEST(LinearSolverChoice, AutoDecidesOnSizeAndDensity) {
+  EXPECT_EQ(choose_linear_solver(LinearSolverKind::kAuto, 4, nullptr).kind, LinearSolverKind::kDense);
+  std::vector<std::vector<int>> chain(3000), full(200);
+  for (int i = 0; i < 3000; ++i) chain[i] = i == 0 ? std::vector<int>{0} : std::vector<int>{i - 1, i};
+  for (auto& row : full)
+    for (int j = 0; j < 200; ++j) row.push_back(j);
+  const JacobianPattern sparse = pattern_from_rows(3000, chain), dense = pattern_from_rows(200, full);
+  const LinearSolverChoice big = choose_linear_solver(LinearSolverKind::kAuto, 3000, &sparse);
+  EXPECT_EQ(big.kind, klu_available() ? LinearSolverKind::kSparse : LinearSolverKind::kBanded) << big.reason;
+  EXPECT_NE(big.reason.find("3000 states"), std::string::npos) << big.reason;
+  EXPECT_EQ(choose_linear_solver(LinearSolverKind::kAuto, 200, &dense).kind, LinearSolverKind::kDense);
+  EXPECT_EQ(choose_linear_solver(LinearSolverKind::kKrylov, 3000, &sparse).kind, LinearSolverKind::kKrylov);
+}
+
+struct ChainRun {
+  ResultTable table;
+  SolverStatistics stats;
+};
+
+ChainRun run_chain(int n, const std::string& linear_solver) {
+  std::unique_ptr<CompiledDiagram> compiled = compile_text(chain_yaml(n, linear_solver), "chain.yaml");
+  Simulator simulator(*compiled, compiled->diagram().simulation);
+  ChainRun run;
+  simulator.run(run.table);
+  run.stats = simulator.statistics();
+  return run;
+}
+
+// N = 300: every linear solver follows the closed form within the tolerance's reach, and the
+// sparse one takes the dense one's steps within 10 %.
+TEST(LinearSolverAnswers, ChainOf300LagsMatchesTheClosedFormUnderEverySolver) {
+  std::vector<std::string> solvers = {"dense", "banded", "krylov", "auto"};
+  if (klu_available()) solvers.push_back("sparse");
+  const ChainRun dense = run_chain(300, "dense");
+  const int stages[] = {1, 10, 100, 200, 300};
+  for (const std::string& solver : solvers) {
+    SCOPED_TRACE(solver);
+    const ChainRun run = solver == "dense" ? dense : run_chain(300, solver);
+    double worst = 0.0;
+    for (int r = 0; r < run.table.rows(); ++r)
+      for (int c = 0; c < 5; ++c)
+        worst = std::max(worst, std::abs(run.table.value(r, c) - chain_stage(stages[c], run.table.times()[r], 0.05)));
+    EXPECT_LT(worst, 1e-4);
+    EXPECT_NEAR(static_cast<double>(run.stats.steps), static_cast<double>(dense.stats.steps), 0.1 * dense.stats.steps);
+  }
+  if (klu_available()) {
+    const ChainRun sparse = run_chain(300, "sparse");
+    EXPECT_NE(sparse.stats.linear_solver.find("sparse"), std::string::npos);
+    EXPECT_EQ(sparse.stats.jacobian_column_groups, 2);
+    EXPECT_EQ(sparse.stats.jacobian_nonzeros, 300 + 299);
+    const ChainRun automatic = run_chain(300, "auto");
+    EXPECT_NE(automatic.stats.linear_solver.find("auto: 300 states"), std::string::npos) << automatic.stats.linear_solver;
+  }
+}
+
+std::vector<std::string> variable_step_diagrams() {
+  std::vector<std::string> files;
+  for (const auto& entry : std::filesystem::directory_iterator(source_path("diagrams"))) {
+    if (entry.path().extension() != ".yaml") continue;
+    const std::string text = file_text(entry.path().string());
+    if (text.find("rigflow_rig: 1") == std::string::npos && text.find("rigflow_sweep: 1") == std::string::npos)
+      files.push_back(entry.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+ResultTable run_with(const std::string& path, LinearSolverKind kind) {
+  std::unique_ptr<CompiledDiagram> compiled = compile_file_with_hwio(path);
+  SimulationSpec settings = compiled->diagram().simulation;
+  settings.solver.linear_solver = kind;
+  Simulator simulator(*compiled, settings);
+  ResultTable table;
+  simulator.run(table);
+  return table;
+}
+
+// Under auto every diagram here gives what the dense solver (the only one before) gives, and
+// the sparse solver agrees with it to the solver's tolerance (scaled by each column's size).
+TEST(LinearSolverAnswers, EveryDiagramGivesTheSameResultsUnderAutoAndSparse) {
+  int compared = 0;
+  for (const std::string& path : variable_step_diagrams()) {
+    SCOPED_TRACE(path);
+    std::unique_ptr<CompiledDiagram> probe = compile_file_with_hwio(path);
+    const SolverSpec& solver = probe->diagram().simulation.solver;
+    if (solver.method != SolverMethod::kBdf) continue;
+    const ResultTable dense = run_with(path, LinearSolverKind::kDense);
+    std::vector<LinearSolverKind> others = {LinearSolverKind::kAuto};
+    if (klu_available()) others.push_back(LinearSolverKind::kSparse);
+    for (LinearSolverKind kind : others) {
+      SCOPED_TRACE(linear_solver_name(kind));
+      const ResultTable other = run_with(path, kind);
+      ASSERT_EQ(other.rows(), dense.rows());
+      for (size_t c = 0; c < dense.labels().size(); ++c) {
+        double size = 0.0, worst = 0.0;
+        for (int r = 0; r < dense.rows(); ++r) size = std::max(size, std::abs(dense.value(r, static_cast<int>(c))));
+        for (int r = 0; r < dense.rows(); ++r)
+          worst = std::max(worst, std::abs(other.value(r, static_cast<int>(c)) - dense.value(r, static_cast<int>(c))));
+        EXPECT_LE(worst, 1000.0 * solver.rtol * (1.0 + size)) << dense.labels()[c];
+      }
+    }
+    ++compared;
+  }
+  EXPECT_GE(compared, 10);
+}
+
+}  // namespace linear_solver_test
+}  // namespace rigflow::testing
