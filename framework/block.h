@@ -199,6 +199,13 @@ class Block {
   // mode and for every value of a tunable parameter; tests/framework/jacobian_check_test.cc
   // checks each block type's against finite differences.
   virtual std::optional<BlockJacobianPattern> jacobian_pattern() const { return std::nullopt; }
+  // A block that knows its own Jacobian returns true here and writes, in calc_jacobian, the
+  // value of every entry of its jacobian_pattern() (in that order) at the context's point.
+  // The sparse solver then assembles the diagram's df/dx from these by the chain rule instead
+  // of finite differences, when every block that has entries knows its own. calc_jacobian must
+  // not allocate; tests/framework/jacobian_pattern_test.cc checks each against finite differences.
+  virtual bool has_analytic_jacobian() const { return false; }
+  virtual void calc_jacobian(const Context&, BlockJacobianValues&) const {}
 
   // The output port whose value is the continuous state itself (width num_states()), or -1.
   // `rigflow rt --twin` puts the model of such a block back on the state the rig measures.

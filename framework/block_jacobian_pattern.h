@@ -20,6 +20,15 @@ struct BlockJacobianPattern {
   std::vector<std::pair<int, int>> derivative_input;
 };
 
+// Where a block writes its Jacobian's values (Block::calc_jacobian): one per entry of each list
+// of its BlockJacobianPattern, in that order.
+struct BlockJacobianValues {
+  double* output_state = nullptr;
+  double* output_input = nullptr;
+  double* derivative_state = nullptr;
+  double* derivative_input = nullptr;
+};
+
 // Appends (row0 + i, column0 + i) for i in [0, count): element i on element i.
 inline void add_diagonal(std::vector<std::pair<int, int>>& entries, int count, int row0 = 0, int column0 = 0) {
   for (int i = 0; i < count; ++i) entries.emplace_back(row0 + i, column0 + i);

@@ -13,5 +13,8 @@ namespace rigflow {
 // Greedy, in column order: each column takes the first group none of its neighbours is in. A
 // chain's bidiagonal pattern gets 2 groups, a dense one `size`.
 std::vector<std::vector<int>> group_columns(const JacobianPattern& pattern);
+// The same for a rectangular matrix given by its columns: rows_of_column[j] holds the rows of
+// column j, each below `rows`.
+std::vector<std::vector<int>> group_columns(const std::vector<std::vector<int>>& rows_of_column, int rows);
 
 }  // namespace rigflow

@@ -101,7 +101,7 @@ CvodeIntegrator::CvodeIntegrator(const CompiledDiagram& compiled, Workspace& ws,
     v.nonlinear = SUNNonlinSol_FixedPoint(v.y, 0, v.context);
     check_flag(CVodeSetNonlinearSolver(v.memory, v.nonlinear), "CVodeSetNonlinearSolver", t0);
   } else {
-    v.linear = std::make_unique<CvodeLinearSolver>(v.memory, v.y, v.context, compiled, s, &Solver::rhs, &v,
+    v.linear = std::make_unique<CvodeLinearSolver>(v.memory, v.y, v.context, compiled, ws, s, &Solver::rhs, &v,
                                                    &Solver::jacobian);
   }
   const int roots = compiled.num_zero_crossings();

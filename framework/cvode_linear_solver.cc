@@ -36,8 +36,9 @@ T* created(T* object, const char* function) {
 using namespace cvode_linear_solver_cc;
 
 CvodeLinearSolver::CvodeLinearSolver(void* memory, N_Vector y, SUNContext context, const CompiledDiagram& compiled,
-                                     const SolverSpec& solver, CVRhsFn rhs, void* user, CVLsJacFn jacobian)
-    : memory_(memory), rhs_(rhs), user_(user) {
+                                     Workspace& ws, const SolverSpec& solver, CVRhsFn rhs, void* user,
+                                     CVLsJacFn jacobian)
+    : memory_(memory), rhs_(rhs), user_(user), compiled_(compiled), workspace_(&ws) {
   const sunindextype n = N_VGetLength(y);
   const int states = compiled.num_states();
   // The pattern is composed only where it can matter: auto on a small system takes dense anyway.
@@ -76,7 +77,13 @@ void CvodeLinearSolver::attach_sparse(N_Vector y, SUNContext context, CVLsJacFn 
   for (int j = 0; j < storage_.size; ++j)
     for (int p = storage_.column_starts[j]; p < storage_.column_starts[j + 1]; ++p)
       structural_[p] = pattern_.contains(storage_.row_indices[p], j);
-  groups_ = group_columns(pattern_);
+  if (AnalyticJacobian::available(compiled_)) {
+    analytic_ = std::make_unique<AnalyticJacobian>(compiled_, storage_);
+    choice_.reason += ", analytic Jacobian (every block knows its own)";
+  } else {
+    groups_ = group_columns(pattern_);
+    choice_.reason += ", Jacobian by finite differences in " + std::to_string(groups_.size()) + " column groups";
+  }
   const sunindextype n = storage_.size;
   matrix_ = created(SUNSparseMatrix(n, n, storage_.nonzeros(), CSC_MAT, context), "SUNSparseMatrix");
   linear_ = created(SUNLinSol_KLU(y, matrix_, context), "SUNLinSol_KLU");
@@ -93,6 +100,25 @@ CvodeLinearSolver::~CvodeLinearSolver() {
   if (linear_) SUNLinSolFree(linear_);
   if (matrix_) SUNMatDestroy(matrix_);
   if (weights_) N_VDestroy(weights_);
+}
+
+// The chain rule on the blocks' own Jacobians at y: the outputs are computed there first (the
+// last right-hand side CVODE evaluated may have been at another point).
+int CvodeLinearSolver::fill_analytic(realtype t, N_Vector y, double* values) {
+  Frame& frame = workspace_->frame;
+  double* saved = frame.states;
+  frame.states = N_VGetArrayPointer(y);
+  frame.inside_solver = true;
+  int flag = 0;
+  try {
+    compiled_.calc_outputs(*workspace_, t);
+    analytic_->evaluate(*workspace_, values);
+  } catch (const std::exception&) {
+    flag = -1;  // the right-hand side reports the same failure with its message
+  }
+  frame.states = saved;
+  frame.inside_solver = false;
+  return flag;
 }
 
 // Forward differences, one right-hand side per column group. Each column's increment is the
@@ -118,6 +144,7 @@ int CvodeLinearSolver::fill_jacobian(realtype t, N_Vector y, N_Vector fy, SUNMat
   // CVODE zeroes the whole matrix, structure included, before asking for it.
   std::copy(storage_.column_starts.begin(), storage_.column_starts.end(), starts);
   std::copy(storage_.row_indices.begin(), storage_.row_indices.end(), rows);
+  if (analytic_) return fill_analytic(t, y, values);
   const auto increment = [&](int j) { return std::max(srur * std::abs(y_data[j]), min_increment / w[j]); };
   N_VScale(1.0, y, perturbed);
   for (const std::vector<int>& group : groups_) {

@@ -10,6 +10,9 @@
 
 #include <vector>
 
+#include <memory>
+
+#include "framework/analytic_jacobian.h"
 #include "framework/compiled_diagram.h"
 #include "framework/diagram_spec.h"
 #include "framework/jacobian_pattern.h"
@@ -24,7 +27,7 @@ class CvodeLinearSolver {
   // `user` its user data (the sparse Jacobian evaluates it); `jacobian` is the CVODE callback
   // that forwards to fill_jacobian (CVODE hands it `user`, which only the caller can cast). Throws SimulationError if a SUNDIALS
   // call fails, or for `sparse` in a build without KLU.
-  CvodeLinearSolver(void* memory, N_Vector y, SUNContext context, const CompiledDiagram& compiled,
+  CvodeLinearSolver(void* memory, N_Vector y, SUNContext context, const CompiledDiagram& compiled, Workspace& ws,
                     const SolverSpec& solver, CVRhsFn rhs, void* user, CVLsJacFn jacobian);
   ~CvodeLinearSolver();
   CvodeLinearSolver(const CvodeLinearSolver&) = delete;
@@ -36,12 +39,14 @@ class CvodeLinearSolver {
   long own_rhs_evaluations() const { return own_rhs_evaluations_; }
   long jacobian_nonzeros() const { return pattern_.nonzeros(); }
   int column_groups() const { return static_cast<int>(groups_.size()); }
+  bool analytic() const { return analytic_ != nullptr; }
 
   // The sparse Jacobian at (t, y), where f(t, y) = fy, into J (the KLU matrix); `perturbed` and
   // `f_perturbed` are scratch. Returns the right-hand side's flag if it failed, else 0.
   int fill_jacobian(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, N_Vector perturbed, N_Vector f_perturbed);
 
  private:
+  int fill_analytic(realtype t, N_Vector y, double* values);
   void attach_sparse(N_Vector y, SUNContext context, CVLsJacFn jacobian);
 
   void* memory_;
@@ -56,6 +61,10 @@ class CvodeLinearSolver {
   std::vector<std::vector<int>> groups_;
   N_Vector weights_ = nullptr;         // CVODE's error weights, fetched per Jacobian
   long own_rhs_evaluations_ = 0;
+  // Where every block knows its own Jacobian: df/dx by the chain rule, no finite differences.
+  const CompiledDiagram& compiled_;
+  Workspace* workspace_ = nullptr;
+  std::unique_ptr<AnalyticJacobian> analytic_;
 };
 
 }  // namespace rigflow

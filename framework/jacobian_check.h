@@ -28,4 +28,10 @@ constexpr double kNonzeroThreshold = 1e-12;
 // pattern". Empty when every declaration holds at this point. Restores the workspace.
 std::vector<std::string> check_block_jacobian_patterns(const CompiledDiagram& compiled, Workspace& ws, double t);
 
+// For every continuous block that knows its own Jacobian (Block::has_analytic_jacobian), each
+// value calc_jacobian gives against the forward difference of that entry; one message per entry
+// where they differ by more than `tolerance` * (1 + |value|), naming the block and the entry.
+std::vector<std::string> check_block_analytic_jacobians(const CompiledDiagram& compiled, Workspace& ws, double t,
+                                                        double tolerance = 1e-5);
+
 }  // namespace rigflow

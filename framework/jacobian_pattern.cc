@@ -136,10 +136,10 @@ void sort_unique(std::vector<int>& v) {
 }  // namespace jacobian_pattern_cc
 using namespace jacobian_pattern_cc;
 
-JacobianPattern diagram_jacobian_pattern(const CompiledDiagram& compiled) {
+std::vector<std::vector<int>> signal_state_dependencies(const CompiledDiagram& compiled) {
   const Diagram& diagram = compiled.diagram();
-  // The continuous states each signal element depends on at the same instant, filled in
-  // evaluation order so that every feedthrough input is known before the block that reads it.
+  // Filled in evaluation order, so that every feedthrough input is known before the block
+  // that reads it.
   std::vector<std::vector<int>> signal_states(static_cast<size_t>(compiled.num_signals()));
   for (int b : compiled.evaluation_order()) {
     if (compiled.replaced(b) || compiled.rate_of(b) >= 0) continue;
@@ -153,6 +153,12 @@ JacobianPattern diagram_jacobian_pattern(const CompiledDiagram& compiled) {
       signal_states[outputs[r]] = std::move(rows[r]);
     }
   }
+  return signal_states;
+}
+
+JacobianPattern diagram_jacobian_pattern(const CompiledDiagram& compiled) {
+  const Diagram& diagram = compiled.diagram();
+  const std::vector<std::vector<int>> signal_states = signal_state_dependencies(compiled);
   // Derivatives are computed after every output, so each input is complete by now (a plant's
   // input may come from a controller later in the order).
   std::vector<std::vector<int>> derivative_rows(static_cast<size_t>(compiled.num_states()));

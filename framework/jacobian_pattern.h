@@ -36,6 +36,10 @@ JacobianPattern pattern_from_rows(int size, std::vector<std::vector<int>> rows);
 // declared direct feedthrough are dropped: the evaluation order does not honour them.
 BlockJacobianPattern effective_jacobian_pattern(const Block& block);
 
+// For every element of the signal buffer, the continuous states it depends on at the same
+// instant (increasing): what the pattern below is composed from.
+std::vector<std::vector<int>> signal_state_dependencies(const CompiledDiagram& compiled);
+
 // The pattern of the whole diagram's df/dx. Discrete blocks' outputs hold between sample hits
 // and replaced blocks' are written from outside, so neither depends on the continuous state.
 JacobianPattern diagram_jacobian_pattern(const CompiledDiagram& compiled);

@@ -48,6 +48,12 @@ sed "s|^diagram: .*|diagram: $root/diagrams/tlip_momentum.yaml|" "$root/bench/sw
 "$build/bench/sweep_reuse_bench" "$out/tlip_throughput.yaml" 10 3 | tee -a "$out/sweep_reuse.txt" || reuse_status=$?
 
 echo
+echo "== sparse_chain_bench (issue 18: sparse Jacobians; docs/sparse.md)"
+sparse_status=0
+cmake --build "$build" -j "$jobs" --target sparse_chain_bench
+"$build/bench/sparse_chain_bench" | tee "$out/sparse_chain.txt" || sparse_status=$?
+
+echo
 echo "== rt_latency_bench (${RT_SECONDS:-10} s per rate for each loop)"
 cmake --build "$build" -j "$jobs" --target rt_latency_bench
 "$build/bench/rt_latency_bench" --seconds "${RT_SECONDS:-10}" | tee "$out/rt_latency.txt"
@@ -86,9 +92,10 @@ grep -E "^ratio" "$out/tlip_scipy.txt" | sed 's/^/tlip_momentum: /'
 grep -E "efficiency|memory" "$out/sweep_scaling.txt" || true
 grep -E "worker / simulate only|rebuild / worker" "$out/sweep_reuse.txt" | sed 's/^ */sweep reuse: /'
 
+grep -E "\(target" "$out/sparse_chain.txt" | sed 's/^ */sparse: /'
 grep -E "^(== [0-9]+ Hz|p99 ratio|compute per tick|  per-block|highest rate)" "$out/rt_latency.txt" | sed 's/^/rt: /'
 echo "load average: $(cut -d' ' -f1-3 /proc/loadavg) on $(nproc) cores"
-for check in "tlip_bench:$tlip_status" "tlip_scipy.py:$scipy_status" "sweep_scaling.sh:$sweep_status" "sweep_reuse_bench:$reuse_status"; do
+for check in "tlip_bench:$tlip_status" "tlip_scipy.py:$scipy_status" "sweep_scaling.sh:$sweep_status" "sweep_reuse_bench:$reuse_status" "sparse_chain_bench:$sparse_status"; do
   if [ "${check#*:}" -ne 0 ]; then
     echo "${check%%:*}: failed or results disagree (exit ${check#*:})" >&2
     plant_status=1

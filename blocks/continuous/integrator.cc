@@ -89,6 +89,13 @@ std::optional<BlockJacobianPattern> Integrator::jacobian_pattern() const {
   return pattern;
 }
 
+void Integrator::calc_jacobian(const Context& context, BlockJacobianValues& values) const {
+  for (int i = 0; i < width_; ++i) {
+    values.output_state[i] = 1.0;
+    values.derivative_input[i] = !limited_ || context.modes()[i] == kFree ? 1.0 : 0.0;
+  }
+}
+
 void register_integrator(BlockRegistry& registry) {
   const double inf = std::numeric_limits<double>::infinity();
   registry.add({"integrator", "continuous", "Integrates its input; optionally held between limits.",

@@ -21,6 +21,8 @@ class Integrator : public Block {
   void calc_derivatives(const Context& context) const override;
   // out[i] is x[i]; dx[i]/dt is in[i] (or 0 at a limit).
   std::optional<BlockJacobianPattern> jacobian_pattern() const override;
+  bool has_analytic_jacobian() const override { return true; }
+  void calc_jacobian(const Context& context, BlockJacobianValues& values) const override;
   void calc_zero_crossings(const Context& context) const override;
   void update_modes(const Context& context) const override;
 

@@ -60,6 +60,38 @@ void StateSpace::calc_derivatives(const Context& context) const {
   dx.noalias() += b_ * Eigen::Map<const Eigen::VectorXd>(context.input(0), b_.cols());
 }
 
+namespace state_space_cc {  // named: the blocks are compiled in unity batches
+
+// Visits the nonzero entries of m in row-major order.
+template <typename Visit>
+void for_nonzeros(const Eigen::MatrixXd& m, Visit&& visit) {
+  for (Eigen::Index r = 0; r < m.rows(); ++r)
+    for (Eigen::Index c = 0; c < m.cols(); ++c)
+      if (m(r, c) != 0.0) visit(static_cast<int>(r), static_cast<int>(c), m(r, c));
+}
+
+}  // namespace state_space_cc
+
+std::optional<BlockJacobianPattern> StateSpace::jacobian_pattern() const {
+  BlockJacobianPattern p;
+  state_space_cc::for_nonzeros(c_, [&](int r, int c, double) { p.output_state.emplace_back(r, c); });
+  state_space_cc::for_nonzeros(d_, [&](int r, int c, double) { p.output_input.emplace_back(r, c); });
+  state_space_cc::for_nonzeros(a_, [&](int r, int c, double) { p.derivative_state.emplace_back(r, c); });
+  state_space_cc::for_nonzeros(b_, [&](int r, int c, double) { p.derivative_input.emplace_back(r, c); });
+  return p;
+}
+
+void StateSpace::calc_jacobian(const Context&, BlockJacobianValues& values) const {
+  int k = 0;
+  state_space_cc::for_nonzeros(c_, [&](int, int, double v) { values.output_state[k++] = v; });
+  k = 0;
+  state_space_cc::for_nonzeros(d_, [&](int, int, double v) { values.output_input[k++] = v; });
+  k = 0;
+  state_space_cc::for_nonzeros(a_, [&](int, int, double v) { values.derivative_state[k++] = v; });
+  k = 0;
+  state_space_cc::for_nonzeros(b_, [&](int, int, double v) { values.derivative_input[k++] = v; });
+}
+
 void register_state_space(BlockRegistry& registry) {
   registry.add({"state_space", "continuous", "A continuous linear system dx/dt = A x + B u, y = C x + D u.",
                 {{"in", "m = cols(B)", "the input u"}},

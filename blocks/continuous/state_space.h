@@ -22,6 +22,10 @@ class StateSpace : public Block {
   std::string type_name() const override { return "state_space"; }
   void calc_outputs(const Context& context) const override;
   void calc_derivatives(const Context& context) const override;
+  // The nonzero entries of A, B, C and D (fixed when built), and their values.
+  std::optional<BlockJacobianPattern> jacobian_pattern() const override;
+  bool has_analytic_jacobian() const override { return true; }
+  void calc_jacobian(const Context& context, BlockJacobianValues& values) const override;
 
   const Eigen::MatrixXd& a() const { return a_; }
   const Eigen::MatrixXd& b() const { return b_; }

@@ -173,6 +173,19 @@ void StateFeedbackBlock::calc_outputs(const Context& context) const {
   }
 }
 
+std::optional<BlockJacobianPattern> StateFeedbackBlock::jacobian_pattern() const {
+  BlockJacobianPattern p;
+  for (int i = 0; i < outputs()[0].width; ++i)
+    for (int j = 0; j < inputs()[0].width; ++j) p.output_input.emplace_back(i, j);
+  return p;
+}
+
+void StateFeedbackBlock::calc_jacobian(const Context& context, BlockJacobianValues& values) const {
+  const double* K = context.parameter(K_);  // row-major m x n, the order of the pattern
+  const int entries = outputs()[0].width * inputs()[0].width;
+  for (int i = 0; i < entries; ++i) values.output_input[i] = -K[i];
+}
+
 std::vector<ParameterDoc> state_feedback_parameter_docs() {
   return {{"Q", "matrix (n x n) or row (diag)", "", "state cost (required unless K is given)", "any"},
           {"R", "matrix (m x m)", "", "input cost (required unless K is given)", "any"},

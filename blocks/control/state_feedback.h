@@ -29,6 +29,10 @@ struct StateFeedbackSettings {
 class StateFeedbackBlock : public Block {
  public:
   void calc_outputs(const Context& context) const override;
+  // u on every element of x, with value -K (tunable, so every entry).
+  std::optional<BlockJacobianPattern> jacobian_pattern() const override;
+  bool has_analytic_jacobian() const override { return true; }
+  void calc_jacobian(const Context& context, BlockJacobianValues& values) const override;
   // With a named plant: the trim and linearisation of that block (read as built).
   std::vector<DesignDependency> design_dependencies() const override;
   // Every one has a design: its StateFeedbackDesign is what `rigflow analyze` and a supervisor's

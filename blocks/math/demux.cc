@@ -34,6 +34,12 @@ std::optional<BlockJacobianPattern> Demux::jacobian_pattern() const {
   return pattern;
 }
 
+void Demux::calc_jacobian(const Context&, BlockJacobianValues& values) const {
+  int elements = 0;
+  for (const PortDeclaration& port : inputs()) elements += port.width;
+  for (int e = 0; e < elements; ++e) values.output_input[e] = 1.0;
+}
+
 void register_demux(BlockRegistry& registry) {
   registry.add({"demux", "math", "Splits one vector into consecutive parts.",
                 {{"in", "sum of the output widths", "the vector"}},

@@ -29,10 +29,20 @@ void Gain::calc_outputs(const Context& context) const {
 }
 
 std::optional<BlockJacobianPattern> Gain::jacobian_pattern() const {
-  if (!scalar_) return std::nullopt;
   BlockJacobianPattern pattern;
-  add_diagonal(pattern.output_input, outputs()[0].width);
+  if (scalar_) {
+    add_diagonal(pattern.output_input, outputs()[0].width);
+    return pattern;
+  }
+  for (Eigen::Index r = 0; r < rows_; ++r)  // row-major, as k is stored
+    for (Eigen::Index c = 0; c < cols_; ++c) pattern.output_input.emplace_back(static_cast<int>(r), static_cast<int>(c));
   return pattern;
+}
+
+void Gain::calc_jacobian(const Context& context, BlockJacobianValues& values) const {
+  const double* k = context.parameter(k_);
+  const int entries = scalar_ ? outputs()[0].width : static_cast<int>(rows_ * cols_);
+  for (int i = 0; i < entries; ++i) values.output_input[i] = scalar_ ? k[0] : k[i];
 }
 
 void register_gain(BlockRegistry& registry) {

@@ -16,8 +16,10 @@ class Gain : public Block {
   explicit Gain(const Eigen::MatrixXd& k);  // 1x1 means scalar gain of any width
   std::string type_name() const override { return "gain"; }
   void calc_outputs(const Context& context) const override;
-  // Element by element for a scalar k; dense for a matrix (tunable: a zero may become nonzero).
+  // Element by element for a scalar k; every entry of a matrix (tunable: a zero may become nonzero).
   std::optional<BlockJacobianPattern> jacobian_pattern() const override;
+  bool has_analytic_jacobian() const override { return true; }
+  void calc_jacobian(const Context& context, BlockJacobianValues& values) const override;
 
  private:
   int k_;  // parameter index: k, row-major, tunable

@@ -51,6 +51,12 @@ std::optional<BlockJacobianPattern> Mux::jacobian_pattern() const {
   return pattern;
 }
 
+void Mux::calc_jacobian(const Context&, BlockJacobianValues& values) const {
+  int elements = 0;
+  for (const PortDeclaration& port : inputs()) elements += port.width;
+  for (int e = 0; e < elements; ++e) values.output_input[e] = 1.0;
+}
+
 void register_mux(BlockRegistry& registry) {
   registry.add({"mux", "math", "Stacks several inputs into one vector.",
                 {{"in0, in1, ...", "from widths (1 each with inputs: N)", "the parts"}},

@@ -19,6 +19,8 @@ class Mux : public Block {
   void calc_outputs(const Context& context) const override;
   // Output element e is input element e (the ports one after another).
   std::optional<BlockJacobianPattern> jacobian_pattern() const override;
+  bool has_analytic_jacobian() const override { return true; }
+  void calc_jacobian(const Context& context, BlockJacobianValues& values) const override;
 };
 
 void register_mux(BlockRegistry& registry);

@@ -35,6 +35,10 @@ std::optional<BlockJacobianPattern> Selector::jacobian_pattern() const {
   return pattern;
 }
 
+void Selector::calc_jacobian(const Context&, BlockJacobianValues& values) const {
+  for (size_t k = 0; k < indices_.size(); ++k) values.output_input[k] = 1.0;
+}
+
 void register_selector(BlockRegistry& registry) {
   registry.add({"selector", "math", "Picks elements of the input by 0-based index.",
                 {{"in", "inherited", "the vector to pick from"}},

@@ -18,6 +18,8 @@ class Selector : public Block {
   void calc_outputs(const Context& context) const override;
   // out[k] on in[indices[k]].
   std::optional<BlockJacobianPattern> jacobian_pattern() const override;
+  bool has_analytic_jacobian() const override { return true; }
+  void calc_jacobian(const Context& context, BlockJacobianValues& values) const override;
   void resolve_widths(const std::vector<int>& input_widths) override;
 
  private:

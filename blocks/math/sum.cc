@@ -40,6 +40,12 @@ std::optional<BlockJacobianPattern> Sum::jacobian_pattern() const {
   return pattern;
 }
 
+void Sum::calc_jacobian(const Context&, BlockJacobianValues& values) const {
+  const int width = outputs()[0].width;
+  for (size_t port = 0; port < signs_.size(); ++port)
+    for (int i = 0; i < width; ++i) values.output_input[port * static_cast<size_t>(width) + i] = signs_[port];
+}
+
 void register_sum(BlockRegistry& registry) {
   registry.add({"sum", "math", "Adds and subtracts inputs element by element.",
                 {{"in0, in1, ...", "inherited (all equal)", "one input per sign"}},

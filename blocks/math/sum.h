@@ -19,6 +19,8 @@ class Sum : public Block {
   void calc_outputs(const Context& context) const override;
   // out[i] on in0[i], in1[i], ...
   std::optional<BlockJacobianPattern> jacobian_pattern() const override;
+  bool has_analytic_jacobian() const override { return true; }
+  void calc_jacobian(const Context& context, BlockJacobianValues& values) const override;
   void resolve_widths(const std::vector<int>& input_widths) override;
 
  private:

@@ -95,9 +95,9 @@ void print_statistics(const SolverStatistics& s, bool json, double wall_seconds)
   if (!s.linear_solver.empty()) {
     std::cout << "  linear solver:        " << s.linear_solver << "\n"
               << "  jacobian rhs evals:   " << s.jacobian_rhs_evaluations << "\n";
-    if (s.jacobian_column_groups > 0)
-      std::cout << "  jacobian pattern:     " << s.jacobian_nonzeros << " nonzeros in " << s.jacobian_column_groups
-                << " column groups\n";
+    if (s.jacobian_nonzeros > 0)
+      std::cout << "  jacobian pattern:     " << s.jacobian_nonzeros << " nonzeros, " << s.jacobian_column_groups
+                << " column groups (0: analytic)\n";
   }
   std::cout << "  wall time:            " << wall_seconds << " s\n";
 }

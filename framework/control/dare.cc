@@ -29,7 +29,7 @@ void check_sizes(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen
 // |lambda| >= 1. The rank is judged by the smallest singular value, relative to the size of
 // [A, B] (an uncontrollable mode computed in floating point leaves ~1e-15 there). Returns the
 // first mode that fails, if any.
-std::optional<std::complex<double>> unreachable_mode(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) {
+std::optional<std::complex<double>> unstabilisable_discrete_mode(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) {
   const Eigen::Index n = A.rows(), m = B.cols();
   const Eigen::VectorXcd eigenvalues = A.eigenvalues();
   Eigen::MatrixXd AB(n, n + m);
@@ -92,7 +92,7 @@ Eigen::MatrixXd solve_dare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, c
   check_sizes(A, B, Q, R, N);
   const Eigen::LLT<Eigen::MatrixXd> r_factor(R);
   if (r_factor.info() != Eigen::Success) throw std::invalid_argument("DARE: R is not positive definite");
-  if (const auto mode = unreachable_mode(A, B))
+  if (const auto mode = unstabilisable_discrete_mode(A, B))
     throw std::invalid_argument("DARE: (A, B) is not stabilisable: the mode at eigenvalue " + mode_text(*mode) +
                                 " cannot be moved by B");
   Eigen::MatrixXd A_bar = A, Q_bar = Q;
@@ -106,7 +106,7 @@ Eigen::MatrixXd solve_dare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, c
   // mode |lambda| >= 1 that Q_bar does not see it may converge to another solution, or none
   // (docs/control.md), so such a mode is named when it fails.
   auto undetectable = [&]() {
-    const auto mode = unreachable_mode(A_bar.transpose(), Q_bar);  // PBH test of (A_bar^T, Q_bar)
+    const auto mode = unstabilisable_discrete_mode(A_bar.transpose(), Q_bar);  // PBH test of (A_bar^T, Q_bar)
     return mode ? "; (Q, A) is not detectable: the mode at eigenvalue " + mode_text(*mode) +
                       " is not seen by the state cost, which this solver (doubling) needs"
                 : std::string();

@@ -6,6 +6,8 @@
 #include <stdexcept>
 
 #include "framework/block_evaluator.h"
+#include "framework/column_groups.h"
+#include "framework/jacobian_pattern.h"
 
 namespace rigflow::control {
 
@@ -38,6 +40,45 @@ Eigen::MatrixXd jacobian(const std::function<Eigen::VectorXd(const Eigen::Vector
     };
     const Eigen::VectorXd coarse = central(h), fine = central(0.5 * h);
     J.col(j) = (4.0 * fine - coarse) / 3.0;
+  }
+  return J;
+}
+
+// The same for the first `grouped` variables, perturbed a column group at a time (column
+// groups of `rows_of_column`, framework/column_groups.h): entries outside a column's rows are
+// structurally zero, so one pair of evaluations per group serves all of its columns. The
+// remaining variables are differenced one by one.
+Eigen::MatrixXd grouped_jacobian(const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& function,
+                                 const Eigen::VectorXd& point, Eigen::Index rows,
+                                 const std::vector<std::vector<int>>& rows_of_column, int row_offset) {
+  const Eigen::Index grouped = static_cast<Eigen::Index>(rows_of_column.size());
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(rows, point.size());
+  std::vector<std::vector<int>> own_rows(rows_of_column.size());
+  for (size_t j = 0; j < rows_of_column.size(); ++j)
+    for (int r : rows_of_column[j])
+      if (r >= row_offset && r < row_offset + rows) own_rows[j].push_back(r - row_offset);
+  std::vector<std::vector<int>> groups = group_columns(own_rows, static_cast<int>(rows));
+  for (Eigen::Index j = grouped; j < point.size(); ++j) groups.push_back({static_cast<int>(j)});
+  std::vector<std::vector<int>> all_rows(own_rows);
+  for (Eigen::Index j = grouped; j < point.size(); ++j) {
+    all_rows.emplace_back();
+    for (Eigen::Index r = 0; r < rows; ++r) all_rows.back().push_back(static_cast<int>(r));
+  }
+  Eigen::VectorXd probe = point;
+  for (const std::vector<int>& group : groups) {
+    const auto central = [&](double scale) {
+      for (int j : group) probe[j] = point[j] + scale * step_for(point[j]);
+      const Eigen::VectorXd plus = function(probe);
+      for (int j : group) probe[j] = point[j] - scale * step_for(point[j]);
+      const Eigen::VectorXd minus = function(probe);
+      for (int j : group) probe[j] = point[j];
+      return Eigen::VectorXd(plus - minus);
+    };
+    const Eigen::VectorXd coarse = central(1.0), fine = central(0.5);
+    for (int j : group) {
+      const double h = step_for(point[j]);
+      for (int r : all_rows[j]) J(r, j) = (4.0 * fine[r] / h - coarse[r] / (2.0 * h)) / 3.0;
+    }
   }
   return J;
 }
@@ -225,8 +266,19 @@ LinearModel linearize_diagram(const CompiledDiagram& compiled, const Eigen::Vect
   model.x0 = x0;
   model.u0 = u0;
   model.y0 = read_outputs(z);
-  const Eigen::MatrixXd F = jacobian(derivatives, z, n);
-  const Eigen::MatrixXd G = jacobian(read_outputs, z, p);
+  // The state columns by column groups of the diagram's pattern (framework/jacobian_pattern.h):
+  // rows 0..n-1 are the derivatives, n.. the outputs read.
+  const JacobianPattern pattern = diagram_jacobian_pattern(compiled);
+  const std::vector<std::vector<int>> signal_states = signal_state_dependencies(compiled);
+  std::vector<std::vector<int>> rows_of_column(static_cast<size_t>(n));
+  for (int j = 0; j < n; ++j)
+    for (int q = pattern.column_starts[j]; q < pattern.column_starts[j + 1]; ++q)
+      rows_of_column[j].push_back(pattern.row_indices[q]);
+  for (int i = 0, k = 0; i < static_cast<int>(output_points.size()); ++i)
+    for (int e = 0; e < output_points[i].width; ++e, ++k)
+      for (int j : signal_states[output_points[i].offset + e]) rows_of_column[j].push_back(n + k);
+  const Eigen::MatrixXd F = grouped_jacobian(derivatives, z, n, rows_of_column, 0);
+  const Eigen::MatrixXd G = grouped_jacobian(read_outputs, z, p, rows_of_column, n);
   model.A = F.leftCols(n);
   model.B = F.rightCols(m);
   model.C = G.leftCols(n);

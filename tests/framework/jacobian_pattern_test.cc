@@ -5,8 +5,10 @@
 // shown to name a block whose declaration misses an entry.
 #include <filesystem>
 #include <random>
+#include <set>
 #include <sstream>
 
+#include "framework/analytic_jacobian.h"
 #include "framework/column_groups.h"
 #include "framework/jacobian_check.h"
 #include "framework/jacobian_pattern.h"
@@ -267,6 +269,7 @@ TEST(JacobianCheck, BlockCheckNamesTheBlockAndTheEntry) {
 TEST(JacobianCheck, EveryRegisteredBlockTypesDeclarationHolds) {
   const BlockRegistry& registry = standard_registry();
   int checked = 0;
+  std::set<std::string> analytic;
   for (const Fixture& f : all_fixtures(registry)) {
     SCOPED_TRACE("fixture " + f.label + ": " + block_text(f));
     std::unique_ptr<CompiledDiagram> compiled = compile_text(diagram_text(f, registry, "pattern_"), f.label + ".yaml");
@@ -275,10 +278,53 @@ TEST(JacobianCheck, EveryRegisteredBlockTypesDeclarationHolds) {
       compiled->settle_modes(ws, t);
       for (const std::string& problem : check_block_jacobian_patterns(*compiled, ws, t)) ADD_FAILURE() << problem;
       for (const std::string& miss : missing_entries(*compiled, ws, t)) ADD_FAILURE() << miss;
+      for (const std::string& problem : check_block_analytic_jacobians(*compiled, ws, t)) ADD_FAILURE() << problem;
     }
     ++checked;
+    const int dut = compiled->diagram().block_index("dut");
+    if (compiled->diagram().block(dut).has_analytic_jacobian()) analytic.insert(f.type);
   }
   EXPECT_GE(checked, static_cast<int>(registry.types().size()));
+  // gain, sum, mux, demux, selector, integrator, state_space, transfer_function, lqr
+  EXPECT_GE(analytic.size(), 9u);
+}
+
+// The chain rule over the wires (framework/analytic_jacobian.h) against the dense finite
+// differences of the whole diagram, on random diagrams made only of blocks that know their own.
+TEST(AnalyticJacobian, RandomDiagramsMatchFiniteDifferences) {
+  std::mt19937 random(7);
+  int compared = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    const std::string yaml = random_diagram(random, 3 + trial % 6, 2 + trial % 9);
+    SCOPED_TRACE(yaml);
+    std::unique_ptr<CompiledDiagram> compiled = compile_text(yaml, "random_pattern.yaml");
+    ASSERT_TRUE(AnalyticJacobian::available(*compiled));
+    Workspace ws = compiled->make_workspace();
+    shake_states(ws, random);
+    const JacobianPattern storage = diagram_jacobian_pattern(*compiled).with_diagonal();
+    AnalyticJacobian analytic(*compiled, storage);
+    compiled->calc_outputs(ws, 0.0);
+    std::vector<double> values(static_cast<size_t>(storage.nonzeros()));
+    analytic.evaluate(ws, values.data());
+    const Eigen::MatrixXd reference = finite_difference_jacobian(*compiled, ws, 0.0);
+    Eigen::MatrixXd assembled = Eigen::MatrixXd::Zero(reference.rows(), reference.cols());
+    for (int j = 0; j < storage.size; ++j)
+      for (int q = storage.column_starts[j]; q < storage.column_starts[j + 1]; ++q)
+        assembled(storage.row_indices[q], j) = values[q];
+    EXPECT_LT((assembled - reference).cwiseAbs().maxCoeff(), 1e-5 * (1.0 + reference.cwiseAbs().maxCoeff()));
+    ++compared;
+  }
+  EXPECT_EQ(compared, 30);
+}
+
+// A block that is not analytic (saturation) makes the diagram fall back to finite differences.
+TEST(AnalyticJacobian, OneBlockWithoutItsOwnMeansFiniteDifferences) {
+  auto with = compile_text("rigflow: 1\nname: a\nblocks:\n  x: {type: integrator, x0: [1]}\n  k: {type: gain, k: -2}\n"
+                           "wires:\n  - x.out -> k.in\n  - k.out -> x.in\n");
+  auto without = compile_text("rigflow: 1\nname: b\nblocks:\n  x: {type: integrator, x0: [1]}\n"
+                              "  k: {type: saturation, lower: -1, upper: 1}\nwires:\n  - x.out -> k.in\n  - k.out -> x.in\n");
+  EXPECT_TRUE(AnalyticJacobian::available(*with));
+  EXPECT_FALSE(AnalyticJacobian::available(*without));
 }
 
 }  // namespace jacobian_pattern_test

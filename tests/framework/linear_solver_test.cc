@@ -12,13 +12,16 @@
 namespace rigflow::testing {
 namespace linear_solver_test {
 
-std::string chain_yaml(int n, const std::string& linear_solver) {
+// With `limited`, a saturation (wide enough never to act) between the step and the chain: a
+// block without an analytic Jacobian, so the sparse solver differences by column groups.
+std::string chain_yaml(int n, const std::string& linear_solver, bool limited = false) {
   std::ostringstream yaml;
   yaml << "rigflow: 1\nname: chain\nsimulation:\n  t_end: 10\n  dt_out: 0.1\n  solver: {method: bdf, rtol: 1e-6, "
           "atol: 1e-9, linear_solver: "
        << linear_solver << "}\nblocks:\n  u: {type: step, time: 0}\n";
   for (int i = 0; i < n; ++i) yaml << "  lag" << i << ": {type: transfer_function, num: [1], den: [0.05, 1]}\n";
-  yaml << "wires:\n  - u.out -> lag0.in\n";
+  if (limited) yaml << "  limit: {type: saturation, lower: -5, upper: 5}\n";
+  yaml << "wires:\n" << (limited ? "  - u.out -> limit.in\n  - limit.out -> lag0.in\n" : "  - u.out -> lag0.in\n");
   for (int i = 1; i < n; ++i) yaml << "  - lag" << i - 1 << ".out -> lag" << i << ".in\n";
   yaml << "log: [lag0.out, lag9.out, lag99.out, lag199.out, lag" << n - 1 << ".out]\n";
   return yaml.str();
@@ -80,8 +83,8 @@ struct ChainRun {
   SolverStatistics stats;
 };
 
-ChainRun run_chain(int n, const std::string& linear_solver) {
-  std::unique_ptr<CompiledDiagram> compiled = compile_text(chain_yaml(n, linear_solver), "chain.yaml");
+ChainRun run_chain(int n, const std::string& linear_solver, bool limited = false) {
+  std::unique_ptr<CompiledDiagram> compiled = compile_text(chain_yaml(n, linear_solver, limited), "chain.yaml");
   Simulator simulator(*compiled, compiled->diagram().simulation);
   ChainRun run;
   simulator.run(run.table);
@@ -92,13 +95,14 @@ ChainRun run_chain(int n, const std::string& linear_solver) {
 // N = 300: every linear solver follows the closed form within the tolerance's reach, and the
 // sparse one takes the dense one's steps within 10 %.
 TEST(LinearSolverAnswers, ChainOf300LagsMatchesTheClosedFormUnderEverySolver) {
-  std::vector<std::string> solvers = {"dense", "banded", "krylov", "auto"};
-  if (klu_available()) solvers.push_back("sparse");
+  std::vector<std::string> solvers = {"dense", "banded", "krylov", "auto", "auto limited"};
+  if (klu_available()) solvers.insert(solvers.end(), {"sparse", "sparse limited"});
   const ChainRun dense = run_chain(300, "dense");
   const int stages[] = {1, 10, 100, 200, 300};
   for (const std::string& solver : solvers) {
     SCOPED_TRACE(solver);
-    const ChainRun run = solver == "dense" ? dense : run_chain(300, solver);
+    const bool limited = solver.find(" limited") != std::string::npos;
+    const ChainRun run = solver == "dense" ? dense : run_chain(300, solver.substr(0, solver.find(' ')), limited);
     double worst = 0.0;
     for (int r = 0; r < run.table.rows(); ++r)
       for (int c = 0; c < 5; ++c)
@@ -107,10 +111,16 @@ TEST(LinearSolverAnswers, ChainOf300LagsMatchesTheClosedFormUnderEverySolver) {
     EXPECT_NEAR(static_cast<double>(run.stats.steps), static_cast<double>(dense.stats.steps), 0.1 * dense.stats.steps);
   }
   if (klu_available()) {
-    const ChainRun sparse = run_chain(300, "sparse");
-    EXPECT_NE(sparse.stats.linear_solver.find("sparse"), std::string::npos);
-    EXPECT_EQ(sparse.stats.jacobian_column_groups, 2);
+    // Every block of the plain chain knows its Jacobian; the saturation does not.
+    const ChainRun sparse = run_chain(300, "sparse"), grouped = run_chain(300, "sparse", true);
+    EXPECT_NE(sparse.stats.linear_solver.find("sparse, analytic Jacobian"), std::string::npos)
+        << sparse.stats.linear_solver;
+    EXPECT_EQ(sparse.stats.jacobian_column_groups, 0);
+    EXPECT_EQ(sparse.stats.jacobian_rhs_evaluations, 0);
     EXPECT_EQ(sparse.stats.jacobian_nonzeros, 300 + 299);
+    EXPECT_NE(grouped.stats.linear_solver.find("finite differences in 2 column groups"), std::string::npos)
+        << grouped.stats.linear_solver;
+    EXPECT_EQ(grouped.stats.jacobian_rhs_evaluations, 2 * grouped.stats.jacobian_evaluations);
     const ChainRun automatic = run_chain(300, "auto");
     EXPECT_NE(automatic.stats.linear_solver.find("auto: 300 states"), std::string::npos) << automatic.stats.linear_solver;
   }
@@ -128,10 +138,12 @@ std::vector<std::string> variable_step_diagrams() {
   return files;
 }
 
-ResultTable run_with(const std::string& path, LinearSolverKind kind) {
+ResultTable run_with(const std::string& path, LinearSolverKind kind, double tighten = 1.0) {
   std::unique_ptr<CompiledDiagram> compiled = compile_file_with_hwio(path);
   SimulationSpec settings = compiled->diagram().simulation;
   settings.solver.linear_solver = kind;
+  settings.solver.rtol /= tighten;
+  settings.solver.atol /= tighten;
   Simulator simulator(*compiled, settings);
   ResultTable table;
   simulator.run(table);
@@ -139,7 +151,11 @@ ResultTable run_with(const std::string& path, LinearSolverKind kind) {
 }
 
 // Under auto every diagram here gives what the dense solver (the only one before) gives, and
-// the sparse solver agrees with it to the solver's tolerance (scaled by each column's size).
+// the sparse solver agrees with it to the solver's tolerance. What "to the tolerance" allows is
+// measured, not assumed: the closed loops with estimators and quantised sensors amplify any
+// change of the steps, and the dense solver's own answer moves by up to 4e-3 on
+// tlip_estimated when rtol and atol are divided by 10. Each column may differ by 3 times that
+// move, or by 1000 rtol times its size, whichever is larger.
 TEST(LinearSolverAnswers, EveryDiagramGivesTheSameResultsUnderAutoAndSparse) {
   int compared = 0;
   for (const std::string& path : variable_step_diagrams()) {
@@ -148,6 +164,7 @@ TEST(LinearSolverAnswers, EveryDiagramGivesTheSameResultsUnderAutoAndSparse) {
     const SolverSpec& solver = probe->diagram().simulation.solver;
     if (solver.method != SolverMethod::kBdf) continue;
     const ResultTable dense = run_with(path, LinearSolverKind::kDense);
+    const ResultTable tight = run_with(path, LinearSolverKind::kDense, 10.0);
     std::vector<LinearSolverKind> others = {LinearSolverKind::kAuto};
     if (klu_available()) others.push_back(LinearSolverKind::kSparse);
     for (LinearSolverKind kind : others) {
@@ -155,11 +172,17 @@ TEST(LinearSolverAnswers, EveryDiagramGivesTheSameResultsUnderAutoAndSparse) {
       const ResultTable other = run_with(path, kind);
       ASSERT_EQ(other.rows(), dense.rows());
       for (size_t c = 0; c < dense.labels().size(); ++c) {
-        double size = 0.0, worst = 0.0;
-        for (int r = 0; r < dense.rows(); ++r) size = std::max(size, std::abs(dense.value(r, static_cast<int>(c))));
-        for (int r = 0; r < dense.rows(); ++r)
-          worst = std::max(worst, std::abs(other.value(r, static_cast<int>(c)) - dense.value(r, static_cast<int>(c))));
-        EXPECT_LE(worst, 1000.0 * solver.rtol * (1.0 + size)) << dense.labels()[c];
+        const int k = static_cast<int>(c);
+        double size = 0.0, worst = 0.0, spread = 0.0;
+        for (int r = 0; r < dense.rows(); ++r) {
+          size = std::max(size, std::abs(dense.value(r, k)));
+          worst = std::max(worst, std::abs(other.value(r, k) - dense.value(r, k)));
+          if (tight.rows() == dense.rows()) spread = std::max(spread, std::abs(tight.value(r, k) - dense.value(r, k)));
+        }
+        EXPECT_LE(worst, std::max(3.0 * spread, 1000.0 * solver.rtol * (1.0 + size))) << dense.labels()[c];
+        if (kind == LinearSolverKind::kAuto) {
+          EXPECT_EQ(worst, 0.0) << dense.labels()[c] << ": auto took dense here";
+        }
       }
     }
     ++compared;
