@@ -9,7 +9,8 @@
 //   3. N = 300, sparse against dense: largest difference of the logged outputs (target within
 //      the tolerance, here 1e3 * rtol) and the step counts (target within 10 %).
 //   4. 100 copies of the pendulum loop of paper 000 (diagrams/tlip_momentum.yaml, each copy a
-//      subsystem) in one diagram under auto, against 100 runs of one copy: target <= 1.3.
+//      subsystem) in one diagram under auto, against 100 runs of one copy: target <= 1.3; and
+//      the first copy's state against the lone run's.
 // Each timing is the median of `--repeats` (default 3) interleaved runs; only the simulation
 // is timed (loading and compiling are printed apart).
 #include <sys/resource.h>
@@ -162,10 +163,13 @@ int main(int argc, char** argv) {
   const auto one = compile(pendulums_yaml(1), "pendulum1.yaml");
   const auto hundred = compile(pendulums_yaml(100), "pendulums100.yaml");
   std::vector<double> t_one, t_hundred;
-  Run many_run;
+  Run many_run, one_run;
   for (int r = 0; r < repeats; ++r) {
     double total = 0;
-    for (int k = 0; k < 100; ++k) total += simulate(*one).seconds;
+    for (int k = 0; k < 100; ++k) {
+      one_run = simulate(*one);
+      total += one_run.seconds;
+    }
     t_one.push_back(total);
     many_run = simulate(*hundred);
     t_hundred.push_back(many_run.seconds);
@@ -174,6 +178,12 @@ int main(int argc, char** argv) {
               median(t_one), median(t_hundred), hundred->num_states(), many_run.stats.steps,
               many_run.stats.linear_solver.c_str());
   all_ok &= report("time(100 copies) / time(100 runs)", median(t_hundred) / median(t_one), 1.3);
+  // The first copy's state against the lone run's (same settings, the copies start alike).
+  double apart = 0;
+  for (int r = 0; r < one_run.table.rows(); ++r)
+    for (int c = 0; c < 4; ++c) apart = std::max(apart, std::abs(many_run.table.value(r, c) - one_run.table.value(r, c)));
+  std::printf("  one run: %ld steps, %s\n", one_run.stats.steps, one_run.stats.linear_solver.c_str());
+  all_ok &= report("largest |copy 0 - lone run| of plant.x (rtol 1e-9)", apart, 1e-5);
   std::printf("%s\n", all_ok ? "all targets met" : "some targets missed");
   return all_ok ? 0 : 1;
 }

@@ -21,7 +21,8 @@ std::string lag_chain(int n) {
   return yaml.str();
 }
 
-// x_i' = 20 (x_{i-1} - x_i), x_0' = 20 (u - x_0), y = x_{n-1}: exact, sparse.
+// Each lag in controllable canonical form: x' = -20 x + v, output 20 x. So x_i' = -20 x_i +
+// 20 x_{i-1}, x_0' = -20 x_0 + u, y = 20 x_{n-1}: exact, sparse.
 TEST(LinearizeWithPattern, ChainOfLagsGivesTheExactBidiagonalModel) {
   const int n = 60;
   auto compiled = rigflow::testing::compile_text(lag_chain(n));
@@ -33,9 +34,9 @@ TEST(LinearizeWithPattern, ChainOfLagsGivesTheExactBidiagonalModel) {
     if (i > 0) A(i, i - 1) = 20.0;
   }
   EXPECT_LT((model.A - A).cwiseAbs().maxCoeff(), 1e-8);
-  EXPECT_NEAR(model.B(0, 0), 20.0, 1e-8);
+  EXPECT_NEAR(model.B(0, 0), 1.0, 1e-8);
   EXPECT_LT(model.B.bottomRows(n - 1).cwiseAbs().maxCoeff(), 1e-12);
-  EXPECT_NEAR(model.C(0, n - 1), 1.0, 1e-10);
+  EXPECT_NEAR(model.C(0, n - 1), 20.0, 1e-8);
   EXPECT_LT(model.C.leftCols(n - 1).cwiseAbs().maxCoeff(), 1e-12);
 }
 
