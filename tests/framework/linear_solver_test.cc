@@ -153,8 +153,8 @@ ResultTable run_with(const std::string& path, LinearSolverKind kind, double tigh
 // Under auto every diagram here gives what the dense solver (the only one before) gives, and
 // the sparse solver agrees with it to the solver's tolerance. What "to the tolerance" allows is
 // measured, not assumed: the closed loops with estimators and quantised sensors amplify any
-// change of the steps, and the dense solver's own answer moves by up to 4e-3 on
-// tlip_estimated when rtol and atol are divided by 10. Each column may differ by 3 times that
+// change of the steps, and the dense solver's own answer on tlip_estimated moves by up to 8e-3
+// when rtol is divided by 10 (docs/sparse.md). Each column may differ by 3 times that
 // move, or by 1000 rtol times its size, whichever is larger.
 TEST(LinearSolverAnswers, EveryDiagramGivesTheSameResultsUnderAutoAndSparse) {
   int compared = 0;
