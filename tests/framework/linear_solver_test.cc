@@ -2,6 +2,7 @@
 // every solver gives the same answers: on a chain of first-order lags against its closed form,
 // and on every diagram in diagrams/ against the dense solver.
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <sstream>
 
@@ -188,6 +189,23 @@ TEST(LinearSolverAnswers, EveryDiagramGivesTheSameResultsUnderAutoAndSparse) {
     ++compared;
   }
   EXPECT_GE(compared, 10);
+}
+
+}  // namespace linear_solver_test
+}  // namespace rigflow::testing
+
+namespace rigflow::testing {
+namespace linear_solver_test {
+
+// `rigflow run --stats` says which linear solver ran and why.
+TEST(LinearSolverStats, RunStatsNameTheChoiceAndItsReason) {
+  const std::string out = "/tmp/rigflow_linear_solver_stats.csv";
+  const CommandResult result =
+      run_rigflow("run --stats --out " + out + " " + source_path("diagrams/first_order_lag.yaml"));
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_NE(result.out.find("linear solver:        auto: 1 states (fewer than 100): dense"), std::string::npos)
+      << result.out;
+  std::remove(out.c_str());
 }
 
 }  // namespace linear_solver_test
