@@ -82,6 +82,20 @@ void Integrator::update_modes(const Context& context) const {
   }
 }
 
+std::optional<BlockJacobianPattern> Integrator::jacobian_pattern() const {
+  BlockJacobianPattern pattern;
+  add_diagonal(pattern.output_state, width_);
+  add_diagonal(pattern.derivative_input, width_);
+  return pattern;
+}
+
+void Integrator::calc_jacobian(const Context& context, BlockJacobianValues& values) const {
+  for (int i = 0; i < width_; ++i) {
+    values.output_state[i] = 1.0;
+    values.derivative_input[i] = !limited_ || context.modes()[i] == kFree ? 1.0 : 0.0;
+  }
+}
+
 void register_integrator(BlockRegistry& registry) {
   const double inf = std::numeric_limits<double>::infinity();
   registry.add({"integrator", "continuous", "Integrates its input; optionally held between limits.",

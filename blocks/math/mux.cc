@@ -43,6 +43,20 @@ std::vector<int> read_port_widths(const BlockParameters& p, const std::string& c
   return std::vector<int>(static_cast<size_t>(count), 1);
 }
 
+std::optional<BlockJacobianPattern> Mux::jacobian_pattern() const {
+  BlockJacobianPattern pattern;
+  int elements = 0;
+  for (const PortDeclaration& port : inputs()) elements += port.width;
+  add_diagonal(pattern.output_input, elements);
+  return pattern;
+}
+
+void Mux::calc_jacobian(const Context&, BlockJacobianValues& values) const {
+  int elements = 0;
+  for (const PortDeclaration& port : inputs()) elements += port.width;
+  for (int e = 0; e < elements; ++e) values.output_input[e] = 1.0;
+}
+
 void register_mux(BlockRegistry& registry) {
   registry.add({"mux", "math", "Stacks several inputs into one vector.",
                 {{"in0, in1, ...", "from widths (1 each with inputs: N)", "the parts"}},
