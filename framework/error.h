@@ -35,6 +35,13 @@ class UserError : public std::runtime_error {
   std::string message_;
 };
 
+// A command line that is wrong (a missing option that only the command can tell is needed):
+// `rigflow` exits 2 for it, as for what CLI11 refuses, rather than 1 for a bad file.
+class UsageError : public UserError {
+ public:
+  explicit UsageError(const std::string& message) : UserError(message) {}
+};
+
 inline constexpr int kMaxErrorsReported = 20;
 
 // Collects the independent errors of one pass (a diagram's blocks, its wires) so that they are

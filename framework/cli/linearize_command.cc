@@ -27,6 +27,15 @@ void print_matrix(const std::string& name, const Eigen::MatrixXd& M) {
   }
 }
 
+// "plant, filter" (every block that has continuous states), or "none".
+std::string blocks_with_states(const CompiledDiagram& compiled) {
+  std::string names;
+  const Diagram& diagram = compiled.diagram();
+  for (int b = 0; b < diagram.num_blocks(); ++b)
+    if (diagram.block(b).num_states() > 0) names += (names.empty() ? "" : ", ") + diagram.block(b).name();
+  return names.empty() ? "none" : names;
+}
+
 }  // namespace
 
 Action add_linearize_command(CLI::App& app) {
@@ -65,7 +74,11 @@ Action add_linearize_command(CLI::App& app) {
     std::string what;
     if (o->block.empty()) {
       if (o->inputs.empty() || o->outputs.empty())
-        throw UserError("linearize: give --block NAME, or --input and --output signals for the whole diagram");
+        throw UsageError(std::string("linearize: ") + (o->inputs.empty() && o->outputs.empty() ? "nothing to linearise" :
+                         o->inputs.empty() ? "--output needs --input" : "--input needs --output") +
+                         ": give --block NAME (one block's model; blocks with states here: " +
+                         blocks_with_states(compiled) +
+                         "), or --input SIGNAL and --output SIGNAL (the whole diagram between them)");
       if (!o->fixes.empty() || o->at == "trim")
         throw UserError("linearize: --at trim and --fix apply to a single --block");
       Workspace ws = compiled.make_workspace();

@@ -50,6 +50,9 @@ int main(int argc, char** argv) {
   try {
     for (auto& [sub, action] : actions)
       if (sub->parsed()) return action();
+  } catch (const rigflow::UsageError& e) {
+    std::cerr << e.what() << "\nRun with --help for more information.\n";
+    return 2;
   } catch (const rigflow::UserError& e) {
     std::cerr << e.what() << "\n";
     return 1;

@@ -211,7 +211,7 @@ TEST(TrimCommand, ErrorsArePlacedAndExplained) {
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("no block called 'nothing'"), std::string::npos) << r.err;
   r = run_rigflow("linearize " + file);
-  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.exit_code, 2);  // a bad command line (issue 20), not a bad file
 }
 
 // Paper 000's pendulum. Reference: equation (4) with the errata fixed (papers.md), evaluated here
@@ -259,4 +259,25 @@ TEST(TrimCommand, PendulumOperatingPointOfPaper000) {
 }
 
 }  // namespace
+}  // namespace rigflow::testing
+
+namespace rigflow::testing {
+namespace trim_linearize_test_usage {
+
+// Issue 20: linearize without what to linearise is a bad command line (exit 2), and says why and
+// what the diagram offers (tlip_momentum's only block with states is the plant).
+TEST(LinearizeCli, NothingToLineariseIsABadCommandLineThatSaysWhatToGive) {
+  const CommandResult nothing = run_rigflow("linearize " + source_path("diagrams/tlip_momentum.yaml"));
+  EXPECT_EQ(nothing.exit_code, 2);
+  EXPECT_EQ(nothing.err.rfind("error: linearize: nothing to linearise: give --block NAME (one block's model; blocks "
+                              "with states here: plant), or --input SIGNAL and --output SIGNAL",
+                              0),
+            0u)
+      << nothing.err;
+  const CommandResult half = run_rigflow("linearize " + source_path("diagrams/tlip_momentum.yaml") + " --input controller.u");
+  EXPECT_EQ(half.exit_code, 2);
+  EXPECT_EQ(half.err.rfind("error: linearize: --input needs --output", 0), 0u) << half.err;
+}
+
+}  // namespace trim_linearize_test_usage
 }  // namespace rigflow::testing
