@@ -60,21 +60,27 @@ void Diagram::log(const std::string& block, const std::string& port) {
   logged_.push_back({block + "." + port, {b, p, 0, -1}, {}});
 }
 
-// A block refused the widths of its inputs. Where they differ, the error is placed at the wire of
-// the first input whose width differs from input 0's, naming both wires' sources and widths.
+// A block refused the widths of its inputs. Where it wants them all alike ("... must have one
+// width", the message convention of sum, product, min_max, switch, logic, relational), the error
+// is placed at the wire of the first input whose width differs from input 0's (and, since a
+// product takes width-1 inputs too, is not 1 where another width is possible), naming both wires'
+// sources and widths. Other refusals (a gain matrix that does not fit) stay at the block.
 UserError Diagram::width_refusal(int b, const std::vector<int>& widths, const std::string& why) const {
   const Block& block = *blocks_[b];
   const std::string prefix = "block '" + block.name() + "': ";
-  for (size_t i = 1; i < widths.size(); ++i) {
-    if (widths[i] == widths[0] || input_locations_[b][i].line <= 0) continue;
-    const auto source = [&](size_t k) {
-      const SignalSource& s = sources_[b][k];
-      return port_label(*blocks_[s.block], s.port, true) + " (width " + std::to_string(widths[k]) + ") -> " +
-             port_label(block, static_cast<int>(k), false);
-    };
-    return UserError(input_locations_[b][i], prefix + why + "; the wires: " + source(i) + ", " + source(0));
-  }
-  return UserError(block_locations_[b], prefix + why);
+  if (why.find("must have one width") == std::string::npos) return UserError(block_locations_[b], prefix + why);
+  int culprit = -1;
+  for (int pass = 0; pass < 2 && culprit < 0; ++pass)
+    for (size_t i = 1; i < widths.size() && culprit < 0; ++i)
+      if (widths[i] != widths[0] && input_locations_[b][i].line > 0 && (pass == 1 || widths[i] != 1))
+        culprit = static_cast<int>(i);
+  if (culprit < 0) return UserError(block_locations_[b], prefix + why);
+  const auto wire = [&](int k) {
+    const SignalSource& s = sources_[b][k];
+    return port_label(*blocks_[s.block], s.port, true) + " (width " + std::to_string(widths[k]) + ") -> " +
+           port_label(block, k, false);
+  };
+  return UserError(input_locations_[b][culprit], prefix + why + "; the wires: " + wire(culprit) + ", " + wire(0));
 }
 
 void Diagram::validate() {

@@ -77,7 +77,9 @@ blocks:
   p: {type: product}
 wires: [a.out -> p.in0, b.out -> p.in1]
 )");
-  EXPECT_EQ(mismatch.rfind("test.yaml:7:3: error: block 'p': inputs of a product must have one width", 0), 0u)
+  // At the wire whose width differs from in0's (line 8, column 25: b.out), naming both wires.
+  EXPECT_NE(mismatch.find("the wires: b.out (width 3) -> p.in1, a.out (width 2) -> p.in0"), std::string::npos) << mismatch;
+  EXPECT_EQ(mismatch.rfind("test.yaml:8:25: error: block 'p': inputs of a product must have one width", 0), 0u)
       << mismatch;
   const std::string bad_op = load_error("rigflow: 1\nname: bad\nblocks:\n  p: {type: product, ops: \"*x\"}\n");
   EXPECT_NE(bad_op.find("'ops' may only contain * and /, got 'x'"), std::string::npos) << bad_op;

@@ -50,7 +50,9 @@ blocks:
   s: {type: sum}
 wires: [a.out -> s.in0, b.out -> s.in1]
 )");
-  EXPECT_EQ(error.rfind("test.yaml:7:3: error: block 's': inputs of a sum must have one width", 0), 0u) << error;
+  // At the wire whose width differs from in0's (line 8, column 25: b.out), naming both wires.
+  EXPECT_NE(error.find("the wires: b.out (width 1) -> s.in1, a.out (width 2) -> s.in0"), std::string::npos) << error;
+  EXPECT_EQ(error.rfind("test.yaml:8:25: error: block 's': inputs of a sum must have one width", 0), 0u) << error;
 }
 
 TEST(Sum, FeedbackLoopThroughSumIsAnAlgebraicLoop) {
