@@ -1,5 +1,7 @@
 #include "framework/units.h"
 
+#include "framework/unit_table.h"
+
 #include <cmath>
 #include <map>
 #include <vector>
@@ -36,41 +38,6 @@ namespace {
 
 using namespace dimension;
 
-constexpr Dimension kSpeed{1, 0, -1, 0, 0};
-constexpr Dimension kAcceleration{1, 0, -2, 0, 0};
-constexpr Dimension kForce{1, 1, -2, 0, 0};
-constexpr Dimension kEnergy{2, 1, -2, 0, 0};  // also a torque, N*m
-constexpr Dimension kPower{2, 1, -3, 0, 0};
-constexpr Dimension kCurrent{0, 0, 0, 1, 0};
-constexpr Dimension kResistance{2, 1, -3, -2, 0};
-constexpr Dimension kInertia{2, 1, 0, 0, 0};
-
-const std::map<std::string, Unit>& unit_table() {
-  static const std::map<std::string, Unit> table = {
-      // angle
-      {"rad", {1.0, kAngle}}, {"deg", {M_PI / 180.0, kAngle}}, {"rev", {2.0 * M_PI, kAngle}},
-      {"mrad", {1e-3, kAngle}},
-      // time
-      {"s", {1.0, kTime}}, {"ms", {1e-3, kTime}}, {"us", {1e-6, kTime}}, {"ns", {1e-9, kTime}},
-      {"min", {60.0, kTime}}, {"h", {3600.0, kTime}},
-      // frequency (cycles per second) and speed of rotation (an angle per time)
-      {"Hz", {1.0, kFrequency}}, {"kHz", {1e3, kFrequency}}, {"rpm", {2.0 * M_PI / 60.0, kAngularRate}},
-      // length
-      {"m", {1.0, kLength}}, {"cm", {1e-2, kLength}}, {"mm", {1e-3, kLength}}, {"km", {1e3, kLength}},
-      // mass
-      {"kg", {1.0, kMass}}, {"g", {1e-3, kMass}},
-      // force, torque, energy, power
-      {"N", {1.0, kForce}}, {"mN", {1e-3, kForce}}, {"J", {1.0, kEnergy}}, {"W", {1.0, kPower}},
-      {"kW", {1e3, kPower}},
-      // electrical
-      {"V", {1.0, kVoltage}}, {"mV", {1e-3, kVoltage}}, {"A", {1.0, kCurrent}}, {"mA", {1e-3, kCurrent}},
-      {"ohm", {1.0, kResistance}}, {"Ohm", {1.0, kResistance}},
-      // dimensionless
-      {"percent", {0.01, kNone}}, {"%", {0.01, kNone}},
-  };
-  return table;
-}
-
 // Names for the dimensions a reader recognises; the first match names a dimension.
 const std::vector<std::pair<Dimension, const char*>>& dimension_names() {
   static const std::vector<std::pair<Dimension, const char*>> names = {
@@ -91,6 +58,12 @@ const std::vector<std::pair<Dimension, const char*>>& dimension_names() {
       {kVoltage, "a voltage"},
       {kCurrent, "a current"},
       {kResistance, "a resistance"},
+      {kPressure, "a pressure"},
+      {kCharge, "a charge"},
+      {kCapacitance, "a capacitance"},
+      {kConductance, "a conductance"},
+      {kFluxDensity, "a magnetic flux density"},
+      {kInductance, "an inductance"},
   };
   return names;
 }
@@ -110,11 +83,62 @@ std::optional<Unit> factor_unit(const std::string& factor) {
     }
     if (used != exponent.size()) return std::nullopt;
   }
-  auto it = unit_table().find(name);
-  if (it == unit_table().end()) return std::nullopt;
+  auto it = unit_symbols().find(name);
+  if (it == unit_symbols().end()) return std::nullopt;
   const std::optional<Dimension> dimension = it->second.dimension.raised_to(power);
   if (!dimension) return std::nullopt;
   return Unit{std::pow(it->second.scale, power), *dimension};
+}
+
+// The UTF-8 superscripts an exponent may be written in: "²" is "2", "⁻" is "-".
+const std::vector<std::pair<std::string, char>>& unit_superscripts() {
+  static const std::vector<std::pair<std::string, char>> table = {
+      {"\u2070", '0'}, {"\u00B9", '1'}, {"\u00B2", '2'}, {"\u00B3", '3'}, {"\u2074", '4'}, {"\u2075", '5'},
+      {"\u2076", '6'}, {"\u2077", '7'}, {"\u2078", '8'}, {"\u2079", '9'}, {"\u207B", '-'}};
+  return table;
+}
+
+// A unit as typed ("kg m²", "N·m", "m / s^2") rewritten with the ASCII operators factor_unit
+// reads ("kg*m^2", "N*m", "m/s^2"): a space between two factors is a product, spaces around an
+// operator are dropped, a run of superscripts is a power.
+std::string ascii_operators(const std::string& written) {
+  std::string text;
+  bool in_superscript = false;
+  for (size_t i = 0; i < written.size();) {
+    bool matched = false;
+    for (const auto& [glyph, ascii] : unit_superscripts()) {
+      if (written.compare(i, glyph.size(), glyph) != 0) continue;
+      if (!in_superscript) text += '^';
+      text += ascii;
+      in_superscript = matched = true;
+      i += glyph.size();
+      break;
+    }
+    if (matched) continue;
+    in_superscript = false;
+    for (const std::string dot : {"\u00B7", "\u22C5"}) {  // the middle dot and the dot operator
+      if (written.compare(i, dot.size(), dot) != 0) continue;
+      text += '*';
+      i += dot.size();
+      matched = true;
+      break;
+    }
+    if (!matched) text += written[i++];
+  }
+  std::string joined;
+  for (size_t i = 0; i < text.size(); ++i) {
+    if (text[i] != ' ' && text[i] != '\t') {
+      joined += text[i];
+      continue;
+    }
+    size_t next = text.find_first_not_of(" \t", i);
+    if (next == std::string::npos) break;
+    const bool around_operator = joined.empty() || std::string("*/^").find(joined.back()) != std::string::npos ||
+                                 std::string("*/^").find(text[next]) != std::string::npos;
+    if (!around_operator) joined += '*';
+    i = next - 1;
+  }
+  return joined;
 }
 
 }  // namespace
@@ -155,12 +179,14 @@ bool dimension_accepts(const Dimension& expected, const Dimension& given) {
   return !(expected == kAngularRate && given == kFrequency);
 }
 
-std::optional<Unit> parse_unit(const std::string& text) {
+std::optional<Unit> parse_unit(const std::string& written) {
+  std::string text = ascii_operators(written);
   if (text.empty()) return std::nullopt;
   Unit unit;
   bool dividing = false;
   size_t start = 0;
-  for (size_t i = 0; i <= text.size(); ++i) {
+  if (text.rfind("1/", 0) == 0) start = 2, dividing = true;  // "1/s": a reciprocal, nothing before it
+  for (size_t i = start; i <= text.size(); ++i) {
     if (i < text.size() && text[i] != '*' && text[i] != '/') continue;
     auto factor = factor_unit(text.substr(start, i - start));
     if (!factor) return std::nullopt;

@@ -37,6 +37,21 @@ inline constexpr Dimension kAngularRate{0, 0, -1, 0, 1};
 inline constexpr Dimension kLength{1, 0, 0, 0, 0};
 inline constexpr Dimension kMass{0, 1, 0, 0, 0};
 inline constexpr Dimension kVoltage{2, 1, -3, -1, 0};
+inline constexpr Dimension kCurrent{0, 0, 0, 1, 0};
+inline constexpr Dimension kSpeed{1, 0, -1, 0, 0};
+inline constexpr Dimension kAcceleration{1, 0, -2, 0, 0};
+inline constexpr Dimension kForce{1, 1, -2, 0, 0};
+inline constexpr Dimension kPressure{-1, 1, -2, 0, 0};
+inline constexpr Dimension kEnergy{2, 1, -2, 0, 0};  // also a torque, N*m
+inline constexpr Dimension kPower{2, 1, -3, 0, 0};
+inline constexpr Dimension kInertia{2, 1, 0, 0, 0};
+inline constexpr Dimension kCharge{0, 0, 1, 1, 0};
+inline constexpr Dimension kCapacitance{-2, -1, 4, 2, 0};
+inline constexpr Dimension kResistance{2, 1, -3, -2, 0};
+inline constexpr Dimension kConductance{-2, -1, 3, 2, 0};
+inline constexpr Dimension kMagneticFlux{2, 1, -2, -1, 0};  // also a motor's N*m/A and V*s/rad: left unnamed
+inline constexpr Dimension kFluxDensity{0, 1, -2, -1, 0};
+inline constexpr Dimension kInductance{2, 1, -2, -2, 0};
 }  // namespace dimension
 
 // "a time", "an angular rate", "dimensionless", or "a quantity in kg*m^2/s" for one without a name.
@@ -55,8 +70,10 @@ struct Unit {
   Dimension dimension;
 };
 
-// A unit expression such as "deg/s", "N*m", "m/s^2", "rpm": factors from the table in units.cc
-// joined by '*' and '/', each with an optional integer power "^2". nullopt if any is unknown.
+// A unit expression such as "deg/s", "N*m", "m/s^2", "rpm", "1/s", "kg m²", "N·m": factors from
+// the table (unit_table.h) joined by '*', '·' or a space (a product) and '/', each with an
+// optional integer power "^2", "^-1" or superscript "²", "⁻¹"; "1/" may start it. nullopt if
+// any factor is unknown.
 std::optional<Unit> parse_unit(const std::string& text);
 
 // The SI factor of a unit expression (parse_unit's scale).

@@ -92,21 +92,27 @@ struct SplitValue {
   std::string trailing_word;  // a word after the expression that is not a unit (for messages)
 };
 
-// "<expression> <unit>" or "<number><unit>": the unit is the last word when it is one we know
-// (and the words before it do not end with an operator: "2 * g" is an expression).
+// "<expression> <unit>" or "<number><unit>": the unit is the longest run of last words that
+// reads as one ("0.01 kg m²", "5 N m", "9.8 m/s^2"), when the words before it do not end with an
+// operator ("2 * g" is an expression).
 SplitValue split_unit(const std::string& text) {
   SplitValue split{text, std::nullopt, ""};
-  const size_t space = text.find_last_of(" \t");
-  if (space != std::string::npos) {
-    const std::string head = trim(text.substr(0, space));
-    std::optional<Unit> unit = parse_unit(text.substr(space + 1));
-    if (unit && !ends_with_operator(head)) return {head, unit, ""};
-    split.trailing_word = text.substr(space + 1);
+  const size_t last_space = text.find_last_of(" \t");
+  if (last_space != std::string::npos) {
+    for (size_t space = text.find_first_of(" \t"); space != std::string::npos;
+         space = text.find_first_of(" \t", space + 1)) {
+      const std::string head = trim(text.substr(0, space));
+      if (head.empty() || ends_with_operator(head)) continue;
+      std::optional<Unit> unit = parse_unit(text.substr(space + 1));
+      if (unit) return {head, unit, ""};
+    }
+    split.trailing_word = text.substr(last_space + 1);
   }
-  const size_t from = space == std::string::npos ? 1 : space + 2;
+  const size_t from = last_space == std::string::npos ? 1 : last_space + 2;
   for (size_t i = from; i < text.size(); ++i) {
-    const char c = text[i];
-    if (!(std::isalpha(static_cast<unsigned char>(c)) || c == '%') || !number_or_group_before(text, i)) continue;
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    // A byte above ASCII starts a UTF-8 symbol ("5µs", "10Ω", "90°").
+    if (!(std::isalpha(c) || c == '%' || c >= 0x80) || !number_or_group_before(text, i)) continue;
     if (std::optional<Unit> unit = parse_unit(text.substr(i))) return {text.substr(0, i), unit, ""};
     if (split.trailing_word.empty()) split.trailing_word = text.substr(i);
   }
@@ -161,8 +167,12 @@ void check_dimension(const Quantity& quantity, const Expected& expected, const s
                      const SourceLocation& where) {
   if (!expected.dimension || !quantity.dimension.known) return;
   if (dimension_accepts(*expected.dimension, quantity.dimension.dimension)) return;
+  // "3 g" for an acceleration: g is the gram in SI; say which symbol the user meant.
+  const bool gravity_meant = *expected.dimension == dimension::kAcceleration &&
+                             quantity.dimension.dimension == dimension::kMass;
   throw UserError(where, expected.context + "'" + expected.key + "' is " + dimension_name(*expected.dimension) +
-                             ", but '" + trim(text) + "' is " + dimension_name(quantity.dimension.dimension));
+                             ", but '" + trim(text) + "' is " + dimension_name(quantity.dimension.dimension) +
+                             (gravity_meant ? " (g is the gram; the standard gravity is g_n, 9.80665 m/s^2)" : ""));
 }
 
 Quantity read_quantity(const YAML::Node& node, const Scope& scope, const std::string& file) {

@@ -6,8 +6,10 @@
 namespace rigflow::hwio {
 
 EncoderInput::EncoderInput(double counts_per_revolution, double gear_ratio, int sign, double offset, double period,
-                           double noise, std::uint64_t seed, Placement placement, const SensorModel& model)
-    : HardwareBlock(placement), sign_(sign), offset_(offset), noise_(noise), seed_(seed) {
+                           double noise, std::uint64_t seed, Placement placement, const SensorModel& model,
+                           bool centre)
+    : HardwareBlock(placement), sign_(sign), offset_(offset), noise_(noise), count_shift_(centre ? 0.5 : 0.0),
+      seed_(seed) {
   if (!(counts_per_revolution > 0)) throw std::invalid_argument("'counts_per_revolution' must be positive");
   if (!(gear_ratio > 0)) throw std::invalid_argument("'gear_ratio' must be positive");
   if (sign != 1 && sign != -1) throw std::invalid_argument("'sign' must be +1 or -1");
@@ -17,7 +19,7 @@ EncoderInput::EncoderInput(double counts_per_revolution, double gear_ratio, int 
 }
 
 void EncoderInput::calc_outputs(const Context& context) const {
-  output_sensor(context, [this](double raw) { return sign_ * raw * radians_per_count_ + offset_; });
+  output_sensor(context, [this](double raw) { return sign_ * (raw + count_shift_) * radians_per_count_ + offset_; });
 }
 
 void EncoderInput::update_discrete_state(const Context& context) const {
@@ -34,20 +36,26 @@ void register_encoder_input(BlockRegistry& registry) {
       {"offset", "number", "0", "angle at zero counts (rad)", "rad"},
       {"period", "number", "", "sample period (s)", "s"},
       {"noise", "number", "0", "standard deviation of added noise, in counts", "1"},
-      {"seed", "integer", "1", "seed of the noise and of the bias drift", "1"}};
+      {"seed", "integer", "1", "seed of the noise and of the bias drift", "1"},
+      {"centre", "boolean", "false",
+       "report the middle of the count's interval; the default floor reading (the edge counted) sits half a "
+       "count below the true angle on average",
+       "none"}};
   for (ParameterDoc& doc : sensor_model_parameters("rad")) parameters.push_back(std::move(doc));
   registry.add({"encoder_input", "hwio", "Incremental encoder: quantised angle, delay samples late.",
                 {{"angle", "1", "true angle (rad), offline", "rad"}},
                 {{"out", "1", "measured angle (rad)", "rad"}},
                 parameters,
-                "raw = floor(sign (angle + b + w - offset) / q + noise n), out = sign raw[k - delay] q + offset, "
-                "q = 2 pi / (counts_per_revolution gear_ratio); b: bias, w: white noise (see rate_gyro_input)"},
+                "raw = floor(sign (angle + b + w - offset) / q + noise n), out = sign (raw[k - delay] + c) q + offset, "
+                "q = 2 pi / (counts_per_revolution gear_ratio), c = 0 (floor: mean -q/2) or 1/2 (centre: true); "
+                "b: bias, w: white noise (see rate_gyro_input)"},
                [](const BlockParameters& p) {
                  const SensorModel model = read_sensor_model(p);
                  return std::make_unique<EncoderInput>(p.number("counts_per_revolution"), p.number("gear_ratio", 1.0),
                                                        p.integer("sign", 1), p.number("offset", 0.0),
                                                        p.number("period"), p.number("noise", 0.0),
-                                                       static_cast<std::uint64_t>(p.integer("seed", 1)), placement_of(p), model);
+                                                       static_cast<std::uint64_t>(p.integer("seed", 1)), placement_of(p), model,
+                                                       p.boolean("centre", false));
                });
 }
 

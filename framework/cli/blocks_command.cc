@@ -1,9 +1,12 @@
 // rigflow blocks [--markdown]: every registered block type with its ports and parameters.
+// rigflow blocks --units: the table of units parameter values may be written in, as Markdown
+// (docs/yaml.md's generated section).
 #include <iostream>
 
 #include "blocks/standard_blocks.h"
 #include "hwio/register.h"  // the hwio blocks belong to every command's registry
 #include "framework/cli/commands.h"
+#include "framework/unit_table.h"
 
 namespace rigflow::cli {
 
@@ -68,9 +71,13 @@ void print_text(const BlockRegistry& registry) {
 Action add_blocks_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("blocks", "List every block type with its ports and parameters");
   auto markdown = std::make_shared<bool>(false);
+  auto units = std::make_shared<bool>(false);
   cmd->add_flag("--markdown", *markdown, "print docs/blocks.md");
-  return [markdown]() {
-    if (*markdown) {
+  cmd->add_flag("--units", *units, "print the table of units values may be written in (docs/yaml.md's section)");
+  return [markdown, units]() {
+    if (*units) {
+      std::cout << units_markdown();
+    } else if (*markdown) {
       print_markdown(hwio::standard_and_hwio_registry());
     } else {
       print_text(hwio::standard_and_hwio_registry());
