@@ -47,6 +47,7 @@ Action add_draw_command(CLI::App& app) {
     out.write(picture.bytes.data(), static_cast<std::streamsize>(picture.bytes.size()));
     out.close();
     if (!out) throw UserError("-o " + o->out + ": cannot write the picture there");
+    std::cout << "wrote " << o->out << "\n";  // as run, plot and the other writers say
     return 0;
   };
 }

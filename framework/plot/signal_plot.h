@@ -2,6 +2,7 @@
 // event markers. Shared by `rigflow plot`, `rigflow run --plot` and the scope block.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -18,7 +19,25 @@ struct SignalPlotOptions {
   bool subplots = false;  // one subplot per signal, sharing the time axis
   std::string title;
   bool events = true;     // mark the events of the sidecar (if any)
+  // Every event its own marker; otherwise they are shown sparingly (sparse_event_markers).
+  bool all_events = false;
+  // The time window drawn: rows with from <= x <= to (either end open when not given).
+  std::optional<double> from, to;
 };
+
+// At most this many markers are drawn per axes unless all_events is set.
+inline constexpr int kMaxEventMarkers = 12;
+
+// Events a picture can show: runs of events closer than 1/50 of the window (about 20 px) are one
+// marker, at the run's first event, labelled "block ↑" for one event and "block ×N" (or "N
+// events", of several blocks) for a run; while there are more than kMaxEventMarkers runs, the
+// spacing that joins them doubles. The events are sorted by time; `span` is the window's width.
+std::vector<std::pair<double, std::string>> sparse_event_markers(const std::vector<ResultEvent>& events,
+                                                                 double span);
+
+// Only the rows and events with from <= x <= to. Throws UserError for from >= to or a window
+// without any row, naming the file's span.
+ResultData time_window(const ResultData& data, std::optional<double> from, std::optional<double> to);
 
 // Throws UserError for a name the file does not have, listing the ones it has.
 Figure signal_figure(const ResultData& data, const SignalPlotOptions& options);
