@@ -260,6 +260,16 @@ TEST(DrawCommand, DotOutputIsTheLaidOutGraph) {
   EXPECT_NE(dot.find("pos=\""), std::string::npos);  // positions from the layout
 }
 
+// Like run, plot and the other commands that write a file, draw says which it wrote.
+TEST(DrawCommand, SaysWhichFileItWrote) {
+  const std::string out = temporary("said.svg");
+  const CommandResult r = run_rigflow("draw " + source_path("diagrams/first_order_lag.yaml") + " -o " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out, "wrote " + out + "\n");
+  EXPECT_TRUE(std::filesystem::exists(out));
+  std::filesystem::remove(out);
+}
+
 TEST(DrawCommand, Errors) {
   const std::string lag = source_path("diagrams/first_order_lag.yaml");
   const std::string jpg = temporary("lag.jpg");

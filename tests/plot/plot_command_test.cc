@@ -99,6 +99,49 @@ TEST_F(PlotCommand, UnknownSignalListsTheAvailableOnes) {
   EXPECT_FALSE(fs::exists(path("x.png")));
 }
 
+// --signals takes one name or a comma-separated list per occurrence, and may be repeated; a
+// second bare word is not a signal.
+TEST_F(PlotCommand, SignalsCommaSeparatedOrRepeated) {
+  const std::string results = write_known_results();
+  const auto svg_of = [&](const std::string& options) {
+    const auto r = run_rigflow("plot " + results + " -o " + path("s.svg") + " " + options);
+    EXPECT_EQ(r.exit_code, 0) << options << ": " << r.err;
+    std::ifstream in(path("s.svg"));
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  for (const std::string options : {"--signals sig.out,line.out", "--signals sig.out --signals line.out"}) {
+    const std::string svg = svg_of(options);
+    EXPECT_NE(svg.find("sig.out[0]"), std::string::npos) << options;
+    EXPECT_NE(svg.find("line.out[0]"), std::string::npos) << options;
+  }
+  EXPECT_EQ(svg_of("--signals sig.out").find("line.out"), std::string::npos);
+  const auto r = run_rigflow("plot " + results + " -o " + path("t.svg") + " --signals sig.out line.out");
+  EXPECT_EQ(r.exit_code, 2) << r.err;  // bad usage: line.out is an extra positional
+  EXPECT_FALSE(fs::exists(path("t.svg")));
+}
+
+TEST_F(PlotCommand, APortsBlockNameSuggestsItsPorts) {
+  const std::string results = write_known_results();
+  const auto r = run_rigflow("plot " + results + " -o " + path("x.png") + " --signals sig");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("no signal 'sig' in " + results + " (did you mean 'sig.out'?)"), std::string::npos) << r.err;
+}
+
+// The window [1, 3] of line.out = 2 t - 1: x spans exactly the window, y the values 1 to 5 in it.
+TEST_F(PlotCommand, FromAndToDrawATimeWindow) {
+  const std::string results = write_known_results(), picture = path("window.png");
+  auto r = run_rigflow("plot " + results + " -o " + picture + " --signals line.out --from 1 --to 3");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  expect_curve(QImage(QString::fromStdString(picture)), 1, 3, 1, 5, [](double t) { return 2 * t - 1; },
+               {1.1, 1.6, 2.0, 2.5, 2.9});
+  r = run_rigflow("plot " + results + " -o " + picture + " --from 3 --to 1");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("must start before it ends"), std::string::npos) << r.err;
+  r = run_rigflow("plot " + results + " -o " + picture + " --from 7");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("it has rows from 0 to 4"), std::string::npos) << r.err;
+}
+
 TEST_F(PlotCommand, BadExtensionsAndSizesAreRefused) {
   const std::string results = write_known_results();
   auto r = run_rigflow("plot " + results + " -o " + path("x.jpg"));
