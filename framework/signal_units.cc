@@ -280,7 +280,8 @@ std::string unit_symbol(const Dimension& d) {
   // Named SI units read better than their base units: V rather than kg*m^2/(s^3*A).
   static const std::pair<Dimension, const char*> named[] = {
       {Dimension{2, 1, -3, -1, 0}, "V"}, {Dimension{1, 1, -2, 0, 0}, "N"},    {Dimension{2, 1, -2, 0, 0}, "N*m"},
-      {Dimension{2, 1, -3, 0, 0}, "W"},  {Dimension{2, 1, -3, -2, 0}, "ohm"},
+      {Dimension{2, 1, -3, 0, 0}, "W"},  {Dimension{2, 1, -3, -2, 0}, "ohm"}, {dimension::kInductance, "H"},
+      {dimension::kCapacitance, "F"},    {dimension::kInertia, "kg*m^2"},
   };
   for (const auto& [dimension, symbol] : named)
     if (dimension == d) return symbol;

@@ -40,7 +40,8 @@ const std::vector<UnitEntry>& unit_entries() {
       unit_entry_of("C", {}, "coulomb", "A*s", 1.0, kCharge, true),
       unit_entry_of("V", {}, "volt", "W/A", 1.0, kVoltage, true),
       unit_entry_of("F", {}, "farad", "C/V", 1.0, kCapacitance, true),
-      unit_entry_of("\u03A9", {"\u2126", "ohm", "Ohm"}, "ohm", "V/A", 1.0, kResistance, true),  // Greek omega, ohm sign
+      unit_entry_of("\u03A9", {"\u2126", "ohm", "Ohm"}, "ohm (Greek \u03A9 U+03A9, or the ohm sign U+2126)", "V/A",
+                    1.0, kResistance, true),
       unit_entry_of("S", {}, "siemens", "A/V", 1.0, kConductance, true),
       unit_entry_of("Wb", {}, "weber", "V*s", 1.0, kMagneticFlux, true),
       unit_entry_of("T", {}, "tesla", "Wb/m^2", 1.0, kFluxDensity, true),
@@ -63,7 +64,7 @@ const std::vector<UnitPrefix>& unit_prefixes() {
   static const std::vector<UnitPrefix> prefixes = {
       {{"q"}, "quecto", -30}, {{"r"}, "ronto", -27}, {{"y"}, "yocto", -24}, {{"z"}, "zepto", -21},
       {{"a"}, "atto", -18},   {{"f"}, "femto", -15}, {{"p"}, "pico", -12},  {{"n"}, "nano", -9},
-      {{"\u00B5", "\u03BC", "u"}, "micro", -6},  // the micro sign, the Greek mu, ASCII u
+      {{"\u00B5", "\u03BC", "u"}, "micro (the micro sign U+00B5, or Greek \u03BC U+03BC)", -6},
       {{"m"}, "milli", -3},   {{"c"}, "centi", -2},  {{"d"}, "deci", -1},   {{"da"}, "deca", 1},
       {{"h"}, "hecto", 2},    {{"k"}, "kilo", 3},    {{"M"}, "mega", 6},    {{"G"}, "giga", 9},
       {{"T"}, "tera", 12},    {{"P"}, "peta", 15},   {{"E"}, "exa", 18},    {{"Z"}, "zetta", 21},
