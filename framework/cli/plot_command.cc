@@ -26,14 +26,13 @@ Action add_plot_command(CLI::App& app) {
   auto o = std::make_shared<PlotOptions>();
   cmd->add_option("RESULTS", o->results, "result file of rigflow run: .csv or .mat")->required();
   cmd->add_option("-o,--out", o->out, "picture to write: .png or .svg")->required();
-  // One name per occurrence, split at commas: "--signals a,b" and "--signals a --signals b" are
-  // the same; "--signals a b" is not (b would be a second RESULTS).
+  // One word per occurrence, split at commas: "--signals a,b" and "--signals a --signals b" are
+  // the same; "--signals a b" is bad usage (CLI11's "..." in the help is the repetition).
   cmd->add_option("--signals", o->signals,
                   "signals to draw, comma-separated or the option repeated: ports (plant.x) or elements "
                   "(plant.x[1]); default: every port")
       ->delimiter(',')
-      ->expected(1)
-      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->allow_extra_args(false)
       ->type_name("NAME[,NAME...]");
   cmd->add_flag("--subplots", o->subplots, "one subplot per signal, sharing the time axis");
   cmd->add_option("--title", o->title, "title above the plot");

@@ -73,14 +73,14 @@ TEST(EncoderInput, FloorReadingSitsHalfACountLowCentreDoesNot) {
 }
 
 TEST(EncoderInput, CentreIsReadFromYamlAndShiftsHalfACount) {
-  const std::string path = testing::TempDir() + "/encoder_centre_test.yaml";
+  const std::string path = ::testing::TempDir() + "/encoder_centre_test.yaml";
   const auto reading = [&](const std::string& centre) {
     std::ofstream(path) << "rigflow: 1\nname: t\nsimulation: {t_end: 0.0105, dt_out: 0.0105}\nblocks:\n"
                            "  a: {type: constant, value: 0.01}\n"
                            "  e: {type: encoder_input, counts_per_revolution: 100, period: 1 ms"
                         << centre << "}\nwires: [a.out -> e.angle]\nlog: [e.out]\n";
-    const ResultTable table = simulate(*compile_file_with_hwio(path));
-    return table.series("e.out").back();
+    const ResultTable table = rigflow::testing::simulate(*rigflow::testing::compile_file_with_hwio(path));
+    return table.series("e.out[0]").back();
   };
   const double count = 2 * std::numbers::pi / 100;  // 0.01 rad is count 0 of 0.0628 rad
   EXPECT_DOUBLE_EQ(reading(""), 0.0);
