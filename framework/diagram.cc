@@ -86,11 +86,15 @@ UserError Diagram::width_refusal(int b, const std::vector<int>& widths, const st
 void Diagram::validate() {
   // 1. Every input fed. Checked first, so that an unfed input is reported as such rather than
   // as a width that cannot be inferred.
+  // Every unfed input is reported at once.
+  ErrorList unfed;
   for (size_t b = 0; b < blocks_.size(); ++b)
     for (size_t i = 0; i < blocks_[b]->inputs().size(); ++i)
-      if (sources_[b][i].block < 0)
-        throw UserError(block_locations_[b], "input " + port_label(*blocks_[b], static_cast<int>(i), false) +
-                                                 " is not connected: every input must be fed by one wire");
+      if (sources_[b][i].block < 0 &&
+          !unfed.add(UserError(block_locations_[b], "input " + port_label(*blocks_[b], static_cast<int>(i), false) +
+                                                         " is not connected: every input must be fed by one wire")))
+        unfed.throw_if_any();
+  unfed.throw_if_any();
   // 2. Algebraic loops, before widths: a loop of inherited-width blocks would otherwise be
   // reported as a width that cannot be inferred, hiding the real problem.
   // Found on ports: output -> fed input -> (feedthrough) -> output.
@@ -161,32 +165,35 @@ void Diagram::validate() {
       progress = true;
     }
   }
-  // 4. Every width matching.
+  // 4. Every width matching; every mismatched input is reported at once.
+  ErrorList mismatches;
+  const auto refuse = [&](const SourceLocation& where, const std::string& message) {
+    if (!mismatches.add(UserError(where, message))) mismatches.throw_if_any();
+  };
   for (size_t b = 0; b < blocks_.size(); ++b) {
     const Block& block = *blocks_[b];
     for (size_t i = 0; i < block.inputs().size(); ++i) {
       SignalSource& s = sources_[b][i];
       const std::string input = port_label(block, static_cast<int>(i), false);
-      if (s.block < 0)
-        throw UserError(block_locations_[b], "input " + input + " is not connected: every input must be fed by one wire");
-      const Block& from = *blocks_[s.block];
+      const Block& from = *blocks_[s.block];  // every input is fed (step 1)
       const int source_width = from.outputs()[s.port].width;
       const SourceLocation& where = input_locations_[b][i].line ? input_locations_[b][i] : block_locations_[b];
-      if (source_width == kInheritedWidth || block.inputs()[i].width == kInheritedWidth)
-        throw UserError(where, "cannot infer the width of " + input +
-                                   ": it depends on itself through a loop; give the block a 'width'");
+      if (source_width == kInheritedWidth || block.inputs()[i].width == kInheritedWidth) {
+        refuse(where, "cannot infer the width of " + input + ": it depends on itself through a loop; give the block a 'width'");
+        continue;
+      }
       const std::string output = port_label(from, s.port, true);
       if (s.width < 0) s.width = source_width - s.offset;
       if (s.offset + s.width > source_width)
-        throw UserError(where, "elements [" + std::to_string(s.offset) + ":" + std::to_string(s.offset + s.width) +
-                                   "] are out of range: " + output + " has width " + std::to_string(source_width));
-      if (s.width != block.inputs()[i].width)
-        throw UserError(where, "width mismatch: " + output +
-                                   (s.width != source_width ? " (selected elements)" : "") + " has width " +
-                                   std::to_string(s.width) + " but " + input + " has width " +
-                                   std::to_string(block.inputs()[i].width));
+        refuse(where, "elements [" + std::to_string(s.offset) + ":" + std::to_string(s.offset + s.width) +
+                          "] are out of range: " + output + " has width " + std::to_string(source_width));
+      else if (s.width != block.inputs()[i].width)
+        refuse(where, "width mismatch: " + output + (s.width != source_width ? " (selected elements)" : "") +
+                          " has width " + std::to_string(s.width) + " but " + input + " has width " +
+                          std::to_string(block.inputs()[i].width));
     }
   }
+  mismatches.throw_if_any();
   for (auto& logged : logged_) {
     SignalSource& s = logged.source;
     const int width = blocks_[s.block]->outputs()[s.port].width;

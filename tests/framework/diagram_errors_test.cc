@@ -70,5 +70,31 @@ TEST(DiagramErrors, ASumFedTwoWidthsIsReportedAtTheWireNamingBothSources) {
   EXPECT_NE(lines[0].find("motor.out (width 3) -> s.in1, one.out (width 1) -> s.in0"), std::string::npos) << lines[0];
 }
 
+TEST(DiagramErrors, EveryUnfedInputAndEveryWidthMismatchIsReportedAtOnce) {
+  const std::string unfed =
+      "rigflow: 1\n"
+      "blocks:\n"
+      "  a: {type: gain, k: 1}\n"        // line 3: a.in not fed
+      "  b: {type: gain, k: 2}\n"        // line 4: b.in not fed
+      "  one: {type: constant, value: 1}\n";
+  std::vector<std::string> lines = error_lines(unfed);
+  ASSERT_EQ(lines.size(), 2u) << ::testing::PrintToString(lines);
+  EXPECT_EQ(lines[0].rfind("first.yaml:3:3: error: input a.in is not connected", 0), 0u) << lines[0];
+  EXPECT_EQ(lines[1].rfind("first.yaml:4:3: error: input b.in is not connected", 0), 0u) << lines[1];
+  const std::string widths =
+      "rigflow: 1\n"
+      "blocks:\n"
+      "  v: {type: constant, value: [1, 2, 3]}\n"
+      "  h1: {type: gain, k: [[1, 1]]}\n"          // a 1 x 2 matrix: its input has width 2
+      "  h2: {type: gain, k: [[1, 1, 1, 1]]}\n"    // width 4
+      "wires:\n"
+      "  - v.out -> h1.in\n"    // line 7: width 3 into 2
+      "  - v.out -> h2.in\n";   // line 8: width 3 into 4
+  lines = error_lines(widths);
+  ASSERT_EQ(lines.size(), 2u) << ::testing::PrintToString(lines);
+  EXPECT_EQ(lines[0], "first.yaml:7:5: error: width mismatch: v.out has width 3 but h1.in has width 2");
+  EXPECT_EQ(lines[1], "first.yaml:8:5: error: width mismatch: v.out has width 3 but h2.in has width 4");
+}
+
 }  // namespace diagram_errors_test
 }  // namespace rigflow::testing
