@@ -62,6 +62,16 @@ std::string lag_diagram(double fc, int seed) {
          "simulation: {t_end: 4, dt_out: 0.01, solver: {method: bdf, rtol: 1e-10, atol: 1e-12}}\n";
 }
 
+// The plant's input driven by u.out, held over each row; its output compared with `out_column`.
+fit::Experiment held_experiment(const fit::FitData& data, const fit::ModelBlock& model, const std::string& out_column) {
+  fit::Experiment x;
+  x.data = &data;
+  x.hold = true;
+  x.inputs = {{model.inputs("plant.in")[0], column(data, "u.out")}};
+  x.outputs = {{model.outputs("plant.out")[0], column(data, out_column), -1}};
+  return x;
+}
+
 struct Fitted {
   fit::FitOutcome outcome;
   std::vector<double> u, y;
@@ -72,11 +82,7 @@ Fitted fit_one(const std::string& yaml, const std::string& key, double start, co
   simulate_to_csv(yaml, path);
   const fit::FitData data = fit::read_fit_data(path);
   const fit::ModelBlock model(load_diagram_text(yaml, "unit.yaml"), "plant", standard_registry());
-  fit::Experiment x;
-  x.data = &data;
-  x.hold = true;
-  x.inputs = {{model.inputs("plant.in")[0], column(data, "u.out")}};
-  x.outputs = {{model.outputs("plant.out")[0], column(data, out_column), -1}};
+  const fit::Experiment x = held_experiment(data, model, out_column);
   std::vector<fit::FitParameter> params = {model.parameter(key)};
   params[0].start = start;
   fit::FitSettings settings;
@@ -195,11 +201,7 @@ TEST(FitUnit, TheRowsBeforeADelayedInputIsKnownAreNotFitted) {
   const std::string yaml = gain_diagram(1.0, 1);
   const fit::FitData data = fit::read_fit_data(path);
   const fit::ModelBlock model(load_diagram_text(yaml, "unit.yaml"), "plant", standard_registry());
-  fit::Experiment x;
-  x.data = &data;
-  x.hold = true;
-  x.inputs = {{model.inputs("plant.in")[0], column(data, "u.out")}};
-  x.outputs = {{model.outputs("plant.out")[0], column(data, "meas.out"), -1}};
+  const fit::Experiment x = held_experiment(data, model, "meas.out");
   fit::FitSettings settings;
   settings.delay = 2 * dt;
   fit::FitProblem problem(model, {model.parameter("plant.k")}, {x}, settings);
