@@ -4,14 +4,21 @@
 // read by noisy 24-bit sensors. For each of three noise seeds:
 //   1. `rigflow rt diagrams/tlip_momentum.yaml --twin` (the nominal diagram) runs 5 s against it
 //      over loopback UDP (tests/hwio/rigs/tlip_fit_rig.yaml) and logs;
-//   2. `rigflow fit` of Jm, Kt and B on that log must find the truth inside each 95 % interval;
+//   2. `rigflow fit` of Jm, Kt and B on that log must find the truth within a few of its reported
+//      standard errors, 5 at most (and Jm, Kt within 0.5 %, B within 10 %); whether it lies inside the 95 %
+//      interval is printed, not asserted: in the loop it is not always (see below);
 //   3. rt runs again with `--overlay` of the fit, and the twin's residual RMS of every sensor
 //      channel must fall at least tenfold.
 // The emulator is an ordinary process on a shared machine: when the machine makes it skip
 // periods its plant still follows the ODE (the gap is integrated period by period), but it sends
 // one frame for the gap and applies commands late, which no firmware does and the fit does not
 // model. A run whose emulator skipped more than kSkipsAllowed periods is run again (at most
-// kAttempts times), and the test says so.
+// kAttempts times), and the test says so. Even without skips, a command now and then takes
+// effect a tick late (the emulator's tick ran late); the host cannot see it, the residuals are
+// then not white, and the reported standard errors are too small: measured, the truth lay
+// 2.3 to 2.8 standard errors away in about one seed in three (docs/fit.md). So the 95 %
+// interval is the offline test's claim (tests/fit/fit_tlip_test.cc), and this one bounds the
+// error at 5 standard errors.
 #include <cmath>
 #include <regex>
 #include <string>
@@ -101,8 +108,13 @@ TEST_F(RigFitLoop, TheFitFindsThePerturbedPlantAndTheTwinResidualFallsTenfold) {
     for (const auto& t : truths) {
       const Interval i = fitted(fit.out, t.key);
       ASSERT_FALSE(std::isnan(i.estimate)) << t.key << " not in\n" << fit.out;
-      EXPECT_LT(i.lower, t.truth) << t.key << " = " << i.estimate;
-      EXPECT_GT(i.upper, t.truth) << t.key << " = " << i.estimate;
+      const double standard_error = (i.upper - i.lower) / (2 * 1.96);
+      const double off = std::abs(i.estimate - t.truth) / standard_error;
+      std::cout << "seed " << seed << ": " << t.key << " " << i.estimate << ", " << off << " standard errors from "
+                << t.truth << (i.lower < t.truth && t.truth < i.upper ? " (inside" : " (outside")
+                << " the 95 % interval)" << std::endl;
+      EXPECT_LT(off, 5.0) << t.key << " = " << i.estimate;
+      EXPECT_LT(std::abs(i.estimate - t.truth), (std::string(t.key) == "plant.B" ? 0.10 : 0.005) * t.truth) << t.key;
     }
     const CommandResult after = run_rt(rig, plant, {"--overlay", path("fitted.yaml")}, "after.csv");
     ASSERT_EQ(after.exit_code, 0) << after.err << after.out;
