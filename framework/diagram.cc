@@ -255,6 +255,16 @@ std::string key_hint(const std::string& key, const BlockDoc& doc) {
   return " (its parameters: " + list + ")";
 }
 
+namespace {
+// Whether `block` failed, or lies inside a subsystem instance that did ("arm/motor" in "arm").
+bool refused(const std::set<std::string>& failed, const std::string& block) {
+  if (failed.count(block)) return true;
+  for (size_t slash = block.find('/'); slash != std::string::npos; slash = block.find('/', slash + 1))
+    if (failed.count(block.substr(0, slash))) return true;
+  return false;
+}
+}  // namespace
+
 class DiagramBuilder {
  public:
   DiagramBuilder(const DiagramSpec& spec, const BlockRegistry& registry, const BuildOptions& options)
@@ -265,25 +275,26 @@ class DiagramBuilder {
     diagram_.name = spec_.name;
     diagram_.simulation = spec_.simulation;
     // Every block and every wire is checked before reporting, so that a file with several
-    // mistakes gets them all at once; a wire to a block that failed is not checked (its error
-    // would only follow from the block's).
+    // mistakes gets them all at once, after those the loader found; a wire to a block that
+    // failed here or in the loader is not checked (its error would only follow from the block's).
     ErrorList errors;
-    std::set<std::string> failed;
+    for (const UserError& e : spec_.errors) errors.note(e);
+    std::set<std::string> failed = spec_.refused_blocks;
     for (const auto& b : spec_.blocks) {
       try {
         create_block(b);
       } catch (const UserError& e) {
         failed.insert(b.name);
-        if (!errors.add(e)) errors.throw_if_any();
+        errors.note(e);
       }
     }
     for (const auto& p : spec_.pass_throughs) pass_throughs_[p.block + "." + p.port] = &p;
     for (const auto& w : spec_.wires) {
-      if (failed.count(w.from.block) || failed.count(w.to.block)) continue;
+      if (refused(failed, w.from.block) || refused(failed, w.to.block)) continue;
       try {
         add_wire(w);
       } catch (const UserError& e) {
-        if (!errors.add(e)) errors.throw_if_any();
+        errors.note(e);
       }
     }
     errors.throw_if_any();

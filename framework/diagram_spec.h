@@ -6,6 +6,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -80,6 +81,11 @@ struct DiagramSpec {
   std::vector<Endpoint> log;
   SimulationSpec simulation;
   std::shared_ptr<Scope> scope;  // top-level parameters
+  // Loaded with LoadOptions::errors_to_build: the mistakes the loader found, which build_diagram
+  // reports together with its own, and the blocks (or subsystem instances) it left out because
+  // of them, whose wires build_diagram does not check again.
+  std::vector<UserError> errors;
+  std::set<std::string> refused_blocks;
 };
 
 // Parses "a.out[0:2]" (or, with `allow_bare`, "u"). Throws UserError at `where` on bad syntax.

@@ -44,6 +44,13 @@ class UsageError : public UserError {
 
 inline constexpr int kMaxErrorsReported = 20;
 
+// Thrown when an ErrorList is full: the errors so far, reported at once. Looking further would
+// report nothing more, and a reader collecting errors at several levels must let it through.
+class TooManyErrors : public UserError {
+ public:
+  explicit TooManyErrors(const std::vector<UserError>& errors) : UserError(errors) {}
+};
+
 // Collects the independent errors of one pass (a diagram's blocks, its wires) so that they are
 // reported at once. add() returns false once kMaxErrorsReported are held (stop looking).
 class ErrorList {
@@ -52,7 +59,25 @@ class ErrorList {
     errors_.push_back(error);
     return static_cast<int>(errors_.size()) < kMaxErrorsReported;
   }
+  // add(), throwing TooManyErrors once the list is full.
+  void note(const UserError& error) {
+    if (!add(error)) throw TooManyErrors(errors_);
+  }
+  // Runs `read`; a UserError it throws is noted. False when it threw.
+  template <class Read>
+  bool attempt(Read&& read) {
+    try {
+      read();
+      return true;
+    } catch (const TooManyErrors&) {
+      throw;
+    } catch (const UserError& e) {
+      note(e);
+      return false;
+    }
+  }
   bool empty() const { return errors_.empty(); }
+  const std::vector<UserError>& errors() const { return errors_; }
   // Throws every error held as one UserError, if there is any.
   void throw_if_any() const {
     if (!errors_.empty()) throw errors_.size() == 1 ? errors_.front() : UserError(errors_);

@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "framework/simulation_section.h"
 #include "framework/units.h"
 #include "framework/yaml_reader.h"
 
@@ -20,9 +21,6 @@ const std::vector<std::string> kSubsystemFileKeys = {"rigflow", "name", "descrip
                                                      "ports", "blocks", "wires"};
 const std::vector<std::string> kSubsystemBlockKeys = {"type", "file", "parameters", "ports",
                                                       "blocks", "wires"};
-const std::vector<std::string> kSimulationKeys = {"t_start", "t_end", "dt_out", "solver"};
-const std::vector<std::string> kSolverKeys = {"method", "rtol", "atol", "max_step",
-                                              "initial_step", "step", "max_steps", "linear_solver"};
 
 bool valid_name(const std::string& name) {
   if (name.empty() || !(std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_')) return false;
@@ -57,9 +55,13 @@ ValueDimension fitted(const Quantity& given, const std::optional<Dimension>& dec
   return {*declared, true};
 }
 
+// Reads the blocks, wires and log of a diagram and its subsystems into a DiagramSpec. A mistake
+// that leaves the rest readable is noted in `errors` and the item left out (a block's name goes
+// to spec.refused_blocks, so that its wires are not reported again); a limit on the file's size
+// stops the reading.
 class Expander {
  public:
-  explicit Expander(DiagramSpec& spec) : spec_(spec) {}
+  Expander(DiagramSpec& spec, ErrorList& errors) : spec_(spec), errors_(errors) {}
 
   // Reads the parameters section into `scope` (each entry may use the ones before it). A value
   // given for a name `declared` with a unit (a --set override, a subsystem instance's value for
@@ -99,32 +101,27 @@ class Expander {
   void expand(const YAML::Node& root, const std::string& file, const std::string& prefix,
               std::shared_ptr<Scope> scope, std::vector<std::string>& file_stack) {
     const YAML::Node blocks = root["blocks"];
+    // Without blocks every wire would only repeat the error: they are not read.
     if (!blocks.IsDefined() || blocks.IsNull())
-      throw UserError(location_of(root, file), "the diagram has no 'blocks' section");
+      return errors_.note(UserError(location_of(root, file), "the diagram has no 'blocks' section"));
     if (!blocks.IsMap())
-      throw UserError(location_of(blocks, file), "'blocks' must be a mapping of name: {type: ...}");
+      return errors_.note(UserError(location_of(blocks, file), "'blocks' must be a mapping of name: {type: ...}"));
     std::set<std::string> local_names;
     for (auto it = blocks.begin(); it != blocks.end(); ++it) {
       const std::string local = it->first.Scalar();
       const SourceLocation where = location_of(it->first, file);
-      if (!valid_name(local))
-        throw UserError(where, "invalid block name '" + local +
-                                   "': use letters, digits and '_', starting with a letter");
-      if (!local_names.insert(local).second)
-        throw UserError(where, "block name '" + local + "' is used twice");
-      const YAML::Node body = it->second;
-      if (!body.IsMap()) throw UserError(location_of(body, file), "block '" + local + "' must be a mapping with a 'type'");
-      const YAML::Node type = body["type"];
-      if (!type.IsDefined() || !type.IsScalar())
-        throw UserError(where, "block '" + local + "' has no 'type'");
-      const std::string full = prefix + local;
-      if (++expanded_blocks_ > kMaxBlocks)
-        throw UserError(where, "the diagram expands to more than " + std::to_string(kMaxBlocks) +
-                                   " blocks (is an alias repeating a large part of it?)");
-      if (type.Scalar() == "subsystem") {
-        expand_subsystem(body, file, full, scope, file_stack);
-      } else {
-        spec_.blocks.push_back({full, type.Scalar(), body, file, where, scope});
+      if (!local_names.insert(local).second) {  // the first keeps the name: its wires are checked
+        errors_.note(UserError(where, "block name '" + local + "' is used twice"));
+        continue;
+      }
+      // A block that fails is left out whole: a subsystem's part-expanded contents go too.
+      const size_t blocks_before = spec_.blocks.size(), ports_before = spec_.pass_throughs.size(),
+                   wires_before = spec_.wires.size();
+      if (!errors_.attempt([&] { expand_block(local, it->second, file, prefix, where, scope, file_stack); })) {
+        spec_.blocks.resize(blocks_before);
+        spec_.pass_throughs.resize(ports_before);
+        spec_.wires.resize(wires_before);
+        spec_.refused_blocks.insert(prefix + local);
       }
     }
     read_wires(root["wires"], file, prefix);
@@ -132,19 +129,21 @@ class Expander {
 
   void read_log(const YAML::Node& log, const std::string& file) {
     if (!log.IsDefined() || log.IsNull()) return;
-    if (!log.IsSequence()) throw UserError(location_of(log, file), "'log' must be a list of block.port");
-    for (const auto& item : log) {
-      if (item.IsMap() && item.size() == 1) {  // {block.port: unit} or {block.port: [unit, ...]}
-        const auto entry = item.begin();
-        if (!entry->first.IsScalar()) throw UserError(location_of(item, file), "expected block.port");
-        Endpoint e = parse_endpoint(entry->first.Scalar(), location_of(entry->first, file), false);
-        e.units = read_log_units(entry->second, file);
-        spec_.log.push_back(std::move(e));
-        continue;
-      }
-      if (!item.IsScalar()) throw UserError(location_of(item, file), "expected block.port or {block.port: unit}");
-      spec_.log.push_back(parse_endpoint(item.Scalar(), location_of(item, file), false));
+    if (!log.IsSequence())
+      return errors_.note(UserError(location_of(log, file), "'log' must be a list of block.port"));
+    for (const auto& item : log) errors_.attempt([&] { spec_.log.push_back(read_log_entry(item, file)); });
+  }
+
+  static Endpoint read_log_entry(const YAML::Node& item, const std::string& file) {
+    if (item.IsMap() && item.size() == 1) {  // {block.port: unit} or {block.port: [unit, ...]}
+      const auto entry = item.begin();
+      if (!entry->first.IsScalar()) throw UserError(location_of(item, file), "expected block.port");
+      Endpoint e = parse_endpoint(entry->first.Scalar(), location_of(entry->first, file), false);
+      e.units = read_log_units(entry->second, file);
+      return e;
     }
+    if (!item.IsScalar()) throw UserError(location_of(item, file), "expected block.port or {block.port: unit}");
+    return parse_endpoint(item.Scalar(), location_of(item, file), false);
   }
 
   // The units of a logged signal label its values, which are SI: "rad/s", not "deg/s".
@@ -169,6 +168,31 @@ class Expander {
   }
 
  private:
+  void expand_block(const std::string& local, const YAML::Node& body, const std::string& file,
+                    const std::string& prefix, const SourceLocation& where, const std::shared_ptr<Scope>& scope,
+                    std::vector<std::string>& file_stack) {
+    if (!valid_name(local))
+      throw UserError(where, "invalid block name '" + local + "': use letters, digits and '_', starting with a letter");
+    if (!body.IsMap()) throw UserError(location_of(body, file), "block '" + local + "' must be a mapping with a 'type'");
+    const YAML::Node type = body["type"];
+    if (!type.IsDefined() || !type.IsScalar()) throw UserError(where, "block '" + local + "' has no 'type'");
+    const std::string full = prefix + local;
+    if (++expanded_blocks_ > kMaxBlocks)
+      stop(UserError(where, "the diagram expands to more than " + std::to_string(kMaxBlocks) +
+                                " blocks (is an alias repeating a large part of it?)"));
+    if (type.Scalar() == "subsystem") {
+      expand_subsystem(body, file, full, scope, file_stack);
+    } else {
+      spec_.blocks.push_back({full, type.Scalar(), body, file, where, scope});
+    }
+  }
+
+  // A limit on the size of what the file expands to: reading further could take unbounded time.
+  [[noreturn]] void stop(const UserError& error) {
+    errors_.add(error);
+    throw TooManyErrors(errors_.errors());
+  }
+
   void expand_subsystem(const YAML::Node& body, const std::string& file, const std::string& full,
                         const std::shared_ptr<Scope>& outer_scope, std::vector<std::string>& file_stack) {
     check_keys(body, kSubsystemBlockKeys, file, "subsystem '" + full + "'");
@@ -232,8 +256,8 @@ class Expander {
         spec_.pass_throughs.push_back({full, port.Scalar(), std::string(direction) == "inputs",
                                        location_of(port, definition_file)});
         if (spec_.pass_throughs.size() > kMaxWiresOrPorts)
-          throw UserError(location_of(port, definition_file), "the diagram expands to more than " +
-                                                                  std::to_string(kMaxWiresOrPorts) + " subsystem ports");
+          stop(UserError(location_of(port, definition_file), "the diagram expands to more than " +
+                                                                 std::to_string(kMaxWiresOrPorts) + " subsystem ports"));
       }
     }
     file_stack.push_back(definition_file);
@@ -244,112 +268,39 @@ class Expander {
   void read_wires(const YAML::Node& wires, const std::string& file, const std::string& prefix) {
     if (!wires.IsDefined() || wires.IsNull()) return;
     if (!wires.IsSequence())
-      throw UserError(location_of(wires, file), "'wires' must be a list of \"a.out -> b.in\"");
-    const bool inside_subsystem = !prefix.empty();
-    const std::string instance = inside_subsystem ? prefix.substr(0, prefix.size() - 1) : "";
+      return errors_.note(UserError(location_of(wires, file), "'wires' must be a list of \"a.out -> b.in\""));
     for (const auto& wire : wires) {
-      const SourceLocation where = location_of(wire, file);
-      if (!wire.IsScalar()) throw UserError(where, "a wire is written \"source.port -> destination.port\"");
-      const std::string text = wire.Scalar();
-      const size_t arrow = text.find("->");
-      if (arrow == std::string::npos || text.find("->", arrow + 2) != std::string::npos)
-        throw UserError(where, "a wire is written \"source.port -> destination.port\", got '" + text + "'");
-      SourceLocation to_where = where;
-      // Point at the destination itself, past the arrow and the spaces after it.
-      const size_t destination = text.find_first_not_of(" \t", arrow + 2);
-      to_where.column += static_cast<int>(destination == std::string::npos ? arrow + 2 : destination);
-      Endpoint from = parse_endpoint(text.substr(0, arrow), where, inside_subsystem);
-      Endpoint to = parse_endpoint(text.substr(arrow + 2), to_where, inside_subsystem);
-      // Within a subsystem, names are local: prefix blocks, map bare names to the instance's ports.
-      for (Endpoint* e : {&from, &to}) {
-        if (e->block.empty()) {
-          e->block = instance;
-        } else {
-          e->block = prefix + e->block;
-        }
-      }
-      spec_.wires.push_back({from, to});
+      errors_.attempt([&] { spec_.wires.push_back(read_wire(wire, file, prefix)); });
       if (spec_.wires.size() > kMaxWiresOrPorts)
-        throw UserError(where, "the diagram expands to more than " + std::to_string(kMaxWiresOrPorts) + " wires");
+        stop(UserError(location_of(wire, file), "the diagram expands to more than " +
+                                                    std::to_string(kMaxWiresOrPorts) + " wires"));
     }
   }
 
+  static WireSpec read_wire(const YAML::Node& wire, const std::string& file, const std::string& prefix) {
+    const SourceLocation where = location_of(wire, file);
+    if (!wire.IsScalar()) throw UserError(where, "a wire is written \"source.port -> destination.port\"");
+    const std::string text = wire.Scalar();
+    const size_t arrow = text.find("->");
+    if (arrow == std::string::npos || text.find("->", arrow + 2) != std::string::npos)
+      throw UserError(where, "a wire is written \"source.port -> destination.port\", got '" + text + "'");
+    SourceLocation to_where = where;
+    // Point at the destination itself, past the arrow and the spaces after it.
+    const size_t destination = text.find_first_not_of(" \t", arrow + 2);
+    to_where.column += static_cast<int>(destination == std::string::npos ? arrow + 2 : destination);
+    const bool inside_subsystem = !prefix.empty();
+    Endpoint from = parse_endpoint(text.substr(0, arrow), where, inside_subsystem);
+    Endpoint to = parse_endpoint(text.substr(arrow + 2), to_where, inside_subsystem);
+    // Within a subsystem, names are local: prefix blocks, map bare names to the instance's ports.
+    const std::string instance = inside_subsystem ? prefix.substr(0, prefix.size() - 1) : "";
+    for (Endpoint* e : {&from, &to}) e->block = e->block.empty() ? instance : prefix + e->block;
+    return {from, to};
+  }
+
   DiagramSpec& spec_;
+  ErrorList& errors_;
   size_t expanded_blocks_ = 0;
 };
-
-// simulation.solver.linear_solver: a name, for BDF only; sparse only where the build has KLU.
-void read_linear_solver(const YAML::Node& solver_node, const std::string& file, SolverSpec& solver) {
-  const YAML::Node node = solver_node["linear_solver"];
-  if (!node.IsDefined()) return;
-  const std::string name = node.IsScalar() ? node.Scalar() : "";
-  const std::optional<LinearSolverKind> kind = linear_solver_from_name(name);
-  if (!kind)
-    throw UserError(location_of(node, file), "unknown linear_solver '" + name +
-                                                 "' (auto, dense, sparse, banded or krylov)" +
-                                                 did_you_mean(name, linear_solver_names()));
-  if (*kind == LinearSolverKind::kSparse && !klu_available())
-    throw UserError(location_of(node, file),
-                    "linear_solver: sparse needs SUNDIALS' KLU solver, and this build has none (configured with "
-                    "RIGFLOW_WITH_KLU=OFF); use auto, dense, banded or krylov");
-  if (*kind != LinearSolverKind::kAuto && solver.method != SolverMethod::kBdf)
-    throw UserError(location_of(node, file), std::string("linear_solver applies to method bdf only (") +
-                                                 solver_method_name(solver.method) +
-                                                 " solves no linear systems); remove it or use auto");
-  solver.linear_solver = *kind;
-}
-
-void read_solver(const YAML::Node& node, const std::string& file, const Scope& scope, SolverSpec& solver) {
-  if (!node.IsDefined() || node.IsNull()) return;
-  if (!node.IsMap()) throw UserError(location_of(node, file), "'solver' must be a mapping");
-  check_keys(node, kSolverKeys, file, "solver");
-  if (node["method"].IsDefined()) {
-    const std::string name = node["method"].Scalar();
-    const std::optional<SolverMethod> method = solver_method_from_name(name);
-    if (!method)
-      throw UserError(location_of(node["method"], file), "unknown solver method '" + name +
-                                                             "' (bdf, adams, rk4 or euler)" +
-                                                             did_you_mean(name, solver_method_names()));
-    solver.method = *method;
-  }
-  auto positive = [&](const char* key, double& target, std::optional<Dimension> dimension) {
-    if (!node[key].IsDefined()) return;
-    target = read_scalar(node[key], scope, file, {key, dimension, ""});
-    if (!(target > 0)) throw UserError(location_of(node[key], file), std::string(key) + " must be positive");
-  };
-  positive("rtol", solver.rtol, dimension::kNone);
-  positive("atol", solver.atol, std::nullopt);  // in the units of the states, which differ
-  positive("max_step", solver.max_step, dimension::kTime);
-  positive("initial_step", solver.initial_step, dimension::kTime);
-  positive("step", solver.step, dimension::kTime);
-  if (node["max_steps"].IsDefined()) {
-    double steps = read_scalar(node["max_steps"], scope, file, {"max_steps", dimension::kNone, ""});
-    if (!(steps >= 1)) throw UserError(location_of(node["max_steps"], file), "max_steps must be at least 1");
-    solver.max_steps = static_cast<long>(steps);
-  }
-  read_linear_solver(node, file, solver);
-}
-
-void read_simulation(const YAML::Node& node, const std::string& file, const Scope& scope, SimulationSpec& sim) {
-  if (!node.IsDefined() || node.IsNull()) return;
-  if (!node.IsMap()) throw UserError(location_of(node, file), "'simulation' must be a mapping");
-  check_keys(node, kSimulationKeys, file, "simulation");
-  const auto time = [&](const char* key, double& target) {
-    if (node[key].IsDefined()) target = read_scalar(node[key], scope, file, {key, dimension::kTime, ""});
-  };
-  time("t_start", sim.t_start);
-  time("t_end", sim.t_end);
-  time("dt_out", sim.dt_out);
-  if (!(sim.t_end > sim.t_start)) {
-    // Point at whichever of the two the file sets (t_end first), not at the whole section.
-    const YAML::Node culprit = node["t_end"].IsDefined() ? node["t_end"] : node["t_start"];
-    throw UserError(location_of(culprit.IsDefined() ? culprit : node, file),
-                    "t_end must be later than t_start (t_start = " + std::to_string(sim.t_start) +
-                        " s, t_end = " + std::to_string(sim.t_end) + " s)");
-  }
-  if (sim.dt_out < 0) throw UserError(location_of(node["dt_out"], file), "dt_out must be positive");
-  read_solver(node["solver"], file, scope, sim.solver);
-}
 
 // A copy of `node` without source positions. A value given with --set was parsed from the
 // command line, so the line/column yaml-cpp gives it (1:1) would point into the diagram file.
@@ -368,26 +319,26 @@ YAML::Node without_marks(const YAML::Node& node) {
   return YAML::Node(YAML::NodeType::Null);
 }
 
-void apply_block_overrides(DiagramSpec& spec, const std::map<std::string, std::string>& overrides) {
-  for (const auto& [key, value] : overrides) {
-    const size_t dot = key.rfind('.');
-    if (dot == std::string::npos) continue;  // a diagram parameter, applied while reading them
-    const std::string block = key.substr(0, dot);
-    const std::string param = key.substr(dot + 1);
-    auto it = std::find_if(spec.blocks.begin(), spec.blocks.end(), [&](const BlockSpec& b) { return b.name == block; });
-    if (it == spec.blocks.end()) {
-      std::vector<std::string> names;
-      for (const auto& b : spec.blocks) names.push_back(b.name);
-      throw UserError("--set " + key + ": no block '" + block + "'" + did_you_mean(block, names));
-    }
-    YAML::Node copy = YAML::Clone(it->node);
-    try {
-      copy[param] = without_marks(YAML::Load(value));
-    } catch (const YAML::Exception& e) {
-      throw UserError("--set " + key + ": cannot read '" + value + "': " + e.msg);
-    }
-    it->node = copy;
+// --set block.param=value: the value replaces the block's own, as if written in the file.
+void apply_block_override(DiagramSpec& spec, const std::string& key, const std::string& value) {
+  const size_t dot = key.rfind('.');
+  if (dot == std::string::npos) return;  // a diagram parameter, applied while reading them
+  const std::string block = key.substr(0, dot);
+  const std::string param = key.substr(dot + 1);
+  if (spec.refused_blocks.count(block)) return;  // the block's own error is reported
+  auto it = std::find_if(spec.blocks.begin(), spec.blocks.end(), [&](const BlockSpec& b) { return b.name == block; });
+  if (it == spec.blocks.end()) {
+    std::vector<std::string> names;
+    for (const auto& b : spec.blocks) names.push_back(b.name);
+    throw UserError("--set " + key + ": no block '" + block + "'" + did_you_mean(block, names));
   }
+  YAML::Node copy = YAML::Clone(it->node);
+  try {
+    copy[param] = without_marks(YAML::Load(value));
+  } catch (const YAML::Exception& e) {
+    throw UserError("--set " + key + ": cannot read '" + value + "': " + e.msg);
+  }
+  it->node = copy;
 }
 
 // An endpoint as the user wrote it, without surrounding blanks.
@@ -439,34 +390,42 @@ Endpoint parse_endpoint(const std::string& raw, const SourceLocation& where, boo
 DiagramSpec load_diagram_text(const std::string& text, const std::string& file, const LoadOptions& options) {
   const YAML::Node root = parse_yaml_text(text, file, YamlFileKind::kDiagram);
   if (!root.IsMap()) throw UserError({file, 1, 1}, "a diagram file must be a YAML mapping");
-  check_keys(root, kTopLevelKeys, file, "diagram");
+  ErrorList errors;
+  check_keys(root, kTopLevelKeys, file, "diagram", errors);
   const YAML::Node version = root["rigflow"];
-  if (!version.IsDefined())
-    throw UserError({file, 1, 1}, "missing 'rigflow: 1' (the schema version) at the top of the file");
-  if (!version.IsScalar() || version.Scalar() != "1")
-    throw UserError(location_of(version, file), "unsupported schema version '" +
-                                                    (version.IsScalar() ? version.Scalar() : std::string("?")) +
-                                                    "': this rigflow reads 'rigflow: 1'");
+  if (!version.IsDefined()) {
+    errors.note(UserError({file, 1, 1}, "missing 'rigflow: 1' (the schema version) at the top of the file"));
+  } else if (!version.IsScalar() || version.Scalar() != "1") {
+    errors.note(UserError(location_of(version, file), "unsupported schema version '" +
+                                                          (version.IsScalar() ? version.Scalar() : std::string("?")) +
+                                                          "': this rigflow reads 'rigflow: 1'"));
+    errors.throw_if_any();  // a file of another version is not read further
+  }
   DiagramSpec spec;
   spec.file = file;
   spec.name = root["name"].IsDefined() ? root["name"].Scalar() : std::filesystem::path(file).stem().string();
   spec.description = root["description"].IsDefined() ? root["description"].Scalar() : "";
   spec.scope = std::make_shared<Scope>();
-  Expander expander(spec);
-  expander.read_parameters(root["parameters"], file, *spec.scope, options.overrides);
+  Expander expander(spec, errors);
+  // The blocks may use any parameter: after a wrong one the rest is not read.
+  if (!errors.attempt([&] { expander.read_parameters(root["parameters"], file, *spec.scope, options.overrides); }))
+    errors.throw_if_any();
   for (const auto& [key, value] : options.overrides)
     if (key.find('.') == std::string::npos && !spec.scope->scalars().count(key))
-      throw UserError("--set " + key + ": the diagram has no parameter '" + key + "'" +
-                      did_you_mean(key, [&] {
-                        std::vector<std::string> names;
-                        for (const auto& [name, known_value] : spec.scope->scalars()) names.push_back(name);
-                        return names;
-                      }()));
+      errors.note(UserError("--set " + key + ": the diagram has no parameter '" + key + "'" +
+                            did_you_mean(key, [&] {
+                              std::vector<std::string> names;
+                              for (const auto& [name, known_value] : spec.scope->scalars()) names.push_back(name);
+                              return names;
+                            }())));
   std::vector<std::string> file_stack = {std::filesystem::path(file).lexically_normal().string()};
   expander.expand(root, file, "", spec.scope, file_stack);
   expander.read_log(root["log"], file);
-  read_simulation(root["simulation"], file, *spec.scope, spec.simulation);
-  apply_block_overrides(spec, options.overrides);
+  read_simulation_section(root["simulation"], file, *spec.scope, spec.simulation, errors);
+  for (const auto& [key, value] : options.overrides)
+    errors.attempt([&] { apply_block_override(spec, key, value); });
+  if (!options.errors_to_build) errors.throw_if_any();
+  spec.errors = errors.errors();
   return spec;
 }
 

@@ -62,6 +62,7 @@ DiagramSpec load_diagram_with_overlays(const std::string& path, const std::vecto
       }
   }
   for (const auto& [key, value] : sets) options.overrides[key] = value;
+  options.errors_to_build = true;
   return load_diagram_file(path, options);
 }
 

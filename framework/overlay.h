@@ -23,7 +23,8 @@ struct OverlayEntry {
 std::vector<OverlayEntry> read_overlay_file(const std::string& path);
 
 // Loads the diagram with the overlays and then the `--set` overrides applied; every overlay
-// key is checked against the diagram and the block types of `registry`.
+// key is checked against the diagram and the block types of `registry`. For build_diagram, which
+// reports the file's mistakes (DiagramSpec::errors) with its own.
 DiagramSpec load_diagram_with_overlays(const std::string& path, const std::vector<std::string>& overlays,
                                        const std::map<std::string, std::string>& sets, const BlockRegistry& registry);
 

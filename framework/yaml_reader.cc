@@ -169,11 +169,16 @@ YAML::Node read_yaml_file(const std::string& path, YamlFileKind kind) {
 }
 
 void check_keys(const YAML::Node& map, const std::vector<std::string>& allowed, const std::string& file,
-                const std::string& what) {
-  if (!map.IsMap()) throw UserError(location_of(map, file), what + " must be a mapping");
+                const std::string& what, ErrorList& errors) {
+  if (!map.IsMap()) {
+    errors.note(UserError(location_of(map, file), what + " must be a mapping"));
+    return;
+  }
   for (auto it = map.begin(); it != map.end(); ++it) {
-    if (!it->first.IsScalar())
-      throw UserError(location_of(it->first, file), "a key in " + what + " must be a name, not a list or mapping");
+    if (!it->first.IsScalar()) {
+      errors.note(UserError(location_of(it->first, file), "a key in " + what + " must be a name, not a list or mapping"));
+      continue;
+    }
     const std::string key = it->first.Scalar();
     if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
     // Without a close match, list the keys that are allowed here.
@@ -183,8 +188,15 @@ void check_keys(const YAML::Node& map, const std::vector<std::string>& allowed, 
       for (size_t i = 0; i < allowed.size(); ++i) hint += (i ? ", " : "") + allowed[i];
       hint += ")";
     }
-    throw UserError(location_of(it->first, file), "unknown key '" + key + "' in " + what + hint);
+    errors.note(UserError(location_of(it->first, file), "unknown key '" + key + "' in " + what + hint));
   }
+}
+
+void check_keys(const YAML::Node& map, const std::vector<std::string>& allowed, const std::string& file,
+                const std::string& what) {
+  ErrorList errors;
+  check_keys(map, allowed, file, what, errors);
+  errors.throw_if_any();
 }
 
 }  // namespace rigflow

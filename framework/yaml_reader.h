@@ -43,5 +43,8 @@ YAML::Node read_yaml_file(const std::string& path, YamlFileKind kind);
 // close match, the list of the keys allowed there. Every error is placed at the culprit.
 void check_keys(const YAML::Node& map, const std::vector<std::string>& allowed, const std::string& file,
                 const std::string& what);
+// The same, adding every unknown key to `errors` rather than throwing at the first.
+void check_keys(const YAML::Node& map, const std::vector<std::string>& allowed, const std::string& file,
+                const std::string& what, ErrorList& errors);
 
 }  // namespace rigflow

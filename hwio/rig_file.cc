@@ -221,76 +221,116 @@ RigTwinSpec read_twin(const Reader& reader, const YAML::Node& node, const std::v
   return twin;
 }
 
-}  // namespace
-
-RigSpec load_rig_text(const std::string& text, const std::string& file) {
-  const YAML::Node root = parse_yaml_text(text, file, YamlFileKind::kRig);
-  Reader reader{file, {}};
-  reader.check_keys(root,
-                    {"rigflow_rig", "name", "description", "transport", "period", "replaces", "sensors",
-                     "actuators", "watchdog", "sensor_timeout", "heartbeat", "max_consecutive_overruns", "arm_when",
-                     "max_saturated", "twin"},
-                    "the rig file");
-  if (!root["rigflow_rig"] || !root["rigflow_rig"].IsScalar() || root["rigflow_rig"].Scalar() != "1")
-    reader.fail(root, "a rig file starts with 'rigflow_rig: 1' (the schema version)");
-  RigSpec rig;
-  rig.file = file;
-  rig.name = reader.text(root, "name", "rig");
+void read_transport(const Reader& reader, const YAML::Node& root, RigTransportSpec& transport_spec) {
   const YAML::Node transport = root["transport"];
   if (!transport) reader.fail(root, "missing 'transport'");
   reader.check_keys(transport, {"type", "device", "baud", "address", "port", "host_port", "host_address"},
                     "the transport");
-  rig.transport.type = reader.text(transport, "type", "", true);
-  if (rig.transport.type == "serial") {
-    rig.transport.device = reader.text(transport, "device", "", true);
-    rig.transport.baud = reader.integer(transport, "baud", 115200);
-  } else if (rig.transport.type == "udp") {
-    rig.transport.address = reader.text(transport, "address", "127.0.0.1");
-    rig.transport.port = reader.integer(transport, "port", 0, true);
-    rig.transport.host_port = reader.integer(transport, "host_port", 0);
-    rig.transport.host_address = reader.text(transport, "host_address", "127.0.0.1");
+  transport_spec.type = reader.text(transport, "type", "", true);
+  if (transport_spec.type == "serial") {
+    transport_spec.device = reader.text(transport, "device", "", true);
+    transport_spec.baud = reader.integer(transport, "baud", 115200);
+  } else if (transport_spec.type == "udp") {
+    transport_spec.address = reader.text(transport, "address", "127.0.0.1");
+    transport_spec.port = reader.integer(transport, "port", 0, true);
+    transport_spec.host_port = reader.integer(transport, "host_port", 0);
+    transport_spec.host_address = reader.text(transport, "host_address", "127.0.0.1");
   } else {
-    reader.fail(transport["type"], "transport type '" + rig.transport.type + "' is not 'udp' or 'serial'");
+    reader.fail(transport["type"], "transport type '" + transport_spec.type + "' is not 'udp' or 'serial'");
   }
-  rig.period = reader.number(root, "period", rig.period, dimension::kTime);
-  if (!(rig.period > 0)) reader.fail(root["period"], "'period' must be positive");
-  if (const YAML::Node replaces = root["replaces"]) {
-    if (!replaces.IsSequence()) reader.fail(replaces, "'replaces' must be a list of block names");
-    for (const auto& name : replaces) {
-      if (!name.IsScalar()) reader.fail(name, "'replaces' must be a list of block names");
-      rig.replaces.push_back(name.Scalar());
-    }
+}
+
+// The sensors or the actuators, each entry read on its own. False when one could not be read.
+bool read_channels(const Reader& reader, const YAML::Node& root, const char* section, RigSpec& rig,
+                   ErrorList& errors) {
+  const YAML::Node list = root[section];
+  if (!list) return true;
+  if (!list.IsSequence()) {
+    errors.note(UserError(location_of(list, reader.file), std::string("'") + section + "' must be a list"));
+    return false;
   }
-  for (const char* section : {"sensors", "actuators"}) {
-    const YAML::Node list = root[section];
-    if (!list) continue;
-    if (!list.IsSequence()) reader.fail(list, std::string("'") + section + "' must be a list");
-    std::set<int> used;
-    for (const auto& item : list) {
-      RigChannelSpec channel = read_channel(reader, item, section[0] == 'a');
+  const bool actuators = section[0] == 'a';
+  bool all_read = true;
+  std::set<int> used;
+  for (const auto& item : list)
+    all_read &= errors.attempt([&] {
+      RigChannelSpec channel = read_channel(reader, item, actuators);
       if (!used.insert(channel.channel).second)
         reader.fail(item, "channel " + std::to_string(channel.channel) + " is used twice in '" + section + "'");
       const auto same_name = [&](const RigChannelSpec& other) { return other.name == channel.name; };
       if (!channel.name.empty() && std::any_of(rig.sensors.begin(), rig.sensors.end(), same_name))
         reader.fail(item["name"], "sensor name '" + channel.name + "' is used twice");
-      (section[0] == 'a' ? rig.actuators : rig.sensors).push_back(channel);
+      (actuators ? rig.actuators : rig.sensors).push_back(channel);
+    });
+  return all_read;
+}
+
+}  // namespace
+
+// Every setting is read on its own, so that the file's mistakes are reported together (up to
+// kMaxErrorsReported); what depends on a setting that failed is not judged again.
+RigSpec load_rig_text(const std::string& text, const std::string& file) {
+  const YAML::Node root = parse_yaml_text(text, file, YamlFileKind::kRig);
+  Reader reader{file, {}};
+  if (!root.IsMap()) reader.fail(root, "the rig file must be a mapping");
+  ErrorList errors;
+  rigflow::check_keys(root,
+                      {"rigflow_rig", "name", "description", "transport", "period", "replaces", "sensors",
+                       "actuators", "watchdog", "sensor_timeout", "heartbeat", "max_consecutive_overruns",
+                       "arm_when", "max_saturated", "twin"},
+                      file, "the rig file", errors);
+  if (!root["rigflow_rig"] || !root["rigflow_rig"].IsScalar() || root["rigflow_rig"].Scalar() != "1")
+    errors.note(UserError(location_of(root, file), "a rig file starts with 'rigflow_rig: 1' (the schema version)"));
+  RigSpec rig;
+  rig.file = file;
+  errors.attempt([&] { rig.name = reader.text(root, "name", "rig"); });
+  errors.attempt([&] { read_transport(reader, root, rig.transport); });
+  errors.attempt([&] {
+    rig.period = reader.number(root, "period", rig.period, dimension::kTime);
+    if (!(rig.period > 0)) reader.fail(root["period"], "'period' must be positive");
+  });
+  errors.attempt([&] {
+    const YAML::Node replaces = root["replaces"];
+    if (!replaces) return;
+    if (!replaces.IsSequence()) reader.fail(replaces, "'replaces' must be a list of block names");
+    for (const auto& name : replaces) {
+      if (!name.IsScalar()) reader.fail(name, "'replaces' must be a list of block names");
+      rig.replaces.push_back(name.Scalar());
     }
+  });
+  const bool sensors_read = read_channels(reader, root, "sensors", rig, errors);
+  read_channels(reader, root, "actuators", rig, errors);
+  const bool watchdog_read = errors.attempt([&] {
+    rig.watchdog = reader.number(root, "watchdog", rig.watchdog, dimension::kTime);
+    if (!(rig.watchdog > 0)) reader.fail(root["watchdog"], "'watchdog' must be positive");
+  });
+  errors.attempt([&] {
+    rig.sensor_timeout = reader.number(root, "sensor_timeout", rig.sensor_timeout, dimension::kTime);
+    if (!(rig.sensor_timeout > 0)) reader.fail(root["sensor_timeout"], "'sensor_timeout' must be positive");
+  });
+  if (watchdog_read)  // the heartbeat is judged against the watchdog
+    errors.attempt([&] {
+      rig.heartbeat = reader.number(root, "heartbeat", std::min(rig.heartbeat, rig.watchdog / 2), dimension::kTime);
+      if (!(rig.heartbeat > 0) || rig.heartbeat >= rig.watchdog)
+        reader.fail(root["heartbeat"] ? root["heartbeat"] : root,
+                    "'heartbeat' must be positive and shorter than the watchdog (the firmware stops streaming to a "
+                    "host it has not heard from for a watchdog time)");
+    });
+  errors.attempt([&] {
+    rig.max_consecutive_overruns = reader.integer(root, "max_consecutive_overruns", rig.max_consecutive_overruns);
+    if (rig.max_consecutive_overruns < 1) reader.fail(root["max_consecutive_overruns"], "must be at least 1");
+  });
+  errors.attempt([&] {
+    rig.max_saturated = reader.number(root, "max_saturated", rig.max_saturated, dimension::kTime);
+    if (!(rig.max_saturated > 0)) reader.fail(root["max_saturated"], "'max_saturated' must be positive");
+  });
+  // Both name sensors: with one of them unread, an unknown name would only follow from it.
+  if (sensors_read) {
+    if (const YAML::Node arm = root["arm_when"])
+      errors.attempt([&] { rig.arm_when = read_arm_condition(reader, arm, rig.sensors); });
+    if (const YAML::Node twin = root["twin"]) errors.attempt([&] { rig.twin = read_twin(reader, twin, rig.sensors); });
   }
-  rig.watchdog = reader.number(root, "watchdog", rig.watchdog, dimension::kTime);
-  rig.sensor_timeout = reader.number(root, "sensor_timeout", rig.sensor_timeout, dimension::kTime);
-  if (!(rig.watchdog > 0)) reader.fail(root["watchdog"], "'watchdog' must be positive");
-  if (!(rig.sensor_timeout > 0)) reader.fail(root["sensor_timeout"], "'sensor_timeout' must be positive");
-  rig.heartbeat = reader.number(root, "heartbeat", std::min(rig.heartbeat, rig.watchdog / 2), dimension::kTime);
-  if (!(rig.heartbeat > 0) || rig.heartbeat >= rig.watchdog)
-    reader.fail(root["heartbeat"] ? root["heartbeat"] : root,
-                "'heartbeat' must be positive and shorter than the watchdog (the firmware stops streaming to a "
-                "host it has not heard from for a watchdog time)");
-  rig.max_consecutive_overruns = reader.integer(root, "max_consecutive_overruns", rig.max_consecutive_overruns);
-  if (rig.max_consecutive_overruns < 1) reader.fail(root["max_consecutive_overruns"], "must be at least 1");
-  rig.max_saturated = reader.number(root, "max_saturated", rig.max_saturated, dimension::kTime);
-  if (!(rig.max_saturated > 0)) reader.fail(root["max_saturated"], "'max_saturated' must be positive");
-  if (const YAML::Node arm = root["arm_when"]) rig.arm_when = read_arm_condition(reader, arm, rig.sensors);
-  if (const YAML::Node twin = root["twin"]) rig.twin = read_twin(reader, twin, rig.sensors);
+  errors.throw_if_any();
   return rig;
 }
 

@@ -33,7 +33,9 @@ Action add_check_command(CLI::App& app) {
   cmd->add_option("FILE", *file, "diagram file")->required();
   cmd->add_flag("--json", *json, "machine-readable summary");
   return [file, json]() {
-    CompiledDiagram compiled(build_diagram(load_diagram_file(*file), command_registry()));
+    LoadOptions load;
+    load.errors_to_build = true;  // the file's mistakes all at once
+    CompiledDiagram compiled(build_diagram(load_diagram_file(*file, load), command_registry()));
     const Diagram& d = compiled.diagram();
     if (*json) {
       std::cout << "{\"name\": " << json_string(d.name) << ", \"blocks\": " << d.num_blocks()

@@ -85,6 +85,7 @@ void use_rig_clock(const std::string& clock, const std::vector<fit::FitData>& da
 int run_fit_command(const FitOptions& o) {
   const BlockRegistry& registry = command_registry();
   const DiagramSpec spec = load_diagram_with_overlays(o.diagram, o.overlays, parse_sets(o.sets), registry);
+  const Diagram diagram = build_diagram(spec, registry);  // first: it reports the file's mistakes
   std::string block;
   for (const auto& key : o.params) {
     const auto dot = key.rfind('.');
@@ -111,7 +112,6 @@ int run_fit_command(const FitOptions& o) {
     params.push_back(model.parameter(key));
   }
   apply_bounds(o.bounds, params);
-  const Diagram diagram = build_diagram(spec, registry);
   std::vector<fit::Experiment> experiments;
   for (const auto& d : data) experiments.push_back(make_experiment(d, model, diagram, o.experiments));
   std::deque<fit::RigClockLog> on_rig_clock;  // a deque: the experiments point into it

@@ -33,7 +33,9 @@ std::unique_ptr<CompiledDiagram> compile_twin(const std::string& path, const hwi
 }
 
 std::unique_ptr<CompiledDiagram> compile_for_emulator(const std::string& path, const hwio::RigSpec& rig) {
-  Diagram diagram = build_diagram(load_diagram_file(path), command_registry());
+  LoadOptions load;
+  load.errors_to_build = true;  // the file's mistakes all at once
+  Diagram diagram = build_diagram(load_diagram_file(path, load), command_registry());
   CompileOptions compile;
   compile.replaced_blocks = hwio::command_source_blocks(rig, diagram);
   hwio::check_rig_units(rig, diagram);

@@ -186,6 +186,37 @@ TEST(Cli, BadDiagramExitsOneWithAPlacedMessage) {
   EXPECT_FALSE(std::filesystem::exists(temporary("never.csv")));
 }
 
+// docs/yaml.md, "Errors": the example file's four mistakes, in one run of check and of run.
+// (Their positions are worked out independently in tests/framework/loader_errors_test.cc; this
+// keeps the page true.)
+TEST(Cli, TheYamlDocsErrorsExampleIsWhatCheckAndRunPrint) {
+  std::ifstream doc(source_path("docs/yaml.md"));
+  std::stringstream whole;
+  whole << doc.rdbuf();
+  const std::string text = whole.str();
+  const size_t section = text.find("\n## Errors\n");
+  ASSERT_NE(section, std::string::npos);
+  const auto block_after = [&](const std::string& opening, size_t from) {
+    const size_t begin = text.find(opening, from);
+    const size_t end = text.find("```\n", begin + opening.size());
+    EXPECT_NE(begin, std::string::npos);
+    return std::make_pair(text.substr(begin + opening.size(), end - begin - opening.size()), end);
+  };
+  const auto [yaml, yaml_end] = block_after("```yaml\n", section);
+  const auto [expected, expected_end] = block_after("```\n$ rigflow check first.yaml\n", yaml_end);
+  const std::string file = temporary("first.yaml");
+  std::ofstream(file) << yaml;
+  for (const std::string& command : {"check " + file, "run " + file + " --out " + temporary("never.csv")}) {
+    const CommandResult result = run_rigflow(command);
+    EXPECT_EQ(result.exit_code, 1) << command;
+    std::string shown = result.err;
+    for (size_t at = shown.find(file); at != std::string::npos; at = shown.find(file, at))
+      shown.replace(at, file.size(), "first.yaml");
+    EXPECT_EQ(shown, expected) << command;
+  }
+  std::filesystem::remove(file);
+}
+
 TEST(Cli, MissingFileAndBadSetExitOne) {
   const CommandResult missing = run_rigflow("check /nonexistent/diagram.yaml");
   EXPECT_EQ(missing.exit_code, 1);

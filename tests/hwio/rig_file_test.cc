@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -229,6 +230,36 @@ TEST(RigFileInterlocks, ALimitOnAnUnknownPortIsPlacedAtItsChannel) {
       EXPECT_EQ(std::string(e.what()), "port.rig.yaml:9:5: error: " + message);
     }
   }
+}
+
+// A rig file's independent mistakes come in one message, each at its place; a condition naming
+// the sensors is not judged when one of them could not be read (its error would only follow).
+TEST(RigFileErrors, EveryIndependentMistakeIsReportedAtOnce) {
+  std::vector<std::string> lines = kLines;
+  lines[2] = "period: -1 ms";                                                            // line 3
+  lines[8] = "  - {channel: 0, port: plant.V, scale: 1e-4, limits: [-12, 12], saf: 0}";  // line 9
+  lines[10] = "max_saturated: 2 V";                                                      // line 11
+  std::string text;
+  for (const auto& line : lines) text += line + "\n";
+  const auto place = [&](int line, const std::string& token) {
+    return "interlocks.rig.yaml:" + std::to_string(line) + ":" + std::to_string(lines[line - 1].find(token) + 1) +
+           ": error: ";
+  };
+  const std::string error = error_of(text);
+  const std::string expected_first = place(3, "-1 ms") + "'period' must be positive\n";
+  EXPECT_EQ(error.rfind(expected_first, 0), 0u) << error;
+  const size_t second = error.find(place(9, "saf:") + "unknown key 'saf'");
+  const size_t third = error.find(place(11, "2 V") + "'max_saturated' is a time, but '2 V' is a voltage");
+  EXPECT_NE(second, std::string::npos) << error;
+  EXPECT_NE(third, std::string::npos) << error;
+  EXPECT_LT(second, third);
+  EXPECT_EQ(std::count(error.begin(), error.end(), '\n'), 2) << error;  // three lines
+
+  lines = kLines;
+  lines[6] = "  - {channel: 0, port: \"plant.x[1]\", name: theta1_rate}";  // line 7: channel 0 twice
+  text.clear();
+  for (const auto& line : lines) text += line + "\n";
+  EXPECT_EQ(error_of(text), place(7, "{channel") + "channel 0 is used twice in 'sensors'");
 }
 
 }  // namespace rig_file_test

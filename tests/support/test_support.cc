@@ -20,7 +20,9 @@ Eigen::VectorXd vec(std::initializer_list<double> values) {
 std::string source_path(const std::string& relative) { return std::string(RIGFLOW_SOURCE_DIR) + "/" + relative; }
 
 std::unique_ptr<CompiledDiagram> compile_text(const std::string& yaml, const std::string& file) {
-  return std::make_unique<CompiledDiagram>(build_diagram(load_diagram_text(yaml, file), standard_registry()));
+  LoadOptions load;
+  load.errors_to_build = true;  // as rigflow check and run do
+  return std::make_unique<CompiledDiagram>(build_diagram(load_diagram_text(yaml, file, load), standard_registry()));
 }
 
 std::unique_ptr<CompiledDiagram> compile_file(const std::string& path, const LoadOptions& options) {
