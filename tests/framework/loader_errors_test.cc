@@ -1,6 +1,7 @@
 // The loader's own mistakes reported in one pass with the builder's (framework/loader.cc,
-// LoadOptions::errors_to_build; framework/simulation_section.cc): an unknown top-level key, a
-// bad block name, a wire or log entry that cannot be read, a wrong simulation setting, and an
+// LoadOptions::errors_to_build): an unknown top-level key, a
+// bad block name, a wire or log entry that cannot be read, a wrong simulation setting (each judged on its own:
+// simulation_section_test.cc), and an
 // unknown block type found by the builder, all in one message; the wires of a block the loader
 // left out are not reported again. Every position below was worked out by reading the YAML, not
 // taken from the program's output.
@@ -87,25 +88,6 @@ TEST(LoaderErrors, ASubsystemThatFailsIsLeftOutWithItsContentsAndItsWires) {
   ASSERT_EQ(lines.size(), 2u) << ::testing::PrintToString(lines);
   EXPECT_TRUE(starts_with(lines[0], "first.yaml:5:5: error: subsystem 'arm' needs 'ports")) << lines[0];
   EXPECT_TRUE(starts_with(lines[1], "first.yaml:12:16: error: block 's' has no input 'inn'")) << lines[1];
-}
-
-TEST(LoaderErrors, EverySimulationSettingIsJudgedOnItsOwn) {
-  const std::string yaml =
-      "rigflow: 1\n"
-      "blocks:\n"
-      "  one: {type: constant, value: 1}\n"
-      "simulation:\n"
-      "  t_end: 2 kg\n"                                                    // 5: not a time
-      "  dt_outt: 0.1\n"                                                   // 6: misspelt
-      "  solver: {rtol: -1, max_steps: 0, linear_solver: sprase}\n";       // 7: three mistakes
-  const std::vector<std::string> lines = build_errors(yaml);
-  ASSERT_EQ(lines.size(), 5u) << ::testing::PrintToString(lines);
-  EXPECT_TRUE(starts_with(lines[0], "first.yaml:6:3: error: unknown key 'dt_outt' in simulation (did you mean 'dt_out'?)"))
-      << lines[0];
-  EXPECT_TRUE(starts_with(lines[1], "first.yaml:5:10: error:")) << lines[1];
-  EXPECT_TRUE(starts_with(lines[2], "first.yaml:7:18: error: rtol must be positive")) << lines[2];
-  EXPECT_TRUE(starts_with(lines[3], "first.yaml:7:33: error: max_steps must be at least 1")) << lines[3];
-  EXPECT_TRUE(starts_with(lines[4], "first.yaml:7:51: error: unknown linear_solver 'sprase'")) << lines[4];
 }
 
 TEST(LoaderErrors, WithoutTheBuilderTheLoaderStillReportsAllItFound) {
