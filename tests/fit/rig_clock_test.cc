@@ -36,7 +36,9 @@ TEST(RigClock, RowsBecomeRigTicksWithRereadFramesDroppedAndMissedFramesNotCompar
   EXPECT_EQ(on_rig.received, received);
   for (int m = 0; m < 6; ++m) {
     EXPECT_NEAR(on_rig.data.time[m], m * 0.001, 1e-15);
-    if (received[m]) EXPECT_EQ(on_rig.data.columns[y][m], 10.0 * m) << "tick " << m;  // the frame's own value
+    if (received[m]) {
+      EXPECT_EQ(on_rig.data.columns[y][m], 10.0 * m) << "tick " << m;  // the frame's own value
+    }
   }
   // The command after each tick: the last one computed from a frame up to it (the re-read frame's
   // second command, 3, replaced the first; nothing new after the missed frame: still 4).

@@ -5,25 +5,13 @@
 // positions were worked out by reading the YAML below, not taken from the program's output.
 #include <gtest/gtest.h>
 
-#include <sstream>
-
 #include "framework/error.h"
 #include "tests/support/test_support.h"
 
 namespace rigflow::testing {
 namespace diagram_errors_test {
 
-std::vector<std::string> error_lines(const std::string& yaml) {
-  try {
-    compile_text(yaml, "first.yaml");
-  } catch (const UserError& e) {
-    std::vector<std::string> lines;
-    std::istringstream text(e.what());
-    for (std::string line; std::getline(text, line);) lines.push_back(line);
-    return lines;
-  }
-  return {};
-}
+std::vector<std::string> error_lines(const std::string& yaml) { return load_error_lines(yaml, "first.yaml"); }
 
 TEST(DiagramErrors, EveryIndependentMistakeIsReportedAtOnce) {
   const std::string yaml =

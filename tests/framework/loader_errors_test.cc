@@ -7,23 +7,12 @@
 // taken from the program's output.
 #include <gtest/gtest.h>
 
-#include <sstream>
-
 #include "framework/error.h"
 #include "framework/loader.h"
 #include "tests/support/test_support.h"
 
 namespace rigflow::testing {
 namespace loader_errors_test {
-
-std::vector<std::string> lines_of(const std::string& message) {
-  std::vector<std::string> lines;
-  std::istringstream text(message);
-  for (std::string line; std::getline(text, line);) lines.push_back(line);
-  return lines;
-}
-
-std::vector<std::string> build_errors(const std::string& yaml) { return lines_of(load_error(yaml, "first.yaml")); }
 
 bool starts_with(const std::string& line, const std::string& prefix) { return line.rfind(prefix, 0) == 0; }
 
@@ -44,7 +33,7 @@ TEST(LoaderErrors, TheLoadersAndTheBuildersMistakesAreReportedTogether) {
       "simulation:\n"                                       // 13
       "  t_end: -1\n"                                       // 14: before t_start
       "  solver: {method: bdff}\n";                         // 15: no such method
-  const std::vector<std::string> lines = build_errors(yaml);
+  const std::vector<std::string> lines = load_error_lines(yaml, "first.yaml");
   ASSERT_EQ(lines.size(), 7u) << ::testing::PrintToString(lines);
   EXPECT_TRUE(starts_with(lines[0], "first.yaml:2:1: error: unknown key 'colour' in diagram")) << lines[0];
   EXPECT_TRUE(starts_with(lines[1], "first.yaml:5:3: error: invalid block name '2bad'")) << lines[1];
@@ -65,7 +54,7 @@ TEST(LoaderErrors, TheWiresOfABlockTheLoaderLeftOutAreNotReported) {
       "wires:\n"
       "  - one.out -> g.in\n"         // both are g's: an error would only follow from line 4
       "  - g.out -> s.in\n";
-  const std::vector<std::string> lines = build_errors(yaml);
+  const std::vector<std::string> lines = load_error_lines(yaml, "first.yaml");
   ASSERT_EQ(lines.size(), 1u) << ::testing::PrintToString(lines);
   EXPECT_TRUE(starts_with(lines[0], "first.yaml:4:6: error: block 'g' must be a mapping with a 'type'")) << lines[0];
 }
@@ -84,7 +73,7 @@ TEST(LoaderErrors, ASubsystemThatFailsIsLeftOutWithItsContentsAndItsWires) {
       "  - one.out -> arm.u\n"
       "  - arm.y -> s.in\n"
       "  - one.out -> s.inn\n";                        // line 12: independent, reported
-  const std::vector<std::string> lines = build_errors(yaml);
+  const std::vector<std::string> lines = load_error_lines(yaml, "first.yaml");
   ASSERT_EQ(lines.size(), 2u) << ::testing::PrintToString(lines);
   EXPECT_TRUE(starts_with(lines[0], "first.yaml:5:5: error: subsystem 'arm' needs 'ports")) << lines[0];
   EXPECT_TRUE(starts_with(lines[1], "first.yaml:12:16: error: block 's' has no input 'inn'")) << lines[1];
@@ -102,7 +91,7 @@ TEST(LoaderErrors, WithoutTheBuilderTheLoaderStillReportsAllItFound) {
     load_diagram_text(yaml, "first.yaml");
     FAIL() << "loaded";
   } catch (const UserError& e) {
-    const std::vector<std::string> lines = lines_of(e.what());
+    const std::vector<std::string> lines = split_lines(e.what());
     ASSERT_EQ(lines.size(), 2u) << e.what();
     EXPECT_TRUE(starts_with(lines[0], "first.yaml:5:5: error: a wire is written")) << lines[0];
     EXPECT_TRUE(starts_with(lines[1], "first.yaml:6:5: error: cannot read signal ''")) << lines[1];
@@ -116,7 +105,7 @@ TEST(LoaderErrors, AWrongParameterStopsTheReadingSinceTheBlocksMayUseIt) {
       "blocks:\n"
       "  g: {type: gain, k: k}\n"         // would follow from line 2: not reported
       "  h: {type: gian}\n";              // not reached
-  const std::vector<std::string> lines = build_errors(yaml);
+  const std::vector<std::string> lines = load_error_lines(yaml, "first.yaml");
   ASSERT_EQ(lines.size(), 1u) << ::testing::PrintToString(lines);
   EXPECT_TRUE(starts_with(lines[0], "first.yaml:2:17: error:")) << lines[0];
 }
@@ -124,7 +113,7 @@ TEST(LoaderErrors, AWrongParameterStopsTheReadingSinceTheBlocksMayUseIt) {
 TEST(LoaderErrors, AtMostTwentyLoaderMistakesAreReported) {
   std::string yaml = "rigflow: 1\nblocks:\n  one: {type: constant, value: 1}\nwires:\n";
   for (int i = 0; i < 30; ++i) yaml += "  - one.out to b" + std::to_string(i) + ".in\n";
-  const std::vector<std::string> lines = build_errors(yaml);
+  const std::vector<std::string> lines = load_error_lines(yaml, "first.yaml");
   ASSERT_EQ(lines.size(), 20u) << ::testing::PrintToString(lines);
   EXPECT_TRUE(starts_with(lines.back(), "first.yaml:24:")) << lines.back();  // the 20th wire's line
 }

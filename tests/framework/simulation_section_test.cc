@@ -3,19 +3,10 @@
 // below, not taken from the program's output.
 #include <gtest/gtest.h>
 
-#include <sstream>
-
 #include "tests/support/test_support.h"
 
 namespace rigflow::testing {
 namespace simulation_section_test {
-
-std::vector<std::string> lines_of(const std::string& message) {
-  std::vector<std::string> lines;
-  std::istringstream text(message);
-  for (std::string line; std::getline(text, line);) lines.push_back(line);
-  return lines;
-}
 
 bool starts_with(const std::string& line, const std::string& prefix) { return line.rfind(prefix, 0) == 0; }
 
@@ -28,7 +19,7 @@ TEST(SimulationSection, EverySettingIsJudgedOnItsOwn) {
       "  t_end: 2 kg\n"                                                    // 5: not a time
       "  dt_outt: 0.1\n"                                                   // 6: misspelt
       "  solver: {rtol: -1, max_steps: 0, linear_solver: sprase}\n";       // 7: three mistakes
-  const std::vector<std::string> lines = lines_of(load_error(yaml, "first.yaml"));
+  const std::vector<std::string> lines = load_error_lines(yaml, "first.yaml");
   ASSERT_EQ(lines.size(), 5u) << ::testing::PrintToString(lines);
   EXPECT_TRUE(starts_with(lines[0], "first.yaml:6:3: error: unknown key 'dt_outt' in simulation (did you mean 'dt_out'?)"))
       << lines[0];
@@ -45,7 +36,7 @@ TEST(SimulationSection, ALinearSolverIsNotJudgedAgainstAWrongMethod) {
       "  one: {type: constant, value: 1}\n"
       "simulation:\n"
       "  solver: {method: rk5, linear_solver: dense}\n";  // dense is for bdf: not said of rk5
-  const std::vector<std::string> lines = lines_of(load_error(yaml, "first.yaml"));
+  const std::vector<std::string> lines = load_error_lines(yaml, "first.yaml");
   ASSERT_EQ(lines.size(), 1u) << ::testing::PrintToString(lines);
   EXPECT_TRUE(starts_with(lines[0], "first.yaml:5:20: error: unknown solver method 'rk5'")) << lines[0];
   const std::string adams =

@@ -51,7 +51,9 @@ TEST(SignalPlot, ManyEventsShareFewMarkersThatCountThemAll) {
   int counted = 0;
   for (size_t i = 0; i < markers.size(); ++i) {
     counted += events_in(markers[i].second);
-    if (i > 0) EXPECT_GT(markers[i].first, markers[i - 1].first);
+    if (i > 0) {
+      EXPECT_GT(markers[i].first, markers[i - 1].first);
+    }
   }
   EXPECT_EQ(counted, 73);
   EXPECT_DOUBLE_EQ(markers.front().first, 0.1);  // a run is marked at its first event

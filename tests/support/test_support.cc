@@ -62,6 +62,17 @@ std::string load_error(const std::string& yaml, const std::string& file) {
   return "";
 }
 
+std::vector<std::string> split_lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+std::vector<std::string> load_error_lines(const std::string& yaml, const std::string& file) {
+  return split_lines(load_error(yaml, file));
+}
+
 std::vector<std::vector<double>> read_reference_csv(const std::string& relative) {
   std::ifstream in(source_path(relative));
   EXPECT_TRUE(in.good()) << "cannot read " << relative;

@@ -54,6 +54,9 @@ void expect_events_near(const std::vector<double>& events, const std::vector<dou
 
 // The message of the UserError that loading/building/compiling `yaml` throws ("" if none).
 std::string load_error(const std::string& yaml, const std::string& file = "test.yaml");
+// The same, a line each (a file's mistakes come together, one per line).
+std::vector<std::string> split_lines(const std::string& text);
+std::vector<std::string> load_error_lines(const std::string& yaml, const std::string& file = "test.yaml");
 
 struct CommandResult {
   int exit_code = -1;
