@@ -6,6 +6,7 @@
 #include <regex>
 #include <sstream>
 
+#include "tests/support/json_numbers.h"
 #include "tests/support/test_support.h"
 
 namespace rigflow::testing {
@@ -13,53 +14,32 @@ namespace {
 
 constexpr double kDegreesPerRadian = 180.0 / 3.14159265358979323846;
 
-// The numbers of the JSON value under `key` (a number or a nested list of numbers).
-std::vector<double> numbers(const std::string& json, const std::string& key) {
-  const std::string quoted = "\"" + key + "\": ";
-  const size_t at = json.find(quoted);
-  if (at == std::string::npos) return {};
-  size_t end = json.find_first_of(",}\n", at + quoted.size());
-  if (json[at + quoted.size()] == '[') {
-    int depth = 0;
-    for (end = at + quoted.size(); end < json.size(); ++end) {
-      if (json[end] == '[') ++depth;
-      if (json[end] == ']' && --depth == 0) break;
-    }
-  }
-  const std::string value = json.substr(at + quoted.size(), end - at - quoted.size() + 1);
-  std::vector<double> out;
-  static const std::regex number(R"([-+]?[0-9]*\.?[0-9]+(?:[eE][-+]?[0-9]+)?)");
-  for (auto it = std::sregex_iterator(value.begin(), value.end(), number); it != std::sregex_iterator(); ++it)
-    out.push_back(std::stod(it->str()));
-  return out;
-}
-
 TEST(Analyze, PrintedMatricesGiveThePapersMarginsAndCoefficients) {
   const CommandResult result =
       run_rigflow("analyze --json " + source_path("diagrams/tlip_printed_matrices.yaml"));
   ASSERT_EQ(result.exit_code, 0) << result.err;
   const std::string& json = result.out;
-  const auto K = numbers(json, "lqr.controller.K");
+  const auto K = json_numbers(json, "lqr.controller.K");
   ASSERT_EQ(K.size(), 4u) << json;
   EXPECT_DOUBLE_EQ(K[0], -556.3);  // given, passed through
-  ASSERT_EQ(numbers(json, "lqr.controller.eigenvalues").size(), 8u);
-  const auto alpha = numbers(json, "saturation.gyro.alpha_min");
+  ASSERT_EQ(json_numbers(json, "lqr.controller.eigenvalues").size(), 8u);
+  const auto alpha = json_numbers(json, "saturation.gyro.alpha_min");
   ASSERT_EQ(alpha.size(), 1u) << json;
   EXPECT_NEAR(alpha[0], 0.9257, 5e-5);        // the issue: 0.9257
   EXPECT_NEAR(-1 / alpha[0], -1.080, 5e-4);   // the paper's -1.08 of equation (10)
-  const auto bound = numbers(json, "saturation.gyro.amplitude_bound");
+  const auto bound = json_numbers(json, "saturation.gyro.amplitude_bound");
   ASSERT_EQ(bound.size(), 1u);
   EXPECT_NEAR(bound[0] * kDegreesPerRadian, 118.9, 0.05);  // alpha(A) inverted correctly
-  const auto paper = numbers(json, "saturation.gyro.amplitude_bound_paper_convention");
+  const auto paper = json_numbers(json, "saturation.gyro.amplitude_bound_paper_convention");
   ASSERT_EQ(paper.size(), 1u);
-  EXPECT_NEAR(paper[0], numbers(json, "saturation.gyro.level")[0] / alpha[0], 1e-12);
+  EXPECT_NEAR(paper[0], json_numbers(json, "saturation.gyro.level")[0] / alpha[0], 1e-12);
   // The paper rounds alpha_min to 0.93 before dividing: 100 / 0.93 = 107.5 deg/s.
   EXPECT_NEAR(100.0 / (std::round(alpha[0] * 100) / 100), 107.5, 0.05);
-  const auto c = numbers(json, "switching.supervisor.coefficients");
+  const auto c = json_numbers(json, "switching.supervisor.coefficients");
   ASSERT_EQ(c.size(), 4u) << json;
   const double expected[] = {63.46, 10.12, 24.87, 4.72};  // papers.md (checked there); printed 63.5, 10.2, 24.9, 4.7
   for (int j = 0; j < 4; ++j) EXPECT_NEAR(c[j], expected[j], 5e-3 + 1e-9) << "c" << j + 1;
-  const auto threshold = numbers(json, "switching.supervisor.threshold");
+  const auto threshold = json_numbers(json, "switching.supervisor.threshold");
   ASSERT_EQ(threshold.size(), 1u);
   EXPECT_DOUBLE_EQ(threshold[0], 1.86);
 }
@@ -99,11 +79,11 @@ TEST(Analyze, WritesTheNyquistLocusAndItCrossesTheRealAxisAtMinusOneOverAlpha) {
 TEST(Analyze, ReportsTheDesignedGainOfTheFigureFourDiagram) {
   const CommandResult result = run_rigflow("analyze --json " + source_path("diagrams/tlip_momentum.yaml"));
   ASSERT_EQ(result.exit_code, 0) << result.err;
-  const auto K = numbers(result.out, "lqr.controller.K");
+  const auto K = json_numbers(result.out, "lqr.controller.K");
   ASSERT_EQ(K.size(), 4u);
   const double expected[] = {-555.5, -95.5, -217.0, -44.2};
   for (int j = 0; j < 4; ++j) EXPECT_NEAR(K[j], expected[j], 0.05 + 1e-9);
-  const auto eigenvalues = numbers(result.out, "lqr.controller.eigenvalues");
+  const auto eigenvalues = json_numbers(result.out, "lqr.controller.eigenvalues");
   ASSERT_EQ(eigenvalues.size(), 8u);
   for (int i = 0; i < 4; ++i) EXPECT_LT(eigenvalues[2 * i], 0);
 }
@@ -118,8 +98,8 @@ TEST(Analyze, ReportsTheDiscreteClosedLoopOfADlqr) {
       reference_matrix(read_reference_csv("tests/framework/control/reference/dare_double_integrator_zoh.csv").at(6));
   const Eigen::Matrix2d closed = (Eigen::Matrix2d() << 1, h, 0, 1).finished() - Eigen::Vector2d(h * h / 2, h) * K;
   const Eigen::Vector2cd expected = closed.eigenvalues();
-  EXPECT_EQ(numbers(result.out, "lqr.controller.sample_period"), std::vector<double>{0.1});
-  const auto magnitudes = numbers(result.out, "lqr.controller.eigenvalue_magnitudes");
+  EXPECT_EQ(json_numbers(result.out, "lqr.controller.sample_period"), std::vector<double>{0.1});
+  const auto magnitudes = json_numbers(result.out, "lqr.controller.eigenvalue_magnitudes");
   ASSERT_EQ(magnitudes.size(), 2u) << result.out;
   for (int i = 0; i < 2; ++i) {
     EXPECT_NEAR(magnitudes[i], std::abs(expected[i]), 1e-10);
@@ -143,11 +123,11 @@ TEST(Analyze, ReportsTheEstimatorPolesOfAKalmanFilter) {
   const Eigen::Matrix2d error_dynamics =
       (Eigen::Matrix2d() << 1, h, 0, 1).finished() - L * Eigen::RowVector2d(1, 0);
   const Eigen::Vector2cd expected = error_dynamics.eigenvalues();
-  EXPECT_EQ(numbers(result.out, "estimator.filter.sample_period"), std::vector<double>{0.1});
-  const auto gain = numbers(result.out, "estimator.filter.L");
+  EXPECT_EQ(json_numbers(result.out, "estimator.filter.sample_period"), std::vector<double>{0.1});
+  const auto gain = json_numbers(result.out, "estimator.filter.L");
   ASSERT_EQ(gain.size(), 2u) << result.out;
   EXPECT_NEAR(gain[0], L(0, 0), 1e-10);
-  const auto magnitudes = numbers(result.out, "estimator.filter.pole_magnitudes");
+  const auto magnitudes = json_numbers(result.out, "estimator.filter.pole_magnitudes");
   ASSERT_EQ(magnitudes.size(), 2u) << result.out;
   for (int i = 0; i < 2; ++i) EXPECT_NEAR(magnitudes[i], std::abs(expected[i]), 1e-10);
   const CommandResult text = run_rigflow("analyze " + source_path("diagrams/kalman_double_integrator.yaml"));
@@ -165,7 +145,7 @@ TEST(Analyze, ReportsThePlacedPolesOfALuenbergerObserver) {
                          "poles: [[-4, 2]]}\nwires: [u.out -> obs.u, y.out -> obs.y]\n";
   const CommandResult result = run_rigflow("analyze --json " + path);
   ASSERT_EQ(result.exit_code, 0) << result.err;
-  auto poles = numbers(result.out, "estimator.obs.poles");
+  auto poles = json_numbers(result.out, "estimator.obs.poles");
   ASSERT_EQ(poles.size(), 4u) << result.out;
   EXPECT_NEAR(poles[0], -4, 1e-10);
   EXPECT_NEAR(poles[2], -4, 1e-10);
@@ -189,7 +169,7 @@ std::string pid_loop(const std::string& name, const std::string& pid, const std:
 }
 
 double only(const std::string& json, const std::string& key) {
-  const auto values = numbers(json, key);
+  const auto values = json_numbers(json, key);
   EXPECT_EQ(values.size(), 1u) << key << " in " << json;
   return values.empty() ? NAN : values[0];
 }

@@ -10,33 +10,13 @@
 #include <regex>
 #include <sstream>
 
+#include "tests/support/json_numbers.h"
 #include "tests/support/test_support.h"
 
 namespace rigflow::testing {
 namespace loop_report_test {
 
 constexpr double kDegreesPerRadian = 180.0 / 3.14159265358979323846;
-
-// The numbers of the JSON value under `key` (a number or a nested list of numbers).
-std::vector<double> json_numbers(const std::string& json, const std::string& key) {
-  const std::string quoted = "\"" + key + "\": ";
-  const size_t at = json.find(quoted);
-  if (at == std::string::npos) return {};
-  size_t end = json.find_first_of(",}\n", at + quoted.size());
-  if (json[at + quoted.size()] == '[') {
-    int depth = 0;
-    for (end = at + quoted.size(); end < json.size(); ++end) {
-      if (json[end] == '[') ++depth;
-      if (json[end] == ']' && --depth == 0) break;
-    }
-  }
-  const std::string value = json.substr(at + quoted.size(), end - at - quoted.size() + 1);
-  std::vector<double> out;
-  static const std::regex number(R"([-+]?[0-9]*\.?[0-9]+(?:[eE][-+]?[0-9]+)?)");
-  for (auto it = std::sregex_iterator(value.begin(), value.end(), number); it != std::sregex_iterator(); ++it)
-    out.push_back(std::stod(it->str()));
-  return out;
-}
 
 double json_only(const std::string& json, const std::string& key) {
   const auto values = json_numbers(json, key);

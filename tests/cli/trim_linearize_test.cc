@@ -7,31 +7,11 @@
 #include <numbers>
 #include <sstream>
 
+#include "tests/support/json_numbers.h"
 #include "tests/support/test_support.h"
 
 namespace rigflow::testing {
 namespace {
-
-// The numbers of the JSON array that follows "key": (nested arrays flattened, row by row).
-std::vector<double> json_numbers(const std::string& json, const std::string& key) {
-  const size_t start = json.find("\"" + key + "\": [");
-  if (start == std::string::npos) return {};
-  std::vector<double> values;
-  int depth = 0;
-  for (size_t i = json.find('[', start); i < json.size(); ++i) {
-    const char c = json[i];
-    if (c == '[') {
-      ++depth;
-    } else if (c == ']') {
-      if (--depth == 0) break;
-    } else if (c == '-' || (c >= '0' && c <= '9')) {
-      char* end = nullptr;
-      values.push_back(std::strtod(json.c_str() + i, &end));
-      i = static_cast<size_t>(end - json.c_str()) - 1;
-    }
-  }
-  return values;
-}
 
 std::string write_file(const std::string& name, const std::string& text) {
   const std::string path = ::testing::TempDir() + name;
