@@ -6,7 +6,7 @@
 
 namespace rigflow::hwio {
 
-bool InMemoryRig::send(const std::uint8_t*, std::size_t) {
+bool InMemoryRig::send(const std::uint8_t* data, std::size_t size) {
   Frame frame;
   frame.type = FrameType::kSensors;
   frame.sequence = ++sequence_;
@@ -21,6 +21,9 @@ bool InMemoryRig::send(const std::uint8_t*, std::size_t) {
         static_cast<std::int32_t>(std::lround((state[channel.channel % 4] - channel.offset) / channel.scale));
     frame.count = static_cast<std::uint8_t>(std::max<int>(frame.count, channel.channel + 1));
   }
+  // The command's sequence number, bytes 4-5 little-endian (docs/rig-protocol.md).
+  if (says_applied_ && size >= kHeaderBytes && data[3] == static_cast<std::uint8_t>(FrameType::kCommand))
+    add_applied_command(frame, static_cast<std::uint16_t>(data[4] | (data[5] << 8)));
   size_ = encode(frame, bytes_);
   ++answered_;
   return true;

@@ -5,7 +5,8 @@
 //   2       1     protocol version (1)
 //   3       1     frame type (Command, Sensors, Heartbeat)
 //   4       2     sequence number, uint16 little-endian, +1 per frame sent by each side
-//   6       1     flags (bit 0 armed, bit 1 watchdog tripped, bit 2 emergency stop)
+//   6       1     flags (bit 0 armed, bit 1 watchdog tripped, bit 2 emergency stop,
+//                 bit 3 a sensors frame's last value is the applied command's sequence number)
 //   7       1     channel count n (0..kMaxChannels)
 //   8       4n    channel values, int32 little-endian (raw counts / PWM ticks)
 //   8+4n    2     CRC-16/CCITT-FALSE of bytes 2 .. 8+4n-1, little-endian
@@ -30,6 +31,9 @@ namespace flags {
 constexpr std::uint8_t kArmed = 1 << 0;
 constexpr std::uint8_t kWatchdogTripped = 1 << 1;
 constexpr std::uint8_t kEmergencyStop = 1 << 2;
+// Sensors frames only, optional: the frame's last value is not a channel but the sequence number
+// of the command frame whose values the rig applied at the tick this frame reports.
+constexpr std::uint8_t kAppliedCommand = 1 << 3;
 }  // namespace flags
 
 struct Frame {
@@ -39,6 +43,28 @@ struct Frame {
   std::uint8_t count = 0;
   std::int32_t values[kMaxChannels] = {};
 };
+
+// How many of a sensors frame's values are channels: all but the applied command's sequence
+// number when the frame carries one.
+inline int channel_values(const Frame& frame) {
+  return (frame.flags & flags::kAppliedCommand) && frame.count > 0 ? frame.count - 1 : frame.count;
+}
+
+// The sequence number of the command frame the rig applied at this frame's tick, or -1 where the
+// frame does not say (a rig that does not send it, or before its first command).
+inline long applied_command(const Frame& frame) {
+  if (!(frame.flags & flags::kAppliedCommand) || frame.count == 0) return -1;
+  return static_cast<long>(static_cast<std::uint16_t>(frame.values[frame.count - 1]));
+}
+
+// Appends the applied command's sequence number to a sensors frame whose channel values are
+// filled in; false (the frame unchanged) when the frame has no room left for it.
+inline bool add_applied_command(Frame& frame, std::uint16_t sequence) {
+  if (frame.count >= kMaxChannels) return false;
+  frame.values[frame.count++] = sequence;
+  frame.flags = static_cast<std::uint8_t>(frame.flags | flags::kAppliedCommand);
+  return true;
+}
 
 // CRC-16/CCITT-FALSE: polynomial 0x1021, initial value 0xFFFF, no reflection, no final XOR.
 std::uint16_t crc16(const std::uint8_t* data, std::size_t size);

@@ -97,6 +97,7 @@ class HostLink : public realtime::RealtimeIo {
   std::uint8_t count_ = 0;
   std::int64_t last_sensor_ = 0;
   std::uint8_t rig_flags_ = 0;
+  long applied_ = -1;  // the last sensors frame's applied command (sequence number); -1: not said
   long frames_ = 0, timeouts_ = 0;
   long heartbeats_sent_ = 0, heartbeats_received_ = 0;
   std::thread heartbeat_thread_;
@@ -144,6 +145,7 @@ class FirmwareLink : public realtime::RealtimeIo {
   std::uint8_t count_ = 0;
   bool armed_ = false, tripped_ = false, initialised_ = false;
   std::int64_t last_command_ = 0;
+  long applied_ = -1;  // the sequence number of the command frame applied; -1: none (safe values)
   std::int64_t last_host_frame_ = 0, last_heartbeat_ = 0;  // monotonic ns; 0: never
   bool host_present_ = false;
   long heartbeats_sent_ = 0, heartbeats_received_ = 0;

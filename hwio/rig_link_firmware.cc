@@ -61,6 +61,7 @@ bool FirmwareLink::read_inputs(std::int64_t, double time) {
       armed_ = (frame.flags & flags::kArmed) != 0;
       ever_armed_ = ever_armed_ || armed_;
       tripped_ = false;
+      applied_ = frame.sequence;  // echoed in the sensors frames from this tick on
       for (std::size_t a = 0; a < actuator_offsets_.size(); ++a) {
         const RigChannelSpec& channel = rig_.actuators[a];
         // The firmware enforces the limits too: it must not trust the host.
@@ -74,6 +75,7 @@ bool FirmwareLink::read_inputs(std::int64_t, double time) {
     apply_safe();
     armed_ = false;
     tripped_ = true;
+    applied_ = -1;  // the safe values are no command's: the frames stop naming one
     ++watchdog_trips_;
   }
   return true;
@@ -127,6 +129,8 @@ bool FirmwareLink::write_outputs(std::int64_t, double time) {
     if (channel.channel == faults_.stuck_channel && time >= faults_.stuck_after) value = faults_.stuck_value;
     frame.values[channel.channel] = to_raw(channel, value);
   }
+  // Tells the host which command this tick applied (a late one is then seen as late).
+  if (applied_ >= 0) add_applied_command(frame, static_cast<std::uint16_t>(applied_));
   const std::int64_t now = monotonic_nanoseconds();
   holding_ = ever_armed_ && hold_window_.active(time, random_);
   const bool in_gap = faults_.gap_at >= 0 && time >= faults_.gap_at && time < faults_.gap_at + faults_.gap_length;
@@ -163,7 +167,7 @@ std::vector<std::string> FirmwareLink::log_columns() const {
   std::vector<std::string> columns;
   for (const auto& channel : rig_.actuators)
     columns.push_back("firmware.applied." + channel.block + "." + channel.port + "[" + std::to_string(channel.element) + "]");
-  for (const char* name : {"firmware.armed", "firmware.watchdog_trips", "firmware.commands", "firmware.sequence",
+  for (const char* name : {"firmware.armed", "firmware.watchdog_trips", "firmware.commands", "firmware.sequence", "firmware.applied_command",
                            "firmware.dropped", "firmware.corrupted", "firmware.duplicated", "firmware.holding",
                            "firmware.cut"})
     columns.push_back(name);
@@ -177,6 +181,7 @@ void FirmwareLink::fill_log_columns(double* values) const {
   values[at++] = static_cast<double>(watchdog_trips_);
   values[at++] = static_cast<double>(commands_);
   values[at++] = static_cast<double>(sequence_);  // of the last sensor frame made
+  values[at++] = static_cast<double>(applied_);   // the command frame applied at this tick, -1: none
   values[at++] = static_cast<double>(dropped_);
   values[at++] = static_cast<double>(corrupted_);
   values[at++] = static_cast<double>(duplicated_);

@@ -53,14 +53,16 @@ bool HostLink::receive() {
       if (frame.type == FrameType::kHeartbeat) ++heartbeats_received_;
       if (frame.type != FrameType::kSensors) continue;
       const std::int64_t now = monotonic_nanoseconds();
+      const int channels = channel_values(frame);
       for (std::size_t s = 0; s < rig_.sensors.size(); ++s) {
-        if (rig_.sensors[s].channel >= frame.count) continue;
+        if (rig_.sensors[s].channel >= channels) continue;
         const std::int32_t raw = frame.values[rig_.sensors[s].channel];
         if (raw != last_raw_[s] || raw_changed_[s] == 0) raw_changed_[s] = now;
         last_raw_[s] = raw;
         sensor_values_[s] = to_value(rig_.sensors[s], raw);
       }
       rig_flags_ = frame.flags;
+      applied_ = applied_command(frame);
       last_sensor_ = now;
       ++frames_;
     }
@@ -192,7 +194,7 @@ std::vector<std::string> HostLink::log_columns() const {
   for (const auto& channel : rig_.actuators)
     columns.push_back("rig.command." + channel_name(channel));
   for (const char* name : {"rig.frames", "rig.crc_errors", "rig.lost", "rig.sensor_age", "rig.inputs_ok",
-                           "rig.sequence", "rig.armed"})
+                           "rig.sequence", "rig.applied", "rig.command_sequence", "rig.armed"})
     columns.push_back(name);
   if (twin_)
     for (const auto& name : twin_->log_columns()) columns.push_back(name);
@@ -209,6 +211,8 @@ void HostLink::fill_log_columns(double* values) const {
   values[at++] = static_cast<double>(monotonic_nanoseconds() - last_sensor_) * 1e-9;
   values[at++] = inputs_ok_ ? 1.0 : 0.0;
   values[at++] = static_cast<double>(tracker_.last());  // the last sensor frame accepted
+  values[at++] = static_cast<double>(applied_);          // the command it says the rig applied
+  values[at++] = static_cast<double>(sequence_);         // the command frame this tick sent
   values[at++] = interlocks_.armed() ? 1.0 : 0.0;
   if (twin_) twin_->fill_log_columns(values + at);
 }

@@ -79,6 +79,13 @@ void use_rig_clock(const std::string& clock, const std::vector<fit::FitData>& da
     std::cout << "fit: " << data[e].path << " on the rig's clock: " << retimed.back().repeated
               << " host ticks re-read a frame, " << retimed.back().missed << " frames were never read (not compared), "
               << retimed.back().breaks.size() << " stall(s) of two periods or more (a segment ends at each)\n";
+    const fit::RigClockLog& log = retimed.back();
+    if (log.said > 0)
+      std::cout << "fit: the rig named the command it applied at " << log.said << " of " << log.data.rows()
+                << " ticks; at " << log.late << " of them not the one computed from the tick before\n";
+    else
+      std::cout << "fit: the log does not say which command the rig applied (rig.applied): assumed the one "
+                   "computed from the tick before\n";
   }
 }
 

@@ -23,6 +23,28 @@ std::vector<long> unwrapped_sequence(const std::vector<double>& sequence) {
   return out;
 }
 
+// Per host row: the row that sent the command which the frame read at that row says the rig
+// applied, or -1 where the log does not say (no such columns, -1 logged, a command sent before
+// the log began). The command was sent before the frame was read: the latest earlier row whose
+// command frame has that 16-bit sequence number.
+std::vector<int> applied_rows(const FitData& log) {
+  const int rows = log.rows();
+  std::vector<int> out(rows, -1);
+  const int applied_column = log.column("rig.applied"), sent_column = log.column("rig.command_sequence");
+  if (applied_column < 0 || sent_column < 0) return out;
+  const std::vector<long> sent = unwrapped_sequence(log.columns[sent_column]);
+  for (int k = 0; k < rows; ++k) {
+    const double applied = log.columns[applied_column][k];
+    if (applied < 0) continue;
+    const long back = (sent[k] - static_cast<long>(applied)) & 0xFFFF;  // commands sent since
+    if (back == 0) continue;  // this row's own command: not yet sent when the frame was made
+    const auto begin = sent.begin(), end = sent.begin() + k;
+    const auto at = std::lower_bound(begin, end, sent[k] - back);
+    if (at != end && *at == sent[k] - back) out[k] = static_cast<int>(at - begin);
+  }
+  return out;
+}
+
 // A frame read this many times more than once: no new frame for two periods, more than the
 // clocks' slipping past each other (one re-read) explains.
 constexpr int kStallRereads = 2;
@@ -49,21 +71,34 @@ RigClockLog on_rig_clock(const FitData& log, const std::vector<int>& sensor_colu
   std::vector<char> is_sensor(log.columns.size(), 0);
   for (const int c : sensor_columns) is_sensor[c] = 1;
 
-  int row = 0;  // the last host row whose frame is at or before tick m
+  // Per rig tick: the host row that first read its frame (-1: never), and the last host row
+  // whose frame is at or before it.
+  std::vector<int> first_reading(ticks, -1), last_row(ticks, 0);
+  int row = 0;
   for (int m = 0; m < ticks; ++m) {
     const long wanted = first + m;
-    int first_reading = -1;
     while (row + 1 < rows && tick[row + 1] <= wanted) {
       ++row;
-      if (tick[row] == wanted && first_reading < 0 && tick[row - 1] != wanted) first_reading = row;
+      if (tick[row] == wanted && first_reading[m] < 0 && tick[row - 1] != wanted) first_reading[m] = row;
     }
-    if (m == 0) first_reading = 0;
-    out.received[m] = first_reading >= 0;
+    if (m == 0) first_reading[m] = 0;
+    last_row[m] = row;
+  }
+  const std::vector<int> applied = applied_rows(log);
+  for (int m = 0; m < ticks; ++m) {
+    const int reading = first_reading[m];
+    // The command in effect after tick m: the one the rig says it applied at tick m + 1.
+    const int next = m + 1 < ticks ? first_reading[m + 1] : -1;
+    const int said = next >= 0 ? applied[next] : -1;
+    if (said >= 0) ++out.said;
+    if (said >= 0 && said != last_row[m]) ++out.late;
+    const int command_row = said >= 0 ? said : last_row[m];
+    out.received[m] = reading >= 0;
     out.data.time.push_back(log.time.front() + m * period);
-    out.data.lines.push_back(log.lines[first_reading >= 0 ? first_reading : row]);
+    out.data.lines.push_back(log.lines[reading >= 0 ? reading : last_row[m]]);
     for (std::size_t c = 0; c < log.columns.size(); ++c) {
       // A frame never read: its sensor values are not compared; the row before's stand in.
-      const int from = is_sensor[c] ? (first_reading >= 0 ? first_reading : -1) : row;
+      const int from = is_sensor[c] ? reading : command_row;
       out.data.columns[c][m] = from >= 0 ? log.columns[c][from] : (m > 0 ? out.data.columns[c][m - 1] : 0.0);
     }
     if (!out.received[m]) ++out.missed;

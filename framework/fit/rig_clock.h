@@ -6,9 +6,15 @@
 // rig's time base:
 //   - row m of the result is rig tick m: its sensor values are those of frame m as the host
 //     first read it, or, for a frame the host never read, not compared (`received` 0);
-//   - its other columns (the applied commands) are those of the last host row that had read a
-//     frame up to m: the command the rig holds after tick m (the rig applies the latest command
-//     it has at its tick), so a command's delay in rows means the same as on the host's rows;
+//   - its other columns (the applied commands) are those of the host row whose command the rig
+//     applied at tick m + 1, so a command's delay in rows means the same as on the host's rows:
+//     * where the rig says which command it applied (the sensors frames' applied-command field,
+//       logged as `rig.applied` beside the host's own `rig.command_sequence`,
+//       docs/rig-protocol.md), the row that sent that command, as frame m + 1 names it;
+//     * otherwise (a rig that does not send the field, a frame the host never read, a command
+//       sent before the log began) the last host row that had read a frame up to m: the rig
+//       applies the latest command it has at its tick, assumed to be that one. A command that
+//       arrives after the tick that should have applied it breaks this assumption unseen;
 //   - where the host read one frame three times or more (no frame for two periods or longer:
 //     the rig, or the link, stalled), the time between that frame and the next is not known:
 //     a segment of the fit ends there and the next starts at the next frame (`breaks`).
@@ -27,10 +33,13 @@ struct RigClockLog {
   int repeated = 0;            // host rows that re-read the frame of the row before
   int missed = 0;              // rig ticks whose frame the host never used
   std::vector<int> breaks;     // rows that start a new segment: the first frame after a stall
+  int said = 0;                // rig ticks whose applied command the log names
+  int late = 0;                // ... of which the command was not the one assumed without it
 };
 
 // `sensor_columns` are the indices of the columns read from the frame; the column
-// `rig.sequence` (16 bits, wrapping) must exist. The period is the log's mean row spacing.
+// `rig.sequence` (16 bits, wrapping) must exist; `rig.applied` and `rig.command_sequence` are
+// used where both exist (-1 in rig.applied: not said). The period is the log's mean row spacing.
 RigClockLog on_rig_clock(const FitData& log, const std::vector<int>& sensor_columns);
 
 }  // namespace rigflow::fit
