@@ -4,22 +4,22 @@
 // read by noisy 24-bit sensors. For each of three noise seeds:
 //   1. `rigflow rt diagrams/tlip_momentum.yaml --twin` (the nominal diagram) runs 5 s against it
 //      over loopback UDP (tests/hwio/rigs/tlip_fit_rig.yaml) and logs;
-//   2. `rigflow fit` of Jm, Kt and B on that log must find the truth within a few of its reported
-//      standard errors, 5 at most (and Jm, Kt within 0.5 %, B within 10 %); whether it lies inside the 95 %
-//      interval is printed, not asserted: in the loop it is not always (see below);
+//   2. `rigflow fit` of Jm, Kt and B on that log must find the truth inside its reported 95 %
+//      interval (|estimate - truth| <= 1.96 standard errors; and Jm, Kt within 0.5 %, B within
+//      10 %);
 //   3. rt runs again with `--overlay` of the fit, and the twin's residual RMS of every sensor
 //      channel must fall at least tenfold.
 // The emulator is an ordinary process on a shared machine: when the machine makes it skip
 // periods its plant still follows the ODE (the gap is integrated period by period), but it sends
-// one frame for the gap and applies commands late, which no firmware does and the fit does not
-// model. A run whose emulator skipped more than kSkipsAllowed periods is run again (at most
-// kAttempts times), and the test says so. Even without skips, a command now and then takes
-// effect a tick late (the emulator's tick ran late); the host cannot see it, the residuals are
-// then not white, and the reported standard errors are too small: measured, the truth lay
-// 2.3 to 2.8 standard errors away in about one seed in three (docs/fit.md). So the 95 %
-// interval is the offline test's claim (tests/fit/fit_tlip_test.cc), and this one bounds the
-// error at 5 standard errors.
+// one frame for the gap, which no firmware does and the fit does not model. A run whose emulator
+// skipped more than kSkipsAllowed periods is run again (at most kAttempts times), and the test
+// says so. When the emulator's tick runs late, a command also takes effect a tick late; the
+// sensors frames name the command applied at their tick (docs/rig-protocol.md), rt logs it
+// (rig.applied) and the fit takes the command the rig applied. That the rig's word is true is
+// checked against the emulator's own log: at every frame the host read, the named command's
+// voltage is the one the emulator applied.
 #include <cmath>
+#include <map>
 #include <regex>
 #include <string>
 
@@ -52,6 +52,45 @@ double twin_rms(const std::string& report, int i) {
   return std::regex_search(report, m, line) ? std::stod(m[1]) : NAN;
 }
 
+// The rig's word against the emulator's own log (`plant`): for every frame the host read, the
+// command it names (rig.applied) is the one the emulator logged as applied at that frame's tick,
+// and the host row that sent it (rig.command_sequence) logged the voltage the emulator applied.
+struct AppliedCheck {
+  int frames = 0, named = 0, wrong = 0;
+};
+
+AppliedCheck check_applied(const Csv& rt, const Csv& plant) {
+  const int sequence = rt.column("rig.sequence"), applied = rt.column("rig.applied"),
+            sent = rt.column("rig.command_sequence"), command = rt.column("rig.command.plant.V[0]");
+  const int frame = plant.column("firmware.sequence"), firmware_applied = plant.column("firmware.applied_command"),
+            voltage = plant.column("firmware.applied.plant.V[0]");
+  AppliedCheck check;
+  if (sequence < 0 || applied < 0 || sent < 0 || command < 0 || frame < 0 || firmware_applied < 0 || voltage < 0) {
+    ADD_FAILURE() << "a column is missing";
+    return check;
+  }
+  std::map<long, std::size_t> tick_of_frame, row_of_command;
+  for (std::size_t e = 0; e < plant.rows.size(); ++e) tick_of_frame.emplace(std::lround(plant.rows[e][frame]), e);
+  for (std::size_t k = 0; k < rt.rows.size(); ++k) row_of_command[std::lround(rt.rows[k][sent])] = k;
+  for (std::size_t k = 0; k < rt.rows.size(); ++k) {
+    if (k > 0 && rt.rows[k][sequence] == rt.rows[k - 1][sequence]) continue;  // a frame read again
+    const auto tick = tick_of_frame.find(std::lround(rt.rows[k][sequence]));
+    if (tick == tick_of_frame.end()) continue;
+    ++check.frames;
+    const long named = std::lround(rt.rows[k][applied]);
+    const auto& emulator = plant.rows[tick->second];
+    if (named != std::lround(emulator[firmware_applied])) {
+      ++check.wrong;
+      continue;
+    }
+    const auto from = row_of_command.find(named);
+    if (named < 0 || from == row_of_command.end() || from->second >= k) continue;  // sent before the log
+    ++check.named;
+    if (std::abs(rt.rows[from->second][command] - emulator[voltage]) > 0.6e-4) ++check.wrong;  // 1e-4 V counts
+  }
+  return check;
+}
+
 int skipped_periods(const std::string& emulator_output) {
   std::smatch m;
   return std::regex_search(emulator_output, m, std::regex("skipped periods (\\d+)")) ? std::stoi(m[1]) : -1;
@@ -79,6 +118,11 @@ class RigFitLoop : public RigLoopback {
       std::cout << "attempt " << attempt << ": rt exit " << run.exit_code << ", the emulator skipped " << skipped
                 << " periods; again" << std::endl;
     }
+    const AppliedCheck check = check_applied(read_csv(path("rt.csv")), read_csv(path("plant.csv")));
+    std::cout << log << ": " << check.frames << " frames read, " << check.named
+              << " named a logged command, " << check.wrong << " disagree with the emulator's log" << std::endl;
+    EXPECT_GT(check.named, 4500) << log;
+    EXPECT_EQ(check.wrong, 0) << log;
     std::filesystem::rename(path("rt.csv"), path(log));
     return run;
   }
@@ -110,10 +154,10 @@ TEST_F(RigFitLoop, TheFitFindsThePerturbedPlantAndTheTwinResidualFallsTenfold) {
       ASSERT_FALSE(std::isnan(i.estimate)) << t.key << " not in\n" << fit.out;
       const double standard_error = (i.upper - i.lower) / (2 * 1.96);
       const double off = std::abs(i.estimate - t.truth) / standard_error;
-      std::cout << "seed " << seed << ": " << t.key << " " << i.estimate << ", " << off << " standard errors from "
-                << t.truth << (i.lower < t.truth && t.truth < i.upper ? " (inside" : " (outside")
-                << " the 95 % interval)" << std::endl;
-      EXPECT_LT(off, 5.0) << t.key << " = " << i.estimate;
+      std::cout << "seed " << seed << ": " << t.key << " " << i.estimate << " +- " << standard_error << ", " << off
+                << " standard errors from " << t.truth << std::endl;
+      EXPECT_LE(i.lower, t.truth) << t.key << " = " << i.estimate << ": the truth below the 95 % interval";
+      EXPECT_GE(i.upper, t.truth) << t.key << " = " << i.estimate << ": the truth above the 95 % interval";
       EXPECT_LT(std::abs(i.estimate - t.truth), (std::string(t.key) == "plant.B" ? 0.10 : 0.005) * t.truth) << t.key;
     }
     const CommandResult after = run_rt(rig, plant, {"--overlay", path("fitted.yaml")}, "after.csv");
