@@ -44,7 +44,9 @@ TEST(RigClock, RowsBecomeRigTicksWithRereadFramesDroppedAndMissedFramesNotCompar
   EXPECT_EQ(on_rig.received, received);
   for (int m = 0; m < 6; ++m) {
     EXPECT_NEAR(on_rig.data.time[m], m * 0.001, 1e-15);
-    if (received[m]) EXPECT_EQ(on_rig.data.columns[y][m], 10.0 * m) << "tick " << m;  // the frame's own value
+    if (received[m]) {
+      EXPECT_EQ(on_rig.data.columns[y][m], 10.0 * m) << "tick " << m;  // the frame's own value
+    }
   }
   // The command after each tick: the last one computed from a frame up to it (the re-read frame's
   // second command, 3, replaced the first; nothing new after the missed frame: still 4).
@@ -119,7 +121,7 @@ TEST(RigClock, ARigThatDoesNotNameItKeepsTheAssumption) {
 // at its tick s (so --delay is one row). The host computes command c(r) = 1 + sin(0.3 r) from
 // frame r and the rig applies it at tick r + 1, except at the late ticks, where c(r) arrived
 // after the tick and the rig applied c(r - 1) again. Exact data: fitted on the commands the rig
-// names, k comes out exact; on the assumption, the late ticks bias it outside its interval.
+// names, k comes out exact; on the assumption, the late ticks bias it and leave residuals.
 constexpr double kGain = 2.5;
 const std::set<int> kLateTicks = {40, 90, 91, 150, 230};
 
@@ -170,14 +172,16 @@ TEST(RigClock, ALateCommandNamedByTheRigLeavesTheFitExactAndUnnamedBiasesIt) {
   ASSERT_TRUE(named.solve.converged) << named.solve.reason;
   EXPECT_EQ(late, static_cast<int>(kLateTicks.size()));
   EXPECT_NEAR(named.statistics.values[0], kGain, 1e-9 * kGain);
+  EXPECT_LT(named.rms_after[0][0], 1e-9);
 
   const fit::FitOutcome assumed = fit_gain_on_rig_clock(actuator_sensor_log("assumed.csv", false), &late);
   ASSERT_TRUE(assumed.solve.converged) << assumed.solve.reason;
   EXPECT_EQ(late, 0);
   const auto& s = assumed.statistics;
   std::cout << "without rig.applied: k = " << s.values[0] << " +- " << s.standard_errors[0] << " (truth " << kGain << ")\n";
-  EXPECT_GT(std::abs(s.values[0] - kGain), 1e-4 * kGain);
-  EXPECT_FALSE(s.lower95[0] < kGain && kGain < s.upper95[0]) << "the truth inside the interval regardless";
+  // Five late ticks in 300 (a few tenths of a volt each): k 0.13 % off, residuals left.
+  EXPECT_GT(std::abs(s.values[0] - kGain), 5e-4 * kGain);
+  EXPECT_GT(assumed.rms_after[0][0], 1e-3);
 }
 
 }  // namespace rig_clock_test

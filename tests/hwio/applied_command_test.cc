@@ -101,7 +101,7 @@ TEST(AppliedCommand, TheFirmwareNamesTheCommandItAppliedAtEachTick) {
   PipeEnd host(pipe, true), firmware_end(pipe, false);
   FirmwareLink firmware(rig, *plant, firmware_end, FaultSpec{});
   firmware.bind(workspace);
-  const auto tick = [&, t = 0]() mutable {
+  auto tick = [&, t = 0]() mutable {
     firmware.read_inputs(t, 1e-3 * t);
     firmware.write_outputs(t, 1e-3 * t);
     ++t;
