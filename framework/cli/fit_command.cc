@@ -20,6 +20,7 @@
 #include "framework/fit/rig_clock.h"
 #include "framework/overlay.h"
 #include "hwio/register.h"
+#include "hwio/rig_file.h"
 
 namespace rigflow::cli {
 
@@ -65,14 +66,16 @@ void apply_bounds(const std::vector<std::string>& bounds, std::vector<fit::FitPa
 
 // Each rt log re-timed on the rig's ticks (fit/rig_clock.h), unless --clock host; by default
 // only a log with the column rig.sequence. The experiments then point into `retimed`.
-void use_rig_clock(const std::string& clock, const std::vector<fit::FitData>& data,
+void use_rig_clock(const std::string& clock, const std::string& rig_option, const std::vector<fit::FitData>& data,
                    std::vector<fit::Experiment>& experiments, std::deque<fit::RigClockLog>& retimed) {
   for (std::size_t e = 0; e < data.size(); ++e) {
     if (!data[e].is_rt_log() || clock == "host") continue;
     if (clock.empty() && data[e].column("rig.sequence") < 0) continue;
     std::vector<int> sensor_columns;
     for (const auto& out : experiments[e].outputs) sensor_columns.push_back(out.column);
-    retimed.push_back(fit::on_rig_clock(data[e], sensor_columns));
+    // The rig's own tick: the host's rows are fewer where it skipped periods.
+    const double period = hwio::load_rig_file(rt_log_rig(data[e], rig_option)).period;
+    retimed.push_back(fit::on_rig_clock(data[e], sensor_columns, period));
     experiments[e].data = &retimed.back().data;
     experiments[e].compared = retimed.back().received;
     experiments[e].breaks = retimed.back().breaks;
@@ -122,7 +125,7 @@ int run_fit_command(const FitOptions& o) {
   std::vector<fit::Experiment> experiments;
   for (const auto& d : data) experiments.push_back(make_experiment(d, model, diagram, o.experiments));
   std::deque<fit::RigClockLog> on_rig_clock;  // a deque: the experiments point into it
-  use_rig_clock(o.clock, data, experiments, on_rig_clock);
+  use_rig_clock(o.clock, o.experiments.rig, data, experiments, on_rig_clock);
   fit::FitProblem problem(model, params, experiments, o.settings);
   constexpr double kMaxJacobianEntries = 4e7;  // 320 MB of doubles
   if (static_cast<double>(problem.num_residuals()) * problem.num_unknowns() > kMaxJacobianEntries)

@@ -51,12 +51,12 @@ constexpr int kStallRereads = 2;
 
 }  // namespace
 
-RigClockLog on_rig_clock(const FitData& log, const std::vector<int>& sensor_columns) {
+RigClockLog on_rig_clock(const FitData& log, const std::vector<int>& sensor_columns, double rig_period) {
   const int sequence_column = log.required_column("rig.sequence", "the rig's clock (the sensor frames' sequence numbers)");
   const std::vector<long> tick = unwrapped_sequence(log.columns[sequence_column]);
   const int rows = log.rows();
   if (rows < 2) throw UserError(SourceLocation{log.path, log.header_line, 1}, "the rt log has fewer than two rows");
-  const double period = (log.time.back() - log.time.front()) / (rows - 1);
+  const double period = rig_period > 0 ? rig_period : (log.time.back() - log.time.front()) / (rows - 1);
   const long first = tick.front(), last = *std::max_element(tick.begin(), tick.end());
 
   RigClockLog out;

@@ -39,7 +39,9 @@ struct RigClockLog {
 
 // `sensor_columns` are the indices of the columns read from the frame; the column
 // `rig.sequence` (16 bits, wrapping) must exist; `rig.applied` and `rig.command_sequence` are
-// used where both exist (-1 in rig.applied: not said). The period is the log's mean row spacing.
-RigClockLog on_rig_clock(const FitData& log, const std::vector<int>& sensor_columns);
+// used where both exist (-1 in rig.applied: not said). `period` is the rig's tick (its rig
+// file's period); 0: the log's mean row spacing, which is longer than the rig's tick when the
+// host skipped periods (its rows are fewer than the rig's ticks over the same time).
+RigClockLog on_rig_clock(const FitData& log, const std::vector<int>& sensor_columns, double period = 0);
 
 }  // namespace rigflow::fit

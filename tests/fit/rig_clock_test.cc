@@ -73,6 +73,25 @@ TEST(RigClock, ALogWithoutSequenceNumbersIsRefusedAtItsHeader) {
   std::filesystem::remove(path);
 }
 
+// The host skipped two periods (its ticks 3 and 4) and read frames 0, 1, 2, 5, 6: its rows span
+// 6 ms in 5 rows. On the rig's clock the rows are the rig's 7 ticks, 1 ms apart (the rig's period),
+// not 1.5 ms (the host rows' mean spacing).
+TEST(RigClock, TheRowsAreTheRigsPeriodApartWhereTheHostSkippedPeriods) {
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("rig-clock-gap-" + std::to_string(::getpid()) + ".csv")).string();
+  {
+    std::ofstream file(path);
+    file << "# rigflow-rt-log\ntick,t,rig.sensor.y,rig.command.u,rig.sequence\n";
+    for (const int k : {0, 1, 2, 5, 6}) file << k << "," << k * 0.001 << "," << k << "," << k << "," << k << "\n";
+  }
+  const fit::FitData log = fit::read_fit_data(path);
+  const fit::RigClockLog on_rig = fit::on_rig_clock(log, {log.column("rig.sensor.y")}, 0.001);
+  ASSERT_EQ(on_rig.data.rows(), 7);
+  for (int m = 0; m < 7; ++m) EXPECT_NEAR(on_rig.data.time[m], m * 0.001, 1e-15) << "tick " << m;
+  EXPECT_EQ(on_rig.missed, 2);
+  std::filesystem::remove(path);
+}
+
 std::string rig_clock_temp(const std::string& name) {
   return (std::filesystem::temp_directory_path() / ("rig-clock-" + std::to_string(::getpid()) + "-" + name)).string();
 }
