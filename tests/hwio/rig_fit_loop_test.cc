@@ -121,7 +121,7 @@ class RigFitLoop : public RigLoopback {
     const AppliedCheck check = check_applied(read_csv(path("rt.csv")), read_csv(path("plant.csv")));
     std::cout << log << ": " << check.frames << " frames read, " << check.named
               << " named a logged command, " << check.wrong << " disagree with the emulator's log" << std::endl;
-    EXPECT_GT(check.named, 4500) << log;
+    EXPECT_GT(check.named, 0.95 * check.frames) << log;  // all but those naming a command sent before the log
     EXPECT_EQ(check.wrong, 0) << log;
     std::filesystem::rename(path("rt.csv"), path(log));
     return run;
