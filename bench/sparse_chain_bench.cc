@@ -7,7 +7,7 @@
 //      at least 7; the wall time ratio beside it), target <= 12; then the peak
 //      RSS of the process so far (before any dense run, whose N x N matrix would dominate it).
 //   2. N = 3,000, sparse against dense: ratio, target <= 1/20; with the analytic Jacobian (every
-//      block knows its own) and by column-grouped differences (a saturation in front).
+//      block knows its own) and by column-grouped differences (an expression in front).
 //   3. N = 300, sparse against dense: largest difference of the logged outputs (target within
 //      the tolerance, here 1e3 * rtol) and the step counts (target within 10 %).
 //   4. 100 copies of the pendulum loop of paper 000 (diagrams/tlip_momentum.yaml, each copy a
@@ -38,16 +38,16 @@ namespace {
 using rigflow::bench::median;
 using rigflow::bench::time_of;
 
-// With `limited`, a saturation (wide enough never to act) between the step and the chain: it
-// knows no analytic Jacobian, so the sparse solver differences by column groups instead.
+// With `limited`, a pass-through expression (out = u) between the step and the chain: it knows
+// no analytic Jacobian (muParser's formula), so the sparse solver differences by column groups.
 std::string chain_yaml(int n, const char* linear_solver, bool limited = false) {
   std::ostringstream yaml;
   yaml << "rigflow: 1\nname: chain\nsimulation:\n  t_end: 10\n  dt_out: 0.1\n"
        << "  solver: {method: bdf, rtol: 1e-6, atol: 1e-9, linear_solver: " << linear_solver << "}\n"
        << "blocks:\n  u: {type: step, time: 0}\n";
   for (int i = 0; i < n; ++i) yaml << "  lag" << i << ": {type: transfer_function, num: [1], den: [0.05, 1]}\n";
-  if (limited) yaml << "  limit: {type: saturation, lower: -5, upper: 5}\n";
-  yaml << "wires:\n" << (limited ? "  - u.out -> limit.in\n  - limit.out -> lag0.in\n" : "  - u.out -> lag0.in\n");
+  if (limited) yaml << "  limit: {type: expression, inputs: [u], formula: \"u\"}\n";
+  yaml << "wires:\n" << (limited ? "  - u.out -> limit.u\n  - limit.out -> lag0.in\n" : "  - u.out -> lag0.in\n");
   for (int i = 1; i < n; ++i) yaml << "  - lag" << i - 1 << ".out -> lag" << i << ".in\n";
   yaml << "log: [lag0.out, lag" << n / 2 << ".out, lag" << n - 1 << ".out]\n";
   return yaml.str();
@@ -166,7 +166,7 @@ int main(int argc, char** argv) {
               sparse_run.stats.jacobian_rhs_evaluations, median(t_dense), dense_run.stats.steps,
               dense_run.stats.jacobian_evaluations, dense_run.stats.jacobian_rhs_evaluations);
   all_ok &= report("time(sparse) / time(dense), N=3000", median(t_sparse) / median(t_dense), 1.0 / 20);
-  std::printf("  sparse by column-grouped differences (a saturation in front): %.4f s (%ld steps, %ld rhs for "
+  std::printf("  sparse by column-grouped differences (an expression in front): %.4f s (%ld steps, %ld rhs for "
               "Jacobians, %s)\n",
               median(t_grouped), grouped_run.stats.steps, grouped_run.stats.jacobian_rhs_evaluations,
               grouped_run.stats.linear_solver.c_str());

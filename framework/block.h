@@ -130,7 +130,9 @@ class Block {
   virtual void calc_outputs(const Context& context) const = 0;
   // Writes the derivatives of the continuous state.
   virtual void calc_derivatives(const Context&) const {}
-  // Writes the zero-crossing functions; an event fires where one changes sign.
+  // Writes the zero-crossing functions; an event fires where one changes sign. Reads the
+  // block's inputs, state, modes and parameters, not its own outputs: the solver's root function
+  // evaluates only the blocks that feed zero crossings, so those may be stale here.
   virtual void calc_zero_crossings(const Context&) const {}
   // At a sample hit, after every output at that instant is known: the next discrete state.
   virtual void update_discrete_state(const Context&) const {}

@@ -152,30 +152,37 @@ CompiledDiagram::CompiledDiagram(Diagram diagram, const CompileOptions& options)
   // layouts_ no longer changes size, so pointers into it stay valid.
   for (int b : continuous_order_) continuous_schedule_.push_back({&diagram_.block(b), &layouts_[b]});
   for (int b : blocks_with_states_) state_schedule_.push_back({&diagram_.block(b), &layouts_[b]});
-  // Blocks with zero crossings and the blocks their inputs depend on at the same instant, in
-  // evaluation order. A zero-crossing function may read any input of its block; an upstream
-  // block is followed further only through inputs that feed one of its outputs directly (a
-  // plant's outputs come from its state, so the controller that drives it is not evaluated at
-  // every root-function call: a fifth of rigflow's own instructions in bench/tlip_bench.cc).
-  std::vector<char> feeds_crossing(n, 0);
-  std::vector<int> stack(blocks_with_zero_crossings_.begin(), blocks_with_zero_crossings_.end());
-  std::vector<char> has_crossing(n, 0);
+  // The blocks whose outputs the zero-crossing functions read at the same instant, in evaluation
+  // order. A zero-crossing function reads its block's inputs, state and modes, never its own
+  // outputs (Block::calc_zero_crossings), so a block with crossings is evaluated only when it
+  // feeds another one's. Every input of a block with crossings is followed; an upstream block
+  // only through inputs that feed one of its outputs directly (a plant's outputs come from its
+  // state, so the controller that drives it is not evaluated at every root-function call: a
+  // fifth of rigflow's own instructions in bench/tlip_bench.cc).
+  std::vector<char> evaluated(n, 0), followed(n, 0), has_crossing(n, 0);
   for (int b : blocks_with_zero_crossings_) has_crossing[b] = 1;
-  while (!stack.empty()) {
-    const int b = stack.back();
-    stack.pop_back();
-    if (feeds_crossing[b]) continue;
-    feeds_crossing[b] = 1;
+  std::vector<int> stack(blocks_with_zero_crossings_.begin(), blocks_with_zero_crossings_.end());
+  const auto follow = [&](int b) {
     const Block& block = diagram_.block(b);
     for (size_t i = 0; i < block.inputs().size(); ++i) {
       bool needed = has_crossing[b] != 0;
       for (size_t o = 0; o < block.outputs().size() && !needed; ++o)
         needed = block.has_direct_feedthrough(static_cast<int>(o), static_cast<int>(i));
-      if (needed) stack.push_back(diagram_.source(b, static_cast<int>(i)).block);
+      if (!needed) continue;
+      const int source = diagram_.source(b, static_cast<int>(i)).block;
+      evaluated[source] = 1;
+      stack.push_back(source);
     }
+  };
+  while (!stack.empty()) {
+    const int b = stack.back();
+    stack.pop_back();
+    if (followed[b]) continue;
+    followed[b] = 1;
+    follow(b);
   }
   for (int b : continuous_order_)
-    if (feeds_crossing[b]) zero_crossing_schedule_.push_back({&diagram_.block(b), &layouts_[b]});
+    if (evaluated[b]) zero_crossing_schedule_.push_back({&diagram_.block(b), &layouts_[b]});
   for (int b : order_)
     if (!replaced_[b] && diagram_.block(b).observes_steps()) {
       step_observer_schedule_.push_back({&diagram_.block(b), &layouts_[b]});

@@ -27,6 +27,11 @@ std::string flag_name(int flag) {
   return text;
 }
 
+// The data of a serial vector (every vector here is one). NV_DATA_S reads it in place, where
+// N_VGetArrayPointer is a call into the library through the vector's operation table: twice
+// per right-hand side and once per root function, thousands of times a second.
+inline double* serial_data(N_Vector v) { return NV_DATA_S(v); }
+
 void check_flag(int flag, const char* function, double t) {
   if (flag >= 0) return;
   std::ostringstream message;
@@ -62,6 +67,8 @@ struct CvodeIntegrator::Solver {
   SUNNonlinearSolver nonlinear = nullptr;
   std::string callback_error;
   long jacobian_rhs_collected = 0;  // of linear->own_rhs_evaluations(), already in the statistics
+  double stop_time = 0.0;           // the last one given to CVodeSetStopTime, while stop_time_set
+  bool stop_time_set = false;
 };
 
 CvodeIntegrator::CvodeIntegrator(const CompiledDiagram& compiled, Workspace& ws, const SolverSpec& s,
@@ -115,12 +122,24 @@ CvodeIntegrator::~CvodeIntegrator() = default;
 // bench/linear_plant_bench).
 bool CvodeIntegrator::advance(double target, double stop, double& t) {
   Solver& v = *solver_;
-  check_flag(CVodeSetStopTime(v.memory, stop), "CVodeSetStopTime", t);
+  set_stop_time(stop, t);
   if (v.compiled.has_step_observers()) return advance_step_by_step(target, t);
   const int flag = CVode(v.memory, target, v.y, &t, CV_NORMAL);
   if (v.compiled.num_states() > 0) v.ws.frame.states = v.ws.states.data();
+  if (flag == CV_TSTOP_RETURN) v.stop_time_set = false;
   fail_if_negative(flag, t);
   return flag == CV_ROOT_RETURN;
+}
+
+// The stop time usually stays t_end or the next sample hit for many outputs: it is handed to
+// CVODE only when it changes, after CVODE reached it, and after a reinitialisation (the output
+// loop calls advance once per output row).
+void CvodeIntegrator::set_stop_time(double stop, double t) {
+  Solver& v = *solver_;
+  if (v.stop_time_set && v.stop_time == stop) return;
+  check_flag(CVodeSetStopTime(v.memory, stop), "CVodeSetStopTime", t);
+  v.stop_time = stop;
+  v.stop_time_set = true;
 }
 
 // One CVODE step at a time, so that every accepted step reaches the step observers with the
@@ -133,6 +152,7 @@ bool CvodeIntegrator::advance_step_by_step(double target, double& t) {
   while (reached < target) {
     const int flag = CVode(v.memory, target, v.y, &t, CV_ONE_STEP);
     if (v.compiled.num_states() > 0) v.ws.frame.states = v.ws.states.data();
+    if (flag == CV_TSTOP_RETURN) v.stop_time_set = false;
     fail_if_negative(flag, t);
     if (flag == CV_ROOT_RETURN) return true;
     reached = t;
@@ -168,6 +188,7 @@ void CvodeIntegrator::root_directions(std::vector<int>& directions) {
 void CvodeIntegrator::reinitialise(double t, SolverStatistics& stats) {
   collect(stats);  // CVodeReInit zeroes CVODE's counters
   check_flag(CVodeReInit(solver_->memory, t, solver_->y), "CVodeReInit", t);
+  solver_->stop_time_set = false;  // set again before the next step, whatever CVodeReInit kept
   ++stats.reinitialisations;
 }
 
@@ -242,8 +263,8 @@ int CvodeIntegrator::Solver::rhs(realtype t, N_Vector y, N_Vector ydot, void* us
   frame.inside_solver = true;  // outputs only logged may be skipped (Context::output_needed)
   try {
     if (self->compiled.num_states() > 0) {
-      frame.states = N_VGetArrayPointer(y);
-      frame.derivatives = N_VGetArrayPointer(ydot);
+      frame.states = serial_data(y);
+      frame.derivatives = serial_data(ydot);
       self->compiled.calc_derivatives(self->ws, t);
     } else {
       N_VConst(0.0, ydot);
@@ -273,7 +294,7 @@ int CvodeIntegrator::Solver::roots(realtype t, N_Vector y, realtype* gout, void*
   double* saved_zc = frame.zero_crossings;
   frame.inside_solver = true;
   try {
-    if (self->compiled.num_states() > 0) frame.states = N_VGetArrayPointer(y);
+    if (self->compiled.num_states() > 0) frame.states = serial_data(y);
     frame.zero_crossings = gout;
     self->compiled.calc_outputs_for_zero_crossings(self->ws, t);
     self->compiled.calc_zero_crossings(self->ws, t);

@@ -37,6 +37,7 @@ class CvodeIntegrator {
 
  private:
   bool advance_step_by_step(double target, double& t);
+  void set_stop_time(double stop, double t);
   void fail_if_negative(int flag, double t);  // throws SimulationError for a failed CVode call
   struct Solver;  // the SUNDIALS objects; their headers stay out of this one
   std::unique_ptr<Solver> solver_;

@@ -18,6 +18,11 @@ Mux::Mux(const std::vector<int>& widths) {
 
 void Mux::calc_outputs(const Context& context) const {
   double* out = context.output(0);
+  const int ports = static_cast<int>(inputs().size());
+  if (ports == outputs()[0].width) {  // every input a scalar (`inputs: N`): one copy each
+    for (int i = 0; i < ports; ++i) out[i] = context.input(i)[0];
+    return;
+  }
   for (size_t i = 0; i < inputs().size(); ++i) {
     const double* in = context.input(static_cast<int>(i));
     const int width = inputs()[i].width;

@@ -45,6 +45,17 @@ void Saturation::calc_zero_crossings(const Context& context) const {
   }
 }
 
+std::optional<BlockJacobianPattern> Saturation::jacobian_pattern() const {
+  BlockJacobianPattern p;
+  add_diagonal(p.output_input, outputs()[0].width);
+  return p;
+}
+
+void Saturation::calc_jacobian(const Context& context, BlockJacobianValues& values) const {
+  const int* mode = context.modes();
+  for (int i = 0; i < outputs()[0].width; ++i) values.output_input[i] = mode[i] == kLinear ? 1.0 : 0.0;
+}
+
 void Saturation::update_modes(const Context& context) const {
   const double* in = context.input(0);
   int* mode = context.modes();

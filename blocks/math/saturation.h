@@ -26,6 +26,10 @@ class Saturation : public Block {
   void update_modes(const Context& context) const override;
   void on_zero_crossing(const Context& context, int index, int direction) const override;
   void resolve_widths(const std::vector<int>& input_widths) override;
+  // Element on element: 1 in the linear mode, 0 while clipped (the mode is frozen in a step).
+  std::optional<BlockJacobianPattern> jacobian_pattern() const override;
+  bool has_analytic_jacobian() const override { return true; }
+  void calc_jacobian(const Context& context, BlockJacobianValues& values) const override;
 
   enum Mode { kLinear = kInsideBand, kBelow = kBelowBand, kAbove = kAboveBand };
 

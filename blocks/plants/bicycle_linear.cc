@@ -35,6 +35,37 @@ void BicycleLinear::calc_derivatives(const Context& context) const {
   Eigen::Map<Eigen::Vector4d>(context.derivative()).noalias() = a_ * x + b_ * u;
 }
 
+namespace bicycle_linear_cc {  // named: the blocks are compiled in unity batches
+
+// Calls visit(row, column, value) for every nonzero of `m`, row by row.
+template <typename Matrix, typename Visit>
+void for_each_nonzero(const Matrix& m, Visit&& visit) {
+  for (int r = 0; r < m.rows(); ++r)
+    for (int c = 0; c < m.cols(); ++c)
+      if (m(r, c) != 0.0) visit(r, c, m(r, c));
+}
+
+}  // namespace bicycle_linear_cc
+
+std::optional<BlockJacobianPattern> BicycleLinear::jacobian_pattern() const {
+  using bicycle_linear_cc::for_each_nonzero;
+  BlockJacobianPattern p;
+  add_diagonal(p.output_state, 4);     // state
+  add_diagonal(p.output_state, 4, 4);  // lean, steer, lean_rate, steer_rate
+  for_each_nonzero(a_, [&](int r, int c, double) { p.derivative_state.emplace_back(r, c); });
+  for_each_nonzero(b_, [&](int r, int c, double) { p.derivative_input.emplace_back(r, c); });
+  return p;
+}
+
+void BicycleLinear::calc_jacobian(const Context&, BlockJacobianValues& values) const {
+  using bicycle_linear_cc::for_each_nonzero;
+  for (int i = 0; i < 8; ++i) values.output_state[i] = 1.0;
+  int k = 0;
+  for_each_nonzero(a_, [&](int, int, double v) { values.derivative_state[k++] = v; });
+  k = 0;
+  for_each_nonzero(b_, [&](int, int, double v) { values.derivative_input[k++] = v; });
+}
+
 void register_bicycle_linear(BlockRegistry& registry) {
   std::vector<ParameterDoc> parameters = {
       {"speed", "number", "5", "forward speed v, m/s", "m/s"},

@@ -21,6 +21,10 @@ class BicycleLinear : public Block {
   std::string type_name() const override { return "bicycle_linear"; }
   void calc_outputs(const Context& context) const override;
   void calc_derivatives(const Context& context) const override;
+  // Its own Jacobian: each output on its state element, the derivatives on A's and B's nonzeros.
+  std::optional<BlockJacobianPattern> jacobian_pattern() const override;
+  bool has_analytic_jacobian() const override { return true; }
+  void calc_jacobian(const Context& context, BlockJacobianValues& values) const override;
 
   const Eigen::Matrix4d& a() const { return a_; }
   const Eigen::Matrix<double, 4, 2>& b() const { return b_; }

@@ -77,6 +77,12 @@ class Tlip : public Block {
   void on_zero_crossing(const Context& context, int index, int direction) const override;
   std::string initial_state_problem(const Eigen::VectorXd& x0) const override;
   int state_output_port() const override { return 0; }  // x
+  // Its own Jacobian, by hand from the equations above (blocks/plants/tlip_jacobian.cc): x on
+  // the state; the centre of mass on theta1, theta2; the energy on the whole state; theta1'' and
+  // theta2'' on the whole state and on V. Held coordinates (the stops) give their rows' zeros.
+  std::optional<BlockJacobianPattern> jacobian_pattern() const override;
+  bool has_analytic_jacobian() const override { return true; }
+  void calc_jacobian(const Context& context, BlockJacobianValues& values) const override;
   const TlipParameters& parameters() const { return parameters_; }
 
  private:

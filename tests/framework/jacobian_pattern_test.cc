@@ -285,8 +285,11 @@ TEST(JacobianCheck, EveryRegisteredBlockTypesDeclarationHolds) {
     if (compiled->diagram().block(dut).has_analytic_jacobian()) analytic.insert(f.type);
   }
   EXPECT_GE(checked, static_cast<int>(registry.types().size()));
-  // gain, sum, mux, demux, selector, integrator, state_space, transfer_function, lqr
-  EXPECT_GE(analytic.size(), 9u);
+  // gain, sum, mux, demux, selector, integrator, state_space, transfer_function, lqr, and the
+  // plants tlip and bicycle_linear
+  EXPECT_GE(analytic.size(), 11u);
+  EXPECT_EQ(analytic.count("tlip"), 1u);
+  EXPECT_EQ(analytic.count("bicycle_linear"), 1u);
 }
 
 // The chain rule over the wires (framework/analytic_jacobian.h) against the dense finite

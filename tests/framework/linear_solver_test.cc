@@ -13,16 +13,16 @@
 namespace rigflow::testing {
 namespace linear_solver_test {
 
-// With `limited`, a saturation (wide enough never to act) between the step and the chain: a
-// block without an analytic Jacobian, so the sparse solver differences by column groups.
+// With `limited`, a pass-through expression (out = u) between the step and the chain: a block
+// without an analytic Jacobian, so the sparse solver differences by column groups.
 std::string chain_yaml(int n, const std::string& linear_solver, bool limited = false) {
   std::ostringstream yaml;
   yaml << "rigflow: 1\nname: chain\nsimulation:\n  t_end: 10\n  dt_out: 0.1\n  solver: {method: bdf, rtol: 1e-6, "
           "atol: 1e-9, linear_solver: "
        << linear_solver << "}\nblocks:\n  u: {type: step, time: 0}\n";
   for (int i = 0; i < n; ++i) yaml << "  lag" << i << ": {type: transfer_function, num: [1], den: [0.05, 1]}\n";
-  if (limited) yaml << "  limit: {type: saturation, lower: -5, upper: 5}\n";
-  yaml << "wires:\n" << (limited ? "  - u.out -> limit.in\n  - limit.out -> lag0.in\n" : "  - u.out -> lag0.in\n");
+  if (limited) yaml << "  limit: {type: expression, inputs: [u], formula: \"u\"}\n";
+  yaml << "wires:\n" << (limited ? "  - u.out -> limit.u\n  - limit.out -> lag0.in\n" : "  - u.out -> lag0.in\n");
   for (int i = 1; i < n; ++i) yaml << "  - lag" << i - 1 << ".out -> lag" << i << ".in\n";
   yaml << "log: [lag0.out, lag9.out, lag99.out, lag199.out, lag" << n - 1 << ".out]\n";
   return yaml.str();
@@ -112,7 +112,7 @@ TEST(LinearSolverAnswers, ChainOf300LagsMatchesTheClosedFormUnderEverySolver) {
     EXPECT_NEAR(static_cast<double>(run.stats.steps), static_cast<double>(dense.stats.steps), 0.1 * dense.stats.steps);
   }
   if (klu_available()) {
-    // Every block of the plain chain knows its Jacobian; the saturation does not.
+    // Every block of the plain chain knows its Jacobian; the expression does not.
     const ChainRun sparse = run_chain(300, "sparse"), grouped = run_chain(300, "sparse", true);
     EXPECT_NE(sparse.stats.linear_solver.find(", analytic Jacobian"), std::string::npos)
         << sparse.stats.linear_solver;

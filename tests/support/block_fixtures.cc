@@ -109,6 +109,8 @@ const std::vector<Fixture>& fixtures() {
        "transitions: [{from: calm, to: busy, guard: \"e > 0.1\", hysteresis: 0.01}, "
        "{from: busy, to: calm, guard: \"e < 0.05 or t > 1.5\"}], "
        "commands: {calm: u_calm, busy: u_busy}, dwell: 0.05"},
+      // Away from rest, so that every term of the pendulum's own Jacobian is alive.
+      {"tlip", "tlip", "B: 0.002, initial: [0.3, -0.7, -0.4, 1.1]"},
       {"bicycle_turn_lqr", "bicycle_turn_lqr", "plant: bike, speed: 5, design: straight", 1,
        "  bike: {type: bicycle_whipple}\n  zero: {type: constant, value: 0}\n",
        "  - zero.out -> bike.lean_torque\n  - zero.out -> bike.steer_torque\n  - zero.out -> bike.drive_torque\n"},
