@@ -38,6 +38,20 @@ double chain_stage(int k, double t, double tau) {
   return 1.0 - sum;
 }
 
+struct ChainRun {
+  ResultTable table;
+  SolverStatistics stats;
+};
+
+ChainRun run_chain(int n, const std::string& linear_solver, bool limited = false) {
+  std::unique_ptr<CompiledDiagram> compiled = compile_text(chain_yaml(n, linear_solver, limited), "chain.yaml");
+  Simulator simulator(*compiled, compiled->diagram().simulation);
+  ChainRun run;
+  simulator.run(run.table);
+  run.stats = simulator.statistics();
+  return run;
+}
+
 TEST(LinearSolverSetting, UnknownNameIsAPlacedError) {
   const std::string error = load_error(
       "rigflow: 1\nname: x\nsimulation:\n  solver:\n    linear_solver: sprase\nblocks: {}\nwires: []\n", "x.yaml");
@@ -53,16 +67,25 @@ TEST(LinearSolverSetting, NonBdfMethodRefusesALinearSolver) {
   EXPECT_NE(error.find("linear_solver applies to method bdf only"), std::string::npos) << error;
 }
 
-// The build's RIGFLOW_WITH_KLU decides which of the two holds; both are checked, one per build.
-TEST(LinearSolverSetting, SparseWithoutKluIsAPlacedErrorElseAccepted) {
+// The build's RIGFLOW_WITH_KLU decides which of the next two runs; the other is skipped. The
+// build configured with -DRIGFLOW_WITH_KLU=OFF runs the first (docs/sparse.md, "Without KLU").
+TEST(LinearSolverSetting, SparseWithoutKluIsAPlacedError) {
+  if (klu_available()) GTEST_SKIP() << "this build has KLU (RIGFLOW_WITH_KLU=ON)";
   const std::string yaml = "rigflow: 1\nname: x\nsimulation:\n  solver:\n    linear_solver: sparse\nblocks: {}\nwires: []\n";
   const std::string error = load_error(yaml, "x.yaml");
-  if (klu_available()) {
-    EXPECT_EQ(error, "");
-  } else {
-    EXPECT_NE(error.find("x.yaml:5:20: error: linear_solver: sparse needs SUNDIALS' KLU solver"), std::string::npos)
-        << error;
-  }
+  EXPECT_NE(error.find("x.yaml:5:20: error: linear_solver: sparse needs SUNDIALS' KLU solver"), std::string::npos)
+      << error;
+  // auto still runs there, on banded or dense LU.
+  const ChainRun chain = run_chain(300, "auto");
+  EXPECT_NE(chain.stats.linear_solver.find("this build has no KLU"), std::string::npos) << chain.stats.linear_solver;
+}
+
+TEST(LinearSolverSetting, SparseWithKluIsAcceptedAndRuns) {
+  if (!klu_available()) GTEST_SKIP() << "this build has no KLU (RIGFLOW_WITH_KLU=OFF)";
+  const std::string yaml = "rigflow: 1\nname: x\nsimulation:\n  solver:\n    linear_solver: sparse\nblocks: {}\nwires: []\n";
+  EXPECT_EQ(load_error(yaml, "x.yaml"), "");
+  const ChainRun chain = run_chain(300, "sparse");
+  EXPECT_EQ(chain.stats.linear_solver.rfind("sparse: asked for", 0), 0u) << chain.stats.linear_solver;
 }
 
 TEST(LinearSolverChoice, AutoDecidesOnSizeAndDensity) {
@@ -77,20 +100,6 @@ TEST(LinearSolverChoice, AutoDecidesOnSizeAndDensity) {
   EXPECT_NE(big.reason.find("3000 states"), std::string::npos) << big.reason;
   EXPECT_EQ(choose_linear_solver(LinearSolverKind::kAuto, 200, &dense).kind, LinearSolverKind::kDense);
   EXPECT_EQ(choose_linear_solver(LinearSolverKind::kKrylov, 3000, &sparse).kind, LinearSolverKind::kKrylov);
-}
-
-struct ChainRun {
-  ResultTable table;
-  SolverStatistics stats;
-};
-
-ChainRun run_chain(int n, const std::string& linear_solver, bool limited = false) {
-  std::unique_ptr<CompiledDiagram> compiled = compile_text(chain_yaml(n, linear_solver, limited), "chain.yaml");
-  Simulator simulator(*compiled, compiled->diagram().simulation);
-  ChainRun run;
-  simulator.run(run.table);
-  run.stats = simulator.statistics();
-  return run;
 }
 
 // N = 300: every linear solver follows the closed form within the tolerance's reach, and the
