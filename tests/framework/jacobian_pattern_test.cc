@@ -325,7 +325,8 @@ TEST(AnalyticJacobian, OneBlockWithoutItsOwnMeansFiniteDifferences) {
   auto with = compile_text("rigflow: 1\nname: a\nblocks:\n  x: {type: integrator, x0: [1]}\n  k: {type: gain, k: -2}\n"
                            "wires:\n  - x.out -> k.in\n  - k.out -> x.in\n");
   auto without = compile_text("rigflow: 1\nname: b\nblocks:\n  x: {type: integrator, x0: [1]}\n"
-                              "  k: {type: saturation, lower: -1, upper: 1}\nwires:\n  - x.out -> k.in\n  - k.out -> x.in\n");
+                              "  k: {type: expression, inputs: [v], formula: \"-2*v\"}\nwires:\n  - x.out -> k.v\n"
+                              "  - k.out -> x.in\n");
   EXPECT_TRUE(AnalyticJacobian::available(*with));
   EXPECT_FALSE(AnalyticJacobian::available(*without));
 }
