@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "framework/error.h"
+#include "framework/hot.h"
 
 namespace rigflow {
 
@@ -235,22 +236,23 @@ void CompiledDiagram::reset(Workspace& ws) const {
   }
 }
 
-void CompiledDiagram::calc_outputs(Workspace& ws, double t) const {
+// The solver's callbacks run these thousands of times a second (framework/hot.h).
+RIGFLOW_HOT void CompiledDiagram::calc_outputs(Workspace& ws, double t) const {
   ws.frame.time = t;
   for (const Scheduled& s : continuous_schedule_) s.block->calc_outputs(Context(&ws.frame, s.layout));
 }
 
-void CompiledDiagram::calc_derivatives(Workspace& ws, double t) const {
+RIGFLOW_HOT void CompiledDiagram::calc_derivatives(Workspace& ws, double t) const {
   calc_outputs(ws, t);
   for (const Scheduled& s : state_schedule_) s.block->calc_derivatives(Context(&ws.frame, s.layout));
 }
 
-void CompiledDiagram::calc_outputs_for_zero_crossings(Workspace& ws, double t) const {
+RIGFLOW_HOT void CompiledDiagram::calc_outputs_for_zero_crossings(Workspace& ws, double t) const {
   ws.frame.time = t;
   for (const Scheduled& s : zero_crossing_schedule_) s.block->calc_outputs(Context(&ws.frame, s.layout));
 }
 
-void CompiledDiagram::calc_zero_crossings(Workspace& ws, double t) const {
+RIGFLOW_HOT void CompiledDiagram::calc_zero_crossings(Workspace& ws, double t) const {
   ws.frame.time = t;
   for (int b : blocks_with_zero_crossings_) diagram_.block(b).calc_zero_crossings(context(ws, b));
 }

@@ -13,6 +13,7 @@
 
 #include "framework/cvode_linear_solver.h"
 #include "framework/error.h"
+#include "framework/hot.h"
 #include "framework/non_finite.h"
 #include "framework/simulator.h"
 
@@ -255,7 +256,7 @@ std::string CvodeIntegrator::Solver::worst_states(double t) {
 }
 
 // C callbacks: exceptions must not cross into CVODE.
-int CvodeIntegrator::Solver::rhs(realtype t, N_Vector y, N_Vector ydot, void* user) {
+RIGFLOW_HOT int CvodeIntegrator::Solver::rhs(realtype t, N_Vector y, N_Vector ydot, void* user) {
   auto* self = static_cast<Solver*>(user);
   Frame& frame = self->ws.frame;
   double* saved_states = frame.states;
@@ -287,7 +288,7 @@ int CvodeIntegrator::Solver::jacobian(realtype t, N_Vector y, N_Vector fy, SUNMa
   return static_cast<Solver*>(user)->linear->fill_jacobian(t, y, fy, J, tmp1, tmp2);
 }
 
-int CvodeIntegrator::Solver::roots(realtype t, N_Vector y, realtype* gout, void* user) {
+RIGFLOW_HOT int CvodeIntegrator::Solver::roots(realtype t, N_Vector y, realtype* gout, void* user) {
   auto* self = static_cast<Solver*>(user);
   Frame& frame = self->ws.frame;
   double* saved_states = frame.states;
