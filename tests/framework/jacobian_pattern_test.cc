@@ -285,8 +285,11 @@ TEST(JacobianCheck, EveryRegisteredBlockTypesDeclarationHolds) {
     if (compiled->diagram().block(dut).has_analytic_jacobian()) analytic.insert(f.type);
   }
   EXPECT_GE(checked, static_cast<int>(registry.types().size()));
-  // gain, sum, mux, demux, selector, integrator, state_space, transfer_function, lqr
-  EXPECT_GE(analytic.size(), 9u);
+  // gain, sum, mux, demux, selector, integrator, state_space, transfer_function, lqr, and the
+  // plants tlip and bicycle_linear
+  EXPECT_GE(analytic.size(), 11u);
+  EXPECT_EQ(analytic.count("tlip"), 1u);
+  EXPECT_EQ(analytic.count("bicycle_linear"), 1u);
 }
 
 // The chain rule over the wires (framework/analytic_jacobian.h) against the dense finite
@@ -322,7 +325,8 @@ TEST(AnalyticJacobian, OneBlockWithoutItsOwnMeansFiniteDifferences) {
   auto with = compile_text("rigflow: 1\nname: a\nblocks:\n  x: {type: integrator, x0: [1]}\n  k: {type: gain, k: -2}\n"
                            "wires:\n  - x.out -> k.in\n  - k.out -> x.in\n");
   auto without = compile_text("rigflow: 1\nname: b\nblocks:\n  x: {type: integrator, x0: [1]}\n"
-                              "  k: {type: saturation, lower: -1, upper: 1}\nwires:\n  - x.out -> k.in\n  - k.out -> x.in\n");
+                              "  k: {type: expression, inputs: [v], formula: \"-2*v\"}\nwires:\n  - x.out -> k.v\n"
+                              "  - k.out -> x.in\n");
   EXPECT_TRUE(AnalyticJacobian::available(*with));
   EXPECT_FALSE(AnalyticJacobian::available(*without));
 }

@@ -13,16 +13,16 @@
 namespace rigflow::testing {
 namespace linear_solver_test {
 
-// With `limited`, a saturation (wide enough never to act) between the step and the chain: a
-// block without an analytic Jacobian, so the sparse solver differences by column groups.
+// With `limited`, a pass-through expression (out = u) between the step and the chain: a block
+// without an analytic Jacobian, so the sparse solver differences by column groups.
 std::string chain_yaml(int n, const std::string& linear_solver, bool limited = false) {
   std::ostringstream yaml;
   yaml << "rigflow: 1\nname: chain\nsimulation:\n  t_end: 10\n  dt_out: 0.1\n  solver: {method: bdf, rtol: 1e-6, "
           "atol: 1e-9, linear_solver: "
        << linear_solver << "}\nblocks:\n  u: {type: step, time: 0}\n";
   for (int i = 0; i < n; ++i) yaml << "  lag" << i << ": {type: transfer_function, num: [1], den: [0.05, 1]}\n";
-  if (limited) yaml << "  limit: {type: saturation, lower: -5, upper: 5}\n";
-  yaml << "wires:\n" << (limited ? "  - u.out -> limit.in\n  - limit.out -> lag0.in\n" : "  - u.out -> lag0.in\n");
+  if (limited) yaml << "  limit: {type: expression, inputs: [u], formula: \"u\"}\n";
+  yaml << "wires:\n" << (limited ? "  - u.out -> limit.u\n  - limit.out -> lag0.in\n" : "  - u.out -> lag0.in\n");
   for (int i = 1; i < n; ++i) yaml << "  - lag" << i - 1 << ".out -> lag" << i << ".in\n";
   yaml << "log: [lag0.out, lag9.out, lag99.out, lag199.out, lag" << n - 1 << ".out]\n";
   return yaml.str();
@@ -36,6 +36,20 @@ double chain_stage(int k, double t, double tau) {
   double sum = 0.0;
   for (int i = 0; i < k; ++i) sum += std::exp(-s + i * std::log(s) - std::lgamma(i + 1.0));
   return 1.0 - sum;
+}
+
+struct ChainRun {
+  ResultTable table;
+  SolverStatistics stats;
+};
+
+ChainRun run_chain(int n, const std::string& linear_solver, bool limited = false) {
+  std::unique_ptr<CompiledDiagram> compiled = compile_text(chain_yaml(n, linear_solver, limited), "chain.yaml");
+  Simulator simulator(*compiled, compiled->diagram().simulation);
+  ChainRun run;
+  simulator.run(run.table);
+  run.stats = simulator.statistics();
+  return run;
 }
 
 TEST(LinearSolverSetting, UnknownNameIsAPlacedError) {
@@ -53,16 +67,25 @@ TEST(LinearSolverSetting, NonBdfMethodRefusesALinearSolver) {
   EXPECT_NE(error.find("linear_solver applies to method bdf only"), std::string::npos) << error;
 }
 
-// The build's RIGFLOW_WITH_KLU decides which of the two holds; both are checked, one per build.
-TEST(LinearSolverSetting, SparseWithoutKluIsAPlacedErrorElseAccepted) {
+// The build's RIGFLOW_WITH_KLU decides which of the next two runs; the other is skipped. The
+// build configured with -DRIGFLOW_WITH_KLU=OFF runs the first (docs/sparse.md, "Without KLU").
+TEST(LinearSolverSetting, SparseWithoutKluIsAPlacedError) {
+  if (klu_available()) GTEST_SKIP() << "this build has KLU (RIGFLOW_WITH_KLU=ON)";
   const std::string yaml = "rigflow: 1\nname: x\nsimulation:\n  solver:\n    linear_solver: sparse\nblocks: {}\nwires: []\n";
   const std::string error = load_error(yaml, "x.yaml");
-  if (klu_available()) {
-    EXPECT_EQ(error, "");
-  } else {
-    EXPECT_NE(error.find("x.yaml:5:20: error: linear_solver: sparse needs SUNDIALS' KLU solver"), std::string::npos)
-        << error;
-  }
+  EXPECT_NE(error.find("x.yaml:5:20: error: linear_solver: sparse needs SUNDIALS' KLU solver"), std::string::npos)
+      << error;
+  // auto still runs there, on banded or dense LU.
+  const ChainRun chain = run_chain(300, "auto");
+  EXPECT_NE(chain.stats.linear_solver.find("this build has no KLU"), std::string::npos) << chain.stats.linear_solver;
+}
+
+TEST(LinearSolverSetting, SparseWithKluIsAcceptedAndRuns) {
+  if (!klu_available()) GTEST_SKIP() << "this build has no KLU (RIGFLOW_WITH_KLU=OFF)";
+  const std::string yaml = "rigflow: 1\nname: x\nsimulation:\n  solver:\n    linear_solver: sparse\nblocks: {}\nwires: []\n";
+  EXPECT_EQ(load_error(yaml, "x.yaml"), "");
+  const ChainRun chain = run_chain(300, "sparse");
+  EXPECT_EQ(chain.stats.linear_solver.rfind("sparse: asked for", 0), 0u) << chain.stats.linear_solver;
 }
 
 TEST(LinearSolverChoice, AutoDecidesOnSizeAndDensity) {
@@ -77,20 +100,6 @@ TEST(LinearSolverChoice, AutoDecidesOnSizeAndDensity) {
   EXPECT_NE(big.reason.find("3000 states"), std::string::npos) << big.reason;
   EXPECT_EQ(choose_linear_solver(LinearSolverKind::kAuto, 200, &dense).kind, LinearSolverKind::kDense);
   EXPECT_EQ(choose_linear_solver(LinearSolverKind::kKrylov, 3000, &sparse).kind, LinearSolverKind::kKrylov);
-}
-
-struct ChainRun {
-  ResultTable table;
-  SolverStatistics stats;
-};
-
-ChainRun run_chain(int n, const std::string& linear_solver, bool limited = false) {
-  std::unique_ptr<CompiledDiagram> compiled = compile_text(chain_yaml(n, linear_solver, limited), "chain.yaml");
-  Simulator simulator(*compiled, compiled->diagram().simulation);
-  ChainRun run;
-  simulator.run(run.table);
-  run.stats = simulator.statistics();
-  return run;
 }
 
 // N = 300: every linear solver follows the closed form within the tolerance's reach, and the
@@ -112,7 +121,7 @@ TEST(LinearSolverAnswers, ChainOf300LagsMatchesTheClosedFormUnderEverySolver) {
     EXPECT_NEAR(static_cast<double>(run.stats.steps), static_cast<double>(dense.stats.steps), 0.1 * dense.stats.steps);
   }
   if (klu_available()) {
-    // Every block of the plain chain knows its Jacobian; the saturation does not.
+    // Every block of the plain chain knows its Jacobian; the expression does not.
     const ChainRun sparse = run_chain(300, "sparse"), grouped = run_chain(300, "sparse", true);
     EXPECT_NE(sparse.stats.linear_solver.find(", analytic Jacobian"), std::string::npos)
         << sparse.stats.linear_solver;
