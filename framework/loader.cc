@@ -422,8 +422,8 @@ DiagramSpec load_diagram_text(const std::string& text, const std::string& file, 
   expander.expand(root, file, "", spec.scope, file_stack);
   expander.read_log(root["log"], file);
   read_simulation_section(root["simulation"], file, *spec.scope, spec.simulation, errors);
-  for (const auto& [key, value] : options.overrides)
-    errors.attempt([&] { apply_block_override(spec, key, value); });
+  for (const auto& override_entry : options.overrides)  // (a lambda may not capture a structured binding)
+    errors.attempt([&] { apply_block_override(spec, override_entry.first, override_entry.second); });
   if (!options.errors_to_build) errors.throw_if_any();
   spec.errors = errors.errors();
   return spec;
