@@ -90,10 +90,9 @@ void Diagram::validate() {
   ErrorList unfed;
   for (size_t b = 0; b < blocks_.size(); ++b)
     for (size_t i = 0; i < blocks_[b]->inputs().size(); ++i)
-      if (sources_[b][i].block < 0 &&
-          !unfed.add(UserError(block_locations_[b], "input " + port_label(*blocks_[b], static_cast<int>(i), false) +
-                                                         " is not connected: every input must be fed by one wire")))
-        unfed.throw_if_any();
+      if (sources_[b][i].block < 0)
+        unfed.note(UserError(block_locations_[b], "input " + port_label(*blocks_[b], static_cast<int>(i), false) +
+                                                      " is not connected: every input must be fed by one wire"));
   unfed.throw_if_any();
   // 2. Algebraic loops, before widths: a loop of inherited-width blocks would otherwise be
   // reported as a width that cannot be inferred, hiding the real problem.
@@ -168,7 +167,7 @@ void Diagram::validate() {
   // 4. Every width matching; every mismatched input is reported at once.
   ErrorList mismatches;
   const auto refuse = [&](const SourceLocation& where, const std::string& message) {
-    if (!mismatches.add(UserError(where, message))) mismatches.throw_if_any();
+    mismatches.note(UserError(where, message));
   };
   for (size_t b = 0; b < blocks_.size(); ++b) {
     const Block& block = *blocks_[b];

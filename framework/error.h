@@ -52,16 +52,18 @@ class TooManyErrors : public UserError {
 };
 
 // Collects the independent errors of one pass (a diagram's blocks, its wires) so that they are
-// reported at once. add() returns false once kMaxErrorsReported are held (stop looking).
+// reported at once, up to kMaxErrorsReported.
 class ErrorList {
  public:
-  bool add(const UserError& error) {
-    errors_.push_back(error);
-    return static_cast<int>(errors_.size()) < kMaxErrorsReported;
-  }
-  // add(), throwing TooManyErrors once the list is full.
+  // Holds `error`; throws TooManyErrors once kMaxErrorsReported are held (stop looking).
   void note(const UserError& error) {
-    if (!add(error)) throw TooManyErrors(errors_);
+    errors_.push_back(error);
+    if (static_cast<int>(errors_.size()) >= kMaxErrorsReported) throw TooManyErrors(errors_);
+  }
+  // Holds `error` and throws every error held: a mistake after which nothing more is read.
+  [[noreturn]] void stop(const UserError& error) {
+    errors_.push_back(error);
+    throw TooManyErrors(errors_);
   }
   // Runs `read`; a UserError it throws is noted. False when it threw.
   template <class Read>

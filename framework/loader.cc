@@ -178,19 +178,13 @@ class Expander {
     if (!type.IsDefined() || !type.IsScalar()) throw UserError(where, "block '" + local + "' has no 'type'");
     const std::string full = prefix + local;
     if (++expanded_blocks_ > kMaxBlocks)
-      stop(UserError(where, "the diagram expands to more than " + std::to_string(kMaxBlocks) +
+      errors_.stop(UserError(where, "the diagram expands to more than " + std::to_string(kMaxBlocks) +
                                 " blocks (is an alias repeating a large part of it?)"));
     if (type.Scalar() == "subsystem") {
       expand_subsystem(body, file, full, scope, file_stack);
     } else {
       spec_.blocks.push_back({full, type.Scalar(), body, file, where, scope});
     }
-  }
-
-  // A limit on the size of what the file expands to: reading further could take unbounded time.
-  [[noreturn]] void stop(const UserError& error) {
-    errors_.add(error);
-    throw TooManyErrors(errors_.errors());
   }
 
   void expand_subsystem(const YAML::Node& body, const std::string& file, const std::string& full,
@@ -256,7 +250,7 @@ class Expander {
         spec_.pass_throughs.push_back({full, port.Scalar(), std::string(direction) == "inputs",
                                        location_of(port, definition_file)});
         if (spec_.pass_throughs.size() > kMaxWiresOrPorts)
-          stop(UserError(location_of(port, definition_file), "the diagram expands to more than " +
+          errors_.stop(UserError(location_of(port, definition_file), "the diagram expands to more than " +
                                                                  std::to_string(kMaxWiresOrPorts) + " subsystem ports"));
       }
     }
@@ -272,7 +266,7 @@ class Expander {
     for (const auto& wire : wires) {
       errors_.attempt([&] { spec_.wires.push_back(read_wire(wire, file, prefix)); });
       if (spec_.wires.size() > kMaxWiresOrPorts)
-        stop(UserError(location_of(wire, file), "the diagram expands to more than " +
+        errors_.stop(UserError(location_of(wire, file), "the diagram expands to more than " +
                                                     std::to_string(kMaxWiresOrPorts) + " wires"));
     }
   }
@@ -396,10 +390,10 @@ DiagramSpec load_diagram_text(const std::string& text, const std::string& file, 
   if (!version.IsDefined()) {
     errors.note(UserError({file, 1, 1}, "missing 'rigflow: 1' (the schema version) at the top of the file"));
   } else if (!version.IsScalar() || version.Scalar() != "1") {
-    errors.note(UserError(location_of(version, file), "unsupported schema version '" +
+    // A file of another version is not read further.
+    errors.stop(UserError(location_of(version, file), "unsupported schema version '" +
                                                           (version.IsScalar() ? version.Scalar() : std::string("?")) +
                                                           "': this rigflow reads 'rigflow: 1'"));
-    errors.throw_if_any();  // a file of another version is not read further
   }
   DiagramSpec spec;
   spec.file = file;
