@@ -15,7 +15,8 @@
 // The emulator is an ordinary process on a shared machine: when the machine makes it skip
 // periods its plant still follows the ODE (the gap is integrated period by period), but it sends
 // one frame for the gap, which no firmware does and the fit does not model. A run whose emulator
-// skipped more than kSkipsAllowed periods is run again (at most kAttempts times), and the test
+// skipped more than kSkipsAllowed periods (or whose host read more than kRereadsAllowed frames
+// twice) is run again (at most kAttempts times), and the test
 // says so. When the emulator's tick runs late, a command also takes effect a tick late; the
 // sensors frames name the command applied at their tick (docs/rig-protocol.md), rt logs it
 // (rig.applied) and the fit takes the command the rig applied. That the rig's word is true is
@@ -34,6 +35,19 @@ namespace rig_fit_loop_test {
 
 constexpr double kJm = 0.018, kKt = 2.6874, kB = 0.02;  // tlip_fit_plant.yaml
 constexpr int kSkipsAllowed = 5, kAttempts = 3;
+// Host ticks that read a frame again (as many frames were then never read, so the rig's word on
+// the command applied at those ticks is not heard and the fit assumes it). 9 to 40 in 5 s
+// usually; a run whose two clocks tick nearly in phase alternates (752 in one CI run, Kt then 5.2
+// standard errors off) and is run again, like one whose emulator skipped periods.
+constexpr int kRereadsAllowed = 50;
+
+int reread_frames(const Csv& rt) {
+  const int sequence = rt.column("rig.sequence");
+  int rereads = 0;
+  for (std::size_t k = 1; sequence >= 0 && k < rt.rows.size(); ++k)
+    rereads += rt.rows[k][sequence] == rt.rows[k - 1][sequence];
+  return rereads;
+}
 
 struct Interval {
   double estimate = NAN, lower = NAN, upper = NAN;
@@ -117,9 +131,10 @@ class RigFitLoop : public RigLoopback {
     for (int attempt = 1; attempt <= kAttempts; ++attempt) {
       run = run_against_emulator(source_path("diagrams/tlip_momentum.yaml"), rig, plant, 5, 6.5, arguments);
       const int skipped = skipped_periods(file_text(path("emulator.out")));
-      if (run.exit_code == 0 && skipped >= 0 && skipped <= kSkipsAllowed) break;
+      const int rereads = run.exit_code == 0 ? reread_frames(read_csv(path("rt.csv"))) : -1;
+      if (run.exit_code == 0 && skipped >= 0 && skipped <= kSkipsAllowed && rereads <= kRereadsAllowed) break;
       std::cout << "attempt " << attempt << ": rt exit " << run.exit_code << ", the emulator skipped " << skipped
-                << " periods; again" << std::endl;
+                << " periods, the host read " << rereads << " frames again; again" << std::endl;
     }
     const AppliedCheck check = check_applied(read_csv(path("rt.csv")), read_csv(path("plant.csv")));
     std::cout << log << ": " << check.frames << " frames read, " << check.named
