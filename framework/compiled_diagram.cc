@@ -153,6 +153,7 @@ CompiledDiagram::CompiledDiagram(Diagram diagram, const CompileOptions& options)
   // layouts_ no longer changes size, so pointers into it stay valid.
   for (int b : continuous_order_) continuous_schedule_.push_back({&diagram_.block(b), &layouts_[b]});
   for (int b : blocks_with_states_) state_schedule_.push_back({&diagram_.block(b), &layouts_[b]});
+  for (int b : blocks_with_zero_crossings_) crossing_owner_schedule_.push_back({&diagram_.block(b), &layouts_[b]});
   // The blocks whose outputs the zero-crossing functions read at the same instant, in evaluation
   // order. A zero-crossing function reads its block's inputs, state and modes, never its own
   // outputs (Block::calc_zero_crossings), so a block with crossings is evaluated only when it
@@ -254,7 +255,7 @@ RIGFLOW_HOT void CompiledDiagram::calc_outputs_for_zero_crossings(Workspace& ws,
 
 RIGFLOW_HOT void CompiledDiagram::calc_zero_crossings(Workspace& ws, double t) const {
   ws.frame.time = t;
-  for (int b : blocks_with_zero_crossings_) diagram_.block(b).calc_zero_crossings(context(ws, b));
+  for (const Scheduled& s : crossing_owner_schedule_) s.block->calc_zero_crossings(Context(&ws.frame, s.layout));
 }
 
 void CompiledDiagram::update_discrete_states(Workspace& ws, const unsigned char* hits) const {

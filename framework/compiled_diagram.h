@@ -136,6 +136,7 @@ class CompiledDiagram {
   std::vector<Scheduled> continuous_schedule_;  // continuous_order_
   std::vector<Scheduled> state_schedule_;       // blocks_with_states_
   std::vector<Scheduled> zero_crossing_schedule_;  // continuous blocks feeding zero crossings
+  std::vector<Scheduled> crossing_owner_schedule_;  // blocks_with_zero_crossings_
   std::vector<Scheduled> step_observer_schedule_;  // Block::observes_steps, not replaced
   struct Ranked {
     const Block* block;

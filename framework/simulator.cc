@@ -13,6 +13,17 @@ namespace rigflow {
 
 // ---------- results ----------
 
+void ResultTable::begin(const std::vector<std::string>& labels) {
+  labels_ = labels;
+  // Room for the expected rows, so that writing a row does not copy the table; a long run's
+  // table still grows as it must (at most 2^22 values, 32 MB, are set aside ahead).
+  constexpr long kMostValuesAhead = 1L << 22;
+  const long columns = std::max<long>(1, static_cast<long>(labels.size()));
+  const long rows = std::clamp(expected_rows_, 0L, kMostValuesAhead / columns);
+  times_.reserve(static_cast<size_t>(rows));
+  values_.reserve(static_cast<size_t>(rows * columns));
+}
+
 void ResultTable::write(double t, const double* values) {
   times_.push_back(t);
   values_.insert(values_.end(), values, values + labels_.size());
@@ -127,7 +138,9 @@ void Simulator::record_crossing(double t, int index, int direction) {
 void Simulator::check_finite(double t) const {
   // Fast path (every output row): one pass over the contiguous signal buffer; the name of a
   // bad signal is looked for only when there is one.
-  if (ws_.signals.allFinite()) return;
+  // x * 0 is 0 for a finite x and NaN for an infinite or NaN one, so the sum is finite exactly
+  // when every signal is; Eigen's sum is vectorised, where allFinite makes two passes.
+  if (std::isfinite((ws_.signals.array() * 0.0).sum())) return;
   const std::string bad = non_finite_signal(compiled_, ws_);
   if (bad.empty()) return;
   std::ostringstream message;
@@ -154,6 +167,8 @@ void Simulator::start(ResultSink& sink) {
   compiled_.settle_modes(ws_, t0);
   process_hits(t0);
   compiled_.accept_step(ws_, t0);
+  const double span = (settings_.t_end - t0) / settings_.dt_out;  // output rows after the first
+  if (std::isfinite(span) && span >= 0 && span < 1e12) sink.expect_rows(static_cast<long>(std::ceil(span)) + 1);
   sink.begin(column_labels(compiled_));
   write_row(sink, t0);
 }

@@ -35,6 +35,8 @@ class ResultSink {
  public:
   virtual ~ResultSink() = default;
   virtual void begin(const std::vector<std::string>& column_labels) = 0;  // without "t"
+  // How many rows the run expects to write (a hint, called before begin).
+  virtual void expect_rows(long /*rows*/) {}
   virtual void write(double t, const double* values) = 0;
   virtual void end() {}
 };
@@ -42,7 +44,8 @@ class ResultSink {
 // Keeps every row in memory (for tests and analysis).
 class ResultTable : public ResultSink {
  public:
-  void begin(const std::vector<std::string>& labels) override { labels_ = labels; }
+  void expect_rows(long rows) override { expected_rows_ = rows; }
+  void begin(const std::vector<std::string>& labels) override;
   void write(double t, const double* values) override;
 
   const std::vector<std::string>& labels() const { return labels_; }
@@ -56,6 +59,7 @@ class ResultTable : public ResultSink {
   std::vector<std::string> labels_;
   std::vector<double> times_;
   std::vector<double> values_;
+  long expected_rows_ = 0;
 };
 
 // "block.port" expands to "block.port[0]", "block.port[1]", ... for every element.

@@ -66,7 +66,9 @@ void Tlip::calc_outputs(const Context& context) const {
   const double s1 = std::sin(theta1), s12 = std::sin(theta1 + theta2);
   const double c1 = std::cos(theta1), c12 = std::cos(theta1 + theta2);
   context.output(1)[0] = std::atan2(-c_.M4 * s1 - c_.M5 * s12, -c_.M4 * c1 - c_.M5 * c12);
-  const auto [m11, m12, m22] = mass_matrix(std::cos(theta2));
+  // cos(theta2) = cos((theta1 + theta2) - theta1), from the four already at hand: one library
+  // call fewer at every output row.
+  const auto [m11, m12, m22] = mass_matrix(c12 * c1 + s12 * s1);
   const double kinetic = 0.5 * (m11 * rate1 * rate1 + 2 * m12 * rate1 * rate2 + m22 * rate2 * rate2);
   context.output(2)[0] = kinetic - c_.M4 * c1 - c_.M5 * c12;
 }
