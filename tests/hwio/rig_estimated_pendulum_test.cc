@@ -49,6 +49,32 @@ std::vector<double> by_tick(const Csv& log, const std::string& name) {
   return values;
 }
 
+// Per rt tick: true within kRecoveryTicks after a stall of the loop: a period rt or the
+// emulator skipped (NaN in `host_ticks` / `rig_ticks`, the latter at the aligned tick), or the
+// host holding one sensors frame for three ticks or more (rig.sequence unchanged over two ticks)
+// or missing two or more. The filter's model steps exactly one period per tick, and such a tick
+// feeds it a measurement periods off, from which it takes a while to recover. A single frame
+// read twice or missed is the two clocks drifting past each other, which a quiet run has too.
+constexpr int kRecoveryTicks = 200;
+
+std::vector<char> disturbed_ticks(const std::vector<double>& host_ticks, const std::vector<double>& sequence,
+                                  const std::vector<double>& rig_ticks, int lag) {
+  std::vector<char> disturbed(host_ticks.size(), 0);
+  const auto advance = [&](std::size_t k) {  // frames from the row of tick k - 1 to tick k's
+    return std::fmod(sequence[k] - sequence[k - 1] + 65536.0, 65536.0);
+  };
+  int since = kRecoveryTicks;  // ticks since the last stall
+  for (std::size_t k = 0; k < host_ticks.size(); ++k) {
+    const std::size_t j = k + static_cast<std::size_t>(lag) + 1;
+    bool stalled = std::isnan(host_ticks[k]) || (j < rig_ticks.size() && std::isnan(rig_ticks[j]));
+    if (!stalled && k >= 2 && !std::isnan(sequence[k]) && !std::isnan(sequence[k - 1]) && !std::isnan(sequence[k - 2]))
+      stalled = (advance(k) == 0 && advance(k - 1) == 0) || advance(k) >= 3;
+    since = stalled ? 0 : since + 1;
+    disturbed[k] = since < kRecoveryTicks;
+  }
+  return disturbed;
+}
+
 TEST_F(RigLoopback, EstimatedPendulumStaysUpAndTheEstimateTracksTheTrueState) {
   // The filter and the dlqr are designed for exactly 1 ms; a period the loop skips after an
   // overrun is a step their model does not take. Under AddressSanitizer up to 40 % of the periods
@@ -99,8 +125,10 @@ TEST_F(RigLoopback, EstimatedPendulumStaysUpAndTheEstimateTracksTheTrueState) {
   std::cout << "logs aligned at lag " << alignment.lag << " ticks, mean encoder mismatch "
             << alignment.mean_mismatch << " rad" << std::endl;
   ASSERT_LT(alignment.mean_mismatch, 3e-4) << "the two logs' encoder readings do not line up";
-  double sum[4] = {0, 0, 0, 0}, largest[4] = {0, 0, 0, 0};
-  int compared = 0;
+  const std::vector<char> disturbed = disturbed_ticks(by_tick(host, "tick"), by_tick(host, "rig.sequence"),
+                                                      by_tick(plant, "tick"), alignment.lag);
+  double sum[4] = {0, 0, 0, 0}, largest[4] = {0, 0, 0, 0}, largest_disturbed[4] = {0, 0, 0, 0};
+  int compared = 0, compared_disturbed = 0;
   std::vector<std::vector<double>> estimate, truth;
   for (int i = 0; i < 4; ++i) {
     estimate.push_back(by_tick(host, "filter.x_hat[" + std::to_string(i) + "]"));
@@ -110,19 +138,27 @@ TEST_F(RigLoopback, EstimatedPendulumStaysUpAndTheEstimateTracksTheTrueState) {
     const std::size_t j = k + alignment.lag + 1;
     if (j >= truth[0].size() || std::isnan(estimate[0][k]) || std::isnan(truth[0][j])) continue;
     ++compared;
+    compared_disturbed += disturbed[k];
     for (int i = 0; i < 4; ++i) {
       const double error = estimate[i][k] - truth[i][j];
       sum[i] += error * error;
-      largest[i] = std::max(largest[i], std::abs(error));
+      double& largest_here = disturbed[k] ? largest_disturbed[i] : largest[i];
+      largest_here = std::max(largest_here, std::abs(error));
     }
   }
   ASSERT_GT(compared, 20000);
-  // About five times the RMS and four times the largest error of an unloaded run (a stall of the
-  // machine shows in the largest: docs/pendulum.md).
+  std::cout << compared_disturbed << " of " << compared << " ticks compared lie within " << kRecoveryTicks
+            << " ticks after a stall (a skipped period, a frame held three ticks or two missed)" << std::endl;
+  // A loop disturbed that often is not the loop this test is about (and the largest error below
+  // would be judged on too few ticks): the machine was too busy.
+  ASSERT_LT(compared_disturbed, compared / 4) << "the machine was too busy for a 1 kHz loop";
+  // About five times the RMS (over every tick) and four times the largest error (over the ticks
+  // away from a disturbance) of an unloaded run: docs/pendulum.md.
   const double rms_bound[4] = {1e-3, 5e-3, 4e-4, 5e-3}, largest_bound[4] = {3e-3, 0.06, 3e-3, 0.12};
   for (int i = 0; i < 4; ++i) {
     const double rms = std::sqrt(sum[i] / compared);
-    std::cout << "state " << i << ": estimation error RMS " << rms << ", largest " << largest[i] << std::endl;
+    std::cout << "state " << i << ": estimation error RMS " << rms << ", largest " << largest[i]
+              << " (after a disturbance: " << largest_disturbed[i] << ")" << std::endl;
     EXPECT_LT(rms, rms_bound[i]) << "state " << i;
     EXPECT_LT(largest[i], largest_bound[i]) << "state " << i;
   }
