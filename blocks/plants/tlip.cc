@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <numbers>
 #include <string>
 #include <stdexcept>
@@ -58,7 +59,7 @@ Tlip::Tlip(const TlipParameters& parameters, const Eigen::Vector4d& x0, const Tl
 void Tlip::calc_outputs(const Context& context) const {
   const double* x = context.state();
   double* out = context.output(0);
-  for (int i = 0; i < 4; ++i) out[i] = x[i];
+  std::memcpy(out, x, 4 * sizeof(double));  // state and signals never overlap: no aliasing checks
   // Inside the solver the centre of mass and the energy are usually only logged: skip their
   // trigonometry then (a third of the pendulum's evaluation time, bench/tlip_bench.cc).
   if (!context.output_needed(1) && !context.output_needed(2)) return;
