@@ -6,7 +6,9 @@
 //   3       1     frame type (Command, Sensors, Heartbeat)
 //   4       2     sequence number, uint16 little-endian, +1 per frame sent by each side
 //   6       1     flags (bit 0 armed, bit 1 watchdog tripped, bit 2 emergency stop,
-//                 bit 3 a sensors frame's last value is the applied command's sequence number)
+//                 bit 3 a sensors frame's last value is the applied command's sequence number,
+//                 bit 4 a sensors frame carries the rig's tick: the value before that
+//                 sequence number, or the last value without bit 3)
 //   7       1     channel count n (0..kMaxChannels)
 //   8       4n    channel values, int32 little-endian (raw counts / PWM ticks)
 //   8+4n    2     CRC-16/CCITT-FALSE of bytes 2 .. 8+4n-1, little-endian
@@ -34,6 +36,10 @@ constexpr std::uint8_t kEmergencyStop = 1 << 2;
 // Sensors frames only, optional: the frame's last value is not a channel but the sequence number
 // of the command frame whose values the rig applied at the tick this frame reports.
 constexpr std::uint8_t kAppliedCommand = 1 << 3;
+// Sensors frames only, optional: one value (before the applied command's, if any) is the rig's
+// tick at which the frame was made, counting every period since the rig started, the ones a late
+// tick skipped included (a uint32 in the int32's bits, wrapping).
+constexpr std::uint8_t kRigTick = 1 << 4;
 }  // namespace flags
 
 struct Frame {
@@ -45,9 +51,10 @@ struct Frame {
 };
 
 // How many of a sensors frame's values are channels: all but the applied command's sequence
-// number when the frame carries one.
+// number and the rig's tick, where the frame carries them.
 inline int channel_values(const Frame& frame) {
-  return (frame.flags & flags::kAppliedCommand) && frame.count > 0 ? frame.count - 1 : frame.count;
+  const int extra = ((frame.flags & flags::kAppliedCommand) ? 1 : 0) + ((frame.flags & flags::kRigTick) ? 1 : 0);
+  return frame.count > extra ? frame.count - extra : 0;
 }
 
 // The sequence number of the command frame the rig applied at this frame's tick, or -1 where the
@@ -55,6 +62,23 @@ inline int channel_values(const Frame& frame) {
 inline long applied_command(const Frame& frame) {
   if (!(frame.flags & flags::kAppliedCommand) || frame.count == 0) return -1;
   return static_cast<long>(static_cast<std::uint16_t>(frame.values[frame.count - 1]));
+}
+
+// The rig's tick at which this frame was made (0 .. 2^32 - 1), or -1 where the frame does not say.
+inline long long rig_tick(const Frame& frame) {
+  const int at = frame.count - 1 - ((frame.flags & flags::kAppliedCommand) ? 1 : 0);
+  if (!(frame.flags & flags::kRigTick) || at < 0) return -1;
+  return static_cast<long long>(static_cast<std::uint32_t>(frame.values[at]));
+}
+
+// Appends the rig's tick (modulo 2^32) to a sensors frame whose channel values are filled in,
+// before the applied command (call it first); false (the frame unchanged) when the frame has no
+// room left or already carries the applied command.
+inline bool add_rig_tick(Frame& frame, std::int64_t tick) {
+  if (frame.count >= kMaxChannels || (frame.flags & flags::kAppliedCommand)) return false;
+  frame.values[frame.count++] = static_cast<std::int32_t>(static_cast<std::uint32_t>(static_cast<std::uint64_t>(tick)));
+  frame.flags = static_cast<std::uint8_t>(frame.flags | flags::kRigTick);
+  return true;
 }
 
 // Appends the applied command's sequence number to a sensors frame whose channel values are

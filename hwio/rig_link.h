@@ -98,6 +98,7 @@ class HostLink : public realtime::RealtimeIo {
   std::int64_t last_sensor_ = 0;
   std::uint8_t rig_flags_ = 0;
   long applied_ = -1;  // the last sensors frame's applied command (sequence number); -1: not said
+  long long rig_tick_ = -1;  // the last sensors frame's rig tick; -1: not said
   long frames_ = 0, timeouts_ = 0;
   long heartbeats_sent_ = 0, heartbeats_received_ = 0;
   std::thread heartbeat_thread_;

@@ -99,7 +99,7 @@ void FirmwareLink::transmit(const std::uint8_t* bytes, std::size_t size) {
   }
 }
 
-bool FirmwareLink::write_outputs(std::int64_t, double time) {
+bool FirmwareLink::write_outputs(std::int64_t tick, double time) {
   if (cut_now_) return true;
   // No host heard from for a watchdog time: nothing to stream to; a heartbeat every
   // rig.heartbeat s tells a host that connects that the rig is there.
@@ -129,6 +129,9 @@ bool FirmwareLink::write_outputs(std::int64_t, double time) {
     if (channel.channel == faults_.stuck_channel && time >= faults_.stuck_after) value = faults_.stuck_value;
     frame.values[channel.channel] = to_raw(channel, value);
   }
+  // The rig's tick: the executor's, which a late tick that covered k periods advanced by k (its
+  // sequence number advances by one), so the host sees the periods the rig skipped.
+  add_rig_tick(frame, tick);
   // Tells the host which command this tick applied (a late one is then seen as late).
   if (applied_ >= 0) add_applied_command(frame, static_cast<std::uint16_t>(applied_));
   const std::int64_t now = monotonic_nanoseconds();

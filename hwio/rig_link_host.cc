@@ -63,6 +63,7 @@ bool HostLink::receive() {
       }
       rig_flags_ = frame.flags;
       applied_ = applied_command(frame);
+      rig_tick_ = rig_tick(frame);
       last_sensor_ = now;
       ++frames_;
     }
@@ -194,7 +195,7 @@ std::vector<std::string> HostLink::log_columns() const {
   for (const auto& channel : rig_.actuators)
     columns.push_back("rig.command." + channel_name(channel));
   for (const char* name : {"rig.frames", "rig.crc_errors", "rig.lost", "rig.sensor_age", "rig.inputs_ok",
-                           "rig.sequence", "rig.applied", "rig.command_sequence", "rig.armed"})
+                           "rig.sequence", "rig.tick", "rig.applied", "rig.command_sequence", "rig.armed"})
     columns.push_back(name);
   if (twin_)
     for (const auto& name : twin_->log_columns()) columns.push_back(name);
@@ -211,6 +212,7 @@ void HostLink::fill_log_columns(double* values) const {
   values[at++] = static_cast<double>(monotonic_nanoseconds() - last_sensor_) * 1e-9;
   values[at++] = inputs_ok_ ? 1.0 : 0.0;
   values[at++] = static_cast<double>(tracker_.last());  // the last sensor frame accepted
+  values[at++] = static_cast<double>(rig_tick_);        // the rig's tick it was made at, -1: not said
   values[at++] = static_cast<double>(applied_);          // the command it says the rig applied
   values[at++] = static_cast<double>(sequence_);         // the command frame this tick sent
   values[at++] = interlocks_.armed() ? 1.0 : 0.0;

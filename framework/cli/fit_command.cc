@@ -79,13 +79,22 @@ void use_rig_clock(const std::string& clock, const std::string& rig_option, cons
     experiments[e].data = &retimed.back().data;
     experiments[e].compared = retimed.back().received;
     experiments[e].breaks = retimed.back().breaks;
-    std::cout << "fit: " << data[e].path << " on the rig's clock: " << retimed.back().repeated
-              << " host ticks re-read a frame, " << retimed.back().missed << " frames were never read (not compared), "
-              << retimed.back().breaks.size() << " stall(s) of two periods or more (a segment ends at each)\n";
+    experiments[e].assumed_inputs = retimed.back().assumed;
+    const fit::RigClockLog& on_rig = retimed.back();
+    if (on_rig.on_ticks)
+      std::cout << "fit: " << data[e].path << " on the rig's ticks (rig.tick): " << on_rig.repeated
+                << " host ticks re-read a frame, " << on_rig.missed << " frames were never read, " << on_rig.skipped
+                << " rig ticks made no frame (a late tick skipped them), " << on_rig.late_frames
+                << " frames of late ticks; none of those compared\n";
+    else
+      std::cout << "fit: " << data[e].path << " on the rig's clock: " << on_rig.repeated << " host ticks re-read a frame, "
+                << on_rig.missed << " frames were never read (not compared), " << on_rig.breaks.size()
+                << " stall(s) of two periods or more (a segment ends at each)\n";
     const fit::RigClockLog& log = retimed.back();
     if (log.said > 0)
       std::cout << "fit: the rig named the command it applied at " << log.said << " of " << log.data.rows()
-                << " ticks; at " << log.late << " of them not the one computed from the tick before\n";
+                << " ticks; at " << log.late << " of them not the one computed from the tick before; "
+                << log.assumed.size() << " assumed (a segment starts where each acts)\n";
     else
       std::cout << "fit: the log does not say which command the rig applied (rig.applied): assumed the one "
                    "computed from the tick before\n";

@@ -71,9 +71,12 @@ FitProblem::FitProblem(const ModelBlock& model, std::vector<FitParameter> parame
     // cross a stretch of unknown length. Without measured states a segment cannot start from
     // the data, and the breaks are not honoured.
     std::vector<int> starts = {unknown_inputs};
+    std::vector<int> breaks = x.breaks;
+    for (const int r : x.assumed_inputs) breaks.push_back(r + unknown_inputs + 1);
+    std::sort(breaks.begin(), breaks.end());
     if (all_measured)
-      for (const int b : x.breaks)
-        if (b > starts.back()) starts.push_back(b);
+      for (const int b : breaks)
+        if (b > starts.back() && b < rows) starts.push_back(b);
     starts.push_back(rows);
     for (std::size_t p = 0; p + 1 < starts.size(); ++p)
       if (starts[p + 1] - starts[p] >= 3) add_segments(static_cast<int>(e), starts[p], starts[p + 1], per_segment, all_measured);

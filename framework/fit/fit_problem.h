@@ -38,6 +38,9 @@ struct Experiment {
   std::vector<char> compared;
   // Rows where a new segment must start (after a stall, rig_clock.h), in increasing order.
   std::vector<int> breaks;
+  // Rows whose inputs are assumed, not known (rig_clock.h): a new segment starts where such a
+  // row's input begins to act (delay rows + 1 later), so no compared row depends on it.
+  std::vector<int> assumed_inputs;
 };
 
 struct FitSettings {
