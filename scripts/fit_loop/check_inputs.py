@@ -3,6 +3,9 @@
 # For every rig tick m, the command the fit's rig clock takes as applied after tick m (the one
 # frame m+1 names, else the last host row that read a frame up to m) against the voltage the
 # emulator applied at tick m+1 (its own log). Prints the ticks where they differ.
+# For a log with rig.tick (rows on the rig's ticks) the same check is made by
+# tests/hwio/rig_fit_loop_test.cc (check_retimed) on the fit's own re-timed rows; this script
+# reads the frames' sequence numbers as ticks, as the fit does without rig.tick.
 import csv, sys
 def read(path):
     lines = [l for l in open(path).read().splitlines() if not l.startswith('#')]

@@ -22,11 +22,14 @@
 // (rig.applied) and the fit takes the command the rig applied. That the rig's word is true is
 // checked against the emulator's own log: at every frame the host read, the named command's
 // voltage is the one the emulator applied.
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <regex>
 #include <string>
 
+#include "framework/fit/fit_data.h"
+#include "framework/fit/rig_clock.h"
 #include "tests/hwio/loopback_support.h"
 #include "tests/support/sanitizers.h"
 
@@ -108,6 +111,44 @@ AppliedCheck check_applied(const Csv& rt, const Csv& plant) {
   return check;
 }
 
+// The fit's re-timed commands against the emulator's own log: row m of the rt log on the rig's
+// ticks (fit/rig_clock.h, rig.tick) takes the command in force from rig tick m + 1, which is the
+// voltage the emulator applied at its last computed tick up to m + 1 (a skipped tick holds it).
+// Counts the rows where they differ, apart from those whose command the fit knows it assumed.
+struct RetimedCheck {
+  int rows = 0, assumed = 0, wrong = 0, skipped = 0, uncompared = 0;
+};
+
+RetimedCheck check_retimed(const std::string& rt_path, const Csv& plant) {
+  RetimedCheck check;
+  const fit::FitData log = fit::read_fit_data(rt_path);
+  std::vector<int> sensors;
+  for (int i = 0; i < 4; ++i) sensors.push_back(log.column("rig.sensor.plant.x[" + std::to_string(i) + "]"));
+  const fit::RigClockLog on_rig = fit::on_rig_clock(log, sensors, 1e-3);
+  const int tick = plant.column("tick"), voltage = plant.column("firmware.applied.plant.V[0]"),
+            first_tick = log.column("rig.tick"), command = log.column("rig.command.plant.V[0]");
+  if (!on_rig.on_ticks || tick < 0 || voltage < 0 || first_tick < 0 || command < 0) {
+    ADD_FAILURE() << "not on the rig's ticks, or a column is missing";
+    return check;
+  }
+  const long long first = std::llround(log.columns[first_tick][0]);
+  std::size_t e = 0;
+  for (int m = 0; m + 1 < on_rig.data.rows(); ++m) {
+    const long long j = first + m + 1;
+    while (e + 1 < plant.rows.size() && std::llround(plant.rows[e + 1][tick]) <= j) ++e;
+    if (std::llround(plant.rows[e][tick]) > j) continue;  // before the emulator's log
+    ++check.rows;
+    if (std::binary_search(on_rig.assumed.begin(), on_rig.assumed.end(), m)) {
+      ++check.assumed;
+      continue;
+    }
+    if (std::abs(on_rig.data.columns[command][m] - plant.rows[e][voltage]) > 0.6e-4) ++check.wrong;
+  }
+  check.skipped = on_rig.skipped;
+  for (const char r : on_rig.received) check.uncompared += r ? 0 : 1;
+  return check;
+}
+
 int skipped_periods(const std::string& emulator_output) {
   std::smatch m;
   return std::regex_search(emulator_output, m, std::regex("skipped periods (\\d+)")) ? std::stoi(m[1]) : -1;
@@ -141,6 +182,12 @@ class RigFitLoop : public RigLoopback {
               << " named a logged command, " << check.wrong << " disagree with the emulator's log" << std::endl;
     EXPECT_GT(check.named, 0.95 * check.frames) << log;  // all but those naming a command sent before the log
     EXPECT_EQ(check.wrong, 0) << log;
+    const RetimedCheck retimed = check_retimed(path("rt.csv"), read_csv(path("plant.csv")));
+    std::cout << log << " on the rig's ticks: " << retimed.rows << " rows, the emulator skipped " << retimed.skipped
+              << " ticks, " << retimed.uncompared << " rows not compared, " << retimed.assumed
+              << " commands assumed, " << retimed.wrong << " commands differ from the emulator's" << std::endl;
+    EXPECT_EQ(retimed.wrong, 0) << log;
+    EXPECT_GT(retimed.rows, 4900) << log;
     std::filesystem::rename(path("rt.csv"), path(log));
     return run;
   }

@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# usage: run_seed.sh BUILD_DIR SEED [WORK_DIR]   (docs/fit.md, "In the loop")
+# One run of the HIL fit pipeline of tests/hwio/rig_fit_loop_test.cc for one noise seed, as the
+# test runs it: rt (the nominal pendulum diagram, --twin, 5 s) against the emulator
+# (tests/hwio/rigs/tlip_fit_plant.yaml with `seed` set), again (three attempts at most) while
+# the emulator skipped more than 5 periods or the host read more than 50 frames twice, then
+# `rigflow fit` of Jm, Kt, B on the rt log. Prints one line:
+#   seed S load L skipped K rereads R z Jm Kt B
+# with z = (estimate - truth) / standard error. The logs stay in WORK_DIR (default
+# /tmp/fit-loop-SEED): rt.csv, plant.csv (the emulator's), fit.out.
+set -euo pipefail
+build=$(cd "$1" && pwd)
+seed=$2
+work=${3:-/tmp/fit-loop-$seed}
+root=$(cd "$(dirname "$0")/../.." && pwd)
+mkdir -p "$work"
+# Ports of this process's own (like the test's private_rig), so runs in parallel do not meet.
+base=$((20000 + ($$ % 20000) * 2))
+sed -e "s/\bport: [0-9]*/port: $base/" -e "s/host_port: [0-9]*/host_port: $((base + 1))/" \
+  "$root/tests/hwio/rigs/tlip_fit_rig.yaml" > "$work/rig.yaml"
+sed -e "s/^  seed: 1$/  seed: $seed/" "$root/tests/hwio/rigs/tlip_fit_plant.yaml" > "$work/plant.yaml"
+
+for attempt in 1 2 3; do
+  rm -f "$work/rt.err"
+  "$build/rigflow" rt "$root/diagrams/tlip_momentum.yaml" --rig "$work/rig.yaml" --duration 5 \
+    --log "$work/rt.csv" --connect-timeout 60 --twin > "$work/rt.out" 2> "$work/rt.err" &
+  rt=$!
+  for _ in $(seq 600); do grep -q "waiting for the rig" "$work/rt.err" 2>/dev/null && break; sleep 0.1; done
+  "$build/rigflow" rig-emulator --rig "$work/rig.yaml" --plant "$work/plant.yaml" --duration 6.5 \
+    --log "$work/plant.csv" > "$work/emulator.out" 2> "$work/emulator.err"
+  status=0
+  wait $rt || status=$?
+  skipped=$(sed -n 's/.*skipped periods \([0-9]*\).*/\1/p' "$work/emulator.out" | head -1)
+  rereads=$(python3 -c "
+import csv, sys
+rows = [r for r in csv.reader(l for l in open(sys.argv[1]) if not l.startswith('#'))]
+c = rows[0].index('rig.sequence')
+print(sum(rows[k][c] == rows[k - 1][c] for k in range(2, len(rows))))" "$work/rt.csv")
+  if [ "$status" = 0 ] && [ "${skipped:-99}" -le 5 ] && [ "$rereads" -le 50 ]; then break; fi
+  echo "seed $seed attempt $attempt: rt exit $status, emulator skipped $skipped, host re-read $rereads; again" >&2
+done
+load=$(cut -d' ' -f1 /proc/loadavg)
+"$build/rigflow" fit "$root/diagrams/tlip_momentum.yaml" --data "$work/rt.csv" --rig "$work/rig.yaml" \
+  --param plant.Jm --param plant.Kt --param plant.B --segment 0.5 --delay 0.002 --decimate 4 \
+  --out "$work/fitted.yaml" > "$work/fit.out"
+awk -v s="$seed" -v l="$load" -v k="$skipped" -v r="$rereads" '
+  /^plant.Jm .*\[/ {a = ($3 - 0.018) / $4}
+  /^plant.Kt .*\[/ {b = ($3 - 2.6874) / $4}
+  /^plant.B .*\[/ {c = ($3 - 0.02) / $4}
+  END {printf "seed %d load %s skipped %s rereads %s z %.2f %.2f %.2f\n", s, l, k, r, a, b, c}' "$work/fit.out"
