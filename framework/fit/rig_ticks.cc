@@ -87,7 +87,7 @@ RigClockLog on_rig_ticks(const FitData& log, const std::vector<int>& sensor_colu
     // Its sensors: a frame whose rig made the frame before it one tick earlier.
     const int f = frame_at[m];
     const bool compared = f >= 0 && (f == 0 || rig_ticks::one_tick_apart(frames[f - 1], frames[f]));
-    if (f > 0 && !compared && frames[f].sequence == frames[f - 1].sequence + 1) ++out.late_frames;
+    if (f > 0 && !compared) ++out.late_frames;
     out.received[m] = compared ? 1 : 0;
     // Its command: the one in force from tick m + 1 on, which the rig applied at its last tick up
     // to m + 1. That tick's frame names it where the host read the frame and, between read

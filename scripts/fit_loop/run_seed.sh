@@ -16,7 +16,7 @@ root=$(cd "$(dirname "$0")/../.." && pwd)
 mkdir -p "$work"
 # Ports of this process's own (like the test's private_rig), so runs in parallel do not meet.
 base=$((20000 + ($$ % 20000) * 2))
-sed -e "s/\bport: [0-9]*/port: $base/" -e "s/host_port: [0-9]*/host_port: $((base + 1))/" \
+sed -e "s/\bport: [0-9][0-9]*/port: $base/" -e "s/host_port: [0-9][0-9]*/host_port: $((base + 1))/" \
   "$root/tests/hwio/rigs/tlip_fit_rig.yaml" > "$work/rig.yaml"
 sed -e "s/^  seed: 1$/  seed: $seed/" "$root/tests/hwio/rigs/tlip_fit_plant.yaml" > "$work/plant.yaml"
 
