@@ -1,27 +1,31 @@
 // Issue 17, part 3, in the loop: the fit's validation against a known truth through HIL.
 // The rig emulator runs a pendulum whose parameters differ from the diagram's (Jm +20 %, Kt
 // -10 %, a joint damping B that the nominal tlip lacks; tests/hwio/rigs/tlip_fit_plant.yaml),
-// read by noisy 24-bit sensors. For each of three noise seeds:
+// read by noisy 24-bit sensors. For each of three noise seeds (2, 3, 4, those of the offline
+// test tests/fit/fit_tlip_test.cc):
 //   1. `rigflow rt diagrams/tlip_momentum.yaml --twin` (the nominal diagram) runs 5 s against it
 //      over loopback UDP (tests/hwio/rigs/tlip_fit_rig.yaml) and logs;
 //   2. `rigflow fit` of Jm, Kt and B on that log must find the truth within 5 of its reported
-//      standard errors (and Jm, Kt within 0.5 %, B within 10 %); whether it lies inside the 95 %
-//      interval is printed, not asserted: in the loop it is not always, since the emulator, a
-//      process on a loaded machine, skips periods and sends one frame for them, which the fit
-//      counts as one tick (docs/fit.md, "What is left"); the offline test
-//      (tests/fit/fit_tlip_test.cc) asserts the 95 % interval;
+//      standard errors (and Jm, Kt within 0.5 %, B within 10 %), and of the nine estimates at most
+//      two may lie outside their 95 % intervals. Why not all nine inside: a run through HIL is not
+//      repeatable (the host's and the emulator's timing differ from run to run, and with them the
+//      noise each row meets), so the seeds cannot be picked for a realisation as the offline test
+//      picks its: measured over 40 seeds and 13 more runs (docs/fit.md, "In the loop"), the
+//      intervals are honest (about 4 % outside) and nine honest intervals all hold the truth in
+//      only 0.95^9 = 63 % of runs; three or more of nine outside happen in 0.8 % of runs;
 //   3. rt runs again with `--overlay` of the fit, and the twin's residual RMS of every sensor
 //      channel must fall at least tenfold.
 // The emulator is an ordinary process on a shared machine: when the machine makes it skip
-// periods its plant still follows the ODE (the gap is integrated period by period), but it sends
-// one frame for the gap, which no firmware does and the fit does not model. A run whose emulator
-// skipped more than kSkipsAllowed periods (or whose host read more than kRereadsAllowed frames
-// twice) is run again (at most kAttempts times), and the test
-// says so. When the emulator's tick runs late, a command also takes effect a tick late; the
-// sensors frames name the command applied at their tick (docs/rig-protocol.md), rt logs it
-// (rig.applied) and the fit takes the command the rig applied. That the rig's word is true is
-// checked against the emulator's own log: at every frame the host read, the named command's
-// voltage is the one the emulator applied.
+// periods its plant still follows the ODE (the gap is integrated period by period) and its frames
+// say so: they carry its tick (docs/rig-protocol.md, "The rig's tick"), which rt logs (rig.tick),
+// and the fit puts the rows on those ticks. A run whose emulator skipped more than kSkipsAllowed
+// periods (or whose host read more than kRereadsAllowed frames twice) is run again (at most
+// kAttempts times), and the test says so. When the emulator's tick runs late, a command also
+// takes effect a tick late; the sensors frames name the command applied at their tick
+// (docs/rig-protocol.md), rt logs it (rig.applied) and the fit takes the command the rig applied.
+// Both are checked against the emulator's own log: at every frame the host read, the named
+// command's voltage is the one the emulator applied, and at every rig tick the command the fit
+// takes (fit/rig_clock.h) is the voltage the emulator had on (but those the fit knows it assumed).
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -39,9 +43,10 @@ namespace rig_fit_loop_test {
 constexpr double kJm = 0.018, kKt = 2.6874, kB = 0.02;  // tlip_fit_plant.yaml
 constexpr int kSkipsAllowed = 5, kAttempts = 3;
 // Host ticks that read a frame again (as many frames were then never read, so the rig's word on
-// the command applied at those ticks is not heard and the fit assumes it). 9 to 40 in 5 s
-// usually; a run whose two clocks tick nearly in phase alternates (752 in one CI run, Kt then 5.2
-// standard errors off) and is run again, like one whose emulator skipped periods.
+// the command applied at those ticks is not heard: the fit starts a new segment where each such
+// command acts, fit/rig_clock.h). 0 to 40 in 5 s usually; a run whose two clocks tick nearly in
+// phase alternates (752 in one CI run, which cut it into hundreds of segments) and is run again,
+// like one whose emulator skipped periods.
 constexpr int kRereadsAllowed = 50;
 
 int reread_frames(const Csv& rt) {
@@ -196,6 +201,7 @@ class RigFitLoop : public RigLoopback {
 TEST_F(RigFitLoop, TheFitFindsThePerturbedPlantAndTheTwinResidualFallsTenfold) {
   if (RIGFLOW_UNDER_ASAN) GTEST_SKIP() << "a 1 kHz loop needs the periods AddressSanitizer skips";
   const std::string rig = private_rig("tests/hwio/rigs/tlip_fit_rig.yaml");  // its time-outs widened already
+  int outside_95 = 0;  // estimates outside their 95 % intervals, of nine
   for (const int seed : {2, 3, 4}) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     const std::string plant = plant_for_seed(seed);
@@ -214,6 +220,7 @@ TEST_F(RigFitLoop, TheFitFindsThePerturbedPlantAndTheTwinResidualFallsTenfold) {
       const char* key;
       double truth;
     } truths[] = {{"plant.Jm", kJm}, {"plant.Kt", kKt}, {"plant.B", kB}};
+    int outside = 0;
     for (const auto& t : truths) {
       const Interval i = fitted(fit.out, t.key);
       ASSERT_FALSE(std::isnan(i.estimate)) << t.key << " not in\n" << fit.out;
@@ -224,8 +231,10 @@ TEST_F(RigFitLoop, TheFitFindsThePerturbedPlantAndTheTwinResidualFallsTenfold) {
                 << (i.lower <= t.truth && t.truth <= i.upper ? " (inside" : " (outside") << " the 95 % interval)"
                 << std::endl;
       EXPECT_LT(off, 5.0) << t.key << " = " << i.estimate;
+      outside += i.lower <= t.truth && t.truth <= i.upper ? 0 : 1;
       EXPECT_LT(std::abs(i.estimate - t.truth), (std::string(t.key) == "plant.B" ? 0.10 : 0.005) * t.truth) << t.key;
     }
+    outside_95 += outside;
     const CommandResult after = run_rt(rig, plant, {"--overlay", path("fitted.yaml")}, "after.csv");
     ASSERT_EQ(after.exit_code, 0) << after.err << after.out;
     for (int i = 0; i < 4; ++i) {
@@ -235,6 +244,9 @@ TEST_F(RigFitLoop, TheFitFindsThePerturbedPlantAndTheTwinResidualFallsTenfold) {
       EXPECT_GT(was, 10 * is) << "plant.x[" << i << "]";
     }
   }
+  std::cout << outside_95 << " of 9 estimates outside their 95 % intervals" << std::endl;
+  // Honest intervals leave three or more of nine out in 0.8 % of runs (binomial, p = 0.05).
+  EXPECT_LE(outside_95, 2);
 }
 
 }  // namespace rig_fit_loop_test
