@@ -51,7 +51,7 @@ struct RigClockLog {
   std::vector<int> assumed;    // rows whose command the log does not name, where it names others
   bool on_ticks = false;       // the rows are the rig's ticks (the log has rig.tick)
   int skipped = 0;             // with rig.tick: rig ticks at which the rig made no frame
-  int late_frames = 0;         // ... and frames of late ticks that covered several periods
+  int late_frames = 0;         // ... and frames read but not compared: of a late tick (or after one)
 };
 
 // `sensor_columns` are the indices of the columns read from the frame; the column
