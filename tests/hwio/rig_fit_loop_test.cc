@@ -10,9 +10,10 @@
 //      two may lie outside their 95 % intervals. Why not all nine inside: a run through HIL is not
 //      repeatable (the host's and the emulator's timing differ from run to run, and with them the
 //      noise each row meets), so the seeds cannot be picked for a realisation as the offline test
-//      picks its: measured over 40 seeds and 13 more runs (docs/fit.md, "In the loop"), the
-//      intervals are honest (about 4 % outside) and nine honest intervals all hold the truth in
-//      only 0.95^9 = 63 % of runs; three or more of nine outside happen in 0.8 % of runs;
+//      picks its: measured over 52 runs of 40 seeds (docs/fit.md, "Coverage, measured"), the
+//      intervals are honest (8 of 156 estimates outside) and nine honest intervals all hold the
+//      truth in only 0.95^9 = 63 % of runs; three or more of nine outside happen in 0.8 % of
+//      runs (about 3 % with these seeds: seed 2's B misses one run in three);
 //   3. rt runs again with `--overlay` of the fit, and the twin's residual RMS of every sensor
 //      channel must fall at least tenfold.
 // The emulator is an ordinary process on a shared machine: when the machine makes it skip
