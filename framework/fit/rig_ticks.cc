@@ -52,6 +52,8 @@ RigClockLog on_rig_ticks(const FitData& log, const std::vector<int>& sensor_colu
   const std::vector<ReadFrame> frames = rig_ticks::read_frames(log, log.column("rig.tick"), sequence_column);
   const long long first = frames.front().tick;
   const int ticks = static_cast<int>(frames.back().tick - first) + 1;
+  if (frames.size() < 2)
+    throw UserError(SourceLocation{log.path, log.lines.back(), 1}, "the rt log read only one sensors frame");
   if (ticks > 100 * rows)
     throw UserError(SourceLocation{log.path, log.lines[frames.back().row], 1},
                     "rig.tick spans " + std::to_string(ticks) + " ticks in " + std::to_string(rows) + " rows");
