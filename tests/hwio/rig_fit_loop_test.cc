@@ -1,32 +1,40 @@
 // Issue 17, part 3, in the loop: the fit's validation against a known truth through HIL.
 // The rig emulator runs a pendulum whose parameters differ from the diagram's (Jm +20 %, Kt
 // -10 %, a joint damping B that the nominal tlip lacks; tests/hwio/rigs/tlip_fit_plant.yaml),
-// read by noisy 24-bit sensors. For each of three noise seeds:
+// read by noisy 24-bit sensors. For each of three noise seeds (2, 3, 4, those of the offline
+// test tests/fit/fit_tlip_test.cc):
 //   1. `rigflow rt diagrams/tlip_momentum.yaml --twin` (the nominal diagram) runs 5 s against it
 //      over loopback UDP (tests/hwio/rigs/tlip_fit_rig.yaml) and logs;
 //   2. `rigflow fit` of Jm, Kt and B on that log must find the truth within 5 of its reported
-//      standard errors (and Jm, Kt within 0.5 %, B within 10 %); whether it lies inside the 95 %
-//      interval is printed, not asserted: in the loop it is not always, since the emulator, a
-//      process on a loaded machine, skips periods and sends one frame for them, which the fit
-//      counts as one tick (docs/fit.md, "What is left"); the offline test
-//      (tests/fit/fit_tlip_test.cc) asserts the 95 % interval;
+//      standard errors (and Jm, Kt within 0.5 %, B within 10 %), and of the nine estimates at most
+//      two may lie outside their 95 % intervals. Why not all nine inside: a run through HIL is not
+//      repeatable (the host's and the emulator's timing differ from run to run, and with them the
+//      noise each row meets), so the seeds cannot be picked for a realisation as the offline test
+//      picks its: measured over 52 runs of 40 seeds (docs/fit.md, "Coverage, measured"), the
+//      intervals are honest (8 of 156 estimates outside) and nine honest intervals all hold the
+//      truth in only 0.95^9 = 63 % of runs; three or more of nine outside happen in 0.8 % of
+//      runs (about 3 % with these seeds: seed 2's B misses one run in three);
 //   3. rt runs again with `--overlay` of the fit, and the twin's residual RMS of every sensor
 //      channel must fall at least tenfold.
 // The emulator is an ordinary process on a shared machine: when the machine makes it skip
-// periods its plant still follows the ODE (the gap is integrated period by period), but it sends
-// one frame for the gap, which no firmware does and the fit does not model. A run whose emulator
-// skipped more than kSkipsAllowed periods (or whose host read more than kRereadsAllowed frames
-// twice) is run again (at most kAttempts times), and the test
-// says so. When the emulator's tick runs late, a command also takes effect a tick late; the
-// sensors frames name the command applied at their tick (docs/rig-protocol.md), rt logs it
-// (rig.applied) and the fit takes the command the rig applied. That the rig's word is true is
-// checked against the emulator's own log: at every frame the host read, the named command's
-// voltage is the one the emulator applied.
+// periods its plant still follows the ODE (the gap is integrated period by period) and its frames
+// say so: they carry its tick (docs/rig-protocol.md, "The rig's tick"), which rt logs (rig.tick),
+// and the fit puts the rows on those ticks. A run whose emulator skipped more than kSkipsAllowed
+// periods (or whose host read more than kRereadsAllowed frames twice) is run again (at most
+// kAttempts times), and the test says so. When the emulator's tick runs late, a command also
+// takes effect a tick late; the sensors frames name the command applied at their tick
+// (docs/rig-protocol.md), rt logs it (rig.applied) and the fit takes the command the rig applied.
+// Both are checked against the emulator's own log: at every frame the host read, the named
+// command's voltage is the one the emulator applied, and at every rig tick the command the fit
+// takes (fit/rig_clock.h) is the voltage the emulator had on (but those the fit knows it assumed).
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <regex>
 #include <string>
 
+#include "framework/fit/fit_data.h"
+#include "framework/fit/rig_clock.h"
 #include "tests/hwio/loopback_support.h"
 #include "tests/support/sanitizers.h"
 
@@ -36,9 +44,10 @@ namespace rig_fit_loop_test {
 constexpr double kJm = 0.018, kKt = 2.6874, kB = 0.02;  // tlip_fit_plant.yaml
 constexpr int kSkipsAllowed = 5, kAttempts = 3;
 // Host ticks that read a frame again (as many frames were then never read, so the rig's word on
-// the command applied at those ticks is not heard and the fit assumes it). 9 to 40 in 5 s
-// usually; a run whose two clocks tick nearly in phase alternates (752 in one CI run, Kt then 5.2
-// standard errors off) and is run again, like one whose emulator skipped periods.
+// the command applied at those ticks is not heard: the fit starts a new segment where each such
+// command acts, fit/rig_clock.h). 0 to 40 in 5 s usually; a run whose two clocks tick nearly in
+// phase alternates (752 in one CI run, which cut it into hundreds of segments) and is run again,
+// like one whose emulator skipped periods.
 constexpr int kRereadsAllowed = 50;
 
 int reread_frames(const Csv& rt) {
@@ -108,6 +117,44 @@ AppliedCheck check_applied(const Csv& rt, const Csv& plant) {
   return check;
 }
 
+// The fit's re-timed commands against the emulator's own log: row m of the rt log on the rig's
+// ticks (fit/rig_clock.h, rig.tick) takes the command in force from rig tick m + 1, which is the
+// voltage the emulator applied at its last computed tick up to m + 1 (a skipped tick holds it).
+// Counts the rows where they differ, apart from those whose command the fit knows it assumed.
+struct RetimedCheck {
+  int rows = 0, assumed = 0, wrong = 0, skipped = 0, uncompared = 0;
+};
+
+RetimedCheck check_retimed(const std::string& rt_path, const Csv& plant) {
+  RetimedCheck check;
+  const fit::FitData log = fit::read_fit_data(rt_path);
+  std::vector<int> sensors;
+  for (int i = 0; i < 4; ++i) sensors.push_back(log.column("rig.sensor.plant.x[" + std::to_string(i) + "]"));
+  const fit::RigClockLog on_rig = fit::on_rig_clock(log, sensors, 1e-3);
+  const int tick = plant.column("tick"), voltage = plant.column("firmware.applied.plant.V[0]"),
+            first_tick = log.column("rig.tick"), command = log.column("rig.command.plant.V[0]");
+  if (!on_rig.on_ticks || tick < 0 || voltage < 0 || first_tick < 0 || command < 0) {
+    ADD_FAILURE() << "not on the rig's ticks, or a column is missing";
+    return check;
+  }
+  const long long first = std::llround(log.columns[first_tick][0]);
+  std::size_t e = 0;
+  for (int m = 0; m + 1 < on_rig.data.rows(); ++m) {
+    const long long j = first + m + 1;
+    while (e + 1 < plant.rows.size() && std::llround(plant.rows[e + 1][tick]) <= j) ++e;
+    if (std::llround(plant.rows[e][tick]) > j) continue;  // before the emulator's log
+    ++check.rows;
+    if (std::binary_search(on_rig.assumed.begin(), on_rig.assumed.end(), m)) {
+      ++check.assumed;
+      continue;
+    }
+    if (std::abs(on_rig.data.columns[command][m] - plant.rows[e][voltage]) > 0.6e-4) ++check.wrong;
+  }
+  check.skipped = on_rig.skipped;
+  for (const char r : on_rig.received) check.uncompared += r ? 0 : 1;
+  return check;
+}
+
 int skipped_periods(const std::string& emulator_output) {
   std::smatch m;
   return std::regex_search(emulator_output, m, std::regex("skipped periods (\\d+)")) ? std::stoi(m[1]) : -1;
@@ -141,6 +188,12 @@ class RigFitLoop : public RigLoopback {
               << " named a logged command, " << check.wrong << " disagree with the emulator's log" << std::endl;
     EXPECT_GT(check.named, 0.95 * check.frames) << log;  // all but those naming a command sent before the log
     EXPECT_EQ(check.wrong, 0) << log;
+    const RetimedCheck retimed = check_retimed(path("rt.csv"), read_csv(path("plant.csv")));
+    std::cout << log << " on the rig's ticks: " << retimed.rows << " rows, the emulator skipped " << retimed.skipped
+              << " ticks, " << retimed.uncompared << " rows not compared, " << retimed.assumed
+              << " commands assumed, " << retimed.wrong << " commands differ from the emulator's" << std::endl;
+    EXPECT_EQ(retimed.wrong, 0) << log;
+    EXPECT_GT(retimed.rows, 4900) << log;
     std::filesystem::rename(path("rt.csv"), path(log));
     return run;
   }
@@ -149,6 +202,7 @@ class RigFitLoop : public RigLoopback {
 TEST_F(RigFitLoop, TheFitFindsThePerturbedPlantAndTheTwinResidualFallsTenfold) {
   if (RIGFLOW_UNDER_ASAN) GTEST_SKIP() << "a 1 kHz loop needs the periods AddressSanitizer skips";
   const std::string rig = private_rig("tests/hwio/rigs/tlip_fit_rig.yaml");  // its time-outs widened already
+  int outside_95 = 0;  // estimates outside their 95 % intervals, of nine
   for (const int seed : {2, 3, 4}) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     const std::string plant = plant_for_seed(seed);
@@ -167,6 +221,7 @@ TEST_F(RigFitLoop, TheFitFindsThePerturbedPlantAndTheTwinResidualFallsTenfold) {
       const char* key;
       double truth;
     } truths[] = {{"plant.Jm", kJm}, {"plant.Kt", kKt}, {"plant.B", kB}};
+    int outside = 0;
     for (const auto& t : truths) {
       const Interval i = fitted(fit.out, t.key);
       ASSERT_FALSE(std::isnan(i.estimate)) << t.key << " not in\n" << fit.out;
@@ -177,8 +232,10 @@ TEST_F(RigFitLoop, TheFitFindsThePerturbedPlantAndTheTwinResidualFallsTenfold) {
                 << (i.lower <= t.truth && t.truth <= i.upper ? " (inside" : " (outside") << " the 95 % interval)"
                 << std::endl;
       EXPECT_LT(off, 5.0) << t.key << " = " << i.estimate;
+      outside += i.lower <= t.truth && t.truth <= i.upper ? 0 : 1;
       EXPECT_LT(std::abs(i.estimate - t.truth), (std::string(t.key) == "plant.B" ? 0.10 : 0.005) * t.truth) << t.key;
     }
+    outside_95 += outside;
     const CommandResult after = run_rt(rig, plant, {"--overlay", path("fitted.yaml")}, "after.csv");
     ASSERT_EQ(after.exit_code, 0) << after.err << after.out;
     for (int i = 0; i < 4; ++i) {
@@ -188,6 +245,9 @@ TEST_F(RigFitLoop, TheFitFindsThePerturbedPlantAndTheTwinResidualFallsTenfold) {
       EXPECT_GT(was, 10 * is) << "plant.x[" << i << "]";
     }
   }
+  std::cout << outside_95 << " of 9 estimates outside their 95 % intervals" << std::endl;
+  // Honest intervals leave three or more of nine out in 0.8 % of runs (binomial, p = 0.05).
+  EXPECT_LE(outside_95, 2);
 }
 
 }  // namespace rig_fit_loop_test
