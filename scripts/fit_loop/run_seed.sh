@@ -5,8 +5,9 @@
 # (tests/hwio/rigs/tlip_fit_plant.yaml with `seed` set), again (three attempts at most) while
 # the emulator skipped more than 5 periods or the host read more than 50 frames twice, then
 # `rigflow fit` of Jm, Kt, B on the rt log. Prints one line:
-#   seed S load L skipped K rereads R z Jm Kt B
-# with z = (estimate - truth) / standard error. The logs stay in WORK_DIR (default
+#   seed S load L skipped K rereads R z Jm Kt B d2 D
+# with z = (estimate - truth) / standard error and D = z' C^-1 z (C the fit's correlation
+# matrix). The logs stay in WORK_DIR (default
 # /tmp/fit-loop-SEED): rt.csv, plant.csv (the emulator's), fit.out.
 set -euo pipefail
 build=$(cd "$1" && pwd)
@@ -43,8 +44,26 @@ load=$(cut -d' ' -f1 /proc/loadavg)
 "$build/rigflow" fit "$root/diagrams/tlip_momentum.yaml" --data "$work/rt.csv" --rig "$work/rig.yaml" \
   --param plant.Jm --param plant.Kt --param plant.B --segment 0.5 --delay 0.002 --decimate 4 \
   --out "$work/fitted.yaml" > "$work/fit.out"
-awk -v s="$seed" -v l="$load" -v k="$skipped" -v r="$rereads" '
-  /^plant.Jm .*\[/ {a = ($3 - 0.018) / $4}
-  /^plant.Kt .*\[/ {b = ($3 - 2.6874) / $4}
-  /^plant.B .*\[/ {c = ($3 - 0.02) / $4}
-  END {printf "seed %d load %s skipped %s rereads %s z %.2f %.2f %.2f\n", s, l, k, r, a, b, c}' "$work/fit.out"
+python3 - "$work/fit.out" "$seed" "$load" "$skipped" "$rereads" <<'PY'
+import re, sys
+report, seed, load, skipped, rereads = sys.argv[1:]
+text = open(report).read()
+truth = {"plant.Jm": 0.018, "plant.Kt": 2.6874, "plant.B": 0.02}
+z = []
+for key, value in truth.items():
+    m = re.search(r"^" + re.escape(key) + r" +\S+ +(\S+) +(\S+) +\[", text, re.M)
+    z.append((float(m.group(1)) - value) / float(m.group(2)))
+rows = re.search(r"correlation: *\n.*\n(.*)\n(.*)\n(.*)\n", text).groups()
+c = [[float(x) for x in row.split()[1:4]] for row in rows]
+# d^2 = z' C^-1 z by Gaussian elimination on [C | z] (C symmetric positive definite, 3 x 3).
+a = [c[i][:] + [z[i]] for i in range(3)]
+for i in range(3):
+    for j in range(i + 1, 3):
+        f = a[j][i] / a[i][i]
+        a[j] = [a[j][k] - f * a[i][k] for k in range(4)]
+y = [0.0] * 3
+for i in (2, 1, 0):
+    y[i] = (a[i][3] - sum(a[i][k] * y[k] for k in range(i + 1, 3))) / a[i][i]
+d2 = sum(z[i] * y[i] for i in range(3))
+print("seed %s load %s skipped %s rereads %s z %.2f %.2f %.2f d2 %.2f" % (seed, load, skipped, rereads, *z, d2))
+PY

@@ -6,14 +6,16 @@
 //   1. `rigflow rt diagrams/tlip_momentum.yaml --twin` (the nominal diagram) runs 5 s against it
 //      over loopback UDP (tests/hwio/rigs/tlip_fit_rig.yaml) and logs;
 //   2. `rigflow fit` of Jm, Kt and B on that log must find the truth within 5 of its reported
-//      standard errors (and Jm, Kt within 0.5 %, B within 10 %), and of the nine estimates at most
-//      two may lie outside their 95 % intervals. Why not all nine inside: a run through HIL is not
-//      repeatable (the host's and the emulator's timing differ from run to run, and with them the
-//      noise each row meets), so the seeds cannot be picked for a realisation as the offline test
-//      picks its: measured over 52 runs of 40 seeds (docs/fit.md, "Coverage, measured"), the
-//      intervals are honest (8 of 156 estimates outside) and nine honest intervals all hold the
-//      truth in only 0.95^9 = 63 % of runs; three or more of nine outside happen in 0.8 % of
-//      runs (about 3 % with these seeds: seed 2's B misses one run in three);
+//      standard errors (and Jm, Kt within 0.5 %, B within 10 %), and the three seeds' estimates
+//      together must lie inside their joint 99.9 % confidence region: the sum over the seeds of
+//      d^2 = z' C^-1 z (z the errors in standard errors, C the fit's correlation matrix) is
+//      chi-squared with 9 degrees of freedom for honest intervals, and at most 27.88, its 99.9 %
+//      quantile. Whether each truth lies inside its own 95 % interval is printed, not asserted:
+//      a run through HIL is not repeatable (the host's and the emulator's timing differ from run
+//      to run, and with them the noise each row meets), so the seeds cannot be picked for a
+//      realisation as the offline test picks its, and nine honest intervals all hold the truth
+//      in only 0.95^9 = 63 % of runs. Measured over 52 runs of 40 seeds (docs/fit.md, "Coverage,
+//      measured"), 8 of 156 estimates lay outside their 95 % intervals: honest intervals;
 //   3. rt runs again with `--overlay` of the fit, and the twin's residual RMS of every sensor
 //      channel must fall at least tenfold.
 // The emulator is an ordinary process on a shared machine: when the machine makes it skip
@@ -32,6 +34,8 @@
 #include <map>
 #include <regex>
 #include <string>
+
+#include <Eigen/Dense>
 
 #include "framework/fit/fit_data.h"
 #include "framework/fit/rig_clock.h"
@@ -61,6 +65,23 @@ int reread_frames(const Csv& rt) {
 struct Interval {
   double estimate = NAN, lower = NAN, upper = NAN;
 };
+
+// The 99.9 % quantile of the chi-squared distribution with 9 degrees of freedom (three seeds
+// of three parameters); a table value (e.g. scipy.stats.chi2.ppf(0.999, 9) = 27.877).
+constexpr double kChiSquared9At999 = 27.877;
+
+// The fit's correlation matrix of Jm, Kt, B from its report ("correlation:", a header line,
+// then one row per parameter); empty if absent.
+Eigen::Matrix3d correlation(const std::string& report) {
+  std::smatch m;
+  const std::string number = " +(-?[0-9.]+)";
+  const std::string row = number + number + number + " *\\n";  // the columns are padded
+  const std::regex block("correlation: *\\n[^\\n]*\\nplant\\.Jm" + row + "plant\\.Kt" + row + "plant\\.B" + row);
+  Eigen::Matrix3d c = Eigen::Matrix3d::Constant(NAN);
+  if (!std::regex_search(report, m, block)) return c;
+  for (int i = 0; i < 9; ++i) c(i / 3, i % 3) = std::stod(m[i + 1]);
+  return c;
+}
 
 // "plant.Jm  0.015  0.0180110  1.18e-05  [0.01798796, 0.01803416]" from the fit's report.
 Interval fitted(const std::string& report, const std::string& key) {
@@ -202,7 +223,8 @@ class RigFitLoop : public RigLoopback {
 TEST_F(RigFitLoop, TheFitFindsThePerturbedPlantAndTheTwinResidualFallsTenfold) {
   if (RIGFLOW_UNDER_ASAN) GTEST_SKIP() << "a 1 kHz loop needs the periods AddressSanitizer skips";
   const std::string rig = private_rig("tests/hwio/rigs/tlip_fit_rig.yaml");  // its time-outs widened already
-  int outside_95 = 0;  // estimates outside their 95 % intervals, of nine
+  int outside_95 = 0;         // estimates outside their 95 % intervals, of nine
+  double chi_squared = 0;     // the seeds' d^2 summed
   for (const int seed : {2, 3, 4}) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     const std::string plant = plant_for_seed(seed);
@@ -222,6 +244,7 @@ TEST_F(RigFitLoop, TheFitFindsThePerturbedPlantAndTheTwinResidualFallsTenfold) {
       double truth;
     } truths[] = {{"plant.Jm", kJm}, {"plant.Kt", kKt}, {"plant.B", kB}};
     int outside = 0;
+    Eigen::Vector3d z;
     for (const auto& t : truths) {
       const Interval i = fitted(fit.out, t.key);
       ASSERT_FALSE(std::isnan(i.estimate)) << t.key << " not in\n" << fit.out;
@@ -232,10 +255,16 @@ TEST_F(RigFitLoop, TheFitFindsThePerturbedPlantAndTheTwinResidualFallsTenfold) {
                 << (i.lower <= t.truth && t.truth <= i.upper ? " (inside" : " (outside") << " the 95 % interval)"
                 << std::endl;
       EXPECT_LT(off, 5.0) << t.key << " = " << i.estimate;
+      z[static_cast<int>(&t - truths)] = (i.estimate - t.truth) / standard_error;  // t is truths[that]
       outside += i.lower <= t.truth && t.truth <= i.upper ? 0 : 1;
       EXPECT_LT(std::abs(i.estimate - t.truth), (std::string(t.key) == "plant.B" ? 0.10 : 0.005) * t.truth) << t.key;
     }
     outside_95 += outside;
+    const Eigen::Matrix3d c = correlation(fit.out);
+    ASSERT_TRUE(c.allFinite()) << "no correlation matrix in\n" << fit.out;
+    const double d2 = z.dot(c.ldlt().solve(z));
+    std::cout << "seed " << seed << ": d^2 = z' C^-1 z = " << d2 << " (chi-squared, 3 degrees of freedom)" << std::endl;
+    chi_squared += d2;
     const CommandResult after = run_rt(rig, plant, {"--overlay", path("fitted.yaml")}, "after.csv");
     ASSERT_EQ(after.exit_code, 0) << after.err << after.out;
     for (int i = 0; i < 4; ++i) {
@@ -245,9 +274,10 @@ TEST_F(RigFitLoop, TheFitFindsThePerturbedPlantAndTheTwinResidualFallsTenfold) {
       EXPECT_GT(was, 10 * is) << "plant.x[" << i << "]";
     }
   }
-  std::cout << outside_95 << " of 9 estimates outside their 95 % intervals" << std::endl;
-  // Honest intervals leave three or more of nine out in 0.8 % of runs (binomial, p = 0.05).
-  EXPECT_LE(outside_95, 2);
+  std::cout << outside_95 << " of 9 estimates outside their 95 % intervals; the seeds' d^2 sum to " << chi_squared
+            << " (at most " << kChiSquared9At999 << ")" << std::endl;
+  // Honest standard errors and correlations exceed it in 0.1 % of runs.
+  EXPECT_LE(chi_squared, kChiSquared9At999);
 }
 
 }  // namespace rig_fit_loop_test
