@@ -58,17 +58,7 @@ TEST(AppliedCommand, AFrameWithoutTheFlagSaysNothingAndAFullFrameHasNoRoom) {
   EXPECT_EQ(frame.flags & flags::kAppliedCommand, 0);
 }
 
-constexpr const char* kRig = R"(rigflow_rig: 1
-transport: {type: udp, port: 1, host_port: 2}
-period: 1 ms
-replaces: [plant]
-sensors:
-  - {channel: 0, port: "plant.x[0]", scale: 1e-6}
-actuators:
-  - {channel: 0, port: plant.V, scale: 1e-4, limits: [-12, 12], safe: 0}
-watchdog: 100 ms
-sensor_timeout: 50 ms
-)";
+const std::string kRig = pipe_rig_text("1 ms", "100 ms");
 
 void send_command(Transport& end, std::uint16_t sequence, std::int32_t value) {
   Frame frame;

@@ -46,18 +46,7 @@ void send(Transport& end, FrameType type, std::uint16_t sequence, std::uint8_t f
   end.send(bytes, encode(frame, bytes));
 }
 
-constexpr const char* kRig = R"(rigflow_rig: 1
-transport: {type: udp, port: 1, host_port: 2}
-period: 1 ms
-replaces: [plant]
-sensors:
-  - {channel: 0, port: "plant.x[0]", scale: 1e-6}
-actuators:
-  - {channel: 0, port: plant.V, scale: 1e-4, limits: [-12, 12], safe: 0}
-watchdog: 100 ms
-heartbeat: 20 ms
-sensor_timeout: 50 ms
-)";
+const std::string kRig = pipe_rig_text("1 ms", "100 ms", "heartbeat: 20 ms\n");
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -1,5 +1,6 @@
 // Two ends of a lossless datagram pipe in memory: the host's and the firmware's Transport, for
-// tests that run both sides of the rig link tick by tick in one process.
+// tests that run both sides of the rig link tick by tick in one process; and the rig file those
+// tests share.
 #pragma once
 
 #include <algorithm>
@@ -41,5 +42,22 @@ class PipeEnd : public Transport {
   Pipe& pipe_;
   bool host_;
 };
+
+// A rig file replacing `plant` (diagrams/rigs/tlip_plant.yaml's pendulum) with one sensor,
+// plant.x[0] in 1e-6 rad counts, and one actuator, plant.V in 1e-4 V counts; `settings` are
+// YAML lines added at the end (e.g. "heartbeat: 20 ms\n"). The transport is never opened.
+inline std::string pipe_rig_text(const std::string& period, const std::string& watchdog,
+                                 const std::string& settings = "") {
+  return "rigflow_rig: 1\n"
+         "transport: {type: udp, port: 1, host_port: 2}\n"
+         "period: " + period + "\n"
+         "replaces: [plant]\n"
+         "sensors:\n"
+         "  - {channel: 0, port: \"plant.x[0]\", scale: 1e-6}\n"
+         "actuators:\n"
+         "  - {channel: 0, port: plant.V, scale: 1e-4, limits: [-12, 12], safe: 0}\n"
+         "watchdog: " + watchdog + "\n"
+         "sensor_timeout: 50 ms\n" + settings;
+}
 
 }  // namespace rigflow::hwio

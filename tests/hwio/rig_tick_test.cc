@@ -80,17 +80,7 @@ TEST(RigTick, AFrameWithoutTheFlagHasNoTickAndTheTickComesBeforeTheAppliedComman
   EXPECT_EQ(rig_tick(full), -1);
 }
 
-constexpr const char* kRig = R"(rigflow_rig: 1
-transport: {type: udp, port: 1, host_port: 2}
-period: 2 ms
-replaces: [plant]
-sensors:
-  - {channel: 0, port: "plant.x[0]", scale: 1e-6}
-actuators:
-  - {channel: 0, port: plant.V, scale: 1e-4, limits: [-12, 12], safe: 0}
-watchdog: 1 s
-sensor_timeout: 50 ms
-)";
+const std::string kRig = pipe_rig_text("2 ms", "1 s");
 
 // The firmware, its read stalling 2.5 periods at the ticks given: the executor's next tick then
 // comes three periods later (two skipped), as when the machine delays the emulator.
