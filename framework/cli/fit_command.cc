@@ -66,7 +66,7 @@ void apply_bounds(const std::vector<std::string>& bounds, std::vector<fit::FitPa
 
 // Each rt log re-timed on the rig's ticks (fit/rig_clock.h), unless --clock host; by default
 // only a log with the column rig.sequence. The experiments then point into `retimed`.
-void use_rig_clock(const std::string& clock, const std::string& rig_option, const std::vector<fit::FitData>& data,
+void use_rig_clock(const std::string& clock, RtLogRigs& rigs, const std::vector<fit::FitData>& data,
                    std::vector<fit::Experiment>& experiments, std::deque<fit::RigClockLog>& retimed) {
   for (std::size_t e = 0; e < data.size(); ++e) {
     if (!data[e].is_rt_log() || clock == "host") continue;
@@ -74,7 +74,7 @@ void use_rig_clock(const std::string& clock, const std::string& rig_option, cons
     std::vector<int> sensor_columns;
     for (const auto& out : experiments[e].outputs) sensor_columns.push_back(out.column);
     // The rig's own tick: the host's rows are fewer where it skipped periods.
-    const double period = hwio::load_rig_file(rt_log_rig(data[e], rig_option)).period;
+    const double period = rigs.of(data[e]).period;
     retimed.push_back(fit::on_rig_clock(data[e], sensor_columns, period));
     experiments[e].data = &retimed.back().data;
     experiments[e].compared = retimed.back().received;
@@ -117,9 +117,10 @@ int run_fit_command(const FitOptions& o) {
   }
   std::vector<fit::FitData> data;
   for (const auto& path : o.data) data.push_back(fit::read_fit_data(path));
+  RtLogRigs rigs(o.experiments.rig);
   if (o.inputs == "replay")
-    for (auto& d : data) replay_commands(o.diagram, o.experiments.rig, d);
-  const std::string replaced = rig_model_block(data, o.experiments);
+    for (auto& d : data) replay_commands(o.diagram, rigs, d);
+  const std::string replaced = rig_model_block(data, rigs);
   if (!replaced.empty() && replaced != block)
     throw UserError("--param " + o.params.front() + ": the rt logs' rig replaces '" + replaced +
                     "', the block the fit simulates; fit parameters of '" + replaced + "'");
@@ -132,9 +133,9 @@ int run_fit_command(const FitOptions& o) {
   }
   apply_bounds(o.bounds, params);
   std::vector<fit::Experiment> experiments;
-  for (const auto& d : data) experiments.push_back(make_experiment(d, model, diagram, o.experiments));
+  for (const auto& d : data) experiments.push_back(make_experiment(d, model, diagram, o.experiments, rigs));
   std::deque<fit::RigClockLog> on_rig_clock;  // a deque: the experiments point into it
-  use_rig_clock(o.clock, o.experiments.rig, data, experiments, on_rig_clock);
+  use_rig_clock(o.clock, rigs, data, experiments, on_rig_clock);
   fit::FitProblem problem(model, params, experiments, o.settings);
   constexpr double kMaxJacobianEntries = 4e7;  // 320 MB of doubles
   if (static_cast<double>(problem.num_residuals()) * problem.num_unknowns() > kMaxJacobianEntries)

@@ -31,15 +31,20 @@ std::string present_column(const fit::FitData& data, const std::string& name) {
 
 }  // namespace
 
-std::string rt_log_rig(const fit::FitData& data, const std::string& rig_option) {
-  if (!rig_option.empty()) return rig_option;
-  const auto found = data.meta.find("rig");
-  if (found == data.meta.end())
-    throw UserError(SourceLocation{data.path, 1, 1}, "the rt log has no '# rig:' line; name the rig file with --rig");
-  return found->second;
+const hwio::RigSpec& RtLogRigs::of(const fit::FitData& log) {
+  std::string path = option_;
+  if (path.empty()) {
+    const auto found = log.meta.find("rig");
+    if (found == log.meta.end())
+      throw UserError(SourceLocation{log.path, 1, 1}, "the rt log has no '# rig:' line; name the rig file with --rig");
+    path = found->second;
+  }
+  auto known = read_.find(path);
+  if (known == read_.end()) known = read_.emplace(path, hwio::load_rig_file(path)).first;
+  return known->second;
 }
 
-std::string rig_model_block(const std::vector<fit::FitData>& data, const ExperimentOptions& options) {
+std::string rig_model_block(const std::vector<fit::FitData>& data, RtLogRigs& rigs) {
   const fit::FitData& first = data.front();
   for (const auto& d : data) {
     if (d.is_rt_log() != first.is_rt_log())
@@ -68,7 +73,7 @@ std::string rig_model_block(const std::vector<fit::FitData>& data, const Experim
     }
   }
   if (!first.is_rt_log()) return "";
-  const hwio::RigSpec rig = hwio::load_rig_file(rt_log_rig(first, options.rig));
+  const hwio::RigSpec& rig = rigs.of(first);
   if (rig.replaces.size() != 1)
     throw UserError(SourceLocation{rig.file, 0, 0}, "the rig replaces " + std::to_string(rig.replaces.size()) +
                                                         " blocks; rigflow fit models one replaced block");
@@ -76,7 +81,7 @@ std::string rig_model_block(const std::vector<fit::FitData>& data, const Experim
 }
 
 fit::Experiment make_experiment(const fit::FitData& data, const fit::ModelBlock& model, const Diagram& diagram,
-                                const ExperimentOptions& options) {
+                                const ExperimentOptions& options, RtLogRigs& rigs) {
   fit::Experiment x;
   x.data = &data;
   x.hold = options.hold.empty() ? data.is_rt_log() : options.hold == "zoh";
@@ -103,7 +108,7 @@ fit::Experiment make_experiment(const fit::FitData& data, const fit::ModelBlock&
                  "--output " + text);
   }
   if (data.is_rt_log()) {
-    const hwio::RigSpec rig = hwio::load_rig_file(rt_log_rig(data, options.rig));
+    const hwio::RigSpec& rig = rigs.of(data);
     for (const auto& a : rig.actuators) {
       if (a.block != model.name()) continue;
       for (const auto& e : model.inputs(a.block + "." + a.port))

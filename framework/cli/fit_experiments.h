@@ -7,11 +7,14 @@
 //     unless --hold; every logged output of the block is compared (or those of --output).
 #pragma once
 
+#include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "framework/diagram.h"
 #include "framework/fit/fit_problem.h"
+#include "hwio/rig_file.h"
 
 namespace rigflow::cli {
 
@@ -21,15 +24,24 @@ struct ExperimentOptions {
   std::string rig;                           // overrides the rt logs' `# rig:`
 };
 
-// The rig file of an rt log: `rig_option` (--rig) if given, else the one its `# rig:` line names.
-// UserError when it names none.
-std::string rt_log_rig(const fit::FitData& data, const std::string& rig_option);
+// The rig files of the rt logs, each read once: the one --rig names (`rig_option`) if given,
+// else the one each log's `# rig:` line names.
+class RtLogRigs {
+ public:
+  explicit RtLogRigs(std::string rig_option) : option_(std::move(rig_option)) {}
+  // The rig of `log`; UserError when neither --rig nor the log names one, or the file is wrong.
+  const hwio::RigSpec& of(const fit::FitData& log);
+
+ private:
+  std::string option_;
+  std::map<std::string, hwio::RigSpec> read_;  // by path
+};
 
 // The block the rig file of the rt logs replaces (its only one), or "" for results files.
 // Checks that every file is of the same kind and the same diagram.
-std::string rig_model_block(const std::vector<fit::FitData>& data, const ExperimentOptions& options);
+std::string rig_model_block(const std::vector<fit::FitData>& data, RtLogRigs& rigs);
 
 fit::Experiment make_experiment(const fit::FitData& data, const fit::ModelBlock& model, const Diagram& diagram,
-                                const ExperimentOptions& options);
+                                const ExperimentOptions& options, RtLogRigs& rigs);
 
 }  // namespace rigflow::cli

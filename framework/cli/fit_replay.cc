@@ -2,13 +2,12 @@
 
 #include <cstdlib>
 
-#include "framework/cli/fit_experiments.h"
 #include "framework/cli/replay_io.h"
 #include "framework/cli/rig_common.h"
 
 namespace rigflow::cli {
 
-void replay_commands(const std::string& diagram, const std::string& rig_file, fit::FitData& data) {
+void replay_commands(const std::string& diagram, RtLogRigs& rigs, fit::FitData& data) {
   if (!data.is_rt_log())
     throw UserError(SourceLocation{data.path, 1, 1}, "--inputs replay needs an rt log (rigflow rt --log), not a results file");
   RtLog log;
@@ -24,7 +23,7 @@ void replay_commands(const std::string& diagram, const std::string& rig_file, fi
   const auto period_line = data.meta.find("period");
   const double period = period_line == data.meta.end() ? 0 : std::strtod(period_line->second.c_str(), nullptr);
   if (!(period > 0)) throw UserError(SourceLocation{data.path, 1, 1}, "the rt log has no positive '# period:' line");
-  const hwio::RigSpec rig = hwio::load_rig_file(rt_log_rig(data, rig_file));
+  const hwio::RigSpec& rig = rigs.of(data);
   auto compiled = compile_for_rig(diagram, rig);
   realtime::RealtimeOptions options = realtime_options(rig, period, 0, -1, /*no_realtime=*/true);
   options.time_blocks = false;

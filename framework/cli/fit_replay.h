@@ -5,12 +5,13 @@
 
 #include <string>
 
+#include "framework/cli/fit_experiments.h"
 #include "framework/fit/fit_data.h"
 
 namespace rigflow::cli {
 
 // Replaces the log's `rig.command.*` columns with the replayed commands; rows after a tick whose
-// inputs the rig run lost are dropped. `rig`: the rig file ("" : the one the log names).
-void replay_commands(const std::string& diagram, const std::string& rig, fit::FitData& data);
+// inputs the rig run lost are dropped. `rigs`: where the log's rig file is read.
+void replay_commands(const std::string& diagram, RtLogRigs& rigs, fit::FitData& data);
 
 }  // namespace rigflow::cli

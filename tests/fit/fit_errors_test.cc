@@ -100,6 +100,20 @@ TEST(FitErrors, ALogWithoutASignalTheFitNeeds) {
   std::filesystem::remove(rt);
 }
 
+// An rt log is fitted through its rig file: the one its `# rig:` line names, or --rig.
+TEST(FitErrors, AnRtLogWithoutItsRigFileNeedsRig) {
+  const std::string rt = temp("no-rig.csv");
+  write(rt, "# rigflow-rt-log: 1\n# diagram: " + kDiagram + "\n# period: 0.001\n"
+            "tick,t,rig.sensor.plant.x[0],rig.sensor.plant.x[1],rig.sensor.plant.x[3],rig.command.plant.V[0]\n"
+            "0,0,0.1,0,0,0\n1,0.001,0.1,0,0,0\n");
+  expect_error(fit("--data " + rt + " --param plant.Jm"),
+               rt + ":1:1: error: the rt log has no '# rig:' line; name the rig file with --rig");
+  // With --rig the rig file is read, and the fit goes on to the log's missing sensor column.
+  expect_error(fit("--data " + rt + " --param plant.Jm --rig " + source_path("diagrams/rigs/tlip_udp.yaml")),
+               rt + ":4:1: error: the log has no column 'rig.sensor.plant.x[2]', which the fit needs for the sensor plant.x[2]");
+  std::filesystem::remove(rt);
+}
+
 TEST(FitErrors, LogsOfDifferentDiagrams) {
   const std::string a = temp("a.csv"), b = temp("b.csv");
   const std::string rows = "tick,t,rig.sensor.plant.x[0],rig.sensor.plant.x[1],rig.sensor.plant.x[2],rig.sensor.plant.x[3],"
