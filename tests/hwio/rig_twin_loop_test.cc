@@ -10,6 +10,7 @@
 #include <string>
 
 #include "tests/hwio/loopback_support.h"
+#include "tests/support/sanitizers.h"
 
 namespace rigflow::testing {
 namespace rig_twin_loop_test {
@@ -74,6 +75,12 @@ TEST_F(RigTwinLoop, TheTwinLogsModelledAndResidualAndSeesAHeavierRotor) {
   }
   const TwinRun heavier = run(rig, plant_with_rotor(0.018), 3);
   ASSERT_EQ(heavier.rt.exit_code, 0) << heavier.rt.err << heavier.rt.out;
+  // Under AddressSanitizer the loop skips periods by the dozen, and after each the twin (one
+  // step a tick) and the emulator (which integrates the gap) disagree until the next resync:
+  // in one CI run the same rotor's theta1 residual was 4.2e-5 where an unloaded run gives 1e-6,
+  // above a tenth of the heavier rotor's. The runs and the columns are checked there; the
+  // comparison of the two rotors only where the loop keeps its rate.
+  if (RIGFLOW_UNDER_ASAN) GTEST_SKIP() << "comparing the residuals needs the periods AddressSanitizer skips";
   // About a hundred times larger in unloaded runs (docs/rig.md, "The twin").
   for (int angle : {0, 2}) {
     std::cout << "theta" << (angle / 2 + 1) << " residual RMS: the same rotor " << same.rms[angle]
