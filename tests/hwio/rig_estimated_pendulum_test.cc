@@ -5,8 +5,10 @@
 // diagram's); the diagram's Kalman filter estimates the rest. Asserted: the pendulum stays up
 // near paper 000's equilibrium at theta2 = -20 deg (theta1 = 7.8 deg, 0.135607 rad: eq. (4),
 // docs/pendulum.md), and the estimate in rt's log tracks the true state in the emulator's log.
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "tests/hwio/loopback_support.h"
 #include "tests/support/sanitizers.h"
@@ -75,6 +77,46 @@ std::vector<char> disturbed_ticks(const std::vector<double>& host_ticks, const s
   return disturbed;
 }
 
+// The filter's estimate in rt's log (`host`) against the true state in the emulator's
+// (`plant`), from 2 s after the start. rt's tick k read the frame of emulator tick j = k + lag,
+// whose encoder sample the firmware took at tick j - 1; the filter takes it as taken two periods
+// before k (its measurement_delay), so x_hat[k] estimates the state at tick j + 1.
+struct EstimateErrors {
+  int compared = 0, disturbed = 0;  // ticks compared; of them, within kRecoveryTicks after a stall
+  double sum_of_squares[4] = {0, 0, 0, 0}, largest[4] = {0, 0, 0, 0}, largest_disturbed[4] = {0, 0, 0, 0};
+  int undisturbed() const { return compared - disturbed; }
+};
+
+EstimateErrors compare_estimate(const Csv& host, const Csv& plant, int lag) {
+  const std::vector<char> disturbed =
+      disturbed_ticks(by_tick(host, "tick"), by_tick(host, "rig.sequence"), by_tick(plant, "tick"), lag);
+  std::vector<std::vector<double>> estimate, truth;
+  for (int i = 0; i < 4; ++i) {
+    estimate.push_back(by_tick(host, "filter.x_hat[" + std::to_string(i) + "]"));
+    truth.push_back(by_tick(plant, "plant.x[" + std::to_string(i) + "]"));
+  }
+  EstimateErrors errors;
+  for (std::size_t k = 2000; k < estimate[0].size(); ++k) {
+    const std::size_t j = k + lag + 1;
+    if (j >= truth[0].size() || std::isnan(estimate[0][k]) || std::isnan(truth[0][j])) continue;
+    ++errors.compared;
+    errors.disturbed += disturbed[k];
+    for (int i = 0; i < 4; ++i) {
+      const double error = estimate[i][k] - truth[i][j];
+      errors.sum_of_squares[i] += error * error;
+      double& largest_here = disturbed[k] ? errors.largest_disturbed[i] : errors.largest[i];
+      largest_here = std::max(largest_here, std::abs(error));
+    }
+  }
+  return errors;
+}
+
+// The largest error is judged on the ticks away from a stall, so a run needs enough of them: 5 s.
+// This machine is shared (a virtual machine beside others): on 2026-12-25, idle (load 0.4), seven
+// runs had 1296 to 15652 of about 27800 ticks after a stall, nearly all of them after periods rt
+// itself skipped (10 to 191 in 30 s). A run with fewer is run again, at most kAttempts times.
+constexpr int kUndisturbedTicksRequired = 5000, kAttempts = 3;
+
 TEST_F(RigLoopback, EstimatedPendulumStaysUpAndTheEstimateTracksTheTrueState) {
   // The filter and the dlqr are designed for exactly 1 ms; a period the loop skips after an
   // overrun is a step their model does not take. Under AddressSanitizer up to 40 % of the periods
@@ -88,12 +130,29 @@ TEST_F(RigLoopback, EstimatedPendulumStaysUpAndTheEstimateTracksTheTrueState) {
   text.replace(text.find("dwell: 200 ms"), 13, "dwell: 0 s");
   const std::string rig = path("tlip_real_sensors.yaml");
   std::ofstream(rig) << text;
-  const CommandResult run = run_against_emulator(source_path("diagrams/tlip_estimated.yaml"), rig,
-                                                  source_path("diagrams/rigs/tlip_real_sensors_plant.yaml"), 30, 31.5);
-  ASSERT_EQ(run.exit_code, 0) << run.err << run.out << "the emulator said:\n" << file_text(path("emulator.out"));
-  const Csv host = read_csv(path("rt.csv")), plant = read_csv(path("plant.csv"));
-  expect_complete_log(run.out, host);
-  expect_ran_to_tick(host, 30000);
+  Csv host, plant;
+  EstimateErrors errors;
+  for (int attempt = 1; attempt <= kAttempts; ++attempt) {
+    const CommandResult run = run_against_emulator(source_path("diagrams/tlip_estimated.yaml"), rig,
+                                                    source_path("diagrams/rigs/tlip_real_sensors_plant.yaml"), 30, 31.5);
+    ASSERT_EQ(run.exit_code, 0) << run.err << run.out << "the emulator said:\n" << file_text(path("emulator.out"));
+    host = read_csv(path("rt.csv"));
+    plant = read_csv(path("plant.csv"));
+    expect_complete_log(run.out, host);
+    expect_ran_to_tick(host, 30000);
+    // The two logs lined up by the encoder column: the lag that makes rt's readings the emulator's.
+    const Alignment alignment = align_by_encoder(by_tick(host, "encoder.out[0]"), by_tick(plant, "encoder.out[0]"));
+    std::cout << "logs aligned at lag " << alignment.lag << " ticks, mean encoder mismatch "
+              << alignment.mean_mismatch << " rad" << std::endl;
+    ASSERT_LT(alignment.mean_mismatch, 3e-4) << "the two logs' encoder readings do not line up";
+    errors = compare_estimate(host, plant, alignment.lag);
+    ASSERT_GT(errors.compared, 20000);
+    std::cout << "attempt " << attempt << ": " << errors.disturbed << " of " << errors.compared
+              << " ticks compared lie within " << kRecoveryTicks
+              << " ticks after a stall (a skipped period, a frame held three ticks or two missed)" << std::endl;
+    if (errors.undisturbed() >= kUndisturbedTicksRequired) break;
+  }
+  ASSERT_GE(errors.undisturbed(), kUndisturbedTicksRequired) << "the machine was too busy for a 1 kHz loop";
 
   // Balanced: over every armed tick of the emulator, and near the trim in the last second.
   const int armed = plant.column("firmware.armed"), tick = plant.column("tick");
@@ -118,49 +177,15 @@ TEST_F(RigLoopback, EstimatedPendulumStaysUpAndTheEstimateTracksTheTrueState) {
   const double settled[4] = {0.02, 0.15, 0.05, 0.3};  // the offline test's bounds (docs/pendulum.md)
   for (int i = 0; i < 4; ++i) EXPECT_LT(last_second[i], settled[i]) << "state " << i;
 
-  // The estimate against the truth. rt's tick k read the frame of emulator tick j = k + lag,
-  // whose encoder sample the firmware took at tick j - 1; the filter takes it as taken two
-  // periods before k (its measurement_delay), so x_hat[k] estimates the state at tick j + 1.
-  const Alignment alignment = align_by_encoder(by_tick(host, "encoder.out[0]"), by_tick(plant, "encoder.out[0]"));
-  std::cout << "logs aligned at lag " << alignment.lag << " ticks, mean encoder mismatch "
-            << alignment.mean_mismatch << " rad" << std::endl;
-  ASSERT_LT(alignment.mean_mismatch, 3e-4) << "the two logs' encoder readings do not line up";
-  const std::vector<char> disturbed = disturbed_ticks(by_tick(host, "tick"), by_tick(host, "rig.sequence"),
-                                                      by_tick(plant, "tick"), alignment.lag);
-  double sum[4] = {0, 0, 0, 0}, largest[4] = {0, 0, 0, 0}, largest_disturbed[4] = {0, 0, 0, 0};
-  int compared = 0, compared_disturbed = 0;
-  std::vector<std::vector<double>> estimate, truth;
-  for (int i = 0; i < 4; ++i) {
-    estimate.push_back(by_tick(host, "filter.x_hat[" + std::to_string(i) + "]"));
-    truth.push_back(by_tick(plant, "plant.x[" + std::to_string(i) + "]"));
-  }
-  for (std::size_t k = 2000; k < estimate[0].size(); ++k) {  // after the first 2 s
-    const std::size_t j = k + alignment.lag + 1;
-    if (j >= truth[0].size() || std::isnan(estimate[0][k]) || std::isnan(truth[0][j])) continue;
-    ++compared;
-    compared_disturbed += disturbed[k];
-    for (int i = 0; i < 4; ++i) {
-      const double error = estimate[i][k] - truth[i][j];
-      sum[i] += error * error;
-      double& largest_here = disturbed[k] ? largest_disturbed[i] : largest[i];
-      largest_here = std::max(largest_here, std::abs(error));
-    }
-  }
-  ASSERT_GT(compared, 20000);
-  std::cout << compared_disturbed << " of " << compared << " ticks compared lie within " << kRecoveryTicks
-            << " ticks after a stall (a skipped period, a frame held three ticks or two missed)" << std::endl;
-  // A loop disturbed that often is not the loop this test is about (and the largest error below
-  // would be judged on too few ticks): the machine was too busy.
-  ASSERT_LT(compared_disturbed, compared / 4) << "the machine was too busy for a 1 kHz loop";
   // About five times the RMS (over every tick) and four times the largest error (over the ticks
   // away from a disturbance) of an unloaded run: docs/pendulum.md.
   const double rms_bound[4] = {1e-3, 5e-3, 4e-4, 5e-3}, largest_bound[4] = {3e-3, 0.06, 3e-3, 0.12};
   for (int i = 0; i < 4; ++i) {
-    const double rms = std::sqrt(sum[i] / compared);
-    std::cout << "state " << i << ": estimation error RMS " << rms << ", largest " << largest[i]
-              << " (after a disturbance: " << largest_disturbed[i] << ")" << std::endl;
+    const double rms = std::sqrt(errors.sum_of_squares[i] / errors.compared);
+    std::cout << "state " << i << ": estimation error RMS " << rms << ", largest " << errors.largest[i]
+              << " (after a disturbance: " << errors.largest_disturbed[i] << ")" << std::endl;
     EXPECT_LT(rms, rms_bound[i]) << "state " << i;
-    EXPECT_LT(largest[i], largest_bound[i]) << "state " << i;
+    EXPECT_LT(errors.largest[i], largest_bound[i]) << "state " << i;
   }
   // The gyro's bias, 0.005 rad/s at the start (the plant file), learnt by the filter's fifth state.
   const std::vector<double> bias = by_tick(host, "filter.x_hat[4]");
