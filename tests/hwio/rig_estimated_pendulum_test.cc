@@ -83,7 +83,9 @@ std::vector<char> disturbed_ticks(const std::vector<double>& host_ticks, const s
 // before k (its measurement_delay), so x_hat[k] estimates the state at tick j + 1.
 struct EstimateErrors {
   int compared = 0, disturbed = 0;  // ticks compared; of them, within kRecoveryTicks after a stall
-  double sum_of_squares[4] = {0, 0, 0, 0}, largest[4] = {0, 0, 0, 0}, largest_disturbed[4] = {0, 0, 0, 0};
+  // Sums of squared errors and largest errors, over the ticks away from a stall and those after one.
+  double sum_of_squares[4] = {0, 0, 0, 0}, sum_of_squares_disturbed[4] = {0, 0, 0, 0};
+  double largest[4] = {0, 0, 0, 0}, largest_disturbed[4] = {0, 0, 0, 0};
   int undisturbed() const { return compared - disturbed; }
 };
 
@@ -103,7 +105,7 @@ EstimateErrors compare_estimate(const Csv& host, const Csv& plant, int lag) {
     errors.disturbed += disturbed[k];
     for (int i = 0; i < 4; ++i) {
       const double error = estimate[i][k] - truth[i][j];
-      errors.sum_of_squares[i] += error * error;
+      (disturbed[k] ? errors.sum_of_squares_disturbed[i] : errors.sum_of_squares[i]) += error * error;
       double& largest_here = disturbed[k] ? errors.largest_disturbed[i] : errors.largest[i];
       largest_here = std::max(largest_here, std::abs(error));
     }
@@ -111,7 +113,7 @@ EstimateErrors compare_estimate(const Csv& host, const Csv& plant, int lag) {
   return errors;
 }
 
-// The largest error is judged on the ticks away from a stall, so a run needs enough of them: 5 s.
+// The errors are judged on the ticks away from a stall, so a run needs enough of them: 5 s.
 // This machine is shared (a virtual machine beside others): on 2026-12-25, idle (load 0.4), seven
 // runs had 1296 to 15652 of about 27800 ticks after a stall, nearly all of them after periods rt
 // itself skipped (10 to 191 in 30 s). A run with fewer is run again, at most kAttempts times.
@@ -177,13 +179,16 @@ TEST_F(RigLoopback, EstimatedPendulumStaysUpAndTheEstimateTracksTheTrueState) {
   const double settled[4] = {0.02, 0.15, 0.05, 0.3};  // the offline test's bounds (docs/pendulum.md)
   for (int i = 0; i < 4; ++i) EXPECT_LT(last_second[i], settled[i]) << "state " << i;
 
-  // About five times the RMS (over every tick) and four times the largest error (over the ticks
-  // away from a disturbance) of an unloaded run: docs/pendulum.md.
+  // About five times the RMS and four times the largest error of an unloaded run, both over the
+  // ticks away from a stall: docs/pendulum.md.
   const double rms_bound[4] = {1e-3, 5e-3, 4e-4, 5e-3}, largest_bound[4] = {3e-3, 0.06, 3e-3, 0.12};
   for (int i = 0; i < 4; ++i) {
-    const double rms = std::sqrt(errors.sum_of_squares[i] / errors.compared);
+    const double rms = std::sqrt(errors.sum_of_squares[i] / errors.undisturbed());
+    const double rms_of_every_tick =
+        std::sqrt((errors.sum_of_squares[i] + errors.sum_of_squares_disturbed[i]) / errors.compared);
     std::cout << "state " << i << ": estimation error RMS " << rms << ", largest " << errors.largest[i]
-              << " (after a disturbance: " << errors.largest_disturbed[i] << ")" << std::endl;
+              << " (over every tick: RMS " << rms_of_every_tick << "; largest after a stall "
+              << errors.largest_disturbed[i] << ")" << std::endl;
     EXPECT_LT(rms, rms_bound[i]) << "state " << i;
     EXPECT_LT(errors.largest[i], largest_bound[i]) << "state " << i;
   }
