@@ -114,9 +114,10 @@ EstimateErrors compare_estimate(const Csv& host, const Csv& plant, int lag) {
 }
 
 // The errors are judged on the ticks away from a stall, so a run needs enough of them: 5 s.
-// This machine is shared (a virtual machine beside others): on 2026-12-25, idle (load 0.4), seven
+// This machine is shared (a virtual machine beside others): on 2026-12-25, idle (load 0.4), nine
 // runs had 1296 to 15652 of about 27800 ticks after a stall, nearly all of them after periods rt
-// itself skipped (10 to 191 in 30 s). A run with fewer is run again, at most kAttempts times.
+// itself skipped (10 to 191 in 30 s; docs/pendulum.md). A run with fewer is run again, at most
+// kAttempts times.
 constexpr int kUndisturbedTicksRequired = 5000, kAttempts = 3;
 
 TEST_F(RigLoopback, EstimatedPendulumStaysUpAndTheEstimateTracksTheTrueState) {
