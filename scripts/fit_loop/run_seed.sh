@@ -2,13 +2,16 @@
 # usage: run_seed.sh BUILD_DIR SEED [WORK_DIR]   (docs/fit.md, "In the loop")
 # One run of the HIL fit pipeline of tests/hwio/rig_fit_loop_test.cc for one noise seed, as the
 # test runs it: rt (the nominal pendulum diagram, --twin, 5 s) against the emulator
-# (tests/hwio/rigs/tlip_fit_plant.yaml with `seed` set), again (three attempts at most) while
+# (tests/hwio/rigs/tlip_fit_plant.yaml with `seed` set), again (five attempts at most) while
 # the emulator skipped more than 5 periods or the host read more than 50 frames twice, then
 # `rigflow fit` of Jm, Kt, B on the rt log. Prints one line:
 #   seed S load L skipped K rereads R z Jm Kt B d2 D
 # with z = (estimate - truth) / standard error and D = z' C^-1 z (C the fit's correlation
 # matrix). The logs stay in WORK_DIR (default
 # /tmp/fit-loop-SEED): rt.csv, plant.csv (the emulator's), fit.out.
+# For busy runs (docs/fit.md, "Busy runs"): MAX_SKIPS (default 5) is the emulator's skipped
+# periods a run may have before it is run again, and EMULATOR_FLAGS is added to the emulator's
+# command line (--no-realtime lets busy loops beside it make it skip periods).
 set -euo pipefail
 build=$(cd "$1" && pwd)
 seed=$2
@@ -21,13 +24,13 @@ sed -e "s/\bport: [0-9][0-9]*/port: $base/" -e "s/host_port: [0-9][0-9]*/host_po
   "$root/tests/hwio/rigs/tlip_fit_rig.yaml" > "$work/rig.yaml"
 sed -e "s/^  seed: 1$/  seed: $seed/" "$root/tests/hwio/rigs/tlip_fit_plant.yaml" > "$work/plant.yaml"
 
-for attempt in 1 2 3; do
+for attempt in 1 2 3 4 5; do
   rm -f "$work/rt.err"
   "$build/rigflow" rt "$root/diagrams/tlip_momentum.yaml" --rig "$work/rig.yaml" --duration 5 \
     --log "$work/rt.csv" --connect-timeout 60 --twin > "$work/rt.out" 2> "$work/rt.err" &
   rt=$!
   for _ in $(seq 600); do grep -q "waiting for the rig" "$work/rt.err" 2>/dev/null && break; sleep 0.1; done
-  "$build/rigflow" rig-emulator --rig "$work/rig.yaml" --plant "$work/plant.yaml" --duration 6.5 \
+  "$build/rigflow" rig-emulator ${EMULATOR_FLAGS:-} --rig "$work/rig.yaml" --plant "$work/plant.yaml" --duration 6.5 \
     --log "$work/plant.csv" > "$work/emulator.out" 2> "$work/emulator.err"
   status=0
   wait $rt || status=$?
@@ -37,7 +40,7 @@ import csv, sys
 rows = [r for r in csv.reader(l for l in open(sys.argv[1]) if not l.startswith('#'))]
 c = rows[0].index('rig.sequence')
 print(sum(rows[k][c] == rows[k - 1][c] for k in range(2, len(rows))))" "$work/rt.csv")
-  if [ "$status" = 0 ] && [ "${skipped:-99}" -le 5 ] && [ "$rereads" -le 50 ]; then break; fi
+  if [ "$status" = 0 ] && [ "${skipped:-99}" -le "${MAX_SKIPS:-5}" ] && [ "$rereads" -le 50 ]; then break; fi
   echo "seed $seed attempt $attempt: rt exit $status, emulator skipped $skipped, host re-read $rereads; again" >&2
 done
 load=$(cut -d' ' -f1 /proc/loadavg)
