@@ -26,13 +26,14 @@
 // say so: they carry its tick (docs/rig-protocol.md, "The rig's tick"), which rt logs (rig.tick),
 // and the fit puts the rows on those ticks. A run whose emulator skipped more than kSkipsAllowed
 // periods (or whose host read more than kRereadsAllowed frames twice) is run again (at most
-// kAttempts times), and the test says so: the coverage study was made on such runs. The last
-// attempt is judged whatever its skips, since the rig's tick keeps the fit's time base right
-// through them; failing there instead would fail the test for the machine, not the fit (on
-// 2026-12-25, on the idle machine, two of three runs of this test needed a third attempt, the
-// emulator skipping 6, 7, 24 and 111 periods in 5 s). When the emulator's tick runs late, a command also
-// takes effect a tick late; the sensors frames name the command applied at their tick
-// (docs/rig-protocol.md), rt logs it (rig.applied) and the fit takes the command the rig applied.
+// kAttempts times), and the test says so: the coverage study was made on runs within the skip
+// limit. The last attempt is judged whatever its skips, since the rig's tick keeps the fit's time
+// base right through them (docs/fit.md, "Busy runs"); failing there instead would fail the test
+// for the machine, not the fit (on 2026-12-25, on the idle machine, two of three runs of this
+// test needed a third attempt, the emulator skipping 6, 7, 24 and 111 periods in 5 s). When the
+// emulator's tick runs late, a command also takes effect a tick late; the sensors frames name the
+// command applied at their tick (docs/rig-protocol.md), rt logs it (rig.applied) and the fit
+// takes the command the rig applied.
 // Both are checked against the emulator's own log: at every frame the host read, the named
 // command's voltage is the one the emulator applied, and at every rig tick the command the fit
 // takes (fit/rig_clock.h) is the voltage the emulator had on (but those the fit knows it assumed).
