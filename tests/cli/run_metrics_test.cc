@@ -34,9 +34,11 @@ double bisect(const std::function<double(double)>& f, double a, double b) {
   return 0.5 * (a + b);
 }
 
-// wn = 2 rad/s, zeta = 0.3: 4 / (s^2 + 1.2 s + 4), a unit step at t = 0.5 s.
-std::string second_order_diagram() {
-  const std::string path = ::testing::TempDir() + "run_metrics_second_order.yaml";
+// wn = 2 rad/s, zeta = 0.3: 4 / (s^2 + 1.2 s + 4), a unit step at t = 0.5 s, in the file
+// `name`.yaml. Each test writes its own: ctest runs this binary's tests in parallel, and one
+// test's rewrite of a shared file would be another's truncated diagram.
+std::string second_order_diagram(const std::string& name) {
+  const std::string path = ::testing::TempDir() + name + ".yaml";
   std::ofstream(path) << "rigflow: 1\nname: second_order\nblocks:\n"
                          "  setpoint: {type: step, time: 0.5}\n"
                          "  plant: {type: transfer_function, num: [4], den: [1, 1.2, 4]}\n"
@@ -51,8 +53,8 @@ TEST(RunMetrics, SimulatedSecondOrderStepMatchesTheClosedForm) {
     return 1 - std::exp(-zeta * wn * t) * (std::cos(wd * t) + zeta / root * std::sin(wd * t));
   };
   const std::string out = ::testing::TempDir() + "run_metrics.csv";
-  const CommandResult result = run_rigflow("run --json " + second_order_diagram() + " --out " + out +
-                                           " --metrics plant.out --metrics-reference setpoint");
+  const CommandResult result = run_rigflow("run --json " + second_order_diagram("run_metrics_closed_form") + " --out " +
+                                           out + " --metrics plant.out --metrics-reference setpoint");
   ASSERT_EQ(result.exit_code, 0) << result.err;
   const std::string& json = result.out;
   EXPECT_NEAR(metric(json, "step_time"), 0.5, 1e-12);
@@ -68,7 +70,7 @@ TEST(RunMetrics, SimulatedSecondOrderStepMatchesTheClosedForm) {
               bisect([&](double t) { return std::abs(y(t) - 1) - 0.02; }, last, last + 1e-4), 1e-5);
   EXPECT_NEAR(metric(json, "steady_state_error"), 1 - y(30), 1e-8);
   EXPECT_NEAR(metric(json, "undershoot"), 0, 1e-6);
-  const CommandResult text = run_rigflow("run " + second_order_diagram() + " --out " + out +
+  const CommandResult text = run_rigflow("run " + second_order_diagram("run_metrics_closed_form") + " --out " + out +
                                          " --metrics plant.out --settling-band 0.05 --step-time 0.5");
   ASSERT_EQ(text.exit_code, 0) << text.err;
   EXPECT_NE(text.out.find("settling time (5 % band)"), std::string::npos) << text.out;
@@ -76,7 +78,8 @@ TEST(RunMetrics, SimulatedSecondOrderStepMatchesTheClosedForm) {
 }
 
 TEST(RunMetrics, BadSignalsGetClearErrors) {
-  const std::string path = second_order_diagram(), out = " --out " + ::testing::TempDir() + "run_metrics_bad.csv";
+  const std::string path = second_order_diagram("run_metrics_bad_signals"),
+                    out = " --out " + ::testing::TempDir() + "run_metrics_bad.csv";
   CommandResult r = run_rigflow("run " + path + out + " --metrics plnt.out");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("--metrics plnt.out: no block called 'plnt' (did you mean 'plant'?)"), std::string::npos)
