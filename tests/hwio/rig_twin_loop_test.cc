@@ -95,13 +95,15 @@ class RigTwinLoop : public RigLoopback {
     return result;
   }
   // The same, run again (up to kAttempts runs in all) while fewer than kQuietRows rows lie away
-  // from a stall; the last run whatever its stalls.
+  // from a stall; the last run whatever its stalls. Not under AddressSanitizer, where the rotors
+  // are not compared.
   static constexpr int kAttempts = 3;
   static constexpr std::size_t kQuietRows = 1500;  // three resync intervals
   TwinRun run_quietly(const std::string& rig, const std::string& plant, double seconds, std::int64_t resync_ticks) {
     for (int attempt = 1;; ++attempt) {
       TwinRun result = run(rig, plant, seconds, resync_ticks);
-      if (result.rt.exit_code != 0 || result.quiet_rows >= kQuietRows || attempt == kAttempts) return result;
+      if (result.rt.exit_code != 0 || result.quiet_rows >= kQuietRows || attempt == kAttempts || RIGFLOW_UNDER_ASAN)
+        return result;
       std::cout << "attempt " << attempt << ": " << result.quiet_rows << " of " << result.log.rows.size()
                 << " rows away from a stall; run again" << std::endl;
     }
