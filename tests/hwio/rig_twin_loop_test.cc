@@ -2,9 +2,9 @@
 // (diagrams/tlip_momentum.yaml) against the rig emulator, with the twin simulating the plant
 // beside the rig. Against the same plant the residuals stay small; against a plant whose rotor
 // is 20 % heavier than the diagram's (Jm 0.018 instead of tlip's 0.015) they are more than ten
-// times larger, on the ticks away from the shared machine's stalls. A stopping
-// alarm puts the rig in its safe state and ends rt with status 1. (The twin's arithmetic against
-// the offline simulator, and its alarms tick by tick: rig_twin_test.cc.)
+// times larger, on the ticks away from the shared machine's stalls. A stopping alarm puts the
+// rig in its safe state and ends rt with status 1. (The twin's arithmetic against the offline
+// simulator, and its alarms tick by tick: rig_twin_test.cc.)
 #include <cmath>
 #include <cstdint>
 #include <iostream>
@@ -77,13 +77,14 @@ class RigTwinLoop : public RigLoopback {
                                      {"--twin"});
     result.log = read_csv(path("rt.csv"));
     const std::vector<char> disturbed = after_a_stall(result.log, resync_ticks);
+    int residual[4];
+    for (int i = 0; i < 4; ++i) residual[i] = result.log.column("twin.residual.plant.x[" + std::to_string(i) + "]");
     double squares[4] = {0, 0, 0, 0}, quiet_squares[4] = {0, 0, 0, 0};
     for (std::size_t r = 0; r < result.log.rows.size(); ++r) {
       result.quiet_rows += !disturbed[r];
       for (int i = 0; i < 4; ++i) {
-        const int column = result.log.column("twin.residual.plant.x[" + std::to_string(i) + "]");
-        if (column < 0) continue;
-        const double square = result.log.rows[r][column] * result.log.rows[r][column];
+        if (residual[i] < 0) continue;
+        const double square = result.log.rows[r][residual[i]] * result.log.rows[r][residual[i]];
         squares[i] += square;
         if (!disturbed[r]) quiet_squares[i] += square;
       }
